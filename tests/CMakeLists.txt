@@ -1,0 +1,7 @@
+include(GoogleTest)
+# One folder per component under test; each defines its own gtest executables.
+foreach(sub plant dynamics actuators sensors controllers dds orchestrator)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
