@@ -1,1 +1,7 @@
-# orchestrator
+add_library(scole_cli STATIC commands.cpp)
+target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scole_cli PUBLIC scole_plant PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(scole_cli PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+
+add_executable(scole scole_main.cpp)
+target_link_libraries(scole PRIVATE scole_cli CLI11::CLI11)

@@ -1,0 +1,115 @@
+#include "commands.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "calibrate.hpp"
+#include "fem.hpp"
+#include "modes.hpp"
+#include "scole_model.hpp"
+
+namespace scole::cli {
+
+namespace {
+std::string start_model_path() {
+  return std::string(SCOLE_SOURCE_DIR) + "/models/scole_start.toml";
+}
+}  // namespace
+
+int modes(const ModesOptions& o, std::ostream& out) {
+  const std::string path = o.model_path.empty() ? default_model_path() : o.model_path;
+  const ModelFile mf = load_model_file(path);
+  const FEModel fe = assemble(build_structure(mf.params));
+  const ModalAnalysis ma = modal_analysis(fe);
+  const std::vector<double>& t1 = table1_hz();
+  const int n_el = std::min<int>(o.count, static_cast<int>(ma.freq_hz.size()) - 6);
+  std::vector<double> rigid(6), elastic(n_el), rel;
+  for (int i = 0; i < 6; ++i) rigid[i] = ma.freq_hz(i);
+  for (int i = 0; i < n_el; ++i) elastic[i] = ma.freq_hz(6 + i);
+  for (size_t i = 0; i < t1.size() && i < elastic.size(); ++i)
+    rel.push_back((elastic[i] - t1[i]) / t1[i]);
+  const Eigen::Matrix3d& I = ma.mass.inertia_cm_slugft2;
+
+  if (o.json) {
+    nlohmann::json j;
+    j["model"] = path;
+    j["rigid_hz"] = rigid;
+    j["elastic_hz"] = elastic;
+    j["table1_hz"] = t1;
+    j["rel_err"] = rel;
+    j["dof"] = fe.dof();
+    j["nodes"] = fe.structure.nodes.size();
+    j["elements"] = fe.structure.elements.size();
+    j["mass"] = ma.mass.mass_slug;
+    j["mass_unit"] = "slug";
+    j["cm_ft"] = {ma.mass.cm_ft.x(), ma.mass.cm_ft.y(), ma.mass.cm_ft.z()};
+    j["inertia_cm"] = {{I(0, 0), I(0, 1), I(0, 2)}, {I(1, 0), I(1, 1), I(1, 2)},
+                       {I(2, 0), I(2, 1), I(2, 2)}};
+    j["inertia_unit"] = "slug ft^2";
+    j["calibrated"] = mf.calibration.has_value();
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << "model: " << path << (mf.calibration ? " (calibrated to Table 1)" : "") << "\n";
+  out << "DOF " << fe.dof() << ", " << fe.structure.nodes.size() << " nodes, "
+      << fe.structure.elements.size() << " elements\n";
+  out << std::setprecision(6) << "mass " << ma.mass.mass_slug << " slug, centre of mass ("
+      << ma.mass.cm_ft.x() << ", " << ma.mass.cm_ft.y() << ", " << ma.mass.cm_ft.z()
+      << ") ft\ninertia about the centre of mass (slug ft^2):\n";
+  for (int r = 0; r < 3; ++r)
+    out << "  " << std::setw(12) << I(r, 0) << " " << std::setw(12) << I(r, 1) << " "
+        << std::setw(12) << I(r, 2) << "\n";
+  out << "\nrigid-body modes (Hz):";
+  for (double f : rigid) out << " " << std::scientific << std::setprecision(2) << f;
+  out << std::defaultfloat << "\n\n mode   model (Hz)   Table 1 (Hz)   rel. error\n";
+  for (int i = 0; i < n_el; ++i) {
+    out << std::setw(5) << i + 1 << "  " << std::fixed << std::setprecision(6) << std::setw(11)
+        << elastic[i];
+    if (i < static_cast<int>(t1.size()))
+      out << "  " << std::setw(13) << t1[i] << "   " << std::showpos << std::setprecision(4)
+          << std::setw(8) << 100 * rel[i] << " %" << std::noshowpos;
+    out << "\n";
+  }
+  out << std::defaultfloat;
+  return 0;
+}
+
+int calibrate(const CalibrateOptions& o, std::ostream& out) {
+  const std::string path = o.start_path.empty() ? start_model_path() : o.start_path;
+  const ModelFile start = load_model_file(path);
+  CalibrationOptions opt;
+  opt.max_iterations = o.max_iterations;
+  if (!o.quiet)
+    opt.progress = [&out](int it, double cost, double max_err) {
+      out << "iteration " << std::setw(4) << it << "  cost " << std::scientific
+          << std::setprecision(4) << cost << "  max |rel err| " << std::defaultfloat
+          << 100 * max_err << " %\n";
+    };
+  CalibrationResult res = calibrate(start, opt);
+  res.model.params.name = start.params.name + "-calibrated";
+  res.model.params.description = "calibrated by `scole calibrate` from " + path;
+  {
+    std::time_t now = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&now));
+    res.model.calibration->date = buf;
+  }
+  save_model_file(res.model, o.out_path);
+  const auto& t = res.model.params.target_elastic_hz;
+  out << "\n mode   model (Hz)   target (Hz)   rel. error\n";
+  for (size_t i = 0; i < res.model_hz.size(); ++i)
+    out << std::setw(5) << i + 1 << "  " << std::fixed << std::setprecision(6) << std::setw(11)
+        << res.model_hz[i] << "  " << std::setw(11) << t[i] << "   " << std::showpos
+        << std::setprecision(4) << 100 * (res.model_hz[i] - t[i]) / t[i] << " %\n"
+        << std::noshowpos;
+  out << std::defaultfloat << std::setprecision(6) << "max |rel err| "
+      << 100 * res.max_abs_rel_err << " %, 180 deg roll at 60 ft-lb: " << res.roll_time_s
+      << " s (bound " << opt.roll_time_bound_s << " s), " << res.iterations
+      << " iterations\nwritten: " << o.out_path << "\n";
+  return res.max_abs_rel_err < 0.005 && res.roll_time_s < opt.roll_time_bound_s ? 0 : 3;
+}
+
+}  // namespace scole::cli

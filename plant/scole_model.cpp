@@ -1,0 +1,528 @@
+#include "scole_model.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#ifndef SCOLE_SOURCE_DIR
+#define SCOLE_SOURCE_DIR "."
+#endif
+
+namespace scole {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+void require(bool ok, const std::string& key, double value, const std::string& expected) {
+  if (ok) return;
+  std::ostringstream os;
+  os << std::setprecision(17) << "'" << key << "' = " << value << ": expected " << expected;
+  throw std::invalid_argument(os.str());
+}
+void require_positive(const std::string& key, double v) {
+  require(std::isfinite(v) && v > 0, key, v, "a positive finite number");
+}
+void require_nonneg(const std::string& key, double v) {
+  require(std::isfinite(v) && v >= 0, key, v, "a finite number >= 0");
+}
+}  // namespace
+
+const std::vector<double>& table1_hz() {
+  static const std::vector<double> t = {0.95626111, 1.02205468, 2.85798288, 4.12238565,
+                                        7.13573328, 11.8067296, 14.4703039, 29.3765971,
+                                        31.8650183, 35.5681068};
+  return t;
+}
+
+std::map<std::string, Material> default_materials() {
+  // 1 psi = 144 lbf/ft^2; density in slug/ft^3 = (lbm/in^3 * 1728) / 32.174.
+  std::map<std::string, Material> m;
+  m["steel"] = {"steel", 29.0e6 * 144, 11.2e6 * 144, 0.2836 * 1728 / 32.174};
+  m["aluminum"] = {"aluminum", 10.0e6 * 144, 3.77e6 * 144, 0.0975 * 1728 / 32.174};
+  return m;
+}
+
+void validate(const ScoleParams& p) {
+  if (p.materials.empty()) throw std::invalid_argument("'materials': no material defined");
+  for (const auto& [name, mat] : p.materials) {
+    require_positive("materials." + name + ".E_lbf_per_ft2", mat.E_lbf_per_ft2);
+    require_positive("materials." + name + ".G_lbf_per_ft2", mat.G_lbf_per_ft2);
+    require_positive("materials." + name + ".rho_slug_per_ft3", mat.rho_slug_per_ft3);
+  }
+  auto known = [&](const std::string& key, const std::string& mat) {
+    if (!p.materials.count(mat))
+      throw std::invalid_argument("'" + key + "' = \"" + mat + "\": unknown material");
+  };
+  known("shuttle.material", p.shuttle_material);
+  known("mast.material", p.mast_material);
+  known("antenna.material", p.antenna_material);
+  require_positive("shuttle.mass_slug", p.shuttle_mass_slug);
+  require_positive("shuttle.plate_length_x_ft", p.plate_length_x_ft);
+  require_positive("shuttle.plate_width_y_ft", p.plate_width_y_ft);
+  require_positive("mast.length_ft", p.mast_length_ft);
+  require_positive("mast.outer_diameter_ft", p.mast_section.outer_diameter_ft);
+  require_positive("mast.wall_ft", p.mast_section.wall_ft);
+  require(p.mast_section.wall_ft <= p.mast_section.outer_diameter_ft / 2, "mast.wall_ft",
+          p.mast_section.wall_ft, "at most half of mast.outer_diameter_ft");
+  require(p.mast_elements >= 1 && p.mast_elements <= 200, "mast.elements", p.mast_elements,
+          "an integer in [1, 200]");
+  require_positive("antenna.tube_length_ft", p.antenna_tube_length_ft);
+  require_positive("antenna.outer_diameter_ft", p.antenna_section.outer_diameter_ft);
+  require_positive("antenna.wall_ft", p.antenna_section.wall_ft);
+  require(p.antenna_section.wall_ft <= p.antenna_section.outer_diameter_ft / 2, "antenna.wall_ft",
+          p.antenna_section.wall_ft, "at most half of antenna.outer_diameter_ft");
+  require(p.antenna_elements_per_tube >= 1 && p.antenna_elements_per_tube <= 50,
+          "antenna.elements_per_tube", p.antenna_elements_per_tube, "an integer in [1, 50]");
+  require(std::isfinite(p.orientation_deg), "antenna.orientation_deg", p.orientation_deg,
+          "a finite angle");
+  require_nonneg("joints.mast_tip_mass_slug", p.joint_mass_mast_tip_slug);
+  require_nonneg("joints.hub_mass_slug", p.joint_mass_hub_slug);
+  for (size_t i = 0; i < p.target_elastic_hz.size(); ++i)
+    require_positive("targets.elastic_hz[" + std::to_string(i) + "]", p.target_elastic_hz[i]);
+}
+
+Structure build_structure(const ScoleParams& p) {
+  validate(p);
+  Structure s;
+  s.materials = p.materials;
+  auto add_node = [&](const std::string& name, const Eigen::Vector3d& x) {
+    s.nodes.push_back({name, x});
+    return static_cast<int>(s.nodes.size()) - 1;
+  };
+  auto add_tube = [&](const std::string& base, int a, int b, int n_el, const TubeSection& sec,
+                      const std::string& mat) {
+    int prev = a;
+    const Eigen::Vector3d pa = s.nodes[a].p_ft, pb = s.nodes[b].p_ft;
+    for (int k = 1; k <= n_el; ++k) {
+      int next = b;
+      if (k < n_el)
+        next = add_node(base + "_" + std::to_string(k), pa + (pb - pa) * (double(k) / n_el));
+      s.elements.push_back({base + "#" + std::to_string(k), prev, next, sec, mat});
+      prev = next;
+    }
+  };
+
+  // Shuttle: a uniform plate, mast root on its top face at the plate centre.
+  const Material& plate_mat = p.materials.at(p.shuttle_material);
+  const double a = p.plate_length_x_ft, b = p.plate_width_y_ft;
+  const double t = p.shuttle_mass_slug / (plate_mat.rho_slug_per_ft3 * a * b);
+  const int shuttle = add_node("shuttle", Eigen::Vector3d::Zero());
+  RigidBody plate;
+  plate.name = "shuttle_plate";
+  plate.node = shuttle;
+  plate.mass_slug = p.shuttle_mass_slug;
+  plate.cm_offset_ft = Eigen::Vector3d(0, 0, -t / 2);
+  const double m = p.shuttle_mass_slug;
+  plate.inertia_cm_slugft2 = Eigen::Vector3d(m * (b * b + t * t) / 12, m * (a * a + t * t) / 12,
+                                             m * (a * a + b * b) / 12).asDiagonal();
+  s.rigid_bodies.push_back(plate);
+
+  // Antenna geometry in the plane z0 = L.
+  const double L = p.mast_length_ft, r = p.antenna_tube_length_ft;
+  const double phi = p.orientation_deg * kPi / 180;
+  const Eigen::Vector3d top(0, 0, L), u(std::cos(phi), std::sin(phi), 0);
+  Eigen::Vector3d hub_p, rim0_dir;
+  if (p.mast_joint == MastJoint::Rim) {
+    hub_p = top + r * u;
+    rim0_dir = -u;
+  } else {
+    hub_p = top;
+    rim0_dir = u;
+  }
+  const double th0 = std::atan2(rim0_dir.y(), rim0_dir.x());
+  std::vector<Eigen::Vector3d> rim_p(6);
+  for (int j = 0; j < 6; ++j)
+    rim_p[j] = hub_p + r * Eigen::Vector3d(std::cos(th0 + j * kPi / 3),
+                                           std::sin(th0 + j * kPi / 3), 0);
+  if (p.mast_joint == MastJoint::Rim) rim_p[0] = top;  // exact, not through trigonometry
+
+  // Mast nodes, then the joint node it ends on.
+  int hub = -1;
+  std::vector<int> rim(6, -1);
+  const int joint = add_node(p.mast_joint == MastJoint::Rim ? "rim_0" : "hub", top);
+  if (p.mast_joint == MastJoint::Rim) rim[0] = joint; else hub = joint;
+  add_tube("mast", shuttle, joint, p.mast_elements, p.mast_section, p.mast_material);
+  if (hub < 0) hub = add_node("hub", hub_p);
+  for (int j = 0; j < 6; ++j)
+    if (rim[j] < 0) rim[j] = add_node("rim_" + std::to_string(j), rim_p[j]);
+  const int ne = p.antenna_elements_per_tube;
+  for (int j = 0; j < 6; ++j)
+    add_tube("spoke_" + std::to_string(j), hub, rim[j], ne, p.antenna_section,
+             p.antenna_material);
+  for (int j = 0; j < 6; ++j)
+    add_tube("rimtube_" + std::to_string(j), rim[j], rim[(j + 1) % 6], ne, p.antenna_section,
+             p.antenna_material);
+  s.aliases["mast_tip"] = joint;
+  s.aliases["antenna_hub"] = hub;
+  s.aliases["antenna_tip"] = rim[3];
+
+  if (p.joint_mass_mast_tip_slug > 0)
+    s.point_masses.push_back({"joint_mast_tip", joint, p.joint_mass_mast_tip_slug});
+  if (p.joint_mass_hub_slug > 0)
+    s.point_masses.push_back({"joint_hub", hub, p.joint_mass_hub_slug});
+
+  // Additions from the model file.
+  for (const auto& n : p.extra_nodes) {
+    bool taken = true;
+    try {
+      s.node_index(n.name);
+    } catch (const std::invalid_argument&) {
+      taken = false;
+    }
+    if (taken) throw std::invalid_argument("extra_node '" + n.name + "': name already in use");
+    add_node(n.name, n.p_ft);
+  }
+  for (const auto& t : p.extra_tubes) {
+    const std::string what = "extra_tube '" + t.name + "'";
+    auto lookup = [&](const std::string& node, const char* key) {
+      try {
+        return s.node_index(node);
+      } catch (const std::invalid_argument&) {
+        throw std::invalid_argument(what + ": " + key + " = \"" + node + "\" is not a node");
+      }
+    };
+    const int a = lookup(t.from, "from"), b = lookup(t.to, "to");
+    if (!s.materials.count(t.material))
+      throw std::invalid_argument(what + ": unknown material '" + t.material + "'");
+    require_positive(what + ".outer_diameter_ft", t.section.outer_diameter_ft);
+    require_positive(what + ".wall_ft", t.section.wall_ft);
+    require(t.elements >= 1 && t.elements <= 200, what + ".elements", t.elements,
+            "an integer in [1, 200]");
+    if (a == b) throw std::invalid_argument(what + ": from and to are the same node");
+    add_tube(t.name, a, b, t.elements, t.section, t.material);
+  }
+  for (const auto& m : p.extra_masses) {
+    int node = -1;
+    try {
+      node = s.node_index(m.node);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("extra_mass '" + m.name + "': node = \"" + m.node +
+                                  "\" is not a node");
+    }
+    require_positive("extra_mass '" + m.name + "'.mass_slug", m.mass_slug);
+    s.point_masses.push_back({m.name, node, m.mass_slug});
+  }
+  s.validate();
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// TOML model file.
+
+namespace {
+
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& msg) const {
+    throw std::invalid_argument(source_ + ": " + msg);
+  }
+
+  const toml::table& table(const std::string& key) const {
+    const toml::node* n = root_.get(key);
+    if (!n) fail("missing table [" + key + "]");
+    if (!n->is_table()) fail("'" + key + "' must be a table");
+    return *n->as_table();
+  }
+  bool has(const std::string& key) const { return root_.get(key) != nullptr; }
+
+  void only(const toml::table& t, const std::string& tname,
+            std::initializer_list<const char*> keys) const {
+    std::set<std::string> allowed(keys.begin(), keys.end());
+    for (const auto& [k, v] : t)
+      if (!allowed.count(std::string(k.str())))
+        fail("unknown key '" + tname + "." + std::string(k.str()) + "'");
+  }
+
+  double number(const toml::table& t, const std::string& tname, const std::string& key) const {
+    const toml::node* n = t.get(key);
+    const std::string full = tname + "." + key;
+    if (!n) fail("missing key '" + full + "'");
+    double v;
+    if (auto f = n->as_floating_point()) v = f->get();
+    else if (auto i = n->as_integer()) v = static_cast<double>(i->get());
+    else fail("'" + full + "' must be a number");
+    if (!std::isfinite(v)) fail("'" + full + "' is not finite (NaN or inf)");
+    return v;
+  }
+  int integer(const toml::table& t, const std::string& tname, const std::string& key) const {
+    const toml::node* n = t.get(key);
+    const std::string full = tname + "." + key;
+    if (!n) fail("missing key '" + full + "'");
+    auto i = n->as_integer();
+    if (!i) fail("'" + full + "' must be an integer");
+    return static_cast<int>(i->get());
+  }
+  std::string string(const toml::table& t, const std::string& tname,
+                     const std::string& key) const {
+    const toml::node* n = t.get(key);
+    const std::string full = tname + "." + key;
+    if (!n) fail("missing key '" + full + "'");
+    auto s = n->as_string();
+    if (!s) fail("'" + full + "' must be a string");
+    return s->get();
+  }
+  std::vector<double> numbers(const toml::table& t, const std::string& tname,
+                              const std::string& key) const {
+    const toml::node* n = t.get(key);
+    const std::string full = tname + "." + key;
+    if (!n) fail("missing key '" + full + "'");
+    auto arr = n->as_array();
+    if (!arr) fail("'" + full + "' must be an array of numbers");
+    std::vector<double> out;
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const toml::node& e = *arr->get(i);
+      double v;
+      if (auto f = e.as_floating_point()) v = f->get();
+      else if (auto iv = e.as_integer()) v = static_cast<double>(iv->get());
+      else fail("'" + full + "[" + std::to_string(i) + "]' must be a number");
+      if (!std::isfinite(v)) fail("'" + full + "[" + std::to_string(i) + "]' is not finite");
+      out.push_back(v);
+    }
+    return out;
+  }
+
+ private:
+  const toml::table& root_;
+  std::string source_;
+};
+
+}  // namespace
+
+ModelFile parse_model_text(const std::string& text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source_name << ": TOML syntax error at line " << e.source().begin.line << ": "
+       << e.description();
+    throw std::invalid_argument(os.str());
+  }
+  Reader r(root, source_name);
+  for (const auto& [k, v] : root) {
+    static const std::set<std::string> top = {
+        "model",   "materials", "shuttle",     "mast",       "antenna",    "joints",
+        "targets", "calibration", "extra_node", "extra_tube", "extra_mass"};
+    if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
+  }
+  ModelFile mf;
+  mf.path = source_name;
+  ScoleParams& p = mf.params;
+  const toml::table& model = r.table("model");
+  r.only(model, "model", {"name", "description"});
+  p.name = r.string(model, "model", "name");
+  if (model.get("description")) p.description = r.string(model, "model", "description");
+
+  const toml::table& mats = r.table("materials");
+  for (const auto& [k, v] : mats) {
+    const std::string name(k.str());
+    if (!v.is_table()) r.fail("'materials." + name + "' must be a table");
+    const toml::table& mt = *v.as_table();
+    const std::string tn = "materials." + name;
+    r.only(mt, tn, {"E_lbf_per_ft2", "G_lbf_per_ft2", "rho_slug_per_ft3"});
+    p.materials[name] = {name, r.number(mt, tn, "E_lbf_per_ft2"), r.number(mt, tn, "G_lbf_per_ft2"),
+                         r.number(mt, tn, "rho_slug_per_ft3")};
+  }
+
+  const toml::table& sh = r.table("shuttle");
+  r.only(sh, "shuttle", {"material", "mass_slug", "plate_length_x_ft", "plate_width_y_ft"});
+  p.shuttle_material = r.string(sh, "shuttle", "material");
+  p.shuttle_mass_slug = r.number(sh, "shuttle", "mass_slug");
+  p.plate_length_x_ft = r.number(sh, "shuttle", "plate_length_x_ft");
+  p.plate_width_y_ft = r.number(sh, "shuttle", "plate_width_y_ft");
+
+  const toml::table& ma = r.table("mast");
+  r.only(ma, "mast", {"material", "length_ft", "outer_diameter_ft", "wall_ft", "elements"});
+  p.mast_material = r.string(ma, "mast", "material");
+  p.mast_length_ft = r.number(ma, "mast", "length_ft");
+  p.mast_section.outer_diameter_ft = r.number(ma, "mast", "outer_diameter_ft");
+  p.mast_section.wall_ft = r.number(ma, "mast", "wall_ft");
+  p.mast_elements = r.integer(ma, "mast", "elements");
+
+  const toml::table& an = r.table("antenna");
+  r.only(an, "antenna", {"material", "tube_length_ft", "outer_diameter_ft", "wall_ft",
+                         "elements_per_tube", "mast_joint", "orientation_deg"});
+  p.antenna_material = r.string(an, "antenna", "material");
+  p.antenna_tube_length_ft = r.number(an, "antenna", "tube_length_ft");
+  p.antenna_section.outer_diameter_ft = r.number(an, "antenna", "outer_diameter_ft");
+  p.antenna_section.wall_ft = r.number(an, "antenna", "wall_ft");
+  p.antenna_elements_per_tube = r.integer(an, "antenna", "elements_per_tube");
+  const std::string joint = r.string(an, "antenna", "mast_joint");
+  if (joint == "rim") p.mast_joint = MastJoint::Rim;
+  else if (joint == "hub") p.mast_joint = MastJoint::Hub;
+  else r.fail("'antenna.mast_joint' = \"" + joint + "\": expected \"rim\" or \"hub\"");
+  p.orientation_deg = r.number(an, "antenna", "orientation_deg");
+
+  const toml::table& jo = r.table("joints");
+  r.only(jo, "joints", {"mast_tip_mass_slug", "hub_mass_slug"});
+  p.joint_mass_mast_tip_slug = r.number(jo, "joints", "mast_tip_mass_slug");
+  p.joint_mass_hub_slug = r.number(jo, "joints", "hub_mass_slug");
+
+  if (r.has("targets")) {
+    const toml::table& tg = r.table("targets");
+    r.only(tg, "targets", {"elastic_hz"});
+    p.target_elastic_hz = r.numbers(tg, "targets", "elastic_hz");
+  } else {
+    p.target_elastic_hz = table1_hz();
+  }
+
+  // Arrays of tables: [[extra_node]], [[extra_tube]], [[extra_mass]].
+  auto each = [&](const char* key, auto&& fn) {
+    const toml::node* n = root.get(key);
+    if (!n) return;
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail(std::string("'") + key +
+                                                   "' must be an array of tables [[" + key + "]]");
+    for (size_t i = 0; i < arr->size(); ++i)
+      fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
+  };
+  each("extra_node", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"name", "x_ft", "y_ft", "z_ft"});
+    p.extra_nodes.push_back({r.string(t, tn, "name"),
+                             Eigen::Vector3d(r.number(t, tn, "x_ft"), r.number(t, tn, "y_ft"),
+                                             r.number(t, tn, "z_ft"))});
+  });
+  each("extra_tube", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"name", "from", "to", "material", "outer_diameter_ft", "wall_ft", "elements"});
+    ScoleParams::ExtraTube e;
+    e.name = r.string(t, tn, "name");
+    e.from = r.string(t, tn, "from");
+    e.to = r.string(t, tn, "to");
+    e.material = r.string(t, tn, "material");
+    e.section.outer_diameter_ft = r.number(t, tn, "outer_diameter_ft");
+    e.section.wall_ft = r.number(t, tn, "wall_ft");
+    e.elements = r.integer(t, tn, "elements");
+    p.extra_tubes.push_back(e);
+  });
+  each("extra_mass", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"name", "node", "mass_slug"});
+    p.extra_masses.push_back(
+        {r.string(t, tn, "name"), r.string(t, tn, "node"), r.number(t, tn, "mass_slug")});
+  });
+
+  if (r.has("calibration")) {
+    const toml::table& ca = r.table("calibration");
+    r.only(ca, "calibration", {"method", "fitted", "residual_rel", "max_abs_rel_err",
+                               "roll_180deg_time_s", "roll_time_bound_s", "iterations", "date"});
+    Calibration c;
+    c.method = r.string(ca, "calibration", "method");
+    if (auto arr = ca.get("fitted") ? ca.get("fitted")->as_array() : nullptr)
+      for (size_t i = 0; i < arr->size(); ++i)
+        if (auto s = arr->get(i)->as_string()) c.fitted.push_back(s->get());
+    c.residual_rel = r.numbers(ca, "calibration", "residual_rel");
+    c.max_abs_rel_err = r.number(ca, "calibration", "max_abs_rel_err");
+    c.roll_180deg_time_s = r.number(ca, "calibration", "roll_180deg_time_s");
+    c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
+    c.iterations = r.integer(ca, "calibration", "iterations");
+    if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
+    mf.calibration = c;
+  }
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source_name + ": " + e.what());
+  }
+  return mf;
+}
+
+ModelFile load_model_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ModelFile m = parse_model_text(ss.str(), path);
+  try {
+    build_structure(m.params);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  return m;
+}
+
+std::string model_to_toml(const ModelFile& m) {
+  const ScoleParams& p = m.params;
+  std::ostringstream o;
+  o << std::setprecision(17);
+  auto q = [](const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return out + "\"";
+  };
+  auto arr = [&](const std::vector<double>& v) {
+    std::ostringstream a;
+    a << std::setprecision(17) << "[";
+    for (size_t i = 0; i < v.size(); ++i) a << (i ? ", " : "") << v[i];
+    a << "]";
+    return a.str();
+  };
+  o << "# SCOLE finite-element model (Meirovitch & Quinn, Sec. VII, Fig. 2).\n"
+    << "# Units: ft, slug, s, lbf; every key names its unit.\n"
+    << "# Not given by the paper (its Ref. 2 has them), and therefore calibrated to Table 1:\n"
+    << "# tube sections, plate planform, joint masses, where the mast meets the antenna and the\n"
+    << "# hexagon's orientation. See [calibration] for what was fitted and the residuals.\n\n";
+  o << "[model]\nname = " << q(p.name) << "\n";
+  if (!p.description.empty()) o << "description = " << q(p.description) << "\n";
+  for (const auto& [name, mat] : p.materials)
+    o << "\n[materials." << name << "]\nE_lbf_per_ft2 = " << mat.E_lbf_per_ft2
+      << "\nG_lbf_per_ft2 = " << mat.G_lbf_per_ft2
+      << "\nrho_slug_per_ft3 = " << mat.rho_slug_per_ft3 << "\n";
+  o << "\n[shuttle]\nmaterial = " << q(p.shuttle_material) << "\nmass_slug = "
+    << p.shuttle_mass_slug << "\nplate_length_x_ft = " << p.plate_length_x_ft
+    << "\nplate_width_y_ft = " << p.plate_width_y_ft << "\n";
+  o << "\n[mast]\nmaterial = " << q(p.mast_material) << "\nlength_ft = " << p.mast_length_ft
+    << "\nouter_diameter_ft = " << p.mast_section.outer_diameter_ft
+    << "\nwall_ft = " << p.mast_section.wall_ft << "\nelements = " << p.mast_elements << "\n";
+  o << "\n[antenna]\nmaterial = " << q(p.antenna_material)
+    << "\ntube_length_ft = " << p.antenna_tube_length_ft
+    << "\nouter_diameter_ft = " << p.antenna_section.outer_diameter_ft
+    << "\nwall_ft = " << p.antenna_section.wall_ft
+    << "\nelements_per_tube = " << p.antenna_elements_per_tube << "\nmast_joint = "
+    << q(p.mast_joint == MastJoint::Rim ? "rim" : "hub")
+    << "\norientation_deg = " << p.orientation_deg << "\n";
+  o << "\n[joints]\nmast_tip_mass_slug = " << p.joint_mass_mast_tip_slug
+    << "\nhub_mass_slug = " << p.joint_mass_hub_slug << "\n";
+  o << "\n[targets]\nelastic_hz = " << arr(p.target_elastic_hz) << "\n";
+  for (const auto& n : p.extra_nodes)
+    o << "\n[[extra_node]]\nname = " << q(n.name) << "\nx_ft = " << n.p_ft.x()
+      << "\ny_ft = " << n.p_ft.y() << "\nz_ft = " << n.p_ft.z() << "\n";
+  for (const auto& t : p.extra_tubes)
+    o << "\n[[extra_tube]]\nname = " << q(t.name) << "\nfrom = " << q(t.from)
+      << "\nto = " << q(t.to) << "\nmaterial = " << q(t.material)
+      << "\nouter_diameter_ft = " << t.section.outer_diameter_ft
+      << "\nwall_ft = " << t.section.wall_ft << "\nelements = " << t.elements << "\n";
+  for (const auto& m : p.extra_masses)
+    o << "\n[[extra_mass]]\nname = " << q(m.name) << "\nnode = " << q(m.node)
+      << "\nmass_slug = " << m.mass_slug << "\n";
+  if (m.calibration) {
+    const Calibration& c = *m.calibration;
+    o << "\n[calibration]\nmethod = " << q(c.method) << "\nfitted = [";
+    for (size_t i = 0; i < c.fitted.size(); ++i) o << (i ? ", " : "") << q(c.fitted[i]);
+    o << "]\nresidual_rel = " << arr(c.residual_rel) << "\nmax_abs_rel_err = "
+      << c.max_abs_rel_err << "\nroll_180deg_time_s = " << c.roll_180deg_time_s
+      << "\nroll_time_bound_s = " << c.roll_time_bound_s << "\niterations = " << c.iterations
+      << "\n";
+    if (!c.date.empty()) o << "date = " << q(c.date) << "\n";
+  }
+  return o.str();
+}
+
+void save_model_file(const ModelFile& m, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write model file");
+  out << model_to_toml(m);
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+std::string default_model_path() {
+  if (const char* env = std::getenv("SCOLE_MODEL")) return env;
+  return std::string(SCOLE_SOURCE_DIR) + "/models/scole.toml";
+}
+
+}  // namespace scole
