@@ -1,1 +1,6 @@
-# actuators
+# actuators: first-order actuator dynamics (Eq. 27), saturation, failures. No DDS.
+add_library(scole_actuators STATIC
+  actuator.cpp
+)
+target_include_directories(scole_actuators PUBLIC ${SCOLE_SOURCE_DIR})
+target_link_libraries(scole_actuators PUBLIC Eigen3::Eigen)

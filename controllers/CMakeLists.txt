@@ -1,1 +1,6 @@
-# controllers
+# controllers: maneuver command, natural control, pole allocation, UDC. No DDS.
+add_library(scole_controllers STATIC
+  maneuver.cpp
+)
+target_include_directories(scole_controllers PUBLIC ${SCOLE_SOURCE_DIR})
+target_link_libraries(scole_controllers PUBLIC Eigen3::Eigen)
