@@ -107,7 +107,8 @@ Structure build_structure(const ScoleParams& p) {
     }
   };
 
-  // Shuttle: a uniform plate, mast root on its top face at the plate centre.
+  // Shuttle: a uniform plate whose centre is the shuttle node; the mast root is there too (the
+  // plate is thin: its half thickness, well under an inch, is neglected as an offset).
   const Material& plate_mat = p.materials.at(p.shuttle_material);
   const double a = p.plate_length_x_ft, b = p.plate_width_y_ft;
   const double t = p.shuttle_mass_slug / (plate_mat.rho_slug_per_ft3 * a * b);
@@ -116,7 +117,6 @@ Structure build_structure(const ScoleParams& p) {
   plate.name = "shuttle_plate";
   plate.node = shuttle;
   plate.mass_slug = p.shuttle_mass_slug;
-  plate.cm_offset_ft = Eigen::Vector3d(0, 0, -t / 2);
   const double m = p.shuttle_mass_slug;
   plate.inertia_cm_slugft2 = Eigen::Vector3d(m * (b * b + t * t) / 12, m * (a * a + t * t) / 12,
                                              m * (a * a + b * b) / 12).asDiagonal();

@@ -44,8 +44,8 @@ TEST(Model, RigidBodyPropertiesEqualHandComputation) {
 
   // By hand: each tube element is a uniform line mass rho A L at its midpoint with inertia
   // m L^2 / 12 across its axis and rho J L about it (consistent Hermite mass reproduces rigid
-  // motion exactly and has no cross-section rotary inertia across the axis); the plate a point
-  // body at (0, 0, -t/2) with the box formula; joint masses points.
+  // motion exactly and has no cross-section rotary inertia across the axis); the plate a body
+  // at the origin with the box formula; joint masses points.
   double m = 0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
   Eigen::Matrix3d I_o = Eigen::Matrix3d::Zero();
@@ -65,7 +65,7 @@ TEST(Model, RigidBodyPropertiesEqualHandComputation) {
   const double a = p.plate_length_x_ft, b = p.plate_width_y_ft;
   const double t = p.shuttle_mass_slug / (p.materials.at("steel").rho_slug_per_ft3 * a * b);
   const double ms = p.shuttle_mass_slug;
-  const Eigen::Vector3d cp(0, 0, -t / 2);
+  const Eigen::Vector3d cp(0, 0, 0);
   m += ms;
   first += ms * cp;
   I_o += Eigen::Vector3d(ms * (b * b + t * t) / 12, ms * (a * a + t * t) / 12,
