@@ -1,1 +1,2 @@
-# common
+# common: code every process shares.
+add_subdirectory(dds)

@@ -1,1 +1,72 @@
-# idl
+# idl: the one IDL catalogue of every sample type and its generated bindings.
+#
+# Two static libraries, generated at build time into the build tree (never the source tree):
+#   scole_idl_cyclone  Cyclone DDS C types + topic descriptors (idlc, compiled as C)
+#   scole_idl_fastdds  Fast DDS C++ types + TopicDataTypes     (fastddsgen, never -typeobject)
+#
+# Both expose one include root; headers are reached by vendor-qualified paths, because both
+# generators name their header after the IDL file:
+#   #include "scole_idl/cyclone/scole.h"            C struct scole_Probe, scole_Probe_desc
+#   #include "scole_idl/fastdds/scole.h"            C++ class scole::Probe
+#   #include "scole_idl/fastdds/scolePubSubTypes.h" C++ class scole::ProbePubSubType
+# The generated files include their siblings with "..." so they find their own directory first;
+# Cyclone's and Fast DDS's headers can be included in one translation unit.
+#
+# Adding a sample type: edit scole.idl. Adding an IDL file: append it to SCOLE_IDL_FILES.
+#
+# idlc_generate() from CycloneDDS's package is not used: it always writes into
+# CMAKE_CURRENT_BINARY_DIR (where its scole.h would sit beside no vendor prefix) and returns an
+# INTERFACE library whose .c files are compiled again into every consumer.
+
+set(SCOLE_IDL_FILES scole.idl)
+
+find_program(SCOLE_IDLC_EXECUTABLE idlc REQUIRED)
+find_program(SCOLE_FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+set(scole_idl_include_root ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(scole_idl_cyclone_dir ${scole_idl_include_root}/scole_idl/cyclone)
+set(scole_idl_fastdds_dir ${scole_idl_include_root}/scole_idl/fastdds)
+file(MAKE_DIRECTORY ${scole_idl_cyclone_dir} ${scole_idl_fastdds_dir})
+
+set(scole_idl_cyclone_sources "")
+set(scole_idl_fastdds_sources "")
+foreach(idl_file IN LISTS SCOLE_IDL_FILES)
+  get_filename_component(idl_abs ${idl_file} ABSOLUTE)
+  get_filename_component(idl_name ${idl_file} NAME_WE)
+
+  set(cy_out ${scole_idl_cyclone_dir}/${idl_name}.c ${scole_idl_cyclone_dir}/${idl_name}.h)
+  add_custom_command(
+    OUTPUT ${cy_out}
+    COMMAND ${SCOLE_IDLC_EXECUTABLE} -l c -x final -o ${scole_idl_cyclone_dir} ${idl_abs}
+    DEPENDS ${idl_abs}
+    COMMENT "idlc (Cyclone DDS C): ${idl_file}"
+    VERBATIM)
+  list(APPEND scole_idl_cyclone_sources ${cy_out})
+
+  # Never pass -typeobject: Cyclone then drops the Fast DDS endpoints.
+  set(fd_out
+      ${scole_idl_fastdds_dir}/${idl_name}.cxx
+      ${scole_idl_fastdds_dir}/${idl_name}.h
+      ${scole_idl_fastdds_dir}/${idl_name}PubSubTypes.cxx
+      ${scole_idl_fastdds_dir}/${idl_name}PubSubTypes.h)
+  add_custom_command(
+    OUTPUT ${fd_out}
+    COMMAND ${SCOLE_FASTDDSGEN_EXECUTABLE} -replace -d ${scole_idl_fastdds_dir} ${idl_abs}
+    DEPENDS ${idl_abs}
+    COMMENT "fastddsgen (Fast DDS C++): ${idl_file}"
+    VERBATIM)
+  list(APPEND scole_idl_fastdds_sources ${fd_out})
+endforeach()
+
+add_library(scole_idl_cyclone STATIC ${scole_idl_cyclone_sources})
+set_target_properties(scole_idl_cyclone PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
+target_include_directories(scole_idl_cyclone PUBLIC ${scole_idl_include_root})
+target_link_libraries(scole_idl_cyclone PUBLIC CycloneDDS::ddsc)
+# Generated code is not ours to fix: no warnings from it.
+target_compile_options(scole_idl_cyclone PRIVATE -w)
+
+add_library(scole_idl_fastdds STATIC ${scole_idl_fastdds_sources})
+set_target_properties(scole_idl_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(scole_idl_fastdds PUBLIC ${scole_idl_include_root})
+target_link_libraries(scole_idl_fastdds PUBLIC fastrtps fastcdr)
+target_compile_options(scole_idl_fastdds PRIVATE -w)

@@ -1,0 +1,60 @@
+// Applying the shipped DDS XML configuration to a process.
+#include "dds/config.hpp"
+
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#ifndef SCOLE_CONFIG_DIR
+#error "SCOLE_CONFIG_DIR (the source tree's config/ directory) must be defined by the build"
+#endif
+
+namespace scole::dds {
+namespace {
+
+std::string existing_file(const std::filesystem::path& path, const std::string& profile) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("DDS config profile '" + profile + "': file " + path.string() +
+                                " does not exist (config dir from SCOLE_CONFIG_DIR)");
+  }
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+void set_env(const char* name, const std::string& value) {
+  if (::setenv(name, value.c_str(), 1) != 0) {
+    throw std::runtime_error(std::string("setenv(") + name + ") failed");
+  }
+}
+
+}  // namespace
+
+std::string config_dir() {
+  const char* from_env = std::getenv("SCOLE_CONFIG_DIR");
+  if (from_env != nullptr && from_env[0] != '\0') {
+    return from_env;
+  }
+  return SCOLE_CONFIG_DIR;
+}
+
+AppliedConfig apply_config(const std::string& profile) {
+  const std::filesystem::path dir = config_dir();
+  AppliedConfig applied;
+  applied.cyclone_file = existing_file(dir / ("cyclonedds-" + profile + ".xml"), profile);
+  applied.fastdds_file = existing_file(dir / ("fastdds-" + profile + ".xml"), profile);
+
+  set_env("CYCLONEDDS_URI", "file://" + applied.cyclone_file);
+  set_env("FASTRTPS_DEFAULT_PROFILES_FILE", applied.fastdds_file);
+
+  using eprosima::fastdds::dds::DomainParticipantFactory;
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(applied.fastdds_file) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("Fast DDS rejected the XML profiles file " + applied.fastdds_file);
+  }
+  return applied;
+}
+
+}  // namespace scole::dds

@@ -1,0 +1,187 @@
+// Cyclone DDS (C API) implementation of the transport facade.
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds/cyclone_entities.hpp"
+#include "dds/vendor_factories.hpp"
+#include "scole_idl/cyclone/scole.h"
+
+namespace scole::dds {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::chrono::seconds kMaxBlocking{5};
+constexpr std::size_t kTakeBatch = 64;
+
+class CycloneProbeWriter final : public ProbeWriter {
+ public:
+  CycloneProbeWriter(const std::shared_ptr<cyclone::Participant>& participant,
+                     const std::string& topic_name)
+      : writer_(std::make_shared<cyclone::Topic>(participant, scole_Probe_desc, topic_name),
+                cyclone::reliable_keep_all_qos(kMaxBlocking).get()),
+        waitset_(*participant) {
+    cyclone::check(dds_set_status_mask(writer_.get(), DDS_PUBLICATION_MATCHED_STATUS),
+                   "dds_set_status_mask(writer)");
+    waitset_.attach(writer_.get());
+  }
+
+  void write(const ProbeSample& sample) override {
+    // Borrow the caller's storage: dds_write serializes before returning.
+    scole_Probe wire{};
+    wire.run_id = const_cast<char*>(sample.run_id.c_str());
+    wire.step = sample.step;
+    wire.values._maximum = static_cast<uint32_t>(sample.values.size());
+    wire.values._length = static_cast<uint32_t>(sample.values.size());
+    wire.values._buffer = const_cast<double*>(sample.values.data());
+    wire.values._release = false;
+    cyclone::check(dds_write(writer_.get(), &wire),
+                   "dds_write(Probe step " + std::to_string(sample.step) + ")");
+  }
+
+  std::size_t matched_readers() override {
+    dds_publication_matched_status_t status{};
+    cyclone::check(dds_get_publication_matched_status(writer_.get(), &status),
+                   "dds_get_publication_matched_status");
+    return status.current_count;
+  }
+
+  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      // Reading the status resets its trigger, so the wait below sleeps until the next change.
+      if (matched_readers() >= count) {
+        return true;
+      }
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) {
+        return false;
+      }
+      waitset_.wait(left);
+    }
+  }
+
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
+    const dds_return_t ret = dds_wait_for_acks(writer_.get(), cyclone::to_duration(timeout));
+    if (ret == DDS_RETCODE_TIMEOUT) {
+      return false;
+    }
+    cyclone::check(ret, "dds_wait_for_acks");
+    return true;
+  }
+
+ private:
+  cyclone::Writer writer_;
+  cyclone::WaitSet waitset_;
+};
+
+class CycloneProbeReader final : public ProbeReader {
+ public:
+  CycloneProbeReader(const std::shared_ptr<cyclone::Participant>& participant,
+                     const std::string& topic_name)
+      : reader_(std::make_shared<cyclone::Topic>(participant, scole_Probe_desc, topic_name),
+                cyclone::reliable_keep_all_qos(kMaxBlocking).get()),
+        data_condition_(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
+                        "dds_create_readcondition"),
+        data_waitset_(*participant),
+        match_waitset_(*participant) {
+    // Level-triggered: the read condition is true while any sample is in the reader.
+    data_waitset_.attach(data_condition_.get());
+    cyclone::check(dds_set_status_mask(reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS),
+                   "dds_set_status_mask(reader)");
+    match_waitset_.attach(reader_.get());
+  }
+
+  std::size_t take(std::vector<ProbeSample>& out, std::chrono::nanoseconds timeout) override {
+    if (data_waitset_.wait(timeout) == 0) {
+      return 0;
+    }
+    std::size_t taken = 0;
+    for (;;) {
+      std::array<void*, kTakeBatch> loaned{};  // loaned[0] == nullptr: Cyclone lends buffers
+      std::array<dds_sample_info_t, kTakeBatch> infos{};
+      const dds_return_t n = cyclone::check(
+          dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch),
+          "dds_take(Probe)");
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[static_cast<std::size_t>(i)].valid_data) {
+          continue;  // dispose / unregister notifications carry no sample
+        }
+        const auto* wire = static_cast<const scole_Probe*>(loaned[static_cast<std::size_t>(i)]);
+        ProbeSample sample;
+        sample.run_id = wire->run_id != nullptr ? wire->run_id : "";
+        sample.step = wire->step;
+        sample.values.assign(wire->values._buffer, wire->values._buffer + wire->values._length);
+        out.push_back(std::move(sample));
+        ++taken;
+      }
+      if (n > 0) {
+        cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
+      }
+      if (static_cast<std::size_t>(n) < kTakeBatch) {
+        return taken;
+      }
+    }
+  }
+
+  std::size_t matched_writers() override {
+    dds_subscription_matched_status_t status{};
+    cyclone::check(dds_get_subscription_matched_status(reader_.get(), &status),
+                   "dds_get_subscription_matched_status");
+    return status.current_count;
+  }
+
+  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      if (matched_writers() >= count) {
+        return true;
+      }
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) {
+        return false;
+      }
+      match_waitset_.wait(left);
+    }
+  }
+
+ private:
+  cyclone::Reader reader_;
+  cyclone::Entity data_condition_;
+  cyclone::WaitSet data_waitset_;
+  cyclone::WaitSet match_waitset_;
+};
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(std::uint32_t domain_id)
+      : participant_(
+            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))),
+        domain_id_(domain_id) {}
+
+  Vendor vendor() const override { return Vendor::Cyclone; }
+  std::uint32_t domain_id() const override { return domain_id_; }
+
+  std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) override {
+    return std::make_unique<CycloneProbeWriter>(participant_, topic);
+  }
+  std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) override {
+    return std::make_unique<CycloneProbeReader>(participant_, topic);
+  }
+
+ private:
+  std::shared_ptr<cyclone::Participant> participant_;
+  std::uint32_t domain_id_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id) {
+  return std::make_unique<CycloneParticipant>(domain_id);
+}
+
+}  // namespace scole::dds

@@ -1,0 +1,187 @@
+// Fast DDS implementation of the transport facade.
+#include <chrono>
+#include <cstdint>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds/fastdds_entities.hpp"
+#include "dds/vendor_factories.hpp"
+#include "scole_idl/fastdds/scole.h"
+#include "scole_idl/fastdds/scolePubSubTypes.h"
+
+namespace scole::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::chrono::seconds kMaxBlocking{5};
+
+// Waits on one entity's status condition, enabled for `mask` only. Must be destroyed before
+// the entity (declare it after the entity's owner).
+class StatusWaiter {
+ public:
+  StatusWaiter(fdds::StatusCondition& condition, const fdds::StatusMask& mask)
+      : condition_(condition) {
+    if (condition_.set_enabled_statuses(mask) != ReturnCode_t::RETCODE_OK ||
+        waitset_.attach_condition(condition_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS: cannot attach a status condition to a WaitSet");
+    }
+  }
+  ~StatusWaiter() { waitset_.detach_condition(condition_); }
+  StatusWaiter(const StatusWaiter&) = delete;
+  StatusWaiter& operator=(const StatusWaiter&) = delete;
+
+  // Waits until `reached()` holds or `timeout` passes; `reached` reads the status, which
+  // resets the condition's trigger, so each wait sleeps until the next status change.
+  template <class Predicate>
+  bool wait_until(Predicate reached, std::chrono::nanoseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      if (reached()) {
+        return true;
+      }
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) {
+        return false;
+      }
+      fdds::ConditionSeq active;
+      waitset_.wait(active, fastdds::to_duration(left));  // timeout is checked above
+    }
+  }
+
+ private:
+  fdds::StatusCondition& condition_;
+  fdds::WaitSet waitset_;
+};
+
+class FastDdsProbeWriter final : public ProbeWriter {
+ public:
+  FastDdsProbeWriter(std::shared_ptr<fastdds::Publisher> publisher,
+                     std::shared_ptr<fastdds::Topic> topic)
+      : writer_(publisher, std::move(topic),
+                fastdds::reliable_keep_all_writer_qos(*publisher, kMaxBlocking)),
+        matched_(writer_.get()->get_statuscondition(), fdds::StatusMask::publication_matched()) {}
+
+  void write(const ProbeSample& sample) override {
+    scole::Probe wire;
+    wire.run_id(sample.run_id);
+    wire.step(sample.step);
+    wire.values(sample.values);
+    if (!writer_.get()->write(&wire)) {
+      throw std::runtime_error("Fast DDS DataWriter::write(Probe step " +
+                               std::to_string(sample.step) + ") failed");
+    }
+  }
+
+  std::size_t matched_readers() override {
+    fdds::PublicationMatchedStatus status;
+    if (writer_.get()->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS get_publication_matched_status failed");
+    }
+    return static_cast<std::size_t>(status.current_count);
+  }
+
+  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    return matched_.wait_until([&] { return matched_readers() >= count; }, timeout);
+  }
+
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
+    return writer_.get()->wait_for_acknowledgments(fastdds::to_duration(timeout)) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  fastdds::Writer writer_;
+  StatusWaiter matched_;
+};
+
+class FastDdsProbeReader final : public ProbeReader {
+ public:
+  FastDdsProbeReader(std::shared_ptr<fastdds::Subscriber> subscriber,
+                     std::shared_ptr<fastdds::Topic> topic)
+      : reader_(subscriber, std::move(topic), fastdds::reliable_keep_all_reader_qos(*subscriber)),
+        matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
+
+  std::size_t take(std::vector<ProbeSample>& out, std::chrono::nanoseconds timeout) override {
+    if (!reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
+      return 0;
+    }
+    std::size_t taken = 0;
+    scole::Probe wire;
+    fdds::SampleInfo info;
+    while (reader_.get()->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {
+        continue;  // dispose / unregister notifications carry no sample
+      }
+      ProbeSample sample;
+      sample.run_id = wire.run_id();
+      sample.step = wire.step();
+      sample.values = wire.values();
+      out.push_back(std::move(sample));
+      ++taken;
+    }
+    return taken;
+  }
+
+  std::size_t matched_writers() override {
+    fdds::SubscriptionMatchedStatus status;
+    if (reader_.get()->get_subscription_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS get_subscription_matched_status failed");
+    }
+    return static_cast<std::size_t>(status.current_count);
+  }
+
+  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    return matched_.wait_until([&] { return matched_writers() >= count; }, timeout);
+  }
+
+ private:
+  fastdds::Reader reader_;
+  StatusWaiter matched_;
+};
+
+class FastDdsParticipant final : public Participant {
+ public:
+  explicit FastDdsParticipant(std::uint32_t domain_id)
+      : participant_(std::make_shared<fastdds::Participant>(domain_id)),
+        publisher_(std::make_shared<fastdds::Publisher>(participant_)),
+        subscriber_(std::make_shared<fastdds::Subscriber>(participant_)),
+        domain_id_(domain_id) {}
+
+  Vendor vendor() const override { return Vendor::FastDds; }
+  std::uint32_t domain_id() const override { return domain_id_; }
+
+  std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) override {
+    return std::make_unique<FastDdsProbeWriter>(publisher_, probe_topic(topic));
+  }
+  std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) override {
+    return std::make_unique<FastDdsProbeReader>(subscriber_, probe_topic(topic));
+  }
+
+ private:
+  std::shared_ptr<fastdds::Topic> probe_topic(const std::string& name) {
+    fdds::TypeSupport type(new scole::ProbePubSubType());
+    participant_->register_type(type);
+    return fastdds::Participant::topic(participant_, name, type.get_type_name());
+  }
+
+  std::shared_ptr<fastdds::Participant> participant_;
+  std::shared_ptr<fastdds::Publisher> publisher_;
+  std::shared_ptr<fastdds::Subscriber> subscriber_;
+  std::uint32_t domain_id_;
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id) {
+  return std::make_unique<FastDdsParticipant>(domain_id);
+}
+
+}  // namespace scole::dds

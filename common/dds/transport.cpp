@@ -1,0 +1,49 @@
+// Vendor-neutral parts of the transport facade.
+#include "dds/transport.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "dds/vendor_factories.hpp"
+
+namespace scole::dds {
+
+std::string_view to_string(Vendor vendor) {
+  switch (vendor) {
+    case Vendor::Cyclone:
+      return "cyclone";
+    case Vendor::FastDds:
+      return "fastdds";
+  }
+  return "unknown";
+}
+
+Vendor vendor_from_string(std::string_view name) {
+  if (name == "cyclone") {
+    return Vendor::Cyclone;
+  }
+  if (name == "fastdds") {
+    return Vendor::FastDds;
+  }
+  throw std::invalid_argument("DDS vendor: got '" + std::string(name) +
+                              "', expected 'cyclone' or 'fastdds'");
+}
+
+bool operator==(const ProbeSample& a, const ProbeSample& b) {
+  return a.run_id == b.run_id && a.step == b.step && a.values.size() == b.values.size() &&
+         (a.values.empty() ||
+          std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0);
+}
+
+std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id) {
+  switch (vendor) {
+    case Vendor::Cyclone:
+      return make_cyclone_participant(domain_id);
+    case Vendor::FastDds:
+      return make_fastdds_participant(domain_id);
+  }
+  throw std::invalid_argument("make_participant: unknown vendor");
+}
+
+}  // namespace scole::dds
