@@ -1,6 +1,18 @@
+# orchestrator: scenarios, the in-process runner, the record, and the `scole` front end.
+add_library(scole_sim STATIC
+  scenario.cpp
+  simulation.cpp
+  record.cpp
+)
+target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
+target_link_libraries(scole_sim
+  PUBLIC scole_plant scole_actuators scole_sensors scole_controllers nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto)
+target_compile_definitions(scole_sim PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+
 add_library(scole_cli STATIC commands.cpp)
 target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_cli PUBLIC scole_plant PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(scole_cli PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
 
 add_executable(scole scole_main.cpp)

@@ -10,6 +10,7 @@
 #include "fem.hpp"
 #include "modes.hpp"
 #include "scole_model.hpp"
+#include "simulation.hpp"
 
 namespace scole::cli {
 
@@ -110,6 +111,34 @@ int calibrate(const CalibrateOptions& o, std::ostream& out) {
       << " s (bound " << opt.roll_time_bound_s << " s), " << res.iterations
       << " iterations\nwritten: " << o.out_path << "\n";
   return res.max_abs_rel_err < 0.005 && res.roll_time_s < opt.roll_time_bound_s ? 0 : 3;
+}
+
+int run(const RunOptions& o, std::ostream& out) {
+  const std::string path = resolve_scenario(o.scenario.empty() ? default_scenario_name()
+                                                               : o.scenario);
+  const Scenario sc = load_scenario(path);
+  if (o.dds != "cyclone" && o.dds != "fastdds" && o.dds != "mixed")
+    throw std::invalid_argument("--dds " + o.dds + ": expected cyclone, fastdds or mixed");
+  if (!o.inprocess)
+    throw std::invalid_argument(
+        "the distributed (DDS) runner is not built yet: use --inprocess");
+  const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
+  const RunSetup setup = make_setup(sc);
+  scole::RunOptions ro;
+  ro.out_dir = dir;
+  ro.record_dofs = !o.no_dofs;
+  const nlohmann::json j = run_inprocess(setup, ro);
+  out << "scenario " << sc.name << ": " << j["steps"].get<long long>() << " steps of "
+      << sc.dt_s() << " s in " << j["wall_s"].get<double>() << " s wall\n"
+      << "final energy " << j["final_energy"].get<double>() << " ft lbf, peak "
+      << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
+      << " lbf s\ndigest " << j["digest"].get<std::string>() << "\nrecord: " << dir
+      << "/record.csv, " << dir << "/summary.json\n";
+  if (!j["failure"].is_null()) {
+    out << "FAILED: " << j["failure"].dump() << "\n";
+    return 4;
+  }
+  return 0;
 }
 
 }  // namespace scole::cli

@@ -22,4 +22,13 @@ struct CalibrateOptions {
 };
 int calibrate(const CalibrateOptions& o, std::ostream& out);
 
+struct RunOptions {
+  std::string scenario;    // name in scenarios/ or a path; empty: the default scenario
+  std::string out_dir;     // empty: out/<scenario name>
+  bool inprocess = false;
+  std::string dds = "cyclone";
+  bool no_dofs = false;
+};
+int run(const RunOptions& o, std::ostream& out);
+
 }  // namespace scole::cli

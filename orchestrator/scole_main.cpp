@@ -22,6 +22,14 @@ int main(int argc, char** argv) {
   cal->add_option("--max-iter", co.max_iterations, "iteration limit")->check(CLI::Range(1, 100000));
   cal->add_flag("--quiet", co.quiet, "no progress lines");
 
+  scole::cli::RunOptions ro;
+  CLI::App* run = app.add_subcommand("run", "run a scenario (default: " "fig6_roll30_udc10)");
+  run->add_option("scenario", ro.scenario, "scenario name in scenarios/ or a file");
+  run->add_option("--out", ro.out_dir, "output directory (default: out/<scenario>)");
+  run->add_flag("--inprocess", ro.inprocess, "run every component in this process");
+  run->add_option("--dds", ro.dds, "DDS vendor: cyclone, fastdds or mixed");
+  run->add_flag("--no-dofs", ro.no_dofs, "leave the node displacements out of record.csv");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,6 +38,7 @@ int main(int argc, char** argv) {
   try {
     if (*modes) return scole::cli::modes(mo, std::cout);
     if (*cal) return scole::cli::calibrate(co, std::cout);
+    if (*run) return scole::cli::run(ro, std::cout);
   } catch (const std::invalid_argument& e) {
     std::cerr << "scole: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,332 @@
+#include "scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "scole_model.hpp"
+#include "toml_reader.hpp"
+
+namespace scole {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+std::string dir_of(const std::string& path) {
+  const auto p = path.find_last_of('/');
+  return p == std::string::npos ? "." : path.substr(0, p);
+}
+bool file_exists(const std::string& p) { return std::ifstream(p).good(); }
+
+ActuatorSpec::Failure parse_failure(const Reader& r, const std::string& key, const std::string& v) {
+  if (v == "none") return ActuatorSpec::Failure::None;
+  if (v == "dead") return ActuatorSpec::Failure::Dead;
+  if (v == "stuck") return ActuatorSpec::Failure::Stuck;
+  r.fail("'" + key + "' = \"" + v + "\": expected \"none\", \"dead\" or \"stuck\"");
+}
+SensorSpec::Kind parse_kind(const Reader& r, const std::string& key, const std::string& v) {
+  if (v == "displacement") return SensorSpec::Kind::Displacement;
+  if (v == "velocity") return SensorSpec::Kind::Velocity;
+  if (v == "acceleration") return SensorSpec::Kind::Acceleration;
+  r.fail("'" + key + "' = \"" + v + "\": expected displacement, velocity or acceleration");
+}
+int parse_dir_key(const Reader& r, const std::string& key, const std::string& v) {
+  try {
+    return static_cast<int>(parse_dir(v));
+  } catch (const std::invalid_argument& e) {
+    r.fail("'" + key + "': " + e.what());
+  }
+}
+}  // namespace
+
+std::string scenarios_dir() {
+  if (const char* env = std::getenv("SCOLE_SCENARIOS")) return env;
+  return std::string(SCOLE_SOURCE_DIR) + "/scenarios";
+}
+std::string default_scenario_name() { return "fig6_roll30_udc10"; }
+
+std::string resolve_scenario(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos || file_exists(name_or_path))
+    return name_or_path;
+  const std::string p = scenarios_dir() + "/" + name_or_path + ".toml";
+  if (file_exists(p)) return p;
+  throw std::invalid_argument("unknown scenario '" + name_or_path + "' (no file " + p + ")");
+}
+
+std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s,
+                                        bool limits) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<ActuatorEntry> out;
+  auto add = [&](const std::string& node, const std::string& dir, double limit) {
+    ActuatorEntry e;
+    e.node = node;
+    e.dir = static_cast<int>(parse_dir(dir));
+    e.name = node + "_" + dir;
+    e.limit = limits ? limit : inf;
+    out.push_back(e);
+  };
+  if (name == "none") return out;
+  if (name == "distributed") {
+    for (const auto& n : s.nodes)
+      for (int d = 0; d < 6; ++d) add(n.name, dir_name(d), inf);
+    return out;
+  }
+  if (name == "shuttle6" || name == "scole10" || name == "scole12") {
+    // Sec. VII: 6 on the shuttle (3 forces limited to 2 lb, 3 moments to 20 ft-lb).
+    for (const char* d : {"x", "y", "z"}) add("shuttle", d, 2.0);
+    for (const char* d : {"rx", "ry", "rz"}) add("shuttle", d, 20.0);
+  }
+  if (name == "scole10" || name == "scole12") {
+    // Two thrusters at the end of the mast and two at the antenna hub (0.15 lb), across the
+    // mast (x0, y0).
+    add("mast_tip", "x", 0.15);
+    add("mast_tip", "y", 0.15);
+    add("hub", "x", 0.15);
+    add("hub", "y", 0.15);
+  }
+  if (name == "scole12") {
+    // The two more thrusters of Fig. 12: z0 at the hub, y0 at the antenna tip.
+    add("hub", "z", 0.15);
+    add("antenna_tip", "y", 0.15);
+  }
+  if (out.empty())
+    throw std::invalid_argument("unknown actuator set '" + name +
+                                "' (expected none, shuttle6, scole10, scole12, distributed)");
+  return out;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source_path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source_path << ": TOML syntax error at line " << e.source().begin.line << ": "
+       << e.description();
+    throw std::invalid_argument(os.str());
+  }
+  Reader r(root, source_path);
+  static const std::set<std::string> top = {"scenario", "plant",   "limits",   "maneuver",
+                                            "actuators", "actuator", "sensors", "sensor",
+                                            "disturbance", "controller"};
+  for (const auto& [k, v] : root)
+    if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
+
+  Scenario sc;
+  sc.source_path = source_path;
+  const toml::table& s = r.table("scenario");
+  r.only(s, "scenario", {"name", "description", "model", "dt_s", "duration_s",
+                         "command_delay_steps", "seed"});
+  sc.name = r.string(s, "scenario", "name");
+  sc.description = r.string_or(s, "scenario", "description", "");
+  const std::string model = r.string_or(s, "scenario", "model", "");
+  sc.model_path = model.empty() ? default_model_path()
+                  : model[0] == '/' ? model : dir_of(source_path) + "/" + model;
+  const double dt = r.number(s, "scenario", "dt_s");
+  if (!(dt > 0) || dt > 10) r.fail("'scenario.dt_s' = " + std::to_string(dt) + ": expected 0 < dt_s <= 10");
+  sc.dt_ns = std::llround(dt * 1e9);
+  if (std::abs(sc.dt_ns * 1e-9 - dt) > 1e-15 * dt + 1e-18 || sc.dt_ns <= 0)
+    r.fail("'scenario.dt_s' must be a whole number of nanoseconds");
+  const double dur = r.number(s, "scenario", "duration_s");
+  if (!(dur > 0)) r.fail("'scenario.duration_s' must be positive");
+  sc.steps = std::llround(dur / dt);
+  if (sc.steps < 1 || sc.steps > 100'000'000) r.fail("'scenario.duration_s': step count out of range");
+  sc.command_delay_steps = r.integer_or(s, "scenario", "command_delay_steps", 0);
+  if (sc.command_delay_steps < 0 || sc.command_delay_steps > 1000)
+    r.fail("'scenario.command_delay_steps' must be in [0, 1000]");
+  const int seed = r.integer_or(s, "scenario", "seed", 1);
+  if (seed < 0) r.fail("'scenario.seed' must be >= 0");
+  sc.seed = static_cast<std::uint64_t>(seed);
+
+  if (const toml::table* p = r.table_opt("plant")) {
+    r.only(*p, "plant", {"order", "modes", "rtol", "atol"});
+    const std::string order = r.string_or(*p, "plant", "order", "quasi_modal");
+    if (order == "quasi_modal") sc.plant.order = PlantOrder::QuasiModal;
+    else if (order == "full") sc.plant.order = PlantOrder::Full;
+    else r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
+    sc.plant.modes = r.integer_or(*p, "plant", "modes", 15);
+    if (sc.plant.modes < 6) r.fail("'plant.modes' must be at least 6 (the rigid-body modes)");
+    sc.plant.rtol = r.number_or(*p, "plant", "rtol", sc.plant.rtol);
+    sc.plant.atol = r.number_or(*p, "plant", "atol", sc.plant.atol);
+    if (!(sc.plant.rtol > 0) || sc.plant.rtol > 0.1) r.fail("'plant.rtol' must be in (0, 0.1]");
+    if (!(sc.plant.atol > 0)) r.fail("'plant.atol' must be positive");
+  }
+  if (const toml::table* l = r.table_opt("limits")) {
+    r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
+    sc.max_relative_rotation_rad = r.number_or(*l, "limits", "max_relative_rotation_rad",
+                                               sc.max_relative_rotation_rad);
+    sc.max_displacement_ft = r.number_or(*l, "limits", "max_displacement_ft",
+                                         sc.max_displacement_ft);
+    if (!(sc.max_relative_rotation_rad > 0)) r.fail("'limits.max_relative_rotation_rad' must be positive");
+    if (!(sc.max_displacement_ft > 0)) r.fail("'limits.max_displacement_ft' must be positive");
+  }
+  if (const toml::table* m = r.table_opt("maneuver")) {
+    r.only(*m, "maneuver", {"axis", "angle_deg", "M_max_ftlb", "switching", "realization"});
+    ManeuverSettings& ms = sc.maneuver;
+    ms.enabled = true;
+    if (m->get("axis")) {
+      const auto a = r.numbers(*m, "maneuver", "axis");
+      if (a.size() != 3) r.fail("'maneuver.axis' must have 3 components");
+      ms.axis = Eigen::Vector3d(a[0], a[1], a[2]);
+      if (!(ms.axis.norm() > 0)) r.fail("'maneuver.axis' must not be zero");
+      ms.axis.normalize();
+    }
+    ms.angle_rad = r.number(*m, "maneuver", "angle_deg") * kPi / 180;
+    ms.M_max_ftlb = r.number(*m, "maneuver", "M_max_ftlb");
+    if (!(ms.M_max_ftlb > 0)) r.fail("'maneuver.M_max_ftlb' must be positive");
+    const std::string sw = r.string_or(*m, "maneuver", "switching", "discrete");
+    if (sw == "discrete") ms.discrete_switching = true;
+    else if (sw == "continuous") ms.discrete_switching = false;
+    else r.fail("'maneuver.switching' = \"" + sw + "\": expected \"discrete\" or \"continuous\"");
+    const std::string re = r.string_or(*m, "maneuver", "realization", "shuttle");
+    if (re == "shuttle") ms.realization = ManeuverRealization::Shuttle;
+    else if (re == "distributed") ms.realization = ManeuverRealization::Distributed;
+    else r.fail("'maneuver.realization' = \"" + re + "\": expected \"shuttle\" or \"distributed\"");
+  }
+  bool limits = false;
+  if (const toml::table* a = r.table_opt("actuators")) {
+    r.only(*a, "actuators", {"set", "a_per_s", "b", "dynamics", "saturation"});
+    sc.actuator_set = r.string_or(*a, "actuators", "set", "none");
+    sc.act_a_per_s = r.number_or(*a, "actuators", "a_per_s", -10);
+    sc.act_b = r.number_or(*a, "actuators", "b", 1);
+    sc.act_dynamics = r.boolean_or(*a, "actuators", "dynamics", true);
+    limits = r.boolean_or(*a, "actuators", "saturation", false);
+    if (!(sc.act_a_per_s < 0)) r.fail("'actuators.a_per_s' must be negative (a stable lag)");
+    if (sc.act_b == 0) r.fail("'actuators.b' must not be zero");
+  } else {
+    sc.actuator_set = "none";
+  }
+  if (const toml::table* sn = r.table_opt("sensors")) {
+    r.only(*sn, "sensors", {"set", "noise_std", "quantum", "bias"});
+    sc.sensor_set = r.string_or(*sn, "sensors", "set", "none");
+    sc.sensor_noise_std = r.number_or(*sn, "sensors", "noise_std", 0);
+    sc.sensor_quantum = r.number_or(*sn, "sensors", "quantum", 0);
+    sc.sensor_bias = r.number_or(*sn, "sensors", "bias", 0);
+    if (sc.sensor_noise_std < 0) r.fail("'sensors.noise_std' must be >= 0");
+    if (sc.sensor_quantum < 0) r.fail("'sensors.quantum' must be >= 0");
+    if (sc.sensor_set != "none" && sc.sensor_set != "collocated" &&
+        sc.sensor_set != "distributed" && sc.sensor_set != "custom")
+      r.fail("'sensors.set' = \"" + sc.sensor_set +
+             "\": expected none, collocated, distributed or custom");
+  } else {
+    sc.sensor_set = "none";
+  }
+
+  // The model: nodes named in actuators and sensors must exist in it.
+  const ModelFile mf = load_model_file(sc.model_path);
+  const Structure st = build_structure(mf.params);
+  try {
+    sc.actuators = actuator_set(sc.actuator_set, st, limits);
+  } catch (const std::invalid_argument& e) {
+    r.fail(std::string("'actuators.set': ") + e.what());
+  }
+  auto each = [&](const char* key, auto&& fn) {
+    const toml::node* n = root.get(key);
+    if (!n) return;
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
+    for (size_t i = 0; i < arr->size(); ++i)
+      fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
+  };
+  auto check_node = [&](const std::string& key, const std::string& node) {
+    try {
+      st.node_index(node);
+    } catch (const std::invalid_argument&) {
+      r.fail("'" + key + "' = \"" + node + "\": unknown node");
+    }
+  };
+  each("actuator", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"name", "node", "dir", "limit", "failure", "fail_step"});
+    ActuatorEntry e;
+    e.node = r.string(t, tn, "node");
+    check_node(tn + ".node", e.node);
+    e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
+    e.name = r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir));
+    e.limit = r.number_or(t, tn, "limit", std::numeric_limits<double>::infinity());
+    if (!(e.limit > 0)) r.fail("'" + tn + ".limit' must be positive");
+    e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
+    e.fail_step = r.integer_or(t, tn, "fail_step", -1);
+    // An entry naming an actuator of the set modifies it; another adds one.
+    bool merged = false;
+    for (auto& a : sc.actuators)
+      if (a.name == e.name) {
+        a = e;
+        merged = true;
+      }
+    if (!merged) sc.actuators.push_back(e);
+  });
+  for (const auto& a : sc.actuators) check_node("actuator '" + a.name + "'.node", a.node);
+
+  auto kinds_all = {SensorSpec::Kind::Displacement, SensorSpec::Kind::Velocity,
+                    SensorSpec::Kind::Acceleration};
+  static const char* kind_names[] = {"disp", "vel", "acc"};
+  if (sc.sensor_set == "collocated") {
+    for (const auto& a : sc.actuators)
+      for (auto k : kinds_all)
+        sc.sensors.push_back({a.name + "_" + kind_names[static_cast<int>(k)], a.node, a.dir, k});
+  } else if (sc.sensor_set == "distributed") {
+    for (const auto& n : st.nodes)
+      for (int d = 0; d < 6; ++d)
+        for (auto k : kinds_all)
+          sc.sensors.push_back({n.name + "_" + dir_name(d) + "_" + kind_names[static_cast<int>(k)],
+                                n.name, d, k});
+  }
+  each("sensor", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"name", "node", "dir", "kind"});
+    SensorEntry e;
+    e.node = r.string(t, tn, "node");
+    check_node(tn + ".node", e.node);
+    e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
+    e.kind = parse_kind(r, tn + ".kind", r.string(t, tn, "kind"));
+    e.name = r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir) + "_" +
+                                            kind_names[static_cast<int>(e.kind)]);
+    sc.sensors.push_back(e);
+  });
+
+  if (const toml::table* d = r.table_opt("disturbance")) {
+    r.only(*d, "disturbance", {"node", "dir", "force_lbf", "start_step", "duration_steps"});
+    Disturbance& ds = sc.disturbance;
+    ds.enabled = true;
+    ds.node = r.string(*d, "disturbance", "node");
+    check_node("disturbance.node", ds.node);
+    ds.dir = parse_dir_key(r, "disturbance.dir", r.string(*d, "disturbance", "dir"));
+    ds.force_lbf = r.number(*d, "disturbance", "force_lbf");
+    ds.start_step = r.integer_or(*d, "disturbance", "start_step", 0);
+    ds.duration_steps = r.integer_or(*d, "disturbance", "duration_steps", 1);
+    if (ds.start_step < 0 || ds.duration_steps < 1)
+      r.fail("'disturbance.start_step' must be >= 0 and 'disturbance.duration_steps' >= 1");
+  }
+  if (const toml::table* c = r.table_opt("controller")) {
+    sc.controller.type = r.string(*c, "controller", "type");
+    for (const auto& [k, v] : *c) {
+      const std::string key(k.str());
+      if (key == "type") continue;
+      if (v.is_string()) sc.controller.words[key] = v.as_string()->get();
+      else sc.controller.numbers[key] = r.number(*c, "controller", key);
+    }
+  }
+  if (sc.plant.modes > st.dof())
+    r.fail("'plant.modes' = " + std::to_string(sc.plant.modes) + ": the model has only " +
+           std::to_string(st.dof()) + " DOF");
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Shuttle &&
+      sc.maneuver.discrete_switching) {
+    bool has = false;
+    for (const auto& a : sc.actuators)
+      if (a.node == "shuttle" && a.dir >= 3) has = true;
+    if (!has)
+      r.fail("'maneuver': discrete switching on the shuttle needs the shuttle's moment "
+             "actuators (actuators.set = shuttle6, scole10 or scole12)");
+  }
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scenario(ss.str(), path);
+}
+
+}  // namespace scole

@@ -1,0 +1,95 @@
+// A scenario: everything one run needs, read from a TOML file in scenarios/ and validated once.
+// Units are in the key names. See scenarios/README.md for every key.
+#pragma once
+
+#include <Eigen/Dense>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "actuators/actuator.hpp"
+#include "dynamics.hpp"
+#include "sensors/sensor.hpp"
+
+namespace scole {
+
+enum class ManeuverRealization { Distributed, Shuttle };
+
+struct ManeuverSettings {
+  bool enabled = false;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  double angle_rad = 0;
+  double M_max_ftlb = 20;
+  bool discrete_switching = true;  // decided at samples (Fig. 3a) or continuous (Fig. 3b, c)
+  ManeuverRealization realization = ManeuverRealization::Shuttle;
+};
+
+struct ActuatorEntry {
+  std::string name, node;
+  int dir = 0;
+  double limit = std::numeric_limits<double>::infinity();  // output-equivalent, lbf or ft-lbf
+  ActuatorSpec::Failure failure = ActuatorSpec::Failure::None;
+  long long fail_step = -1;
+};
+
+struct SensorEntry {
+  std::string name, node;
+  int dir = 0;
+  SensorSpec::Kind kind = SensorSpec::Kind::Displacement;
+};
+
+struct Disturbance {
+  bool enabled = false;
+  std::string node;
+  int dir = 1;
+  double force_lbf = 0;     // held over [start, start + duration)
+  long long start_step = 0;
+  long long duration_steps = 1;
+};
+
+struct ControllerSettings {
+  std::string type = "none";               // none | udc | udc_decentralized | natural | ...
+  std::map<std::string, double> numbers;   // law parameters (alpha_per_s, R, q, ...)
+  std::map<std::string, std::string> words;
+};
+
+struct Scenario {
+  std::string name, description, source_path, model_path;
+  long long dt_ns = 10'000'000;
+  long long steps = 1000;
+  int command_delay_steps = 0;
+  PlantOptions plant;
+  double max_relative_rotation_rad = 0.35;  // small-motion limit: antenna vs shuttle
+  double max_displacement_ft = 2.0;         // small-motion limit: any node DOF
+  ManeuverSettings maneuver;
+  // Actuators: Eq. (27) per actuator. Commands are in output units: a command F_c asks for the
+  // steady-state force F_c, i.e. Eq. (27) is driven by (-a/b) F_c; limits act on F_c.
+  double act_a_per_s = -10, act_b = 1;
+  bool act_dynamics = true;
+  std::string actuator_set;
+  std::vector<ActuatorEntry> actuators;
+  std::string sensor_set;
+  std::vector<SensorEntry> sensors;
+  double sensor_noise_std = 0, sensor_quantum = 0, sensor_bias = 0;
+  std::uint64_t seed = 1;
+  Disturbance disturbance;
+  ControllerSettings controller;
+
+  double dt_s() const { return dt_ns * 1e-9; }
+};
+
+// Reads and validates; throws std::invalid_argument "<file>: <what is wrong, naming the key>".
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& text, const std::string& source_path);
+// A scenario name (e.g. "fig6_roll30_udc10") is looked up in scenarios/; a path is used as is.
+std::string resolve_scenario(const std::string& name_or_path);
+std::string scenarios_dir();
+std::string default_scenario_name();
+
+// The actuator sets of the paper, by name: shuttle6, scole10, scole12, distributed (every node
+// DOF), none. With `limits` the saturation limits of Sec. VII (2 lb, 20 ft-lb, 0.15 lb).
+std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s,
+                                        bool limits);
+
+}  // namespace scole

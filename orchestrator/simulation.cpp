@@ -1,0 +1,378 @@
+#include "simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <sstream>
+#include <stdexcept>
+
+#include "record.hpp"
+#include "scole_model.hpp"
+
+namespace scole {
+
+namespace {
+
+class ZeroController : public Controller {
+ public:
+  explicit ZeroController(int n) : n_(n) {}
+  std::string name() const override { return "none"; }
+  Eigen::VectorXd command(long long, const Eigen::VectorXd&) override {
+    return Eigen::VectorXd::Zero(n_);
+  }
+
+ private:
+  int n_;
+};
+
+const char* unit_of_dir(int dir) { return dir < 3 ? "ft" : "rad"; }
+const char* force_unit(int dir) { return dir < 3 ? "lbf" : "ftlbf"; }
+
+}  // namespace
+
+RunSetup make_setup(const Scenario& sc) {
+  RunSetup s;
+  s.sc = sc;
+  const ModelFile mf = load_model_file(sc.model_path);
+  s.fe = assemble(build_structure(mf.params));
+  s.ma = modal_analysis(s.fe);
+  const Structure& st = s.fe.structure;
+  const int dof = s.fe.dof();
+  s.shuttle = st.node_index("shuttle");
+  s.hub = st.node_index("hub");
+  const Eigen::Vector3d n = sc.maneuver.axis.normalized();
+  s.rt = rotating_terms(s.fe, n, s.ma.mass.cm_ft);
+  s.I_axis = n.dot(s.ma.mass.inertia_cm_slugft2 * n);
+
+  if (sc.maneuver.enabled) {
+    ManeuverSpec ms;
+    ms.axis = n;
+    ms.theta_f_rad = sc.maneuver.angle_rad;
+    ms.I_axis_slugft2 = s.I_axis;
+    ms.M_max_ftlb = sc.maneuver.M_max_ftlb;
+    ms.switching = Switching::Continuous;
+    s.reference = Maneuver(ms);
+    if (sc.maneuver.discrete_switching) {
+      ms.switching = Switching::Discrete;
+      ms.dt_s = sc.dt_s();
+    }
+    s.command = Maneuver(ms);
+  }
+
+  // Actuators: commands are in output units; Eq. (27) is driven by (-a/b) F_c.
+  s.command_gain = -sc.act_a_per_s / sc.act_b;
+  s.maneuver_actuators.assign(3, -1);
+  for (const auto& e : sc.actuators) {
+    ActuatorSpec a;
+    a.name = e.name;
+    a.node = st.node_index(e.node);
+    a.dir = e.dir;
+    a.a_per_s = sc.act_a_per_s;
+    a.b = sc.act_b;
+    a.ideal = !sc.act_dynamics;
+    a.saturation = e.limit * (a.ideal ? 1.0 : std::abs(s.command_gain));
+    a.failure = e.failure;
+    a.fail_step = e.fail_step;
+    if (a.node == s.shuttle && a.dir >= 3) s.maneuver_actuators[a.dir - 3] =
+        static_cast<int>(s.actuators.size());
+    s.actuators.push_back(a);
+  }
+  for (const auto& e : sc.sensors) {
+    SensorSpec k;
+    k.name = e.name;
+    k.node = st.node_index(e.node);
+    k.dir = e.dir;
+    k.kind = e.kind;
+    k.noise_std = sc.sensor_noise_std;
+    k.quantum = sc.sensor_quantum;
+    k.bias = sc.sensor_bias;
+    s.sensors.push_back(k);
+  }
+  const int p = static_cast<int>(s.actuators.size());
+  s.B = Eigen::MatrixXd::Zero(dof, p + 1);
+  s.B.leftCols(p) = actuator_matrix(dof, s.actuators);
+  if (sc.disturbance.enabled)
+    s.B(6 * st.node_index(sc.disturbance.node) + sc.disturbance.dir, p) = 1.0;
+
+  // The maneuver's applied load: the distributed Eq. (22) forces (equal to the inertial load of
+  // the rigid rotation), or a pure moment at the shuttle equal to that load's resultant about
+  // the centre of mass (continuous switching; so the rigid-body modes see no net load), or
+  // nothing here when the shuttle's actuators apply the moment switched at samples.
+  s.Va = Eigen::VectorXd::Zero(dof);
+  s.Vc = Eigen::VectorXd::Zero(dof);
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed) {
+    s.Va = s.rt.Fa;
+    s.Vc = s.rt.Fcen;
+  } else if (sc.maneuver.enabled && !sc.maneuver.discrete_switching) {
+    const Eigen::MatrixXd R = rigid_body_modes(st);  // about the origin
+    const Eigen::Vector3d& c = s.ma.mass.cm_ft;
+    for (int d = 0; d < 3; ++d) {
+      // Generalized force of the inertial load on the rotation about e_d through c.
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
+      const Eigen::VectorXd rot = R.middleCols(3, 3) * e - R.leftCols(3) * e.cross(c);
+      s.Va(6 * s.shuttle + 3 + d) = rot.dot(s.rt.Fa);
+      s.Vc(6 * s.shuttle + 3 + d) = rot.dot(s.rt.Fcen);
+    }
+  }
+
+  s.Xr = s.ma.X.leftCols(6);
+  s.MXr = s.fe.M * s.Xr;
+
+  // The design model the controllers are built from (what the plant publishes).
+  DesignModel& dm = s.design;
+  const int nm = sc.plant.modes;
+  const Eigen::MatrixXd X = s.ma.X.leftCols(nm);
+  const Eigen::MatrixXd MX = s.fe.M * X;
+  dm.omega_rad_s.resize(nm);
+  for (int r = 0; r < nm; ++r) dm.omega_rad_s(r) = r < 6 ? 0.0 : std::sqrt(s.ma.lambda(r));
+  const int ns = static_cast<int>(s.sensors.size());
+  dm.X_sensor.resize(ns, nm);
+  dm.MX_sensor.resize(ns, nm);
+  dm.m_sensor.resize(ns);
+  for (int i = 0; i < ns; ++i) {
+    const int d = 6 * s.sensors[i].node + s.sensors[i].dir;
+    dm.sensors.push_back({s.sensors[i].name, d, static_cast<int>(s.sensors[i].kind)});
+    dm.X_sensor.row(i) = X.row(d);
+    dm.MX_sensor.row(i) = MX.row(d);
+    dm.m_sensor(i) = s.fe.M(d, d);
+  }
+  dm.X_actuator.resize(p, nm);
+  dm.MX_actuator.resize(p, nm);
+  dm.m_actuator.resize(p);
+  dm.M_actuator.resize(p, p);
+  for (int i = 0; i < p; ++i) {
+    const int d = 6 * s.actuators[i].node + s.actuators[i].dir;
+    dm.actuators.push_back({s.actuators[i].name, d, 0});
+    dm.X_actuator.row(i) = X.row(d);
+    dm.MX_actuator.row(i) = MX.row(d);
+    dm.m_actuator(i) = s.fe.M(d, d);
+    for (int j = 0; j < p; ++j)
+      dm.M_actuator(i, j) = s.fe.M(d, 6 * s.actuators[j].node + s.actuators[j].dir);
+  }
+  dm.act_a_per_s = sc.act_a_per_s;
+  dm.act_b = sc.act_b;
+  dm.dt_s = sc.dt_s();
+  return s;
+}
+
+std::unique_ptr<Plant> make_plant(const RunSetup& s) {
+  ReferenceMotion ref = ReferenceMotion::rest();
+  if (s.sc.maneuver.enabled) {
+    const Maneuver m = s.reference;
+    ref.theta_dot = [m](double t) { return m.theta_dot(t); };
+    ref.theta_ddot = [m](double t) { return m.theta_ddot(t); };
+    ref.breakpoints_s = {m.switch_time(), m.duration()};
+  }
+  auto p = std::make_unique<Plant>(s.fe, s.ma, s.rt, s.sc.plant, s.B, s.Va, s.Vc, ref);
+  p->set_state(Eigen::VectorXd::Zero(s.fe.dof()), Eigen::VectorXd::Zero(s.fe.dof()));
+  return p;
+}
+
+Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o) {
+  Eigen::VectorXd y(s.sensors.size());
+  for (size_t i = 0; i < s.sensors.size(); ++i) {
+    const int d = 6 * s.sensors[i].node + s.sensors[i].dir;
+    switch (s.sensors[i].kind) {
+      case SensorSpec::Kind::Displacement: y(i) = o.x(d); break;
+      case SensorSpec::Kind::Velocity: y(i) = o.x_dot(d); break;
+      case SensorSpec::Kind::Acceleration: y(i) = o.x_ddot(d); break;
+    }
+  }
+  return y;
+}
+
+Eigen::VectorXd maneuver_command(const RunSetup& s, long long k) {
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(s.actuators.size());
+  if (!s.sc.maneuver.enabled || !s.sc.maneuver.discrete_switching ||
+      s.sc.maneuver.realization != ManeuverRealization::Shuttle)
+    return c;
+  const Eigen::Vector3d m = s.command.moment_at_step(k) * s.command.axis();
+  for (int d = 0; d < 3; ++d)
+    if (s.maneuver_actuators[d] >= 0) c(s.maneuver_actuators[d]) = m(d);
+  return c;
+}
+
+Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& cmd) {
+  return s.sc.act_dynamics ? Eigen::VectorXd(s.command_gain * cmd) : cmd;
+}
+
+ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p) {
+  const int n = static_cast<int>(p.F_start.size());
+  auto grow = [n](Eigen::VectorXd& v, double last) {
+    v.conservativeResize(n + 1);
+    v(n) = last;
+  };
+  const Disturbance& d = s.sc.disturbance;
+  const double f = d.enabled && k >= d.start_step && k < d.start_step + d.duration_steps
+                       ? d.force_lbf : 0.0;
+  grow(p.F_start, f);
+  grow(p.Fc_applied, 0.0);
+  grow(p.a_per_s, 0.0);  // a = b = 0: constant over the interval
+  grow(p.b, 0.0);
+  return p;
+}
+
+Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x) {
+  return x.segment<3>(6 * s.hub + 3) - x.segment<3>(6 * s.shuttle + 3);
+}
+
+std::unique_ptr<Controller> make_controller(const RunSetup& s, const std::string& type) {
+  if (type == "none") return std::make_unique<ZeroController>(static_cast<int>(s.actuators.size()));
+  throw std::invalid_argument("'controller.type' = \"" + type + "\": unknown controller");
+}
+
+std::string check_state(const RunSetup& s, const PlantOutput& o) {
+  if (!o.x.allFinite() || !o.x_dot.allFinite() || !o.x_ddot.allFinite())
+    return "non-finite plant state";
+  const Eigen::Vector3d rot = antenna_rotation(s, o.x);
+  if (rot.cwiseAbs().maxCoeff() > s.sc.max_relative_rotation_rad) {
+    std::ostringstream os;
+    os << "small-motion assumption broken: antenna rotation relative to the shuttle "
+       << rot.cwiseAbs().maxCoeff() << " rad > limits.max_relative_rotation_rad = "
+       << s.sc.max_relative_rotation_rad;
+    return os.str();
+  }
+  // Elastic displacement: x less its rigid-body part.
+  const Eigen::VectorXd el = o.x - s.Xr * (s.MXr.transpose() * o.x);
+  double worst = 0;
+  for (int i = 0; i < el.size(); i += 6) worst = std::max(worst, el.segment<3>(i).norm());
+  if (worst > s.sc.max_displacement_ft) {
+    std::ostringstream os;
+    os << "small-motion assumption broken: elastic displacement " << worst
+       << " ft > limits.max_displacement_ft = " << s.sc.max_displacement_ft;
+    return os.str();
+  }
+  return "";
+}
+
+nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Scenario& sc = s.sc;
+  const Structure& st = s.fe.structure;
+  const double dt = sc.dt_s();
+  const int p = static_cast<int>(s.actuators.size());
+  auto plant = make_plant(s);
+  SensorBank sensors(s.sensors, sc.seed);
+  ActuatorBank bank(s.actuators);
+  auto controller = make_controller(s, sc.controller.type);
+
+  // Columns.
+  std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
+                                   "energy_total_ftlbf", "energy_elastic_ftlbf",
+                                   "effort_lbf_s", "effort_total_lbf_s",
+                                   "antenna_rot_x0_rad", "antenna_rot_y0_rad",
+                                   "antenna_rot_z0_rad", "shuttle_rot_x0_rad",
+                                   "shuttle_rot_y0_rad", "shuttle_rot_z0_rad"};
+  for (const auto& a : s.actuators)
+    cols.push_back("cmd_" + a.name + "_" + force_unit(a.dir));  // over [t_{k-1}, t_k]
+  for (const auto& a : s.actuators) cols.push_back("force_" + a.name + "_" + force_unit(a.dir));
+  const int nm = plant->n_modes();
+  for (int r = 0; r < nm; ++r) cols.push_back("u" + std::to_string(r + 1));
+  for (int r = 0; r < nm; ++r) cols.push_back("E_mode" + std::to_string(r + 1) + "_ftlbf");
+  if (opt.record_dofs)
+    for (const auto& nd : st.nodes)
+      for (int d = 0; d < 6; ++d)
+        cols.push_back("x_" + nd.name + "_" + dir_name(d) + "_" + unit_of_dir(d));
+  std::unique_ptr<CsvWriter> csv;
+  if (!opt.out_dir.empty()) csv = std::make_unique<CsvWriter>(opt.out_dir + "/record.csv", cols);
+
+  Sha256 sha;
+  double effort = 0, effort_total = 0, peak_energy = 0;
+  Eigen::Vector3d rot_peak = Eigen::Vector3d::Zero();
+  Eigen::VectorXd last_cmd = Eigen::VectorXd::Zero(p), last_fb = Eigen::VectorXd::Zero(p);
+  std::deque<Eigen::VectorXd> delay;
+  nlohmann::json failure = nullptr;
+  long long k_done = 0;
+  PlantOutput out = plant->output();
+  std::vector<double> row;
+
+  auto record = [&](long long k, const PlantOutput& o) {
+    sha.update(o.x);
+    sha.update(o.x_dot);
+    peak_energy = std::max(peak_energy, o.energy_total);
+    const Eigen::Vector3d rot = antenna_rotation(s, o.x);
+    rot_peak = rot_peak.cwiseMax(rot.cwiseAbs());
+    if (!csv) return;
+    const double t = k * dt;
+    row.assign({double(k), t, s.reference.theta(t), s.reference.theta_dot(t), o.energy_total,
+                o.energy_elastic, effort, effort_total, rot(0), rot(1), rot(2),
+                o.x(6 * s.shuttle + 3), o.x(6 * s.shuttle + 4), o.x(6 * s.shuttle + 5)});
+    for (int i = 0; i < p; ++i) row.push_back(last_cmd(i));
+    for (int i = 0; i < p; ++i) row.push_back(bank.force()(i));
+    for (int r = 0; r < nm; ++r) row.push_back(o.u(r));
+    for (int r = 0; r < nm; ++r) row.push_back(o.energy_mode(r));
+    if (opt.record_dofs)
+      for (int i = 0; i < o.x.size(); ++i) row.push_back(o.x(i));
+    csv->row(row);
+  };
+
+  std::string bad = check_state(s, out);
+  record(0, out);
+  for (long long k = 0; k < sc.steps && bad.empty(); ++k) {
+    const Eigen::VectorXd y = sensors.measure(k, sensor_truth(s, out));
+    Eigen::VectorXd fb = controller->command(k, y);
+    if (fb.size() != p || !fb.allFinite())
+      throw std::runtime_error("controller returned a malformed command at step " +
+                               std::to_string(k));
+    // Sec. VI.a: a command computed at t_k acts from t_{k+delay}.
+    delay.push_back(fb);
+    if (static_cast<int>(delay.size()) > sc.command_delay_steps) {
+      fb = delay.front();
+      delay.pop_front();
+    } else {
+      fb = Eigen::VectorXd::Zero(p);
+    }
+    const Eigen::VectorXd cmd = maneuver_command(s, k) + fb;
+    const ForceProfile prof = bank.step(k, actuator_input(s, cmd), dt);
+    try {
+      plant->advance(with_disturbance(s, k, prof));
+    } catch (const std::exception& e) {
+      bad = e.what();
+      failure = {{"component", "plant"}, {"step", k}, {"cause", bad}};
+      break;
+    }
+    // Effort: the integral of the summed absolute commands (output units), Fig. 7b.
+    effort += fb.cwiseAbs().sum() * dt;
+    effort_total += cmd.cwiseAbs().sum() * dt;
+    last_cmd = cmd;
+    last_fb = fb;
+    out = plant->output();
+    bad = check_state(s, out);
+    if (!bad.empty()) {
+      failure = {{"component", "plant"}, {"step", k + 1}, {"cause", bad}};
+      break;
+    }
+    record(k + 1, out);
+    k_done = k + 1;
+  }
+  if (!bad.empty() && failure.is_null())
+    failure = {{"component", "plant"}, {"step", 0}, {"cause", bad}};
+
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  nlohmann::json j;
+  j["scenario"] = sc.name;
+  j["steps"] = k_done;
+  j["dt_s"] = dt;
+  j["wall_s"] = wall;
+  j["final_energy"] = out.energy_total;
+  j["final_energy_elastic"] = out.energy_elastic;
+  j["peak_energy"] = peak_energy;
+  j["effort"] = effort;
+  j["effort_total"] = effort_total;
+  j["antenna_rotation_peak"] = {{"x0", rot_peak(0)}, {"y0", rot_peak(1)}, {"z0", rot_peak(2)}};
+  j["maneuver_s"] = sc.maneuver.enabled ? s.command.duration() : 0.0;
+  j["swaps"] = nlohmann::json::array();
+  j["failure"] = failure;
+  j["digest"] = sha.hex();
+  j["plant"] = {{"order", sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
+                {"modes", nm},
+                {"rhs_evaluations", plant->rhs_evaluations()},
+                {"internal_steps", plant->internal_steps()}};
+  j["controller"] = controller->name();
+  j["transport"] = "inprocess";
+  if (!opt.out_dir.empty()) write_json(opt.out_dir + "/summary.json", j);
+  return j;
+}
+
+}  // namespace scole

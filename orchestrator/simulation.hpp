@@ -1,0 +1,73 @@
+// A run's parts, built from a scenario, and the in-process runner. The DDS processes run the
+// same parts, one per process: the plant (Plant), the sensor emulation (SensorBank on
+// sensor_truth), the controller (Controller), the maneuver command (maneuver_command) and the
+// actuators (ActuatorBank on actuator_command). Everything here is deterministic.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "actuators/actuator.hpp"
+#include "controllers/controller.hpp"
+#include "controllers/maneuver.hpp"
+#include "dynamics.hpp"
+#include "fem.hpp"
+#include "modes.hpp"
+#include "rotating.hpp"
+#include "scenario.hpp"
+#include "sensors/sensor.hpp"
+
+namespace scole {
+
+struct RunSetup {
+  Scenario sc;
+  FEModel fe;
+  ModalAnalysis ma;
+  RotatingTerms rt;
+  Maneuver reference = Maneuver::rest();  // continuous profile followed by the nominal frame
+  Maneuver command = Maneuver::rest();    // the profile the maneuver command issues
+  std::vector<ActuatorSpec> actuators;    // Eq. (27) per actuator, saturation in command units
+  std::vector<SensorSpec> sensors;
+  Eigen::MatrixXd B;         // dof x (actuators + 1): the last column is the disturbance
+  Eigen::VectorXd Va, Vc;    // the maneuver's applied load per theta_ddot, theta_dot^2
+  DesignModel design;
+  std::vector<int> maneuver_actuators;  // shuttle rx, ry, rz in `actuators`, -1 when absent
+  double command_gain = 1;   // -a/b: Eq. (27) input per unit of commanded steady-state force
+  int shuttle = 0, hub = 0;
+  double I_axis = 0;         // n^T I_cm n, slug ft^2
+  Eigen::MatrixXd Xr, MXr;   // rigid-body modes and M times them (elastic part of x)
+};
+
+// Throws std::invalid_argument naming what is wrong.
+RunSetup make_setup(const Scenario& sc);
+std::unique_ptr<Plant> make_plant(const RunSetup& s);
+// The true value of each sensor channel from the plant's output.
+Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o);
+// The maneuver's command per actuator at step k, output units (zero unless the maneuver is
+// switched at samples through the shuttle's moment actuators).
+Eigen::VectorXd maneuver_command(const RunSetup& s, long long k);
+// The input of Eq. (27): (maneuver + feedback) in output units times -a/b.
+Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& command_output_units);
+// Appends the disturbance column to an actuator profile (a constant force over the step).
+ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p);
+// Antenna (hub) rotation relative to the shuttle, rad about x0, y0, z0 (Fig. 8).
+Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x);
+// The controller the scenario names ("none": zero commands).
+std::unique_ptr<Controller> make_controller(const RunSetup& s, const std::string& type);
+
+// A small-motion or numerical failure of the plant at a step, or "" when the state is fine.
+std::string check_state(const RunSetup& s, const PlantOutput& o);
+
+struct RunOptions {
+  std::string out_dir;      // record.csv and summary.json are written there
+  bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
+  bool quiet = true;
+};
+
+// Runs the scenario in one process. Returns summary.json's content.
+nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt);
+
+}  // namespace scole

@@ -1,0 +1,319 @@
+#include "dynamics.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace scole {
+
+ReferenceMotion ReferenceMotion::rest() {
+  return {[](double) { return 0.0; }, [](double) { return 0.0; }, {}};
+}
+
+Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts) {
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, static_cast<int>(acts.size()));
+  for (size_t r = 0; r < acts.size(); ++r) {
+    const int i = 6 * acts[r].node + acts[r].dir;
+    if (acts[r].node < 0 || acts[r].dir < 0 || acts[r].dir > 5 || i >= dof)
+      throw std::invalid_argument("actuator '" + acts[r].name + "': no such node or DOF");
+    B(i, static_cast<int>(r)) = 1.0;
+  }
+  return B;
+}
+
+// RAII owner of every SUNDIALS handle.
+struct Plant::Cvode {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  void* mem = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  SUNNonlinearSolver NLS = nullptr;
+  std::string last_error;
+  ~Cvode() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (NLS) SUNNonlinSolFree(NLS);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+namespace {
+
+int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  try {
+    return static_cast<const Plant*>(data)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  } catch (...) {
+    return -1;  // nothing throws across the C callback
+  }
+}
+
+int jac_cb(realtype t, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
+  try {
+    const sunindextype n = SM_ROWS_D(J);
+    Eigen::Map<Eigen::MatrixXd> Jm(SM_DATA_D(J), n, n);
+    static_cast<const Plant*>(data)->jacobian(t, Jm);
+    return 0;
+  } catch (...) {
+    return -1;
+  }
+}
+
+void err_cb(int code, const char* module, const char* function, char* msg, void* data) {
+  auto* s = static_cast<std::string*>(data);
+  *s = std::string(module ? module : "CVODE") + " " + (function ? function : "") + " (" +
+       std::to_string(code) + "): " + (msg ? msg : "");
+}
+
+void check(int flag, const char* what, const std::string& detail = "") {
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODE ") + what + " failed (" + std::to_string(flag) +
+                             ")" + (detail.empty() ? "" : ": " + detail));
+}
+
+}  // namespace
+
+Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt,
+             const PlantOptions& opt, Eigen::MatrixXd B, const Eigen::VectorXd& Va,
+             const Eigen::VectorXd& Vc, ReferenceMotion ref)
+    : opt_(opt), ref_(std::move(ref)) {
+  n_dof_ = fe.dof();
+  if (opt.modes < 6 || opt.modes > ma.X.cols())
+    throw std::invalid_argument("plant.modes = " + std::to_string(opt.modes) +
+                                ": expected 6 (the rigid-body modes) to " +
+                                std::to_string(ma.X.cols()));
+  if (!(opt.rtol > 0) || !(opt.atol > 0))
+    throw std::invalid_argument("plant tolerances must be positive");
+  if (B.rows() != n_dof_ || Va.size() != n_dof_ || Vc.size() != n_dof_)
+    throw std::invalid_argument("plant input sizes do not match the model's DOF");
+  // Eq. (19)'s right side: the applied load less the inertial load of the rigid rotation.
+  const Eigen::VectorXd Wa = Va - rt.Fa, Wc = Vc - rt.Fcen;
+  n_modes_ = opt.order == PlantOrder::Full ? std::min<int>(opt.modes, ma.X.cols()) : opt.modes;
+  Xk_ = ma.X.leftCols(n_modes_);
+  lam_k_ = ma.lambda.head(n_modes_);
+  for (int r = 0; r < 6; ++r) lam_k_(r) = 0.0;  // rigid-body modes: exactly zero frequency
+  Xr_ = ma.X.leftCols(6);
+  M_full_ = fe.M;
+  K_full_ = fe.K;
+  if (opt.order == PlantOrder::QuasiModal) {
+    // Eq. (23)-(24): X^T M X = I, X^T K X = Lambda, G_bar = X^T G X, K_bar = X^T K_t X.
+    nq_ = n_modes_;
+    identity_mass_ = true;
+    Minv_ = Eigen::MatrixXd::Identity(nq_, nq_);
+    K_ = lam_k_.asDiagonal();
+    lam_diag_ = lam_k_;
+    G1_ = Xk_.transpose() * rt.G1 * Xk_;
+    Kc1_ = Xk_.transpose() * rt.Kc1 * Xk_;
+    Kns1_ = Xk_.transpose() * rt.Kns1 * Xk_;
+    B_ = Xk_.transpose() * B;          // Eq. (26)
+    Fa_ = Xk_.transpose() * Wa;        // Eq. (24f)
+    Fcen_ = Xk_.transpose() * Wc;
+  } else {
+    nq_ = n_dof_;
+    Minv_ = fe.M.llt().solve(Eigen::MatrixXd::Identity(n_dof_, n_dof_));
+    K_ = fe.K;
+    G1_ = rt.G1;
+    Kc1_ = rt.Kc1;
+    Kns1_ = rt.Kns1;
+    B_ = B;
+    Fa_ = Wa;
+    Fcen_ = Wc;
+  }
+  y_ = Eigen::VectorXd::Zero(2 * nq_);
+  profile_.F_start = profile_.Fc_applied = profile_.a_per_s = profile_.b =
+      Eigen::VectorXd::Zero(B.cols());
+  profile_.dt_s = 0;
+
+  cv_ = std::make_unique<Cvode>();
+  check(SUNContext_Create(nullptr, &cv_->ctx), "SUNContext_Create");
+  cv_->y = N_VNew_Serial(2 * nq_, cv_->ctx);
+  const bool stiff = opt.order == PlantOrder::Full || opt.stiff;
+  cv_->mem = CVodeCreate(stiff ? CV_BDF : CV_ADAMS, cv_->ctx);
+  if (!cv_->y || !cv_->mem) throw std::runtime_error("CVODE allocation failed");
+  check(CVodeSetErrHandlerFn(cv_->mem, err_cb, &cv_->last_error), "SetErrHandlerFn");
+  std::copy(y_.data(), y_.data() + y_.size(), N_VGetArrayPointer(cv_->y));
+  check(CVodeInit(cv_->mem, rhs_cb, 0.0, cv_->y), "CVodeInit");
+  check(CVodeSStolerances(cv_->mem, opt.rtol, opt.atol), "SStolerances");
+  check(CVodeSetUserData(cv_->mem, this), "SetUserData");
+  check(CVodeSetMaxNumSteps(cv_->mem, opt.max_internal_steps), "SetMaxNumSteps");
+  if (stiff) {
+    // Full order: frequencies up to ~1e4 Hz make the system stiff; BDF, Newton, dense
+    // analytic Jacobian.
+    cv_->A = SUNDenseMatrix(2 * nq_, 2 * nq_, cv_->ctx);
+    cv_->LS = SUNLinSol_Dense(cv_->y, cv_->A, cv_->ctx);
+    check(CVodeSetLinearSolver(cv_->mem, cv_->LS, cv_->A), "SetLinearSolver");
+    check(CVodeSetJacFn(cv_->mem, jac_cb), "SetJacFn");
+  } else {
+    cv_->NLS = SUNNonlinSol_FixedPoint(cv_->y, 0, cv_->ctx);
+    check(CVodeSetNonlinearSolver(cv_->mem, cv_->NLS), "SetNonlinearSolver");
+  }
+}
+
+Plant::~Plant() = default;
+
+void Plant::set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) {
+  if (x.size() != n_dof_ || x_dot.size() != n_dof_)
+    throw std::invalid_argument("plant state: expected " + std::to_string(n_dof_) + " DOF");
+  started_ = false;
+  if (opt_.order == PlantOrder::QuasiModal) {
+    y_.head(nq_) = Xk_.transpose() * (M_full_ * x);  // Eq. (51): u = X^T M x
+    y_.tail(nq_) = Xk_.transpose() * (M_full_ * x_dot);
+  } else {
+    y_.head(nq_) = x;
+    y_.tail(nq_) = x_dot;
+  }
+}
+
+void Plant::actuator_force(double tau, Eigen::VectorXd& F) const {
+  // Eq. (27) with the command held: F = e^{a tau} F0 + b Fc (e^{a tau} - 1) / a (a = 0: F0).
+  const ForceProfile& p = profile_;
+  const int n = static_cast<int>(p.F_start.size());
+  F.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = p.a_per_s(i);
+    if (a == 0.0) {
+      F(i) = p.F_start(i) + p.b(i) * p.Fc_applied(i) * tau;
+    } else {
+      const double em1 = std::expm1(a * tau);
+      F(i) = p.F_start(i) + em1 * p.F_start(i) + p.b(i) * p.Fc_applied(i) * em1 / a;
+    }
+  }
+}
+
+void Plant::accel(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                  const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::VectorXd& f_act,
+                  Eigen::Ref<Eigen::VectorXd> qdd) const {
+  const double w = ref_.theta_dot(t), wd = ref_.theta_ddot(t);
+  // Eq. (19) / (23): M q'' = F* - G q' - (K_S + K_NS) q.
+  Eigen::VectorXd& f = scratch_f_;
+  f.noalias() = B_ * f_act;
+  f.noalias() += wd * Fa_;
+  f.noalias() += (w * w) * Fcen_;
+  if (w != 0.0) {
+    f.noalias() -= w * (G1_ * qd);
+    f.noalias() -= (w * w) * (Kc1_ * q);
+  }
+  if (wd != 0.0) f.noalias() -= wd * (Kns1_ * q);
+  if (identity_mass_) f.noalias() -= lam_diag_.cwiseProduct(q);
+  else f.noalias() -= K_ * q;
+  if (identity_mass_) qdd = f;
+  else qdd.noalias() = Minv_ * f;
+}
+
+int Plant::rhs(double t, const double* y, double* ydot) const {
+  Eigen::Map<const Eigen::VectorXd> q(y, nq_), qd(y + nq_, nq_);
+  Eigen::Map<Eigen::VectorXd> dq(ydot, nq_), dqd(ydot + nq_, nq_);
+  actuator_force(t - t_interval_, scratch_act_);
+  dq = qd;
+  accel(t, q, qd, scratch_act_, dqd);
+  return dqd.allFinite() ? 0 : 1;  // recoverable: CVODE retries with a smaller step
+}
+
+void Plant::jacobian(double t, Eigen::Ref<Eigen::MatrixXd> J) const {
+  const double w = ref_.theta_dot(t), wd = ref_.theta_ddot(t);
+  J.setZero();
+  J.topRightCorner(nq_, nq_).setIdentity();
+  Eigen::MatrixXd Keff = K_ + (w * w) * Kc1_ + wd * Kns1_;
+  J.bottomLeftCorner(nq_, nq_).noalias() = -(Minv_ * Keff);
+  J.bottomRightCorner(nq_, nq_).noalias() = -w * (Minv_ * G1_);
+}
+
+void Plant::advance(const ForceProfile& profile) {
+  profile.validate();
+  if (profile.F_start.size() != B_.cols())
+    throw std::invalid_argument("actuator profile has " + std::to_string(profile.F_start.size()) +
+                                " actuators, the plant " + std::to_string(B_.cols()));
+  // The integrator carries on across a sample instant when the input is continuous there (the
+  // force of Eq. 27 is; only its derivative jumps); it restarts when the input jumps (ideal or
+  // failed actuators, a disturbance switched on or off) and at the reference motion's
+  // breakpoints, where theta_ddot jumps.
+  bool restart = !started_;
+  if (!restart) {
+    const Eigen::VectorXd before = profile_.force_at(t_ - t_interval_);
+    const double scale = 1.0 + before.cwiseAbs().maxCoeff();
+    restart = (profile.F_start - before).cwiseAbs().maxCoeff() > 1e-12 * scale;
+  }
+  profile_ = profile;
+  t_interval_ = t_;
+  const double t_end = t_ + profile.dt_s;
+  std::vector<double> cuts;
+  for (double b : ref_.breakpoints_s) {
+    if (std::abs(b - t_) <= 1e-12) restart = true;
+    if (b > t_ + 1e-12 && b < t_end - 1e-12) cuts.push_back(b);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(t_end);
+  double* yv = N_VGetArrayPointer(cv_->y);
+  double t0 = t_;
+  for (size_t i = 0; i < cuts.size(); ++i) {
+    const double t1 = cuts[i];
+    if (restart || i > 0) {
+      std::copy(y_.data(), y_.data() + y_.size(), yv);
+      check(CVodeReInit(cv_->mem, t0, cv_->y), "ReInit", cv_->last_error);
+      restart = false;
+    }
+    check(CVodeSetStopTime(cv_->mem, t1), "SetStopTime", cv_->last_error);
+    long nfe0 = 0, nst0 = 0, nfe = 0, nst = 0;
+    CVodeGetNumRhsEvals(cv_->mem, &nfe0);
+    CVodeGetNumSteps(cv_->mem, &nst0);
+    double tret = t0;
+    const int flag = CVode(cv_->mem, t1, cv_->y, &tret, CV_NORMAL);
+    CVodeGetNumRhsEvals(cv_->mem, &nfe);
+    CVodeGetNumSteps(cv_->mem, &nst);
+    total_rhs_ += nfe - nfe0;
+    total_steps_ += nst - nst0;
+    check(flag, "integration", cv_->last_error);
+    std::copy(yv, yv + y_.size(), y_.data());
+    t0 = t1;
+  }
+  started_ = true;
+  t_ = t_end;
+}
+
+PlantOutput Plant::output() const {
+  PlantOutput o;
+  o.t_s = t_;
+  const auto q = y_.head(nq_), qd = y_.tail(nq_);
+  Eigen::VectorXd qdd(nq_);
+  const double tau = t_ - t_interval_;
+  Eigen::VectorXd f_act;
+  actuator_force(tau, f_act);
+  accel(t_, q, qd, f_act, qdd);
+  if (opt_.order == PlantOrder::QuasiModal) {
+    o.x = Xk_ * q;  // Eq. (24c)
+    o.x_dot = Xk_ * qd;
+    o.x_ddot = Xk_ * qdd;
+    o.u = q;
+    o.u_dot = qd;
+  } else {
+    o.x = q;
+    o.x_dot = qd;
+    o.x_ddot = qdd;
+    o.u = Xk_.transpose() * (M_full_ * q);
+    o.u_dot = Xk_.transpose() * (M_full_ * qd);
+  }
+  o.energy_mode.resize(n_modes_);
+  for (int r = 0; r < n_modes_; ++r)
+    o.energy_mode(r) = 0.5 * (o.u_dot(r) * o.u_dot(r) + lam_k_(r) * o.u(r) * o.u(r));
+  if (opt_.order == PlantOrder::QuasiModal) {
+    o.energy_total = o.energy_mode.sum();
+    o.energy_elastic = o.energy_mode.tail(n_modes_ - 6).sum();
+  } else {
+    o.energy_total = 0.5 * o.x_dot.dot(M_full_ * o.x_dot) + 0.5 * o.x.dot(K_full_ * o.x);
+    o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
+  }
+  return o;
+}
+
+long Plant::rhs_evaluations() const { return total_rhs_; }
+long Plant::internal_steps() const { return total_steps_; }
+
+}  // namespace scole

@@ -1,0 +1,127 @@
+// The maneuvering flexible spacecraft (Sec. III and V): the first-order perturbation equations
+// about a rest-to-rest single-axis rotation, quasi-modal (Eq. 23-24, premaneuver eigenvectors)
+// or full order (every FE DOF, the truth model), integrated with SUNDIALS CVODE between samples.
+//
+//   inputs   ReferenceMotion  theta_dot(t), theta_ddot(t) of the nominal frame about axis n
+//                             through the centre of mass, with its breakpoints (s)
+//            maneuver load    V(t) = theta_ddot Va + theta_dot^2 Vc applied to the structure by
+//                             the maneuver (Va = Fa, Vc = Fcen for the distributed Eq. 22
+//                             realization, which cancels the inertial load exactly)
+//            ForceProfile     the actuator forces over [t_k, t_k + dt] (lbf, ft-lbf), mapped to
+//                             DOF by B (one column per actuator)
+//   state    q, q_dot         modal coordinates u (quasi-modal) or node DOF x (full order)
+//   outputs  x, x_dot, x_ddot at every node DOF (ft, rad; /s; /s^2), u and u_dot of the first
+//            n_modes premaneuver modes, energies (ft lbf)
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "actuators/actuator.hpp"
+#include "fem.hpp"
+#include "modes.hpp"
+#include "rotating.hpp"
+
+namespace scole {
+
+enum class PlantOrder { QuasiModal, Full };
+
+struct PlantOptions {
+  PlantOrder order = PlantOrder::QuasiModal;
+  int modes = 15;          // premaneuver modes kept, rigid-body modes included (quasi-modal)
+  double rtol = 1e-8;      // CVODE relative tolerance
+  double atol = 1e-10;     // CVODE absolute tolerance (ft, rad, ft/s, rad/s)
+  long max_internal_steps = 200000;  // per sample interval
+  // Integrator: BDF with a dense Jacobian (stiff) or Adams with fixed-point iteration. The
+  // full-order plant is stiff (modes up to ~1e4 Hz) and always uses BDF; the quasi-modal one
+  // uses Adams unless this is set.
+  bool stiff = false;
+};
+
+struct ReferenceMotion {
+  std::function<double(double)> theta_dot;   // rad/s
+  std::function<double(double)> theta_ddot;  // rad/s^2
+  std::vector<double> breakpoints_s;         // where theta_ddot jumps
+  static ReferenceMotion rest();
+};
+
+struct PlantOutput {
+  double t_s = 0;
+  Eigen::VectorXd x, x_dot, x_ddot;  // every node DOF
+  Eigen::VectorXd u, u_dot;          // the first n_modes premaneuver modal coordinates
+  double energy_total = 0;           // 1/2 x'^T M x' + 1/2 x^T K x (ft lbf)
+  double energy_elastic = 0;         // the same less the rigid-body modes' kinetic energy
+  Eigen::VectorXd energy_mode;       // 1/2 (u_dot_r^2 + w_r^2 u_r^2), first n_modes
+};
+
+class Plant {
+ public:
+  // B: dof x p, actuator r acts on DOF B.col(r) (unit entries). Va, Vc: the maneuver's applied
+  // load per unit theta_ddot and theta_dot^2 (dof).
+  Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt,
+        const PlantOptions& opt, Eigen::MatrixXd B, const Eigen::VectorXd& Va,
+        const Eigen::VectorXd& Vc, ReferenceMotion ref);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  // State from node DOF displacements and velocities (projected on the kept modes when
+  // quasi-modal).
+  void set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot);
+  // Integrates from t to t + profile.dt_s under the actuator forces of `profile`. Throws
+  // std::runtime_error with CVODE's message if the integrator fails.
+  void advance(const ForceProfile& profile);
+  PlantOutput output() const;
+
+  double time() const { return t_; }
+  int state_size() const { return static_cast<int>(y_.size()); }
+  long rhs_evaluations() const;
+  long internal_steps() const;
+  int dof() const { return n_dof_; }
+  int n_modes() const { return n_modes_; }
+  PlantOrder order() const { return opt_.order; }
+  const Eigen::MatrixXd& modes_kept() const { return Xk_; }  // dof x n_modes
+  const Eigen::VectorXd& omega2_kept() const { return lam_k_; }
+
+  // For the CVODE callbacks.
+  int rhs(double t, const double* y, double* ydot) const;
+  void jacobian(double t, Eigen::Ref<Eigen::MatrixXd> J) const;
+
+ private:
+  void accel(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+             const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::VectorXd& f_act,
+             Eigen::Ref<Eigen::VectorXd> qdd) const;
+
+  void actuator_force(double tau, Eigen::VectorXd& F) const;
+
+  PlantOptions opt_;
+  Eigen::VectorXd lam_diag_;
+  mutable Eigen::VectorXd scratch_f_, scratch_act_;
+  int n_dof_ = 0, n_modes_ = 0, nq_ = 0;
+  // System matrices in the integrated coordinates q (modal or DOF).
+  Eigen::MatrixXd Minv_, K_, G1_, Kc1_, Kns1_, B_;
+  Eigen::VectorXd Fa_, Fcen_;  // applied less inertial maneuver load (projected when modal)
+  bool identity_mass_ = false;
+  // For outputs.
+  Eigen::MatrixXd M_full_, K_full_, Xk_, Xr_;  // Xr_: rigid-body modes (dof x 6)
+  Eigen::VectorXd lam_k_;
+  ReferenceMotion ref_;
+  double t_ = 0;
+  Eigen::VectorXd y_;
+  ForceProfile profile_;
+  double t_interval_ = 0;
+  long total_rhs_ = 0, total_steps_ = 0;
+  bool started_ = false;
+
+  struct Cvode;
+  std::unique_ptr<Cvode> cv_;
+};
+
+// Helpers to build the inputs.
+// B for actuators at (node, dir).
+Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts);
+
+}  // namespace scole

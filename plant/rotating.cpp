@@ -1,0 +1,113 @@
+#include "rotating.hpp"
+
+#include <cmath>
+
+namespace scole {
+
+namespace {
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+}  // namespace
+
+Eigen::Matrix<double, 3, 12> element_shape(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
+                                           double xi) {
+  const double L = (p2 - p1).norm();
+  const Eigen::Matrix3d R = element_frame(p1, p2);
+  const double h1 = 1 - 3 * xi * xi + 2 * xi * xi * xi, h2 = xi - 2 * xi * xi + xi * xi * xi;
+  const double h3 = 3 * xi * xi - 2 * xi * xi * xi, h4 = -xi * xi + xi * xi * xi;
+  Eigen::Matrix<double, 3, 12> N = Eigen::Matrix<double, 3, 12>::Zero();
+  N(0, 0) = 1 - xi;
+  N(0, 6) = xi;
+  // v with theta_z = dv/dx; w with theta_y = -dw/dx (as in beam_stiffness_local).
+  N(1, 1) = h1; N(1, 5) = L * h2; N(1, 7) = h3; N(1, 11) = L * h4;
+  N(2, 2) = h1; N(2, 4) = -L * h2; N(2, 8) = h3; N(2, 10) = -L * h4;
+  Eigen::Matrix<double, 12, 12> T = Eigen::Matrix<double, 12, 12>::Zero();
+  for (int b = 0; b < 4; ++b) T.block<3, 3>(3 * b, 3 * b) = R;
+  return R.transpose() * N * T;
+}
+
+RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
+                             const Eigen::Vector3d& centre_ft) {
+  const Structure& s = fe.structure;
+  const int n = fe.dof();
+  RotatingTerms rt;
+  rt.axis = axis.normalized();
+  rt.centre_ft = centre_ft;
+  const Eigen::Matrix3d nx = skew(rt.axis), nxx = nx * nx;
+  rt.G1 = Eigen::MatrixXd::Zero(n, n);
+  rt.Kc1 = Eigen::MatrixXd::Zero(n, n);
+  rt.Kns1 = Eigen::MatrixXd::Zero(n, n);
+  rt.M_translational = Eigen::MatrixXd::Zero(n, n);
+  rt.Fa = Eigen::VectorXd::Zero(n);
+  rt.Fcen = Eigen::VectorXd::Zero(n);
+
+  // 4-point Gauss-Legendre on [0, 1]: exact for the degree-6 products of cubic shapes.
+  const double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                        0.9305681557970263};
+  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                        0.1739274225687269};
+  for (const auto& e : s.elements) {
+    const Eigen::Vector3d& p1 = s.nodes[e.n1].p_ft;
+    const Eigen::Vector3d& p2 = s.nodes[e.n2].p_ft;
+    const double L = (p2 - p1).norm();
+    const double rhoA = s.materials.at(e.material).rho_slug_per_ft3 * e.section.area_ft2();
+    Eigen::Matrix<double, 12, 12> mt, g, kc, kn;
+    mt.setZero(); g.setZero(); kc.setZero(); kn.setZero();
+    Eigen::Matrix<double, 12, 1> fa, fc;
+    fa.setZero(); fc.setZero();
+    for (int q = 0; q < 4; ++q) {
+      const Eigen::Matrix<double, 3, 12> N = element_shape(p1, p2, gx[q]);
+      const double w = gw[q] * L * rhoA;
+      const Eigen::Vector3d r = p1 + gx[q] * (p2 - p1) - centre_ft;
+      mt += w * N.transpose() * N;
+      g += w * 2.0 * N.transpose() * nx * N;
+      kc += w * N.transpose() * nxx * N;
+      kn += w * N.transpose() * nx * N;
+      fa += w * N.transpose() * (nx * r);
+      fc += w * N.transpose() * (nxx * r);
+    }
+    const int idx[2] = {6 * e.n1, 6 * e.n2};
+    for (int a = 0; a < 2; ++a) {
+      rt.Fa.segment<6>(idx[a]) += fa.segment<6>(6 * a);
+      rt.Fcen.segment<6>(idx[a]) += fc.segment<6>(6 * a);
+      for (int b = 0; b < 2; ++b) {
+        rt.M_translational.block<6, 6>(idx[a], idx[b]) += mt.block<6, 6>(6 * a, 6 * b);
+        rt.G1.block<6, 6>(idx[a], idx[b]) += g.block<6, 6>(6 * a, 6 * b);
+        rt.Kc1.block<6, 6>(idx[a], idx[b]) += kc.block<6, 6>(6 * a, 6 * b);
+        rt.Kns1.block<6, 6>(idx[a], idx[b]) += kn.block<6, 6>(6 * a, 6 * b);
+      }
+    }
+  }
+  auto add_point = [&](int node, double m) {
+    const int o = 6 * node;
+    const Eigen::Vector3d r = s.nodes[node].p_ft - centre_ft;
+    rt.M_translational.block<3, 3>(o, o) += m * Eigen::Matrix3d::Identity();
+    rt.G1.block<3, 3>(o, o) += 2.0 * m * nx;
+    rt.Kc1.block<3, 3>(o, o) += m * nxx;
+    rt.Kns1.block<3, 3>(o, o) += m * nx;
+    rt.Fa.segment<3>(o) += m * nx * r;
+    rt.Fcen.segment<3>(o) += m * nxx * r;
+  };
+  for (const auto& pm : s.point_masses) add_point(pm.node, pm.mass_slug);
+  for (const auto& rb : s.rigid_bodies) {
+    // The rigid bodies of the SCOLE model sit on their node (no CM offset).
+    add_point(rb.node, rb.mass_slug);
+    const int o = 6 * rb.node + 3;
+    const Eigen::Matrix3d& J = rb.inertia_cm_slugft2;
+    const Eigen::Matrix3d Jnx = skew(J * rt.axis);
+    // Linearized Euler equation in the rotating frame, omega1 = beta' + omega0 x beta:
+    // J beta'' + (J w~ + w~ J - (J w)~) beta' + (J w'~ + w~ J w~ - (J w)~ w~) beta
+    //   = M1 - (J w' + w x J w).
+    rt.G1.block<3, 3>(o, o) += J * nx + nx * J - Jnx;
+    rt.Kc1.block<3, 3>(o, o) += nx * J * nx - Jnx * nx;
+    rt.Kns1.block<3, 3>(o, o) += J * nx;
+    rt.Fa.segment<3>(o) += J * rt.axis;
+    rt.Fcen.segment<3>(o) += nx * (J * rt.axis);
+  }
+  return rt;
+}
+
+}  // namespace scole

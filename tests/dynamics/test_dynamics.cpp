@@ -1,0 +1,261 @@
+// The maneuvering flexible-body plant: rotating-frame terms, energy, quasi-modal vs full order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dynamics.hpp"
+#include "fem.hpp"
+#include "modes.hpp"
+#include "rotating.hpp"
+#include "scole_model.hpp"
+
+namespace {
+
+struct Fixture {
+  scole::FEModel fe;
+  scole::ModalAnalysis ma;
+  explicit Fixture(int refine = 0) {
+    scole::ScoleParams p =
+        scole::load_model_file(std::string(SCOLE_SOURCE_DIR) + "/models/scole.toml").params;
+    if (refine > 0) {
+      p.antenna_elements_per_tube = refine;
+      p.mast_elements = refine;
+    }
+    fe = scole::assemble(scole::build_structure(p));
+    ma = scole::modal_analysis(fe);
+  }
+};
+
+scole::ForceProfile constant_profile(int n, double dt, const Eigen::VectorXd& F) {
+  scole::ForceProfile p;
+  p.F_start = F;
+  p.Fc_applied = Eigen::VectorXd::Zero(n);
+  p.a_per_s = Eigen::VectorXd::Zero(n);
+  p.b = Eigen::VectorXd::Zero(n);
+  p.dt_s = dt;
+  return p;
+}
+
+// The maneuver of a 30 deg roll at 20 ft-lb about x through the centre of mass, as the
+// reference motion of the plant (bang-bang, continuous switching).
+scole::ReferenceMotion roll(double I, double theta = M_PI / 6, double M = 20.0) {
+  const double alpha = M / I, T = 2 * std::sqrt(theta * I / M);
+  scole::ReferenceMotion r;
+  r.theta_ddot = [=](double t) { return t < 0 || t >= T ? 0.0 : (t < T / 2 ? alpha : -alpha); };
+  r.theta_dot = [=](double t) {
+    if (t <= 0 || t >= T) return 0.0;
+    return t < T / 2 ? alpha * t : alpha * (T - t);
+  };
+  r.breakpoints_s = {T / 2, T};
+  return r;
+}
+
+TEST(Rotating, TranslationalMassEqualsConsistentMassWithoutTorsionalInertia) {
+  Fixture f(1);
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, Eigen::Vector3d::UnitX(),
+                                                        f.ma.mass.cm_ft);
+  // The assembled M = int rho A Phi^T Phi (Gauss, exact) + rho J torsion terms + the plate's
+  // inertia. Remove the latter two by hand and compare.
+  Eigen::MatrixXd M = f.fe.M;
+  const scole::Structure& s = f.fe.structure;
+  for (const auto& e : s.elements) {
+    const auto& mat = s.materials.at(e.material);
+    const double L = (s.nodes[e.n2].p_ft - s.nodes[e.n1].p_ft).norm();
+    const double jt = mat.rho_slug_per_ft3 * e.section.J_ft4() * L;
+    const Eigen::Vector3d ax = (s.nodes[e.n2].p_ft - s.nodes[e.n1].p_ft) / L;
+    const Eigen::Matrix3d P = ax * ax.transpose();
+    M.block<3, 3>(6 * e.n1 + 3, 6 * e.n1 + 3) -= jt / 3 * P;
+    M.block<3, 3>(6 * e.n2 + 3, 6 * e.n2 + 3) -= jt / 3 * P;
+    M.block<3, 3>(6 * e.n1 + 3, 6 * e.n2 + 3) -= jt / 6 * P;
+    M.block<3, 3>(6 * e.n2 + 3, 6 * e.n1 + 3) -= jt / 6 * P;
+  }
+  for (const auto& rb : s.rigid_bodies)
+    M.block<3, 3>(6 * rb.node + 3, 6 * rb.node + 3) -= rb.inertia_cm_slugft2;
+  EXPECT_LT((rt.M_translational - M).cwiseAbs().maxCoeff(), 1e-12 * M.cwiseAbs().maxCoeff());
+}
+
+TEST(Rotating, TangentialLoadIsMassTimesRigidRotationField) {
+  Fixture f;
+  const Eigen::Vector3d n = Eigen::Vector3d(1, 0.3, -0.2).normalized();
+  const Eigen::Vector3d c = f.ma.mass.cm_ft;
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, c);
+  // n x r is a rigid rotation field, which the Hermite shapes represent exactly with nodal
+  // translations n x (p_i - c) and rotations n; so int rho Phi^T n~ r = M_t v (+ J n on the
+  // rigid body), independently of the quadrature.
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(f.fe.dof());
+  for (size_t i = 0; i < f.fe.structure.nodes.size(); ++i) {
+    v.segment<3>(6 * i) = n.cross(f.fe.structure.nodes[i].p_ft - c);
+    v.segment<3>(6 * i + 3) = n;
+  }
+  Eigen::VectorXd expected = rt.M_translational * v;
+  for (const auto& rb : f.fe.structure.rigid_bodies)
+    expected.segment<3>(6 * rb.node + 3) += rb.inertia_cm_slugft2 * n;
+  EXPECT_LT((rt.Fa - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
+  // Gyroscopic matrix skew-symmetric; centrifugal symmetric negative semidefinite.
+  EXPECT_LT((rt.G1 + rt.G1.transpose()).cwiseAbs().maxCoeff(), 1e-12 * rt.G1.cwiseAbs().maxCoeff());
+  // The tubes' and point masses' centrifugal stiffness is symmetric; the rigid body's
+  // n~ J n~ - (J n)~ n~ is not (linearized Euler equation), so leave its block out.
+  Eigen::MatrixXd kc = rt.Kc1;
+  for (const auto& rb : f.fe.structure.rigid_bodies)
+    kc.block<3, 3>(6 * rb.node + 3, 6 * rb.node + 3).setZero();
+  EXPECT_LT((kc - kc.transpose()).cwiseAbs().maxCoeff(), 1e-12 * kc.cwiseAbs().maxCoeff());
+}
+
+TEST(Rotating, ResultantOfInertialLoadIsRigidBodyEquation) {
+  Fixture f;
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitX(), c = f.ma.mass.cm_ft;
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, c);
+  // Sum of forces of Fa about c: n x (sum m r) = 0 (r from the centre of mass); the moment
+  // about c is I n minus the tubes' torsional inertia (left out of these terms).
+  const Eigen::MatrixXd R = scole::rigid_body_modes(f.fe.structure);
+  const Eigen::Vector3d force = R.leftCols(3).transpose() * rt.Fa;
+  EXPECT_LT(force.norm(), 1e-12 * f.ma.mass.mass_slug);
+  Eigen::Vector3d moment;
+  for (int d = 0; d < 3; ++d) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
+    const Eigen::VectorXd rot = R.middleCols(3, 3) * e - R.leftCols(3) * e.cross(c);
+    moment(d) = rot.dot(rt.Fa);
+  }
+  const Eigen::Vector3d In = f.ma.mass.inertia_cm_slugft2 * n;
+  EXPECT_LT((moment - In).norm(), 1e-5 * In.norm()) << moment.transpose() << " vs " << In.transpose();
+}
+
+// Relative energy drift over 5 s of free vibration at rest, quasi-modal (15 modes).
+double energy_drift(double rtol, double atol) {
+  Fixture f;
+  const int dof = f.fe.dof();
+  scole::PlantOptions opt;
+  opt.modes = 15;
+  opt.rtol = rtol;
+  opt.atol = atol;
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, Eigen::Vector3d::UnitX(),
+                                                        f.ma.mass.cm_ft);
+  scole::Plant plant(f.fe, f.ma, rt, opt, Eigen::MatrixXd::Zero(dof, 1),
+                     Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof),
+                     scole::ReferenceMotion::rest());
+  // Start in a mix of the elastic modes kept.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(dof), v = Eigen::VectorXd::Zero(dof);
+  for (int r = 6; r < 15; ++r) {
+    x += 1e-3 * f.ma.X.col(r);
+    v += 1e-3 * std::sqrt(f.ma.lambda(r)) * f.ma.X.col(r) * (r % 2 ? 1 : -1);
+  }
+  plant.set_state(x, v);
+  const double E0 = plant.output().energy_total;
+  EXPECT_GT(E0, 0);
+  double worst = 0;
+  for (int k = 0; k < 500; ++k) {
+    plant.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+    worst = std::max(worst, std::abs(plant.output().energy_total - E0) / E0);
+  }
+  return worst;
+}
+
+TEST(Plant, AtRestWithoutInputConservesEnergyToTheIntegratorTolerance) {
+  // No damping and no input: the energy changes only by integration error, which shrinks
+  // with the tolerance. 5 s is ~170 periods of the highest kept mode (77 Hz); the global error
+  // grows with the number of steps, hence a bound a few hundred times the local tolerance.
+  const double coarse = energy_drift(1e-8, 1e-10);
+  const double fine = energy_drift(1e-11, 1e-14);
+  EXPECT_LT(coarse, 1e-4);
+  EXPECT_LT(fine, 1e-7);
+  EXPECT_LT(fine, coarse / 10);
+}
+
+TEST(Plant, FullOrderAtRestConservesEnergy) {
+  Fixture f(1);
+  const int dof = f.fe.dof();
+  scole::PlantOptions opt;
+  opt.order = scole::PlantOrder::Full;
+  opt.modes = 15;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-13;
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, Eigen::Vector3d::UnitX(),
+                                                        f.ma.mass.cm_ft);
+  scole::Plant plant(f.fe, f.ma, rt, opt, Eigen::MatrixXd::Zero(dof, 1),
+                     Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof),
+                     scole::ReferenceMotion::rest());
+  Eigen::VectorXd x = 1e-3 * (f.ma.X.col(6) + f.ma.X.col(8));
+  plant.set_state(x, Eigen::VectorXd::Zero(dof));
+  const double E0 = plant.output().energy_total;
+  for (int k = 0; k < 200; ++k) plant.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+  // BDF is dissipative, but for modes 100 times slower than the step limit it keeps energy to
+  // about the tolerance times the number of periods (~10 periods of 4 Hz in 2 s).
+  EXPECT_NEAR(plant.output().energy_total / E0, 1.0, 1e-5);
+}
+
+TEST(Plant, QuasiModalWithEveryModeEqualsFullOrder) {
+  Fixture f(1);  // 1 element per tube: 60 DOF, so all modes are affordable
+  const int dof = f.fe.dof();
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, f.ma.mass.cm_ft);
+  const double I = n.dot(f.ma.mass.inertia_cm_slugft2 * n);
+  // Shuttle torque realization: a moment about x at the shuttle (node 0); the difference from
+  // the distributed inertial load drives the elastic modes.
+  Eigen::VectorXd Va = Eigen::VectorXd::Zero(dof), Vc = Eigen::VectorXd::Zero(dof);
+  Va(3) = I;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, 1);
+  B(6 * f.fe.structure.node_index("hub") + 1, 0) = 1.0;
+  scole::PlantOptions qm, full;
+  qm.modes = dof;
+  qm.stiff = true;
+  qm.rtol = full.rtol = 1e-9;
+  qm.atol = full.atol = 1e-12;
+  full.order = scole::PlantOrder::Full;
+  full.modes = dof;
+  scole::Plant a(f.fe, f.ma, rt, qm, B, Va, Vc, roll(I, M_PI / 6, 60.0));
+  scole::Plant b(f.fe, f.ma, rt, full, B, Va, Vc, roll(I, M_PI / 6, 60.0));
+  Eigen::VectorXd F(1);
+  double scale = 0, diff = 0;
+  for (int k = 0; k < 120; ++k) {  // 1.2 s: through the acceleration and the switch
+    F(0) = 0.1 * std::sin(0.05 * k);
+    scole::ForceProfile p = constant_profile(1, 0.01, F);
+    a.advance(p);
+    b.advance(p);
+    const auto oa = a.output(), ob = b.output();
+    scale = std::max(scale, ob.x.cwiseAbs().maxCoeff());
+    diff = std::max(diff, (oa.x - ob.x).cwiseAbs().maxCoeff());
+  }
+  ASSERT_GT(scale, 1e-4);
+  // Same equations in another basis: agreement to the integrators' tolerance (1e-10 relative,
+  // accumulated over 120 steps).
+  EXPECT_LT(diff, 1e-6 * scale) << diff << " of " << scale;
+}
+
+TEST(Plant, DistributedManeuverLeavesElasticEnergyNearZeroShuttleTorqueExcitesIt) {
+  Fixture f;
+  const int dof = f.fe.dof();
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, f.ma.mass.cm_ft);
+  const double I = n.dot(f.ma.mass.inertia_cm_slugft2 * n);
+  scole::PlantOptions opt;
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, 1);
+  // A slow maneuver: 10 deg at 1 ft-lb (rate far below the first frequency).
+  const auto ref = roll(I, M_PI / 18, 1.0);
+  // Distributed Eq. (22): each point's mass times its rigid-body acceleration. The tangential
+  // part is built here from the rigid rotation field (M_t (n x r), J n: independent of the
+  // plant's quadrature), the centripetal part is the plant's own.
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(dof);
+  for (size_t i = 0; i < f.fe.structure.nodes.size(); ++i) {
+    v.segment<3>(6 * i) = n.cross(f.fe.structure.nodes[i].p_ft - f.ma.mass.cm_ft);
+    v.segment<3>(6 * i + 3) = n;
+  }
+  Eigen::VectorXd Va = rt.M_translational * v;
+  for (const auto& rb : f.fe.structure.rigid_bodies)
+    Va.segment<3>(6 * rb.node + 3) += rb.inertia_cm_slugft2 * n;
+  scole::Plant dist(f.fe, f.ma, rt, opt, B, Va, rt.Fcen, ref);
+  // Shuttle torque: the same moment about x, all of it at the shuttle.
+  Eigen::VectorXd Vs = Eigen::VectorXd::Zero(dof);
+  Vs(3) = I;
+  scole::Plant shut(f.fe, f.ma, rt, opt, B, Vs, Eigen::VectorXd::Zero(dof), ref);
+  double e_dist = 0, e_shut = 0;
+  for (int k = 0; k < 1500; ++k) {
+    dist.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+    shut.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+    e_dist = std::max(e_dist, dist.output().energy_elastic);
+    e_shut = std::max(e_shut, shut.output().energy_elastic);
+  }
+  EXPECT_GT(e_shut, 1e-6);
+  EXPECT_LT(e_dist, 1e-12 * e_shut);
+}
+
+}  // namespace

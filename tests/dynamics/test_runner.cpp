@@ -1,0 +1,160 @@
+// Scenarios and the in-process runner: reproducibility, the maneuver, failures, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string scenario_text(const std::string& name) {
+  return read(std::string(SCOLE_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+}
+
+scole::Scenario parse(const std::string& text) {
+  return scole::parse_scenario(text, std::string(SCOLE_SOURCE_DIR) + "/scenarios/test.toml");
+}
+
+std::string tmpdir(const std::string& name) {
+  return std::string(::testing::TempDir()) + "scole_" + name + "_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name();
+}
+
+TEST(Runner, SameScenarioTwiceGivesSameDigest) {
+  const scole::RunSetup s = scole::make_setup(parse(scenario_text("fig5_roll30_none")));
+  scole::RunOptions o;
+  const auto a = scole::run_inprocess(s, o);
+  const auto b = scole::run_inprocess(scole::make_setup(parse(scenario_text("fig5_roll30_none"))), o);
+  EXPECT_EQ(a["digest"], b["digest"]);
+  EXPECT_EQ(a["digest"].get<std::string>().size(), 64u);
+  EXPECT_EQ(a["steps"], 1000);
+  EXPECT_TRUE(a["failure"].is_null());
+}
+
+TEST(Runner, ContinuousBangBangTimeIsTwoSqrtThetaIOverM) {
+  const scole::RunSetup s = scole::make_setup(parse(scenario_text("fig3c_roll180_m60")));
+  const double I = s.ma.mass.inertia_cm_slugft2(0, 0);
+  EXPECT_NEAR(s.command.duration(), 2 * std::sqrt(M_PI * I / 60.0), 1e-12);
+  // The paper: a 180 deg roll at 60 ft-lb takes less than 4 s.
+  EXPECT_LT(s.command.duration(), 4.0);
+}
+
+TEST(Runner, ShuttleTorqueManeuverExcitesTheAppendageDistributedDoesNot) {
+  std::string text = scenario_text("fig3a_roll30_m20");
+  scole::RunOptions o;
+  const auto shuttle = scole::run_inprocess(scole::make_setup(parse(text)), o);
+  std::string dist = text;
+  dist.replace(dist.find("realization = \"shuttle\""), 23, "realization = \"distributed\"");
+  const auto distributed = scole::run_inprocess(scole::make_setup(parse(dist)), o);
+  // Sec. IV: the Eq. (22) distribution excites no elastic mode; torques at the shuttle do.
+  EXPECT_GT(shuttle["final_energy_elastic"].get<double>(), 1e-3);
+  EXPECT_LT(distributed["final_energy_elastic"].get<double>(),
+            1e-9 * shuttle["final_energy_elastic"].get<double>());
+}
+
+TEST(Runner, DiscreteSwitchingOvershootsTheTarget) {
+  const scole::RunSetup s = scole::make_setup(parse(scenario_text("fig3a_roll30_m20")));
+  // Fig. 3a: switched at samples the rotation overshoots 30 deg; continuous switching does not.
+  EXPECT_GT(s.command.theta_end_rad(), M_PI / 6);
+  EXPECT_LT(s.command.theta_end_rad(), M_PI / 6 * 1.1);
+  EXPECT_DOUBLE_EQ(s.reference.theta_end_rad(), M_PI / 6);
+}
+
+TEST(Runner, BlowUpStopsWithStepAndCauseAndKeepsTheRecord) {
+  std::string text = scenario_text("fig3c_roll180_m60");
+  text += "\n[limits]\nmax_relative_rotation_rad = 0.02\n";
+  const std::string dir = tmpdir("blowup");
+  scole::RunOptions o;
+  o.out_dir = dir;
+  const auto j = scole::run_inprocess(scole::make_setup(parse(text)), o);
+  ASSERT_FALSE(j["failure"].is_null());
+  EXPECT_EQ(j["failure"]["component"], "plant");
+  const long long step = j["failure"]["step"].get<long long>();
+  EXPECT_GT(step, 0);
+  EXPECT_LT(step, 800);
+  EXPECT_NE(j["failure"]["cause"].get<std::string>().find("small-motion"), std::string::npos);
+  // The record holds every step before the failure, and no NaN.
+  const std::string csv = read(dir + "/record.csv");
+  size_t lines = 0;
+  for (char c : csv) lines += c == '\n';
+  EXPECT_EQ(static_cast<long long>(lines), 1 + step);  // header + steps 0 .. step-1
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
+  const std::string summary = read(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"failure\""), std::string::npos);
+}
+
+// ---- Bad input: each error names the key. -----------------------------------------------
+
+void expect_error(const std::string& text, const std::string& must_contain) {
+  try {
+    parse(text);
+    ADD_FAILURE() << "accepted; expected an error naming " << must_contain;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(must_contain), std::string::npos) << e.what();
+  }
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t p = text.find(from);
+  EXPECT_NE(p, std::string::npos) << "test setup: " << from;
+  if (p != std::string::npos) text.replace(p, from.size(), to);
+  return text;
+}
+
+TEST(ScenarioInput, UnknownNodeIsNamed) {
+  expect_error(scenario_text("fig5_roll30_none") +
+                   "\n[[actuator]]\nnode = \"tail_fin\"\ndir = \"y\"\n",
+               "tail_fin");
+}
+TEST(ScenarioInput, UnknownActuatorSetIsNamed) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "set = \"shuttle6\"", "set = \"shuttle7\""),
+               "shuttle7");
+}
+TEST(ScenarioInput, SensorOnAMissingDofIsNamed) {
+  expect_error(scenario_text("fig5_roll30_none") +
+                   "\n[[sensor]]\nnode = \"hub\"\ndir = \"w\"\nkind = \"velocity\"\n",
+               "sensor[0].dir");
+}
+TEST(ScenarioInput, NonPositiveTimeStepIsNamed) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "dt_s = 0.01", "dt_s = 0.0"), "scenario.dt_s");
+  expect_error(replace(scenario_text("fig5_roll30_none"), "dt_s = 0.01", "dt_s = -0.01"), "scenario.dt_s");
+}
+TEST(ScenarioInput, NegativeToleranceIsNamed) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "modes = 15", "modes = 15\nrtol = -1e-8"),
+               "plant.rtol");
+}
+TEST(ScenarioInput, NanAnywhereIsNamed) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "M_max_ftlb = 20.0", "M_max_ftlb = nan"),
+               "maneuver.M_max_ftlb");
+  expect_error(replace(scenario_text("fig5_roll30_none"), "duration_s = 10.0", "duration_s = nan"),
+               "scenario.duration_s");
+}
+TEST(ScenarioInput, UnknownKeyAndModesBeyondTheModelAreNamed) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "modes = 15", "modez = 15"), "plant.modez");
+  expect_error(replace(scenario_text("fig5_roll30_none"), "modes = 15", "modes = 100000"), "plant.modes");
+}
+TEST(ScenarioInput, ShuttleSwitchingWithoutShuttleActuatorsIsRefused) {
+  expect_error(replace(scenario_text("fig5_roll30_none"), "set = \"shuttle6\"", "set = \"none\""),
+               "maneuver");
+}
+TEST(ScenarioInput, UnknownScenarioNameIsNamed) {
+  try {
+    scole::resolve_scenario("fig99_nothing");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fig99_nothing"), std::string::npos);
+  }
+}
+
+}  // namespace
