@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "components.hpp"
 #include "record.hpp"
 #include "scole_model.hpp"
 
@@ -25,8 +26,6 @@ class ZeroController : public Controller {
   int n_;
 };
 
-const char* unit_of_dir(int dir) { return dir < 3 ? "ft" : "rad"; }
-const char* force_unit(int dir) { return dir < 3 ? "lbf" : "ftlbf"; }
 
 }  // namespace
 
@@ -216,9 +215,9 @@ Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x) {
   return x.segment<3>(6 * s.hub + 3) - x.segment<3>(6 * s.shuttle + 3);
 }
 
-std::unique_ptr<Controller> make_controller(const RunSetup& s, const std::string& type) {
-  if (type == "none") return std::make_unique<ZeroController>(static_cast<int>(s.actuators.size()));
-  throw std::invalid_argument("'controller.type' = \"" + type + "\": unknown controller");
+std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
+  if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
+  throw std::invalid_argument("'controller.type' = \"" + c.type + "\": unknown controller");
 }
 
 std::string check_state(const RunSetup& s, const PlantOutput& o) {
@@ -247,132 +246,37 @@ std::string check_state(const RunSetup& s, const PlantOutput& o) {
 
 nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const Scenario& sc = s.sc;
-  const Structure& st = s.fe.structure;
-  const double dt = sc.dt_s();
-  const int p = static_cast<int>(s.actuators.size());
-  auto plant = make_plant(s);
-  SensorBank sensors(s.sensors, sc.seed);
-  ActuatorBank bank(s.actuators);
-  auto controller = make_controller(s, sc.controller.type);
-
-  // Columns.
-  std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
-                                   "energy_total_ftlbf", "energy_elastic_ftlbf",
-                                   "effort_lbf_s", "effort_total_lbf_s",
-                                   "antenna_rot_x0_rad", "antenna_rot_y0_rad",
-                                   "antenna_rot_z0_rad", "shuttle_rot_x0_rad",
-                                   "shuttle_rot_y0_rad", "shuttle_rot_z0_rad"};
-  for (const auto& a : s.actuators)
-    cols.push_back("cmd_" + a.name + "_" + force_unit(a.dir));  // over [t_{k-1}, t_k]
-  for (const auto& a : s.actuators) cols.push_back("force_" + a.name + "_" + force_unit(a.dir));
-  const int nm = plant->n_modes();
-  for (int r = 0; r < nm; ++r) cols.push_back("u" + std::to_string(r + 1));
-  for (int r = 0; r < nm; ++r) cols.push_back("E_mode" + std::to_string(r + 1) + "_ftlbf");
-  if (opt.record_dofs)
-    for (const auto& nd : st.nodes)
-      for (int d = 0; d < 6; ++d)
-        cols.push_back("x_" + nd.name + "_" + dir_name(d) + "_" + unit_of_dir(d));
-  std::unique_ptr<CsvWriter> csv;
-  if (!opt.out_dir.empty()) csv = std::make_unique<CsvWriter>(opt.out_dir + "/record.csv", cols);
-
-  Sha256 sha;
-  double effort = 0, effort_total = 0, peak_energy = 0;
-  Eigen::Vector3d rot_peak = Eigen::Vector3d::Zero();
-  Eigen::VectorXd last_cmd = Eigen::VectorXd::Zero(p), last_fb = Eigen::VectorXd::Zero(p);
-  std::deque<Eigen::VectorXd> delay;
+  PlantComponent plant(s);
+  SensorComponent sensors(s);
+  ActuatorComponent actuators(s);
+  auto controller = make_controller(s.design, s.sc.controller);
+  RecordComponent recorder(s, opt.out_dir, opt.record_dofs);
   nlohmann::json failure = nullptr;
-  long long k_done = 0;
-  PlantOutput out = plant->output();
-  std::vector<double> row;
 
-  auto record = [&](long long k, const PlantOutput& o) {
-    sha.update(o.x);
-    sha.update(o.x_dot);
-    peak_energy = std::max(peak_energy, o.energy_total);
-    const Eigen::Vector3d rot = antenna_rotation(s, o.x);
-    rot_peak = rot_peak.cwiseMax(rot.cwiseAbs());
-    if (!csv) return;
-    const double t = k * dt;
-    row.assign({double(k), t, s.reference.theta(t), s.reference.theta_dot(t), o.energy_total,
-                o.energy_elastic, effort, effort_total, rot(0), rot(1), rot(2),
-                o.x(6 * s.shuttle + 3), o.x(6 * s.shuttle + 4), o.x(6 * s.shuttle + 5)});
-    for (int i = 0; i < p; ++i) row.push_back(last_cmd(i));
-    for (int i = 0; i < p; ++i) row.push_back(bank.force()(i));
-    for (int r = 0; r < nm; ++r) row.push_back(o.u(r));
-    for (int r = 0; r < nm; ++r) row.push_back(o.energy_mode(r));
-    if (opt.record_dofs)
-      for (int i = 0; i < o.x.size(); ++i) row.push_back(o.x(i));
-    csv->row(row);
-  };
-
-  std::string bad = check_state(s, out);
-  record(0, out);
-  for (long long k = 0; k < sc.steps && bad.empty(); ++k) {
-    const Eigen::VectorXd y = sensors.measure(k, sensor_truth(s, out));
-    Eigen::VectorXd fb = controller->command(k, y);
-    if (fb.size() != p || !fb.allFinite())
-      throw std::runtime_error("controller returned a malformed command at step " +
-                               std::to_string(k));
-    // Sec. VI.a: a command computed at t_k acts from t_{k+delay}.
-    delay.push_back(fb);
-    if (static_cast<int>(delay.size()) > sc.command_delay_steps) {
-      fb = delay.front();
-      delay.pop_front();
-    } else {
-      fb = Eigen::VectorXd::Zero(p);
-    }
-    const Eigen::VectorXd cmd = maneuver_command(s, k) + fb;
-    const ForceProfile prof = bank.step(k, actuator_input(s, cmd), dt);
-    try {
-      plant->advance(with_disturbance(s, k, prof));
-    } catch (const std::exception& e) {
-      bad = e.what();
-      failure = {{"component", "plant"}, {"step", k}, {"cause", bad}};
-      break;
-    }
-    // Effort: the integral of the summed absolute commands (output units), Fig. 7b.
-    effort += fb.cwiseAbs().sum() * dt;
-    effort_total += cmd.cwiseAbs().sum() * dt;
-    last_cmd = cmd;
-    last_fb = fb;
-    out = plant->output();
-    bad = check_state(s, out);
+  std::string bad = check_state(s, plant.output());
+  if (!bad.empty()) failure = {{"component", "plant"}, {"step", 0}, {"cause", bad}};
+  else recorder.add(0, plant.output(), nullptr);
+  for (long long k = 0; k < s.sc.steps && failure.is_null(); ++k) {
+    const Eigen::VectorXd y = sensors.measure(k, plant.output());
+    const Eigen::VectorXd fb = controller->command(k, y);
+    const ActuatorStep a = actuators.step(k, fb);
+    bad = plant.advance(a);
     if (!bad.empty()) {
       failure = {{"component", "plant"}, {"step", k + 1}, {"cause", bad}};
       break;
     }
-    record(k + 1, out);
-    k_done = k + 1;
+    recorder.add(k + 1, plant.output(), &a);
   }
-  if (!bad.empty() && failure.is_null())
-    failure = {{"component", "plant"}, {"step", 0}, {"cause", bad}};
-
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::json j;
-  j["scenario"] = sc.name;
-  j["steps"] = k_done;
-  j["dt_s"] = dt;
-  j["wall_s"] = wall;
-  j["final_energy"] = out.energy_total;
-  j["final_energy_elastic"] = out.energy_elastic;
-  j["peak_energy"] = peak_energy;
-  j["effort"] = effort;
-  j["effort_total"] = effort_total;
-  j["antenna_rotation_peak"] = {{"x0", rot_peak(0)}, {"y0", rot_peak(1)}, {"z0", rot_peak(2)}};
-  j["maneuver_s"] = sc.maneuver.enabled ? s.command.duration() : 0.0;
-  j["swaps"] = nlohmann::json::array();
-  j["failure"] = failure;
-  j["digest"] = sha.hex();
-  j["plant"] = {{"order", sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
-                {"modes", nm},
-                {"rhs_evaluations", plant->rhs_evaluations()},
-                {"internal_steps", plant->internal_steps()}};
-  j["controller"] = controller->name();
-  j["transport"] = "inprocess";
-  if (!opt.out_dir.empty()) write_json(opt.out_dir + "/summary.json", j);
-  return j;
+  nlohmann::json extra;
+  extra["plant"] = {{"order", s.sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
+                    {"modes", plant.plant().n_modes()},
+                    {"rhs_evaluations", plant.plant().rhs_evaluations()},
+                    {"internal_steps", plant.plant().internal_steps()}};
+  extra["controller"] = controller->name();
+  extra["transport"] = "inprocess";
+  return recorder.finish(failure, wall, extra);
 }
 
 }  // namespace scole

@@ -55,8 +55,9 @@ Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& command
 ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p);
 // Antenna (hub) rotation relative to the shuttle, rad about x0, y0, z0 (Fig. 8).
 Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x);
-// The controller the scenario names ("none": zero commands).
-std::unique_ptr<Controller> make_controller(const RunSetup& s, const std::string& type);
+// The controller a scenario names ("none": zero commands), from the design model alone (what
+// a controller process on another machine receives).
+std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c);
 
 // A small-motion or numerical failure of the plant at a step, or "" when the state is fine.
 std::string check_state(const RunSetup& s, const PlantOutput& o);
