@@ -4,3 +4,7 @@ add_library(scole_actuators STATIC
 )
 target_include_directories(scole_actuators PUBLIC ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_actuators PUBLIC Eigen3::Eigen)
+
+# scole-actuators: the actuators process of a distributed run (logic in orchestrator/processes.cpp).
+add_executable(scole-actuators actuators_process.cpp)
+target_link_libraries(scole-actuators PRIVATE scole_distributed)

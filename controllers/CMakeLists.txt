@@ -6,3 +6,7 @@ add_library(scole_controllers STATIC
 )
 target_include_directories(scole_controllers PUBLIC ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_controllers PUBLIC Eigen3::Eigen)
+
+# scole-controller: the controller process of a distributed run (logic in orchestrator/processes.cpp).
+add_executable(scole-controller controller_process.cpp)
+target_link_libraries(scole-controller PRIVATE scole_distributed)

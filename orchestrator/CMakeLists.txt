@@ -18,3 +18,12 @@ target_compile_definitions(scole_cli PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DI
 
 add_executable(scole scole_main.cpp)
 target_link_libraries(scole PRIVATE scole_cli CLI11::CLI11)
+
+# scole_distributed: the component processes and the orchestrator of a distributed run
+# (processes.hpp, distributed.hpp) over the DDS facade and the lock-stepped participant.
+add_library(scole_distributed STATIC processes.cpp distributed.cpp bench.cpp)
+target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
+target_link_libraries(scole_cli PRIVATE scole_distributed)
+add_dependencies(scole scole-plant scole-sensors scole-controller scole-actuators)
+target_link_libraries(scole PRIVATE scole_distributed)

@@ -10,6 +10,8 @@
 #include "fem.hpp"
 #include "modes.hpp"
 #include "scole_model.hpp"
+#include "bench.hpp"
+#include "distributed.hpp"
 #include "simulation.hpp"
 
 namespace scole::cli {
@@ -116,20 +118,39 @@ int calibrate(const CalibrateOptions& o, std::ostream& out) {
 int run(const RunOptions& o, std::ostream& out) {
   const std::string path = resolve_scenario(o.scenario.empty() ? default_scenario_name()
                                                                : o.scenario);
-  const Scenario sc = load_scenario(path);
+  Scenario sc = load_scenario(path);
   if (o.dds != "cyclone" && o.dds != "fastdds" && o.dds != "mixed")
     throw std::invalid_argument("--dds " + o.dds + ": expected cyclone, fastdds or mixed");
-  if (!o.inprocess)
-    throw std::invalid_argument(
-        "the distributed (DDS) runner is not built yet: use --inprocess");
+  if (o.steps == 0 || o.steps < -1)
+    throw std::invalid_argument("--steps " + std::to_string(o.steps) + ": expected >= 1");
+  if (o.domain < -1 || o.domain > 230)
+    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
+  if (o.steps > 0) sc.steps = o.steps;
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
-  const RunSetup setup = make_setup(sc);
-  scole::RunOptions ro;
-  ro.out_dir = dir;
-  ro.record_dofs = !o.no_dofs;
-  const nlohmann::json j = run_inprocess(setup, ro);
-  out << "scenario " << sc.name << ": " << j["steps"].get<long long>() << " steps of "
-      << sc.dt_s() << " s in " << j["wall_s"].get<double>() << " s wall\n"
+  nlohmann::json j;
+  if (o.inprocess) {
+    const RunSetup setup = make_setup(sc);
+    scole::RunOptions ro;
+    ro.out_dir = dir;
+    ro.record_dofs = !o.no_dofs;
+    j = run_inprocess(setup, ro);
+  } else {
+    distributed::Options d;
+    d.scenario_path = path;
+    d.out_dir = dir;
+    d.record_dofs = !o.no_dofs;
+    d.steps = o.steps;
+    d.dds = o.dds;
+    d.domain = o.domain;
+    d.grant_window = o.grant_window;
+    d.step_deadline_s = o.step_deadline_s;
+    d.progress = true;
+    d.inject_bad_samples = o.inject_bad_samples;
+    j = distributed::run_distributed(d);
+  }
+  out << "scenario " << sc.name << " (" << j["transport"].get<std::string>() << "): "
+      << j["steps"].get<long long>() << " steps of " << sc.dt_s() << " s in "
+      << j["wall_s"].get<double>() << " s wall\n"
       << "final energy " << j["final_energy"].get<double>() << " ft lbf, peak "
       << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
       << " lbf s\ndigest " << j["digest"].get<std::string>() << "\nrecord: " << dir
@@ -138,6 +159,28 @@ int run(const RunOptions& o, std::ostream& out) {
     out << "FAILED: " << j["failure"].dump() << "\n";
     return 4;
   }
+  return 0;
+}
+
+int bench(const BenchOptions& o, std::ostream& out) {
+  std::string name = o.scenario;
+  if (name.empty()) {
+    // The default scenario when its controller exists, else Fig. 5 (no control).
+    name = "fig5_roll30_none";
+    try {
+      const Scenario sc = load_scenario(resolve_scenario(default_scenario_name()));
+      make_controller(make_setup(sc).design, sc.controller);
+      name = default_scenario_name();
+    } catch (const std::exception&) {
+    }
+  }
+  distributed::BenchConfig c;
+  c.scenario_path = resolve_scenario(name);
+  c.steps = o.steps;
+  c.roundtrips = o.roundtrips;
+  c.memory = o.memory;
+  c.domain = o.domain;
+  out << distributed::bench(c).dump(2) << "\n";
   return 0;
 }
 

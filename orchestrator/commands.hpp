@@ -28,7 +28,22 @@ struct RunOptions {
   bool inprocess = false;
   std::string dds = "cyclone";
   bool no_dofs = false;
+  // Distributed runs only:
+  int domain = -1;                // DDS domain; -1: the first free of 100..149
+  long long steps = -1;           // override of the scenario's step count
+  long long grant_window = 128;   // steps granted ahead
+  double step_deadline_s = 2.0;   // a step not recorded in this time: stalled
+  bool inject_bad_samples = false;  // test: bad samples that must be rejected
 };
 int run(const RunOptions& o, std::ostream& out);
+
+struct BenchOptions {
+  std::string scenario;           // empty: the default scenario if its controller exists, else fig5
+  long long steps = 2000;         // lockstep steps per vendor combination
+  long long roundtrips = 2000;    // ping-pong round trips per vendor pair
+  bool memory = true;             // the 1,000 vs 100,000 step streaming check
+  int domain = 220;               // first of the DDS domains used
+};
+int bench(const BenchOptions& o, std::ostream& out);
 
 }  // namespace scole::cli

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "bench.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -29,6 +30,34 @@ int main(int argc, char** argv) {
   run->add_flag("--inprocess", ro.inprocess, "run every component in this process");
   run->add_option("--dds", ro.dds, "DDS vendor: cyclone, fastdds or mixed");
   run->add_flag("--no-dofs", ro.no_dofs, "leave the node displacements out of record.csv");
+  run->add_option("--domain", ro.domain, "DDS domain id (default: the first free of 100..149)");
+  run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
+  run->add_option("--grant-window", ro.grant_window, "steps granted ahead of the record")
+      ->check(CLI::Range(1LL, 1000000LL));
+  run->add_option("--step-deadline-s", ro.step_deadline_s,
+                  "a step not recorded within this time is a stall")
+      ->check(CLI::Range(0.05, 3600.0));
+  run->add_flag("--inject-bad-samples", ro.inject_bad_samples,
+                "test: write bad samples the components must reject")
+      ->group("");
+
+  scole::cli::BenchOptions bo;
+  CLI::App* bench = app.add_subcommand("bench", "lockstep and round-trip benchmark (JSON)");
+  bench->add_option("scenario", bo.scenario, "scenario (default: the default, else fig5)");
+  bench->add_option("--steps", bo.steps, "lockstep steps per vendor combination")
+      ->check(CLI::Range(10LL, 10000000LL));
+  bench->add_option("--roundtrips", bo.roundtrips, "ping-pong round trips")
+      ->check(CLI::Range(10LL, 10000000LL));
+  bench->add_option("--domain", bo.domain, "first DDS domain used (4 consecutive)")
+      ->check(CLI::Range(0, 226));
+  bench->add_flag("!--no-memory", bo.memory, "skip the 100,000-step memory check");
+
+  std::string pong_dds = "cyclone";
+  int pong_domain = 0;
+  CLI::App* pong = app.add_subcommand("bench-pong", "the echo side of `scole bench`");
+  pong->group("");
+  pong->add_option("--dds", pong_dds, "vendor");
+  pong->add_option("--domain", pong_domain, "DDS domain")->check(CLI::Range(0, 230));
 
   try {
     app.parse(argc, argv);
@@ -39,6 +68,10 @@ int main(int argc, char** argv) {
     if (*modes) return scole::cli::modes(mo, std::cout);
     if (*cal) return scole::cli::calibrate(co, std::cout);
     if (*run) return scole::cli::run(ro, std::cout);
+    if (*bench) return scole::cli::bench(bo, std::cout);
+    if (*pong)
+      return scole::distributed::bench_pong(scole::dds::vendor_from_string(pong_dds),
+                                            static_cast<std::uint32_t>(pong_domain));
   } catch (const std::invalid_argument& e) {
     std::cerr << "scole: error: " << e.what() << "\n";
     return 2;

@@ -17,3 +17,7 @@ target_link_libraries(scole_plant
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
 target_compile_definitions(scole_plant PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+
+# scole-plant: the plant process of a distributed run (logic in orchestrator/processes.cpp).
+add_executable(scole-plant plant_process.cpp)
+target_link_libraries(scole-plant PRIVATE scole_distributed)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dds/cyclone_entities.hpp"
+#include "dds/cyclone_traits.hpp"
 #include "dds/vendor_factories.hpp"
 #include "scole_idl/cyclone/scole.h"
 
@@ -156,6 +157,131 @@ class CycloneProbeReader final : public ProbeReader {
   cyclone::WaitSet match_waitset_;
 };
 
+// QoS of a typed endpoint: the probe's, or durable (TRANSIENT_LOCAL, KEEP_LAST 1, with the
+// durability_service history Cyclone keeps for late joiners set to the same depth).
+cyclone::Qos typed_qos(const EndpointQos& o) {
+  cyclone::Qos qos = cyclone::reliable_keep_all_qos(kMaxBlocking);
+  if (o.transient_local) {
+    dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
+  return qos;
+}
+
+template <class T>
+class CycloneWriter final : public Writer<T> {
+ public:
+  using Tr = cyclone::Traits<T>;
+  CycloneWriter(const std::shared_ptr<cyclone::Participant>& participant,
+                const std::string& topic_name, const EndpointQos& o)
+      : writer_(std::make_shared<cyclone::Topic>(participant, Tr::desc(), topic_name),
+                typed_qos(o).get()),
+        waitset_(*participant) {
+    cyclone::check(dds_set_status_mask(writer_.get(), DDS_PUBLICATION_MATCHED_STATUS),
+                   "dds_set_status_mask(writer)");
+    waitset_.attach(writer_.get());
+  }
+
+  void write(const T& sample) override {
+    typename Tr::Wire wire{};
+    cyclone::Lending lending;
+    Tr::to_wire(sample, wire, lending);
+    cyclone::check(dds_write(writer_.get(), &wire), std::string("dds_write(") + Tr::desc().m_typename + ")");
+  }
+
+  std::size_t matched_readers() override {
+    dds_publication_matched_status_t status{};
+    cyclone::check(dds_get_publication_matched_status(writer_.get(), &status),
+                   "dds_get_publication_matched_status");
+    return status.current_count;
+  }
+
+  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      if (matched_readers() >= count) return true;
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) return false;
+      waitset_.wait(left);
+    }
+  }
+
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
+    const dds_return_t ret = dds_wait_for_acks(writer_.get(), cyclone::to_duration(timeout));
+    if (ret == DDS_RETCODE_TIMEOUT) return false;
+    cyclone::check(ret, "dds_wait_for_acks");
+    return true;
+  }
+
+ private:
+  cyclone::Writer writer_;
+  cyclone::WaitSet waitset_;
+};
+
+template <class T>
+class CycloneReader final : public Reader<T> {
+ public:
+  using Tr = cyclone::Traits<T>;
+  CycloneReader(const std::shared_ptr<cyclone::Participant>& participant,
+                const std::string& topic_name, const EndpointQos& o)
+      : reader_(std::make_shared<cyclone::Topic>(participant, Tr::desc(), topic_name),
+                typed_qos(o).get()),
+        data_condition_(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
+                        "dds_create_readcondition"),
+        data_waitset_(*participant),
+        match_waitset_(*participant) {
+    data_waitset_.attach(data_condition_.get());
+    cyclone::check(dds_set_status_mask(reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS),
+                   "dds_set_status_mask(reader)");
+    match_waitset_.attach(reader_.get());
+  }
+
+  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
+    if (data_waitset_.wait(timeout) == 0) return 0;
+    std::size_t taken = 0;
+    for (;;) {
+      std::array<void*, kTakeBatch> loaned{};
+      std::array<dds_sample_info_t, kTakeBatch> infos{};
+      const dds_return_t n = cyclone::check(
+          dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch),
+          "dds_take");
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[static_cast<std::size_t>(i)].valid_data) continue;
+        out.push_back(Tr::from_wire(
+            *static_cast<const typename Tr::Wire*>(loaned[static_cast<std::size_t>(i)])));
+        ++taken;
+      }
+      if (n > 0) cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
+      if (static_cast<std::size_t>(n) < kTakeBatch) return taken;
+    }
+  }
+
+  std::size_t matched_writers() override {
+    dds_subscription_matched_status_t status{};
+    cyclone::check(dds_get_subscription_matched_status(reader_.get(), &status),
+                   "dds_get_subscription_matched_status");
+    return status.current_count;
+  }
+
+  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      if (matched_writers() >= count) return true;
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) return false;
+      match_waitset_.wait(left);
+    }
+  }
+
+ private:
+  cyclone::Reader reader_;
+  cyclone::Entity data_condition_;
+  cyclone::WaitSet data_waitset_;
+  cyclone::WaitSet match_waitset_;
+};
+
 class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(std::uint32_t domain_id)
@@ -172,6 +298,19 @@ class CycloneParticipant final : public Participant {
   std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) override {
     return std::make_unique<CycloneProbeReader>(participant_, topic);
   }
+
+ protected:
+#define SCOLE_CYCLONE_ENDPOINTS(T)                                                         \
+  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,                \
+                                        const EndpointQos& qos) override {                 \
+    return std::make_unique<CycloneWriter<T>>(participant_, topic, qos);                   \
+  }                                                                                        \
+  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,                \
+                                        const EndpointQos& qos) override {                 \
+    return std::make_unique<CycloneReader<T>>(participant_, topic, qos);                   \
+  }
+  SCOLE_DDS_SAMPLE_TYPES(SCOLE_CYCLONE_ENDPOINTS)
+#undef SCOLE_CYCLONE_ENDPOINTS
 
  private:
   std::shared_ptr<cyclone::Participant> participant_;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dds/fastdds_entities.hpp"
+#include "dds/fastdds_traits.hpp"
 #include "dds/vendor_factories.hpp"
 #include "scole_idl/fastdds/scole.h"
 #include "scole_idl/fastdds/scolePubSubTypes.h"
@@ -147,6 +148,107 @@ class FastDdsProbeReader final : public ProbeReader {
   StatusWaiter matched_;
 };
 
+void make_durable(fdds::DurabilityQosPolicy& d, fdds::HistoryQosPolicy& h,
+                  const EndpointQos& o) {
+  if (o.transient_local) {
+    d.kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    h.kind = fdds::KEEP_LAST_HISTORY_QOS;
+    h.depth = 1;
+  }
+}
+
+template <class T>
+class FastDdsWriter final : public Writer<T> {
+ public:
+  using Tr = fastdds::Traits<T>;
+  FastDdsWriter(std::shared_ptr<fastdds::Publisher> publisher,
+                std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o)
+      : writer_(publisher, std::move(topic), qos(*publisher, o)),
+        matched_(writer_.get()->get_statuscondition(), fdds::StatusMask::publication_matched()) {}
+
+  void write(const T& sample) override {
+    Tr::to_wire(sample, wire_);
+    if (!writer_.get()->write(&wire_)) {
+      throw std::runtime_error("Fast DDS DataWriter::write(" +
+                               writer_.get()->get_topic()->get_name() + ") failed");
+    }
+  }
+
+  std::size_t matched_readers() override {
+    fdds::PublicationMatchedStatus status;
+    if (writer_.get()->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS get_publication_matched_status failed");
+    }
+    return static_cast<std::size_t>(status.current_count);
+  }
+
+  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    return matched_.wait_until([&] { return matched_readers() >= count; }, timeout);
+  }
+
+  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
+    return writer_.get()->wait_for_acknowledgments(fastdds::to_duration(timeout)) ==
+           ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  static fdds::DataWriterQos qos(const fastdds::Publisher& publisher, const EndpointQos& o) {
+    fdds::DataWriterQos q = fastdds::reliable_keep_all_writer_qos(publisher, kMaxBlocking);
+    make_durable(q.durability(), q.history(), o);
+    return q;
+  }
+  fastdds::Writer writer_;
+  StatusWaiter matched_;
+  typename Tr::Wire wire_;
+};
+
+template <class T>
+class FastDdsReader final : public Reader<T> {
+ public:
+  using Tr = fastdds::Traits<T>;
+  FastDdsReader(std::shared_ptr<fastdds::Subscriber> subscriber,
+                std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o)
+      : reader_(subscriber, std::move(topic), qos(*subscriber, o)),
+        matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
+
+  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
+    if (reader_.get()->get_unread_count() == 0 &&
+        !reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
+      return 0;
+    }
+    std::size_t taken = 0;
+    fdds::SampleInfo info;
+    while (reader_.get()->take_next_sample(&wire_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      out.push_back(Tr::from_wire(wire_));
+      ++taken;
+    }
+    return taken;
+  }
+
+  std::size_t matched_writers() override {
+    fdds::SubscriptionMatchedStatus status;
+    if (reader_.get()->get_subscription_matched_status(status) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS get_subscription_matched_status failed");
+    }
+    return static_cast<std::size_t>(status.current_count);
+  }
+
+  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    return matched_.wait_until([&] { return matched_writers() >= count; }, timeout);
+  }
+
+ private:
+  static fdds::DataReaderQos qos(const fastdds::Subscriber& subscriber, const EndpointQos& o) {
+    fdds::DataReaderQos q = fastdds::reliable_keep_all_reader_qos(subscriber);
+    make_durable(q.durability(), q.history(), o);
+    return q;
+  }
+  fastdds::Reader reader_;
+  StatusWaiter matched_;
+  typename Tr::Wire wire_;
+};
+
 class FastDdsParticipant final : public Participant {
  public:
   explicit FastDdsParticipant(std::uint32_t domain_id)
@@ -165,7 +267,26 @@ class FastDdsParticipant final : public Participant {
     return std::make_unique<FastDdsProbeReader>(subscriber_, probe_topic(topic));
   }
 
+ protected:
+#define SCOLE_FASTDDS_ENDPOINTS(T)                                                         \
+  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,                \
+                                        const EndpointQos& qos) override {                 \
+    return std::make_unique<FastDdsWriter<T>>(publisher_, typed_topic<T>(topic), qos);     \
+  }                                                                                        \
+  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,                \
+                                        const EndpointQos& qos) override {                 \
+    return std::make_unique<FastDdsReader<T>>(subscriber_, typed_topic<T>(topic), qos);    \
+  }
+  SCOLE_DDS_SAMPLE_TYPES(SCOLE_FASTDDS_ENDPOINTS)
+#undef SCOLE_FASTDDS_ENDPOINTS
+
  private:
+  template <class T>
+  std::shared_ptr<fastdds::Topic> typed_topic(const std::string& name) {
+    fdds::TypeSupport type(new typename fastdds::Traits<T>::PubSub());
+    participant_->register_type(type);
+    return fastdds::Participant::topic(participant_, name, type.get_type_name());
+  }
   std::shared_ptr<fastdds::Topic> probe_topic(const std::string& name) {
     fdds::TypeSupport type(new scole::ProbePubSubType());
     participant_->register_type(type);

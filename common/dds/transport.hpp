@@ -3,10 +3,19 @@
 // No vendor type appears here; Cyclone DDS and Fast DDS live behind these interfaces in
 // scole_dds's .cpp files. Samples are plain C++ structs copied off the wire into owned storage.
 //
-// Topics and types (the catalogue is idl/scole.idl):
-//   Probe  topic: any name the caller picks   type: scole::Probe   payload: ProbeSample
+// Topics and types (the catalogue is idl/scole.idl); the topic name is the caller's choice:
+//   scole::Probe             ProbeSample             test and benchmark payload
+//   scole::StepGrant         StepGrantSample         orchestrator -> every component
+//   scole::Status            StatusSample            component -> orchestrator
+//   scole::PlantState        PlantStateSample        plant -> sensors, recorder
+//   scole::Measurement       MeasurementSample       sensors -> controller, recorder
+//   scole::Command           CommandSample           controller -> actuators, recorder
+//   scole::ActuatorForce     ActuatorForceSample     actuators -> plant, recorder
+//   scole::DesignModelSample DesignModelSampleData   plant -> controllers (durable)
 //
-// QoS of every endpoint made here: RELIABLE, KEEP_ALL history, VOLATILE durability.
+// QoS of every endpoint made here: RELIABLE, KEEP_ALL history, VOLATILE durability; with
+// EndpointQos::transient_local, TRANSIENT_LOCAL and KEEP_LAST 1 (Cyclone's durability_service
+// history depth 1) instead, so a late-joining reader gets the last sample of each instance.
 // A writer's write() blocks up to 5 s when its history is full of unacknowledged samples.
 //
 // Lifetime: a Participant may be destroyed before the writers and readers it made; each of
@@ -89,6 +98,109 @@ class ProbeReader {
   ProbeReader() = default;
 };
 
+// Mirrors of the IDL types (units in idl/scole.idl). Matrices are row-major.
+struct StepGrantSample {
+  std::string run_id;         // key
+  std::int64_t step_max = -1;  // [step] highest granted step (inclusive)
+  std::int64_t dt_ns = 0;      // [ns]
+  bool finish = false;         // the run is over: exit
+};
+
+struct StatusSample {
+  std::string run_id;          // key
+  std::string component;       // key
+  std::int64_t step = -1;      // [step] last step completed
+  std::int32_t state = 0;      // lifecycle code (orchestrator-defined)
+  std::string text;            // human-readable detail
+  std::int32_t pid = 0;
+  bool ready = false;
+  std::int64_t rejected = 0;   // input samples rejected so far
+};
+
+struct PlantStateSample {
+  std::string run_id;          // key
+  std::int64_t step = 0;
+  double t_s = 0;
+  std::vector<double> x, x_dot, x_ddot, u, u_dot;
+  double energy_total = 0, energy_elastic = 0;
+  std::vector<double> energy_mode;
+};
+
+struct MeasurementSample {
+  std::string run_id;          // key
+  std::int64_t step = 0;
+  std::vector<double> values;
+};
+
+struct CommandSample {
+  std::string run_id;          // key
+  std::string controller;      // key
+  std::int64_t step = 0;
+  std::vector<double> values;
+};
+
+struct ActuatorForceSample {
+  std::string run_id;          // key
+  std::int64_t step = 0;
+  double dt_s = 0;
+  std::vector<double> F_start, Fc, a, b, command_total, feedback, force_end;
+};
+
+struct DesignModelSampleData {
+  std::string run_id;          // key
+  std::vector<std::string> sensor_names, actuator_names;
+  std::vector<std::int32_t> sensor_dof, sensor_kind, actuator_dof;
+  std::int32_t n_modes = 0;
+  std::vector<double> omega_rad_s, X_sensor, MX_sensor, X_actuator, MX_actuator, M_block,
+      m_sensor_diag, m_actuator_diag;
+  double act_a_per_s = 0, act_b = 0, dt_s = 0;
+};
+
+struct EndpointQos {
+  bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
+};
+
+// A typed writer of one topic. Same contract as ProbeWriter.
+template <class T>
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  virtual void write(const T& sample) = 0;
+  virtual std::size_t matched_readers() = 0;
+  virtual bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+  virtual bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) = 0;
+
+ protected:
+  Writer() = default;
+};
+
+// A typed reader of one topic. Same contract as ProbeReader; a zero timeout polls.
+template <class T>
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  virtual std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) = 0;
+  virtual std::size_t matched_writers() = 0;
+  virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+
+ protected:
+  Reader() = default;
+};
+
+// Every typed sample of the catalogue but Probe, for the per-type virtuals below.
+#define SCOLE_DDS_SAMPLE_TYPES(X) \
+  X(StepGrantSample)              \
+  X(StatusSample)                 \
+  X(PlantStateSample)             \
+  X(MeasurementSample)            \
+  X(CommandSample)                \
+  X(ActuatorForceSample)          \
+  X(DesignModelSampleData)
+
 // One DDS domain participant of one vendor. Create one per vendor and domain in a process.
 class Participant {
  public:
@@ -102,8 +214,26 @@ class Participant {
   virtual std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) = 0;
   virtual std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) = 0;
 
+  // Typed endpoints: make_writer<PlantStateSample>("scole/plant_state").
+  template <class T>
+  std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const EndpointQos& qos = {}) {
+    return new_writer(static_cast<const T*>(nullptr), topic, qos);
+  }
+  template <class T>
+  std::unique_ptr<Reader<T>> make_reader(const std::string& topic, const EndpointQos& qos = {}) {
+    return new_reader(static_cast<const T*>(nullptr), topic, qos);
+  }
+
  protected:
   Participant() = default;
+
+#define SCOLE_DDS_DECLARE_ENDPOINTS(T)                                                   \
+  virtual std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,      \
+                                                const EndpointQos& qos) = 0;             \
+  virtual std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,      \
+                                                const EndpointQos& qos) = 0;
+  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_DECLARE_ENDPOINTS)
+#undef SCOLE_DDS_DECLARE_ENDPOINTS
 };
 
 // Creates a participant in `domain_id` (0..230 with the default RTPS port mapping and 60

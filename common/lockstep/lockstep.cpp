@@ -1,0 +1,110 @@
+#include "lockstep/lockstep.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+
+namespace scole::lockstep {
+
+namespace {
+long long parse_int(const std::string& key, const std::string& v) {
+  try {
+    size_t used = 0;
+    const long long x = std::stoll(v, &used);
+    if (used == v.size()) return x;
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument(key + " " + v + ": expected an integer");
+}
+}  // namespace
+
+ProcessOptions parse_process_options(const std::string& component, int argc, char** argv) {
+  ProcessOptions o;
+  o.component = component;
+  bool have_domain = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (i + 1 >= argc) throw std::invalid_argument(key + ": missing value");
+    const std::string v = argv[++i];
+    if (key == "--scenario") o.scenario_path = v;
+    else if (key == "--run-id") o.run_id = v;
+    else if (key == "--domain") {
+      const long long d = parse_int(key, v);
+      if (d < 0 || d > 230) throw std::invalid_argument("--domain " + v + ": expected 0..230");
+      o.domain = static_cast<std::uint32_t>(d);
+      have_domain = true;
+    } else if (key == "--dds") o.vendor = dds::vendor_from_string(v);
+    else if (key == "--steps") o.steps = parse_int(key, v);
+    else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
+    else throw std::invalid_argument("unknown option " + key);
+  }
+  if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");
+  if (o.run_id.empty()) throw std::invalid_argument("--run-id is required");
+  if (!have_domain) throw std::invalid_argument("--domain is required");
+  return o;
+}
+
+std::vector<std::string> process_arguments(const ProcessOptions& o) {
+  return {"--scenario", o.scenario_path, "--run-id", o.run_id,
+          "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
+          "--steps", std::to_string(o.steps), "--give-up-s",
+          std::to_string(static_cast<long long>(o.give_up_s))};
+}
+
+Participant::Participant(const ProcessOptions& o)
+    : o_(o),
+      dds_(dds::make_participant(o.vendor, o.domain)),
+      grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant)),
+      status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true})) {}
+
+bool Participant::wait_matched(std::chrono::nanoseconds timeout) {
+  return grants_->wait_for_writers(1, timeout) && status_->wait_for_readers(1, timeout);
+}
+
+void Participant::status(State state, long long step, long long rejected,
+                         const std::string& text) {
+  dds::StatusSample s;
+  s.run_id = o_.run_id;
+  s.component = o_.component;
+  s.step = step;
+  s.state = state;
+  s.text = text;
+  s.pid = static_cast<std::int32_t>(::getpid());
+  s.ready = state != Starting;
+  s.rejected = rejected;
+  status_->write(s);
+}
+
+void Participant::poll_grants(std::chrono::nanoseconds timeout) {
+  grant_buf_.clear();
+  grants_->take(grant_buf_, timeout);
+  for (const auto& g : grant_buf_) {
+    if (g.run_id != o_.run_id) continue;
+    if (g.finish) finished_ = true;
+    if (g.step_max > granted_) granted_ = g.step_max;
+  }
+  if (finished_) throw Finished{};
+}
+
+void Participant::await_grant(long long k) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (granted_ < k) {
+    poll_grants(kPoll);
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
+      throw std::runtime_error("no grant of step " + std::to_string(k));
+  }
+}
+
+void Participant::await_finish() {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    for (;;) {
+      poll_grants(kPoll);
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
+        return;
+    }
+  } catch (const Finished&) {
+  }
+}
+
+}  // namespace scole::lockstep

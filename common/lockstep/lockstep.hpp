@@ -1,0 +1,183 @@
+// The lock-stepped participant every component process shares: the run's identity, the step
+// grants, the status (membership and ready handshake) and an inbox per input topic that
+// validates and orders samples by step. Knows DDS only through dds/transport.hpp and knows
+// nothing of the physics.
+//
+//   in   scole/grant          StepGrantSample   orchestrator -> every component (KEEP_ALL)
+//   out  scole/status         StatusSample      component -> orchestrator
+//
+// Protocol (orchestrator side in orchestrator/distributed.cpp):
+//   1. a component creates every endpoint, waits for the writer-side and the reader-side
+//      match of each (counts known from the wiring), then writes Status{ready = true};
+//   2. the orchestrator, once every component is ready and its own endpoints are matched,
+//      grants steps [0, W) and grants further as the record advances (grant ahead);
+//   3. a component computes step k only when k is granted and every input of step k is in its
+//      inbox; nothing depends on wall-clock time (time only bounds how long to wait before
+//      giving up);
+//   4. after its last step a component writes Status{state = Done, rejected}; it exits when it
+//      reads a grant with finish = true (the orchestrator also ends it by PID).
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dds/transport.hpp"
+
+namespace scole::lockstep {
+
+// Topic names of a run (the run is isolated by its DDS domain; samples carry its run_id).
+inline constexpr const char* kTopicGrant = "scole/grant";
+inline constexpr const char* kTopicStatus = "scole/status";
+inline constexpr const char* kTopicPlantState = "scole/plant_state";
+inline constexpr const char* kTopicMeasurement = "scole/measurement";
+inline constexpr const char* kTopicCommand = "scole/command";
+inline constexpr const char* kTopicActuatorForce = "scole/actuator_force";
+inline constexpr const char* kTopicDesign = "scole/design_model";
+
+// StatusSample::state codes.
+enum State : std::int32_t { Starting = 0, Ready = 1, Running = 2, Done = 3, Failed = 4 };
+
+// Thrown out of a wait when the orchestrator has finished the run.
+struct Finished {};
+
+// What every component process is started with (the orchestrator's command line for it).
+struct ProcessOptions {
+  std::string component;      // plant, sensors, controller, actuators
+  std::string scenario_path;  // the scenario file every process builds its parts from
+  std::string run_id;
+  std::uint32_t domain = 0;
+  dds::Vendor vendor = dds::Vendor::Cyclone;
+  long long steps = -1;       // override of the scenario's step count (-1: the scenario's)
+  double give_up_s = 60;      // a wait with no input at all for this long ends the process
+};
+// --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S];
+// throws std::invalid_argument naming a wrong or missing option.
+ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
+std::vector<std::string> process_arguments(const ProcessOptions& o);
+
+// True when every value is finite.
+inline bool all_finite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+class Participant;
+
+// The samples of one input topic, kept by step until consumed. A sample is rejected (counted,
+// never applied) when it is from another run, for a step already consumed or beyond the
+// run, a duplicate of a pending step, or fails `validate` (NaN, wrong length: returns why).
+template <class T>
+class Inbox {
+ public:
+  using Validate = std::function<std::string(const T&)>;
+  Inbox(std::unique_ptr<dds::Reader<T>> reader, std::string run_id, long long last_step,
+        Validate validate)
+      : reader_(std::move(reader)),
+        run_id_(std::move(run_id)),
+        last_(last_step),
+        validate_(std::move(validate)) {}
+
+  dds::Reader<T>& reader() { return *reader_; }
+  // Takes what arrived (waiting up to `timeout` for the first sample); returns whether any did.
+  bool poll(std::chrono::nanoseconds timeout) {
+    buf_.clear();
+    if (reader_->take(buf_, timeout) == 0) return false;
+    for (T& s : buf_) {
+      if (s.run_id != run_id_ || s.step < next_ || s.step > last_ || pending_.count(s.step) ||
+          !validate_(s).empty()) {
+        ++rejected_;
+        continue;
+      }
+      pending_.emplace(s.step, std::move(s));
+    }
+    return true;
+  }
+  bool has(long long k) const { return pending_.count(k) != 0; }
+  // Removes step k (which must be pending); every earlier step is now stale.
+  T pop(long long k) {
+    auto it = pending_.find(k);
+    if (it == pending_.end()) throw std::logic_error("Inbox::pop: step not pending");
+    T s = std::move(it->second);
+    pending_.erase(pending_.begin(), std::next(it));
+    next_ = k + 1;
+    return s;
+  }
+  long long rejected() const { return rejected_; }
+
+ private:
+  std::unique_ptr<dds::Reader<T>> reader_;
+  std::string run_id_;
+  long long last_;
+  Validate validate_;
+  std::map<long long, T> pending_;
+  std::vector<T> buf_;
+  long long next_ = 0;
+  long long rejected_ = 0;
+};
+
+// One component's membership of a run: its participant, the grants it reads, the status it
+// writes.
+class Participant {
+ public:
+  explicit Participant(const ProcessOptions& o);
+  dds::Participant& dds() { return *dds_; }
+  const ProcessOptions& options() const { return o_; }
+  const std::string& run_id() const { return o_.run_id; }
+
+  // Waits for the grant reader and the status writer to match the orchestrator; false on
+  // timeout.
+  bool wait_matched(std::chrono::nanoseconds timeout);
+  // Writes the status (ready, state, step, rejected, text).
+  void status(State state, long long step, long long rejected, const std::string& text = "");
+  // Reads grants (waiting up to `timeout`); throws Finished when the run is over.
+  void poll_grants(std::chrono::nanoseconds timeout);
+  long long granted() const { return granted_; }
+
+  // Waits until step k is granted and `inbox` holds step k; returns it. Throws Finished when
+  // the orchestrator ends the run, std::runtime_error after give_up_s without any input.
+  template <class T>
+  T await(Inbox<T>& inbox, long long k) {
+    auto last_input = std::chrono::steady_clock::now();
+    for (;;) {
+      if (granted_ >= k && inbox.has(k)) return inbox.pop(k);
+      bool got;
+      if (granted_ < k) {
+        const long long before = granted_;
+        poll_grants(kPoll);
+        got = granted_ != before;
+      } else {
+        got = inbox.poll(kPoll);
+        if (!got) poll_grants(std::chrono::nanoseconds(0));
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (got) last_input = now;
+      else if (now - last_input > std::chrono::duration<double>(o_.give_up_s))
+        throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
+                                 std::to_string(o_.give_up_s) + " s");
+    }
+  }
+  // Waits until step k is granted (throws like await).
+  void await_grant(long long k);
+  // Waits for the finish grant (bounded by give_up_s).
+  void await_finish();
+
+ private:
+  static constexpr std::chrono::milliseconds kPoll{100};
+  ProcessOptions o_;
+  std::unique_ptr<dds::Participant> dds_;
+  std::unique_ptr<dds::Reader<dds::StepGrantSample>> grants_;
+  std::unique_ptr<dds::Writer<dds::StatusSample>> status_;
+  std::vector<dds::StepGrantSample> grant_buf_;
+  long long granted_ = -1;
+  bool finished_ = false;
+};
+
+}  // namespace scole::lockstep

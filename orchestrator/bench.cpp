@@ -1,0 +1,220 @@
+#include "bench.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "dds/config.hpp"
+#include "distributed.hpp"
+#include "lockstep/lockstep.hpp"
+#include "processes.hpp"
+#include "simulation.hpp"
+
+namespace scole::distributed {
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kPing = "bench/ping";
+constexpr const char* kPong = "bench/pong";
+
+// Ping-pong of PlantState samples of `dof` doubles per vector with a `scole bench-pong`
+// process; returns the mean round trip in microseconds.
+double roundtrip_us(dds::Vendor ping_vendor, dds::Vendor pong_vendor, std::uint32_t domain,
+                    int dof, long long n) {
+  std::error_code ec;
+  const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const std::string v(dds::to_string(pong_vendor)), d = std::to_string(domain);
+    ::execl(exe.c_str(), exe.c_str(), "bench-pong", "--dds", v.c_str(), "--domain", d.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  double us = -1;
+  {
+    auto part = dds::make_participant(ping_vendor, domain);
+    auto w = part->make_writer<dds::PlantStateSample>(kPing);
+    auto r = part->make_reader<dds::PlantStateSample>(kPong);
+    dds::PlantStateSample s;
+    s.run_id = "bench";
+    s.x = s.x_dot = s.x_ddot = std::vector<double>(static_cast<size_t>(dof), 1.0);
+    s.u = s.u_dot = s.energy_mode = std::vector<double>(15, 1.0);
+    std::vector<dds::PlantStateSample> got;
+    if (!w->wait_for_readers(1, 30s) || !r->wait_for_writers(1, 30s))
+      throw std::runtime_error("bench ping-pong: no match in 30 s");
+    // Warm-up until one echo comes back (a ping sent before the pong's reader matched us is
+    // lost, so resend).
+    bool echoed = false;
+    const auto t_warm = Clock::now();
+    while (!echoed) {
+      s.step = -1;
+      w->write(s);
+      got.clear();
+      if (r->take(got, 100ms) > 0) echoed = true;
+      if (Clock::now() - t_warm > 30s) throw std::runtime_error("bench ping-pong: no echo");
+    }
+    const auto t0 = Clock::now();
+    for (long long i = 0; i < n; ++i) {
+      s.step = i;
+      w->write(s);
+      bool back = false;
+      while (!back) {
+        got.clear();
+        if (r->take(got, 5s) == 0) throw std::runtime_error("bench ping-pong: echo lost");
+        for (const auto& g : got) back = back || g.step == i;
+      }
+    }
+    us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / n;
+    s.step = -2;  // the pong exits
+    w->write(s);
+    w->wait_for_acknowledgments(1s);
+  }
+  int st = 0;
+  const auto t_end = Clock::now();
+  while (::waitpid(pid, &st, WNOHANG) == 0) {
+    if (Clock::now() - t_end > 3s) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &st, 0);
+      break;
+    }
+    ::usleep(10000);  // bounded reaping of the pong process, not synchronization
+  }
+  return us;
+}
+
+nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds, int domain,
+                            long long steps, const std::string& out_dir) {
+  Options o;
+  o.scenario_path = scenario;
+  o.steps = steps;
+  o.dds = dds;
+  o.domain = domain;
+  o.out_dir = out_dir;
+  o.record_dofs = false;
+  return run_distributed(o);
+}
+
+long peak_of(const nlohmann::json& run, const std::string& component) {
+  for (const auto& p : run["processes"])
+    if (p["component"] == component) return p["peak_rss_kb"].get<long>();
+  return 0;
+}
+
+}  // namespace
+
+int bench_pong(dds::Vendor vendor, std::uint32_t domain) {
+  dds::apply_config("loopback");
+  auto part = dds::make_participant(vendor, domain);
+  auto r = part->make_reader<dds::PlantStateSample>(kPing);
+  auto w = part->make_writer<dds::PlantStateSample>(kPong);
+  std::vector<dds::PlantStateSample> got;
+  for (;;) {
+    got.clear();
+    if (r->take(got, 10s) == 0) return 1;
+    for (const auto& g : got) {
+      if (g.step == -2) return 0;
+      w->write(g);
+    }
+  }
+}
+
+nlohmann::json bench(const BenchConfig& c) {
+  dds::apply_config("loopback");
+  const Scenario sc = load_for_run(c.scenario_path, c.steps);
+  const RunSetup setup = make_setup(sc);
+  nlohmann::json j;
+  j["scenario"] = sc.name;
+  j["steps"] = c.steps;
+  j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
+
+  // In-process.
+  {
+    scole::RunOptions ro;
+    const auto t0 = Clock::now();
+    const nlohmann::json r = run_inprocess(setup, ro);
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    j["inprocess"] = {{"steps_per_s", c.steps / s}, {"us_per_step", 1e6 * s / c.steps},
+                      {"digest", r["digest"]}};
+  }
+  const std::string digest = j["inprocess"]["digest"];
+
+  // Round trips.
+  const int dof = setup.fe.dof();
+  const auto C = dds::Vendor::Cyclone, F = dds::Vendor::FastDds;
+  struct Pair {
+    const char* name;
+    dds::Vendor a, b;
+  };
+  const Pair pairs[] = {{"cyclone", C, C}, {"fastdds", F, F}, {"mixed", C, F}};
+  nlohmann::json rt;
+  for (const auto& p : pairs) {
+    const double us = roundtrip_us(p.a, p.b, static_cast<uint32_t>(c.domain), dof, c.roundtrips);
+    rt[p.name] = {{"roundtrip_us", us}, {"one_way_us", us / 2},
+                  {"bound_us_per_step", 2 * us}, {"sample", "PlantState"},
+                  {"doubles", 3 * dof + 45}, {"qos", "RELIABLE KEEP_ALL VOLATILE"}};
+  }
+  j["roundtrip"] = rt;
+
+  // Lockstep over each vendor combination.
+  nlohmann::json ls;
+  int d = c.domain + 1;
+  for (const char* v : {"cyclone", "fastdds", "mixed"}) {
+    const nlohmann::json r = lockstep_run(c.scenario_path, v, d++, c.steps, "");
+    const double sps = r["steps_per_s"].get<double>();
+    const double bound = rt[v]["bound_us_per_step"].get<double>();
+    nlohmann::json rss;
+    for (const auto& p : r["processes"]) rss[p["component"].get<std::string>()] = p["peak_rss_kb"];
+    ls[v] = {{"steps_per_s", sps},
+             {"us_per_step", sps > 0 ? 1e6 / sps : 0.0},
+             {"bound_us_per_step", bound},
+             {"ratio_to_bound", sps > 0 ? (1e6 / sps) / bound : 0.0},
+             {"digest_equal_inprocess", r["digest"] == digest},
+             {"failure", r["failure"]},
+             {"peak_rss_kb", rss}};
+  }
+  j["lockstep"] = ls;
+  j["targets"] = {{"cyclone_steps_per_s", 5000}, {"ratio_to_bound", 2.0}};
+
+  // Streaming: a 100,000-step run needs no more memory than a 1,000-step one (within 10 %).
+  if (c.memory) {
+    // Each run is a `scole run` process of its own, so the orchestrator's peak RSS is its own.
+    const std::string dir = "/tmp/scole-bench-" + std::to_string(::getpid());
+    std::error_code ec;
+    const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    auto run_child = [&](long long steps, int domain, const std::string& out) {
+      const std::string cmd = "'" + exe + "' run '" + c.scenario_path + "' --steps " +
+                              std::to_string(steps) + " --domain " + std::to_string(domain) +
+                              " --no-dofs --out '" + out + "' > /dev/null";
+      if (std::system(cmd.c_str()) != 0) throw std::runtime_error("bench: failed: " + cmd);
+      std::ifstream f(out + "/summary.json");
+      return nlohmann::json::parse(f);
+    };
+    const nlohmann::json small = run_child(1000, c.domain + 1, dir + "/small");
+    const nlohmann::json big = run_child(100000, c.domain + 2, dir + "/big");
+    std::filesystem::remove_all(dir, ec);
+    nlohmann::json m;
+    bool ok = small["failure"].is_null() && big["failure"].is_null();
+    for (const char* comp : {"orchestrator", "plant", "sensors", "controller", "actuators"}) {
+      const long a = peak_of(small, comp), b = peak_of(big, comp);
+      m[comp] = {{"peak_rss_kb_1000", a}, {"peak_rss_kb_100000", b},
+                 {"ratio", a > 0 ? static_cast<double>(b) / a : 0.0}};
+      if (a <= 0 || b > 1.1 * a) ok = false;
+    }
+    m["within_10_percent"] = ok;
+    m["steps_per_s_100000"] = big["steps_per_s"];
+    j["memory"] = m;
+  }
+  return j;
+}
+
+}  // namespace scole::distributed

@@ -1,0 +1,51 @@
+// The orchestrator of a distributed run: launches one process per component on this machine
+// (fork/exec, PIDs kept), waits for discovery and the ready handshake, grants steps ahead,
+// records the run as an observer of PlantState and ActuatorForce (RecordComponent: the same
+// record.csv and summary.json as run_inprocess, flushed every step), detects a component that
+// dies (waitpid) or stalls (step deadline), and ends every process it started.
+//
+//   out  scole/grant           StepGrant       to every component
+//   in   scole/status          Status          membership, ready, done, failure, rejected
+//   in   scole/plant_state     PlantState      recorded
+//   in   scole/actuator_force  ActuatorForce   recorded
+//   in   scole/measurement     Measurement     progress only (which component stalled)
+//   in   scole/command         Command         progress only
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dds/transport.hpp"
+#include "simulation.hpp"
+
+namespace scole::distributed {
+
+// The component processes, in data-flow order.
+inline const char* const kComponents[] = {"plant", "sensors", "controller", "actuators"};
+
+struct Options {
+  std::string scenario_path;
+  std::string out_dir;                  // empty: no files
+  bool record_dofs = true;
+  long long steps = -1;                 // override of the scenario's steps (-1: its own)
+  std::string dds = "cyclone";          // cyclone, fastdds or mixed
+  int domain = -1;                      // -1: the first free of 100..149 (a lock file each)
+  long long grant_window = 128;         // steps granted ahead of the record
+  double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
+  double startup_timeout_s = 30.0;      // discovery and ready handshake
+  bool progress = false;                // a progress bar on stderr (only if it is a tty)
+  bool inject_bad_samples = false;      // test: write 8 bad samples that must be rejected
+  std::string bin_dir;                  // where scole-<component> are; empty: beside scole
+};
+
+// The vendor of each process (and "orchestrator") for --dds cyclone|fastdds|mixed; mixed puts
+// the orchestrator, plant and sensors on Cyclone DDS, controller and actuators on Fast DDS.
+// Throws std::invalid_argument naming a wrong value.
+std::map<std::string, dds::Vendor> vendors_for(const std::string& dds);
+
+// Runs the scenario distributed. Returns summary.json's content (failure null on success);
+// throws std::invalid_argument on a bad scenario or option before anything starts.
+nlohmann::json run_distributed(const Options& o);
+
+}  // namespace scole::distributed

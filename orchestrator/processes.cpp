@@ -1,0 +1,387 @@
+#include "processes.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "dds/config.hpp"
+
+namespace scole::distributed {
+
+namespace {
+
+using namespace std::chrono_literals;
+using lockstep::Inbox;
+
+std::vector<double> vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd vec(const std::vector<double>& v) {
+  Eigen::VectorXd e(static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) e(static_cast<Eigen::Index>(i)) = v[i];
+  return e;
+}
+std::vector<double> rows(const Eigen::MatrixXd& m) {
+  std::vector<double> v;
+  v.reserve(static_cast<size_t>(m.size()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v.push_back(m(i, j));
+  return v;
+}
+Eigen::MatrixXd rows(const std::vector<double>& v, size_t r, size_t c, const char* what) {
+  if (v.size() != r * c)
+    throw std::invalid_argument(std::string("design model ") + what + ": " +
+                                std::to_string(v.size()) + " values, expected " +
+                                std::to_string(r * c));
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+  for (size_t i = 0; i < r; ++i)
+    for (size_t j = 0; j < c; ++j)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v[i * c + j];
+  return m;
+}
+
+constexpr std::chrono::seconds kMatchTimeout{30};
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::runtime_error("discovery: " + what + " not matched in 30 s");
+}
+
+// Endpoints matched, durable inputs in: tell the orchestrator.
+void ready(lockstep::Participant& ls) {
+  require(ls.wait_matched(kMatchTimeout), "grant/status");
+  ls.status(lockstep::Ready, -1, 0);
+}
+
+void finish(lockstep::Participant& ls, long long step, long long rejected) {
+  ls.status(lockstep::Done, step, rejected);
+  ls.await_finish();
+}
+
+int run_plant(const lockstep::ProcessOptions& o) {
+  const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  const RunSetup s = make_setup(sc);
+  lockstep::Participant ls(o);
+  auto w_state = ls.dds().make_writer<dds::PlantStateSample>(lockstep::kTopicPlantState);
+  auto w_design = ls.dds().make_writer<dds::DesignModelSampleData>(lockstep::kTopicDesign,
+                                                                   {true});
+  const int p = static_cast<int>(s.actuators.size());
+  Inbox<dds::ActuatorForceSample> forces(
+      ls.dds().make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce), o.run_id,
+      sc.steps - 1, [p](const dds::ActuatorForceSample& f) { return check_actuator_force(f, p); });
+  w_design->write(to_sample(o.run_id, s.design));  // durable: a late controller gets it too
+  require(w_state->wait_for_readers(2, kMatchTimeout), "plant_state (sensors, recorder)");
+  require(w_design->wait_for_readers(1, kMatchTimeout), "design_model (controller)");
+  require(forces.reader().wait_for_writers(1, kMatchTimeout), "actuator_force (actuators)");
+  ready(ls);
+
+  PlantComponent plant(s);
+  long long k = 0;
+  try {
+    ls.await_grant(0);
+    std::string bad = check_state(s, plant.output());
+    if (!bad.empty()) {
+      ls.status(lockstep::Failed, 0, forces.rejected(), bad);
+      ls.await_finish();
+      return 0;
+    }
+    w_state->write(to_sample(o.run_id, 0, plant.output()));
+    for (; k < sc.steps; ++k) {
+      const ActuatorStep a = from_sample(ls.await(forces, k));
+      bad = plant.advance(a);
+      if (!bad.empty()) {
+        ls.status(lockstep::Failed, k + 1, forces.rejected(), bad);
+        ls.await_finish();
+        return 0;
+      }
+      w_state->write(to_sample(o.run_id, k + 1, plant.output()));
+    }
+    finish(ls, k, forces.rejected());
+  } catch (const lockstep::Finished&) {
+  }
+  return 0;
+}
+
+int run_sensors(const lockstep::ProcessOptions& o) {
+  const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  const RunSetup s = make_setup(sc);
+  lockstep::Participant ls(o);
+  auto w_meas = ls.dds().make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement);
+  const int dof = s.fe.dof();
+  Inbox<dds::PlantStateSample> states(
+      ls.dds().make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState), o.run_id,
+      sc.steps, [dof](const dds::PlantStateSample& x) { return check_plant_state(x, dof); });
+  require(w_meas->wait_for_readers(2, kMatchTimeout), "measurement (controller, recorder)");
+  require(states.reader().wait_for_writers(1, kMatchTimeout), "plant_state (plant)");
+  ready(ls);
+
+  SensorComponent sensors(s);
+  long long k = 0;
+  try {
+    dds::MeasurementSample m;
+    m.run_id = o.run_id;
+    for (; k < sc.steps; ++k) {
+      const PlantOutput out = from_sample(ls.await(states, k));
+      m.step = k;
+      m.values = vec(sensors.measure(k, out));
+      w_meas->write(m);
+    }
+    finish(ls, k, states.rejected());
+  } catch (const lockstep::Finished&) {
+  }
+  return 0;
+}
+
+int run_controller(const lockstep::ProcessOptions& o) {
+  // No FE code here: the design model comes from the plant over DDS.
+  const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  lockstep::Participant ls(o);
+  auto w_cmd = ls.dds().make_writer<dds::CommandSample>(lockstep::kTopicCommand);
+  auto r_design =
+      ls.dds().make_reader<dds::DesignModelSampleData>(lockstep::kTopicDesign, {true});
+  auto r_meas = ls.dds().make_reader<dds::MeasurementSample>(lockstep::kTopicMeasurement);
+  require(w_cmd->wait_for_readers(2, kMatchTimeout), "command (actuators, recorder)");
+  require(r_meas->wait_for_writers(1, kMatchTimeout), "measurement (sensors)");
+  require(r_design->wait_for_writers(1, kMatchTimeout), "design_model (plant)");
+  std::vector<dds::DesignModelSampleData> got;
+  const auto t0 = std::chrono::steady_clock::now();
+  DesignModel design;
+  bool have = false;
+  while (!have) {
+    got.clear();
+    r_design->take(got, 100ms);
+    for (const auto& d : got)
+      if (d.run_id == o.run_id) {
+        design = from_sample(d);
+        have = true;
+      }
+    if (!have && std::chrono::steady_clock::now() - t0 > kMatchTimeout)
+      throw std::runtime_error("no design model from the plant in 30 s");
+  }
+  auto controller = make_controller(design, sc.controller);
+  const size_t ns = design.sensors.size(), p = design.actuators.size();
+  Inbox<dds::MeasurementSample> meas(std::move(r_meas), o.run_id, sc.steps - 1,
+                                     [ns](const dds::MeasurementSample& m) {
+                                       return check_values(m.values, ns, "measurement");
+                                     });
+  ready(ls);
+
+  long long k = 0;
+  try {
+    dds::CommandSample c;
+    c.run_id = o.run_id;
+    c.controller = controller->name();
+    for (; k < sc.steps; ++k) {
+      const Eigen::VectorXd y = vec(ls.await(meas, k).values);
+      const Eigen::VectorXd fb = controller->command(k, y);
+      if (static_cast<size_t>(fb.size()) != p)
+        throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");
+      c.step = k;
+      c.values = vec(fb);
+      w_cmd->write(c);
+    }
+    finish(ls, k, meas.rejected());
+  } catch (const lockstep::Finished&) {
+  }
+  return 0;
+}
+
+int run_actuators(const lockstep::ProcessOptions& o) {
+  const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  const RunSetup s = make_setup(sc);
+  lockstep::Participant ls(o);
+  auto w_force = ls.dds().make_writer<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
+  const size_t p = s.actuators.size();
+  Inbox<dds::CommandSample> cmds(
+      ls.dds().make_reader<dds::CommandSample>(lockstep::kTopicCommand), o.run_id, sc.steps - 1,
+      [p](const dds::CommandSample& c) { return check_values(c.values, p, "command"); });
+  require(w_force->wait_for_readers(2, kMatchTimeout), "actuator_force (plant, recorder)");
+  require(cmds.reader().wait_for_writers(1, kMatchTimeout), "command (controller)");
+  ready(ls);
+
+  ActuatorComponent actuators(s);
+  long long k = 0;
+  try {
+    for (; k < sc.steps; ++k) {
+      const Eigen::VectorXd fb = vec(ls.await(cmds, k).values);
+      w_force->write(to_sample(o.run_id, actuators.step(k, fb)));
+    }
+    finish(ls, k, cmds.rejected());
+  } catch (const lockstep::Finished&) {
+  }
+  return 0;
+}
+
+}  // namespace
+
+dds::PlantStateSample to_sample(const std::string& run_id, long long k, const PlantOutput& o) {
+  dds::PlantStateSample s;
+  s.run_id = run_id;
+  s.step = k;
+  s.t_s = o.t_s;
+  s.x = vec(o.x);
+  s.x_dot = vec(o.x_dot);
+  s.x_ddot = vec(o.x_ddot);
+  s.u = vec(o.u);
+  s.u_dot = vec(o.u_dot);
+  s.energy_total = o.energy_total;
+  s.energy_elastic = o.energy_elastic;
+  s.energy_mode = vec(o.energy_mode);
+  return s;
+}
+
+PlantOutput from_sample(const dds::PlantStateSample& s) {
+  PlantOutput o;
+  o.t_s = s.t_s;
+  o.x = vec(s.x);
+  o.x_dot = vec(s.x_dot);
+  o.x_ddot = vec(s.x_ddot);
+  o.u = vec(s.u);
+  o.u_dot = vec(s.u_dot);
+  o.energy_total = s.energy_total;
+  o.energy_elastic = s.energy_elastic;
+  o.energy_mode = vec(s.energy_mode);
+  return o;
+}
+
+dds::ActuatorForceSample to_sample(const std::string& run_id, const ActuatorStep& a) {
+  dds::ActuatorForceSample s;
+  s.run_id = run_id;
+  s.step = a.step;
+  s.dt_s = a.profile.dt_s;
+  s.F_start = vec(a.profile.F_start);
+  s.Fc = vec(a.profile.Fc_applied);
+  s.a = vec(a.profile.a_per_s);
+  s.b = vec(a.profile.b);
+  s.command_total = vec(a.command);
+  s.feedback = vec(a.feedback);
+  s.force_end = vec(a.force_end);
+  return s;
+}
+
+ActuatorStep from_sample(const dds::ActuatorForceSample& s) {
+  ActuatorStep a;
+  a.step = s.step;
+  a.profile.dt_s = s.dt_s;
+  a.profile.F_start = vec(s.F_start);
+  a.profile.Fc_applied = vec(s.Fc);
+  a.profile.a_per_s = vec(s.a);
+  a.profile.b = vec(s.b);
+  a.command = vec(s.command_total);
+  a.feedback = vec(s.feedback);
+  a.force_end = vec(s.force_end);
+  return a;
+}
+
+dds::DesignModelSampleData to_sample(const std::string& run_id, const DesignModel& d) {
+  dds::DesignModelSampleData s;
+  s.run_id = run_id;
+  for (const auto& c : d.sensors) {
+    s.sensor_names.push_back(c.name);
+    s.sensor_dof.push_back(c.dof);
+    s.sensor_kind.push_back(c.kind);
+  }
+  for (const auto& c : d.actuators) {
+    s.actuator_names.push_back(c.name);
+    s.actuator_dof.push_back(c.dof);
+  }
+  s.n_modes = static_cast<std::int32_t>(d.omega_rad_s.size());
+  s.omega_rad_s = vec(d.omega_rad_s);
+  s.X_sensor = rows(d.X_sensor);
+  s.MX_sensor = rows(d.MX_sensor);
+  s.X_actuator = rows(d.X_actuator);
+  s.MX_actuator = rows(d.MX_actuator);
+  s.M_block = rows(d.M_actuator);
+  s.m_sensor_diag = vec(d.m_sensor);
+  s.m_actuator_diag = vec(d.m_actuator);
+  s.act_a_per_s = d.act_a_per_s;
+  s.act_b = d.act_b;
+  s.dt_s = d.dt_s;
+  return s;
+}
+
+DesignModel from_sample(const dds::DesignModelSampleData& s) {
+  DesignModel d;
+  const size_t ns = s.sensor_names.size(), p = s.actuator_names.size();
+  const size_t nm = static_cast<size_t>(s.n_modes);
+  if (s.sensor_dof.size() != ns || s.sensor_kind.size() != ns || s.actuator_dof.size() != p ||
+      s.omega_rad_s.size() != nm || s.m_sensor_diag.size() != ns ||
+      s.m_actuator_diag.size() != p)
+    throw std::invalid_argument("design model: inconsistent channel or mode counts");
+  for (size_t i = 0; i < ns; ++i)
+    d.sensors.push_back({s.sensor_names[i], s.sensor_dof[i], s.sensor_kind[i]});
+  for (size_t i = 0; i < p; ++i) d.actuators.push_back({s.actuator_names[i], s.actuator_dof[i], 0});
+  d.omega_rad_s = vec(s.omega_rad_s);
+  d.X_sensor = rows(s.X_sensor, ns, nm, "X_sensor");
+  d.MX_sensor = rows(s.MX_sensor, ns, nm, "MX_sensor");
+  d.X_actuator = rows(s.X_actuator, p, nm, "X_actuator");
+  d.MX_actuator = rows(s.MX_actuator, p, nm, "MX_actuator");
+  d.M_actuator = rows(s.M_block, p, p, "M_actuator");
+  d.m_sensor = vec(s.m_sensor_diag);
+  d.m_actuator = vec(s.m_actuator_diag);
+  d.act_a_per_s = s.act_a_per_s;
+  d.act_b = s.act_b;
+  d.dt_s = s.dt_s;
+  return d;
+}
+
+std::string check_values(const std::vector<double>& v, std::size_t n, const char* what) {
+  if (v.size() != n)
+    return std::string(what) + ": " + std::to_string(v.size()) + " values, expected " +
+           std::to_string(n);
+  if (!lockstep::all_finite(v)) return std::string(what) + ": non-finite value";
+  return "";
+}
+
+std::string check_plant_state(const dds::PlantStateSample& s, int dof) {
+  const size_t n = static_cast<size_t>(dof);
+  std::string e = check_values(s.x, n, "x");
+  if (e.empty()) e = check_values(s.x_dot, n, "x_dot");
+  if (e.empty()) e = check_values(s.x_ddot, n, "x_ddot");
+  if (e.empty() && (s.u.size() != s.u_dot.size() || s.u.size() != s.energy_mode.size() ||
+                    !lockstep::all_finite(s.u) || !lockstep::all_finite(s.u_dot) ||
+                    !lockstep::all_finite(s.energy_mode)))
+    e = "modal coordinates: wrong length or non-finite";
+  return e;
+}
+
+std::string check_actuator_force(const dds::ActuatorForceSample& s, int actuators) {
+  const size_t p = static_cast<size_t>(actuators);
+  std::string e = check_values(s.F_start, p + 1, "F_start");
+  if (e.empty()) e = check_values(s.Fc, p + 1, "Fc");
+  if (e.empty()) e = check_values(s.a, p + 1, "a");
+  if (e.empty()) e = check_values(s.b, p + 1, "b");
+  if (e.empty()) e = check_values(s.command_total, p, "command_total");
+  if (e.empty()) e = check_values(s.feedback, p, "feedback");
+  if (e.empty()) e = check_values(s.force_end, p, "force_end");
+  if (e.empty() && !(std::isfinite(s.dt_s) && s.dt_s > 0)) e = "dt_s: not a positive number";
+  return e;
+}
+
+Scenario load_for_run(const std::string& path, long long steps) {
+  Scenario sc = load_scenario(path);
+  if (steps >= 0) sc.steps = steps;
+  return sc;
+}
+
+int component_main(const std::string& component, int argc, char** argv) {
+  lockstep::ProcessOptions o;
+  try {
+    o = lockstep::parse_process_options(component, argc, argv);
+    dds::apply_config("loopback");
+  } catch (const std::exception& e) {
+    std::cerr << "scole-" << component << ": error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (component == "plant") return run_plant(o);
+    if (component == "sensors") return run_sensors(o);
+    if (component == "controller") return run_controller(o);
+    if (component == "actuators") return run_actuators(o);
+    throw std::invalid_argument("unknown component " + component);
+  } catch (const std::exception& e) {
+    std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
+              << "\n";
+    return 1;
+  }
+}
+
+}  // namespace scole::distributed
