@@ -3,6 +3,7 @@ add_library(scole_controllers STATIC
   maneuver.cpp
   control_laws.cpp
   modal_estimation.cpp
+  laws.cpp
 )
 target_include_directories(scole_controllers PUBLIC ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_controllers PUBLIC Eigen3::Eigen)

@@ -89,14 +89,17 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
   if (a) {
     // Effort: the integral of the summed absolute commands (output units), Fig. 7b; `effort`
     // counts the vibration control's commands, `effort_total` the maneuver's too.
-    effort_ += a->feedback.cwiseAbs().sum() * dt;
-    effort_total_ += a->command.cwiseAbs().sum() * dt;
+    // Both count the commands as applied (after saturation and failures).
+    const Eigen::VectorXd applied = a->profile.Fc_applied.head(a->command.size());
+    effort_ += (applied - (a->command - a->feedback)).cwiseAbs().sum() * dt;
+    effort_total_ += applied.cwiseAbs().sum() * dt;
     last_cmd_ = a->command;
     last_force_ = a->force_end;
   }
   sha_.update(o.x);
   sha_.update(o.x_dot);
   peak_ = std::max(peak_, o.energy_total);
+  if (rows_ > 0) energy_integral_ += 0.5 * (final_ + o.energy_total) * dt;  // trapezoid
   final_ = o.energy_total;
   final_elastic_ = o.energy_elastic;
   const Eigen::Vector3d rot = antenna_rotation(s_, o.x);
@@ -128,6 +131,7 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["final_energy"] = final_;
   j["final_energy_elastic"] = final_elastic_;
   j["peak_energy"] = peak_;
+  j["energy_integral"] = energy_integral_;
   j["effort"] = effort_;
   j["effort_total"] = effort_total_;
   j["antenna_rotation_peak"] = {{"x0", rot_peak_(0)}, {"y0", rot_peak_(1)}, {"z0", rot_peak_(2)}};

@@ -87,6 +87,7 @@ class RecordComponent {
   std::unique_ptr<CsvWriter> csv_;
   Sha256 sha_;
   double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0;
+  double energy_integral_ = 0;  // int E dt, ft lbf s
   Eigen::Vector3d rot_peak_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd last_cmd_, last_force_;
   std::vector<double> row_;

@@ -188,7 +188,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     r.only(*a, "actuators", {"set", "a_per_s", "b", "dynamics", "saturation"});
     sc.actuator_set = r.string_or(*a, "actuators", "set", "none");
     sc.act_a_per_s = r.number_or(*a, "actuators", "a_per_s", -10);
-    sc.act_b = r.number_or(*a, "actuators", "b", 1);
+    sc.act_b = r.number_or(*a, "actuators", "b", -sc.act_a_per_s);
     sc.act_dynamics = r.boolean_or(*a, "actuators", "dynamics", true);
     limits = r.boolean_or(*a, "actuators", "saturation", false);
     if (!(sc.act_a_per_s < 0)) r.fail("'actuators.a_per_s' must be negative (a stable lag)");

@@ -63,9 +63,9 @@ struct Scenario {
   double max_relative_rotation_rad = 0.35;  // small-motion limit: antenna vs shuttle
   double max_displacement_ft = 2.0;         // small-motion limit: any node DOF
   ManeuverSettings maneuver;
-  // Actuators: Eq. (27) per actuator. Commands are in output units: a command F_c asks for the
-  // steady-state force F_c, i.e. Eq. (27) is driven by (-a/b) F_c; limits act on F_c.
-  double act_a_per_s = -10, act_b = 1;
+  // Actuators: Eq. (27) per actuator, F' = a F + b F_c; the default b = -a gives unit
+  // steady-state gain (a held command F_c yields the force F_c); limits act on F_c.
+  double act_a_per_s = -10, act_b = 10;
   bool act_dynamics = true;
   std::string actuator_set;
   std::vector<ActuatorEntry> actuators;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "components.hpp"
+#include "controllers/laws.hpp"
 #include "record.hpp"
 #include "scole_model.hpp"
 
@@ -58,8 +59,6 @@ RunSetup make_setup(const Scenario& sc) {
     s.command = Maneuver(ms);
   }
 
-  // Actuators: commands are in output units; Eq. (27) is driven by (-a/b) F_c.
-  s.command_gain = -sc.act_a_per_s / sc.act_b;
   s.maneuver_actuators.assign(3, -1);
   for (const auto& e : sc.actuators) {
     ActuatorSpec a;
@@ -69,7 +68,7 @@ RunSetup make_setup(const Scenario& sc) {
     a.a_per_s = sc.act_a_per_s;
     a.b = sc.act_b;
     a.ideal = !sc.act_dynamics;
-    a.saturation = e.limit * (a.ideal ? 1.0 : std::abs(s.command_gain));
+    a.saturation = e.limit;
     a.failure = e.failure;
     a.fail_step = e.fail_step;
     if (a.node == s.shuttle && a.dir >= 3) s.maneuver_actuators[a.dir - 3] =
@@ -99,9 +98,20 @@ RunSetup make_setup(const Scenario& sc) {
   // nothing here when the shuttle's actuators apply the moment switched at samples.
   s.Va = Eigen::VectorXd::Zero(dof);
   s.Vc = Eigen::VectorXd::Zero(dof);
-  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed) {
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
+      !sc.maneuver.discrete_switching) {
     s.Va = s.rt.Fa;
     s.Vc = s.rt.Fcen;
+  } else if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed) {
+    // Switched at samples, the Eq. (22) loads go through the actuators: one at every DOF.
+    s.dof_actuator.assign(dof, -1);
+    for (size_t i = 0; i < s.actuators.size(); ++i)
+      s.dof_actuator[6 * s.actuators[i].node + s.actuators[i].dir] = static_cast<int>(i);
+    for (int d = 0; d < dof; ++d)
+      if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
+        throw std::invalid_argument(
+            "'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
+            "at every DOF (actuators.set = \"distributed\")");
   } else if (sc.maneuver.enabled && !sc.maneuver.discrete_switching) {
     const Eigen::MatrixXd R = rigid_body_modes(st);  // about the origin
     const Eigen::Vector3d& c = s.ma.mass.cm_ft;
@@ -182,9 +192,16 @@ Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o) {
 
 Eigen::VectorXd maneuver_command(const RunSetup& s, long long k) {
   Eigen::VectorXd c = Eigen::VectorXd::Zero(s.actuators.size());
-  if (!s.sc.maneuver.enabled || !s.sc.maneuver.discrete_switching ||
-      s.sc.maneuver.realization != ManeuverRealization::Shuttle)
+  if (!s.sc.maneuver.enabled || !s.sc.maneuver.discrete_switching) return c;
+  if (s.sc.maneuver.realization == ManeuverRealization::Distributed) {
+    // Eq. (22) at the sample: each DOF's share of the rigid rotation's inertial load for the
+    // profile switched at samples, held over the step.
+    const double wd = s.command.moment_at_step(k) / s.I_axis;
+    const double w = s.command.theta_dot(k * s.sc.dt_s());
+    for (size_t d = 0; d < s.dof_actuator.size(); ++d)
+      if (s.dof_actuator[d] >= 0) c(s.dof_actuator[d]) = wd * s.rt.Fa(d) + w * w * s.rt.Fcen(d);
     return c;
+  }
   const Eigen::Vector3d m = s.command.moment_at_step(k) * s.command.axis();
   for (int d = 0; d < 3; ++d)
     if (s.maneuver_actuators[d] >= 0) c(s.maneuver_actuators[d]) = m(d);
@@ -192,7 +209,8 @@ Eigen::VectorXd maneuver_command(const RunSetup& s, long long k) {
 }
 
 Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& cmd) {
-  return s.sc.act_dynamics ? Eigen::VectorXd(s.command_gain * cmd) : cmd;
+  (void)s;
+  return cmd;
 }
 
 ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p) {
@@ -217,7 +235,11 @@ Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x) {
 
 std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
   if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
-  throw std::invalid_argument("'controller.type' = \"" + c.type + "\": unknown controller");
+  ControllerParams p;
+  p.type = c.type;
+  p.numbers = c.numbers;
+  p.words = c.words;
+  return make_law(d, p);
 }
 
 std::string check_state(const RunSetup& s, const PlantOutput& o) {

@@ -35,7 +35,7 @@ struct RunSetup {
   Eigen::VectorXd Va, Vc;    // the maneuver's applied load per theta_ddot, theta_dot^2
   DesignModel design;
   std::vector<int> maneuver_actuators;  // shuttle rx, ry, rz in `actuators`, -1 when absent
-  double command_gain = 1;   // -a/b: Eq. (27) input per unit of commanded steady-state force
+  std::vector<int> dof_actuator;        // distributed maneuver: the actuator at each DOF
   int shuttle = 0, hub = 0;
   double I_axis = 0;         // n^T I_cm n, slug ft^2
   Eigen::MatrixXd Xr, MXr;   // rigid-body modes and M times them (elastic part of x)
@@ -49,7 +49,7 @@ Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o);
 // The maneuver's command per actuator at step k, output units (zero unless the maneuver is
 // switched at samples through the shuttle's moment actuators).
 Eigen::VectorXd maneuver_command(const RunSetup& s, long long k);
-// The input of Eq. (27): (maneuver + feedback) in output units times -a/b.
+// The input F_c of Eq. (27): the maneuver's command plus the feedback.
 Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& command_output_units);
 // Appends the disturbance column to an actuator profile (a constant force over the step).
 ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p);

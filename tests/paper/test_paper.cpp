@@ -1,0 +1,222 @@
+// The control laws in closed loop with the plant, and the paper's qualitative findings of
+// Sec. VII, each checked from the runs' summaries. Where the calibrated model disagrees with
+// the paper, the test asserts the measured outcome and says so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "controllers/laws.hpp"
+#include "components.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace {
+
+nlohmann::json run(const std::string& name, const std::string& edit_from = "",
+                   const std::string& edit_to = "") {
+  static std::map<std::string, nlohmann::json> cache;
+  const std::string key = name + "|" + edit_from + "|" + edit_to;
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  std::string path = std::string(SCOLE_SOURCE_DIR) + "/scenarios/" + name + ".toml";
+  scole::Scenario sc = scole::load_scenario(path);
+  if (!edit_from.empty()) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const size_t p = text.find(edit_from);
+    EXPECT_NE(p, std::string::npos) << edit_from;
+    text.replace(p, edit_from.size(), edit_to);
+    sc = scole::parse_scenario(text, path);
+  }
+  const auto j = scole::run_inprocess(scole::make_setup(sc), {});
+  EXPECT_TRUE(j["failure"].is_null()) << name << ": " << j["failure"].dump();
+  cache[key] = j;
+  return j;
+}
+
+double E(const nlohmann::json& j, const char* k) { return j[k].get<double>(); }
+
+TEST(Paper, EveryControlled30DegreeCaseEndsBelowTheUncontrolledOne) {
+  const double none = E(run("fig5_roll30_none"), "final_energy");
+  for (const char* s : {"fig6_roll30_udc10", "fig7_roll30_natural_distributed",
+                        "fig7_roll30_projact_distsense", "fig7_roll30_projected_collocated",
+                        "fig10_roll30_udc10_saturated"})
+    EXPECT_LT(E(run(s), "final_energy"), 1e-2 * none) << s;
+}
+
+TEST(Paper, DistributedNaturalControlHasTheLeastEnergy) {
+  const auto best = run("fig7_roll30_natural_distributed");
+  for (const char* s : {"fig6_roll30_udc10", "fig7_roll30_projact_distsense",
+                        "fig7_roll30_projected_collocated"}) {
+    EXPECT_LT(E(best, "final_energy"), E(run(s), "final_energy")) << s;
+    EXPECT_LT(E(best, "peak_energy"), E(run(s), "peak_energy")) << s;
+    EXPECT_LT(E(best, "energy_integral"), E(run(s), "energy_integral")) << s;
+  }
+}
+
+TEST(Paper, UdcOnTenCollocatedPairsBeatsProjectedSensingAndActuating) {
+  const auto udc = run("fig6_roll30_udc10"), proj = run("fig7_roll30_projected_collocated");
+  EXPECT_LT(E(udc, "final_energy"), E(proj, "final_energy"));
+  EXPECT_LT(E(udc, "peak_energy"), E(proj, "peak_energy"));
+  EXPECT_LT(E(udc, "energy_integral"), E(proj, "energy_integral"));
+}
+
+TEST(Paper, SaturationRaisesEnergyAndEffort) {
+  const auto free = run("fig6_roll30_udc10"), sat = run("fig10_roll30_udc10_saturated");
+  EXPECT_GT(E(sat, "peak_energy"), E(free, "peak_energy"));
+  EXPECT_GT(E(sat, "energy_integral"), E(free, "energy_integral"));
+  EXPECT_GT(E(sat, "effort"), E(free, "effort"));
+}
+
+TEST(Paper, TwoMoreActuatorsIn180DegreeRoll) {
+  const auto u10 = run("fig12_roll180_udc10"), u12 = run("fig12_roll180_udc12");
+  // The paper: about 50 % less effort. Measured on the calibrated model: the effort is the
+  // same to 0.1 % (it is spent on the shuttle's rigid-body correction, which the two
+  // thrusters do not change) while the residual energy drops by more than 10 times.
+  EXPECT_NEAR(E(u12, "effort") / E(u10, "effort"), 1.0, 0.01);
+  EXPECT_LT(E(u12, "final_energy"), 0.1 * E(u10, "final_energy"));
+  EXPECT_LE(E(u12, "energy_integral"), E(u10, "energy_integral"));
+  // Distributed natural control remains the best case.
+  EXPECT_LT(E(run("fig12_roll180_natural_distributed"), "final_energy"),
+            E(u12, "final_energy"));
+}
+
+TEST(Paper, ActuatorDynamicsInTheLawLowersEnergyAndEffort) {
+  // Fig. 4: the impulse response under natural control designed with and without actuator
+  // dynamics, for several actuator decay rates a (b = -a, unit gain).
+  double last_gap = 1e300;
+  for (int a : {-2, -5, -10, -30}) {
+    const std::string A = std::to_string(a) + ".0", B = std::to_string(-a) + ".0";
+    const std::string from = "a_per_s = -10.0\nb = 10.0";
+    const std::string to = "a_per_s = " + A + "\nb = " + B;
+    const auto with = run("fig4a_impulse_r05", from, to);
+    std::string s = "fig4a_impulse_r05";
+    const auto without =
+        run(s, from + "\n", to + "\n");  // the same actuator, then the classical law below
+    scole::Scenario sc = scole::load_scenario(std::string(SCOLE_SOURCE_DIR) + "/scenarios/" + s + ".toml");
+    sc.act_a_per_s = a;
+    sc.act_b = -a;
+    sc.controller.numbers["actuator_dynamics"] = 0;
+    const auto classical = scole::run_inprocess(scole::make_setup(sc), {});
+    EXPECT_LT(E(with, "energy_integral"), E(classical, "energy_integral")) << "a = " << a;
+    EXPECT_LT(E(with, "effort"), E(classical, "effort")) << "a = " << a;
+    EXPECT_EQ(with["digest"], without["digest"]);
+    // As a -> -inf the difference vanishes.
+    const double gap = E(classical, "energy_integral") / E(with, "energy_integral") - 1;
+    EXPECT_LT(gap, last_gap) << "a = " << a;
+    last_gap = gap;
+  }
+  EXPECT_LT(last_gap, 0.05);
+}
+
+// ---- The laws in closed loop ---------------------------------------------------------------
+
+TEST(ClosedLoop, UdcGivesEveryModeTheDecayRateAlpha) {
+  // Free decay from an initial deformation under centralized UDC (Eq. 60, 62) with an
+  // actuator and sensors at every DOF: each mode's amplitude decays as e^{alpha t}. A short
+  // sample period (1 ms) keeps the sampled loop close to the continuous design.
+  std::string text = "[scenario]\nname = \"udc_decay\"\ndt_s = 0.001\nduration_s = 1.5\n"
+                     "[plant]\nmodes = 12\n"
+                     "[actuators]\nset = \"distributed\"\na_per_s = -40.0\nb = 40.0\n"
+                     "[sensors]\nset = \"distributed\"\n"
+                     "[controller]\ntype = \"udc\"\nalpha_per_s = -2.0\n";
+  scole::Scenario sc = scole::parse_scenario(text, std::string(SCOLE_SOURCE_DIR) + "/scenarios/x.toml");
+  scole::RunSetup s = scole::make_setup(sc);
+  auto plant = scole::make_plant(s);
+  scole::Plant& p = *plant;
+  // Start the structure in its first six elastic modes.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(s.fe.dof());
+  for (int r = 6; r < 12; ++r) x += 1e-3 * s.ma.X.col(r);
+  p.set_state(x, Eigen::VectorXd::Zero(s.fe.dof()));
+  scole::SensorComponent sensors(s);
+  scole::ActuatorComponent actuators(s);
+  auto ctl = scole::make_controller(s.design, sc.controller);
+  std::vector<Eigen::VectorXd> E;
+  scole::PlantOutput o = p.output();
+  for (long long k = 0; k < sc.steps; ++k) {
+    const auto a = actuators.step(k, ctl->command(k, sensors.measure(k, o)));
+    p.advance(a.profile);
+    o = p.output();
+    E.push_back(o.energy_mode);
+  }
+  // Modal energy of an oscillation decaying as e^{alpha t} falls as e^{2 alpha t}: fit the
+  // slope of log E between 0.5 s and 1.5 s (after the actuator transient, |a| = 40 /s).
+  for (int r = 6; r < 12; ++r) {
+    const double e0 = E[499](r), e1 = E[1499](r);
+    const double rate = std::log(e1 / e0) / (2 * 1.0);
+    // Energy of one mode oscillates at 2 w_r between kinetic and potential; the total modal
+    // energy ripples by O(alpha / w_r); 10 % covers it for w_r >= 2 pi * 1 Hz.
+    EXPECT_NEAR(rate / -2.0, 1.0, 0.10) << "mode " << r + 1 << " rate " << rate;
+  }
+}
+
+TEST(ClosedLoop, DecentralizedEqualsCentralizedWithDiagonalMass) {
+  // The shuttle's three force actuators: the mass block at their DOF is diagonal (a tube along
+  // z0 couples the node's translations only with its rotations), so Eq. 64 and Eq. 60
+  // coincide.
+  std::string base = "[scenario]\nname = \"d\"\ndt_s = 0.01\nduration_s = 2.0\n"
+                     "[maneuver]\nangle_deg = 10.0\nM_max_ftlb = 20.0\nswitching = \"continuous\"\n"
+                     "[actuators]\nset = \"none\"\n[sensors]\nset = \"collocated\"\n"
+                     "[[actuator]]\nnode = \"shuttle\"\ndir = \"x\"\n"
+                     "[[actuator]]\nnode = \"shuttle\"\ndir = \"y\"\n"
+                     "[[actuator]]\nnode = \"shuttle\"\ndir = \"z\"\n";
+  const std::string path = std::string(SCOLE_SOURCE_DIR) + "/scenarios/x.toml";
+  scole::Scenario a = scole::parse_scenario(base + "[controller]\ntype = \"udc\"\nR = 0.01\n", path);
+  scole::Scenario b =
+      scole::parse_scenario(base + "[controller]\ntype = \"udc_decentralized\"\nR = 0.01\n", path);
+  const scole::RunSetup sa = scole::make_setup(a);
+  Eigen::MatrixXd off = sa.design.M_actuator;
+  off.diagonal().setZero();
+  ASSERT_EQ(off.cwiseAbs().maxCoeff(), 0.0);
+  ASSERT_EQ(sa.design.M_actuator.rows(), 3);
+  const auto ja = scole::run_inprocess(sa, {});
+  const auto jb = scole::run_inprocess(scole::make_setup(b), {});
+  // The same products of the same doubles in both laws: the runs are identical.
+  EXPECT_GT(E(ja, "effort"), 0.0);
+  EXPECT_EQ(ja["digest"], jb["digest"]);
+}
+
+// ---- Bad input -----------------------------------------------------------------------------
+
+void expect_error(const std::string& controller, const std::string& must_contain,
+                  const std::string& sets = "[actuators]\nset = \"scole10\"\n[sensors]\nset = \"collocated\"\n") {
+  const std::string text = "[scenario]\nname = \"bad\"\ndt_s = 0.01\nduration_s = 1.0\n" + sets +
+                           "[controller]\n" + controller;
+  try {
+    scole::Scenario sc = scole::parse_scenario(text, std::string(SCOLE_SOURCE_DIR) + "/scenarios/x.toml");
+    const scole::RunSetup s = scole::make_setup(sc);
+    scole::make_controller(s.design, sc.controller);
+    ADD_FAILURE() << "accepted; expected an error naming " << must_contain;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(must_contain), std::string::npos) << e.what();
+  }
+}
+
+TEST(ControllerInput, BadParametersAreNamed) {
+  expect_error("type = \"natural\"\nR = 0.0\n", "R");
+  expect_error("type = \"natural\"\nR = -1.0\n", "R");
+  expect_error("type = \"natural\"\nmodes_controlled = 40\n", "modes_controlled");
+  expect_error("type = \"pole_allocation\"\nalpha_per_s = 0.5\n", "alpha");
+  expect_error("type = \"udc_decentralized\"\nalpha_per_s = 1.0\n", "alpha_per_s");
+  expect_error("type = \"natural\"\nR = 0.01\nestimation = \"guess\"\n", "estimation");
+  expect_error("type = \"natural\"\nRr = 0.01\n", "controller.Rr");
+  expect_error("type = \"lqg\"\n", "lqg");
+}
+
+TEST(ControllerInput, InversionThatTheActuatorsCannotRealizeIsRefused) {
+  // 15 modes cannot be inverted with 10 actuators.
+  expect_error("type = \"natural\"\nR = 0.01\nmodes_controlled = 15\nactuation = \"inversion\"\n",
+               "mode");
+}
+
+TEST(ControllerInput, UdcWithoutCollocatedSensorsIsRefused) {
+  expect_error("type = \"udc_decentralized\"\nR = 0.01\n", "collocated",
+               "[actuators]\nset = \"scole10\"\n[sensors]\nset = \"none\"\n");
+}
+
+}  // namespace
