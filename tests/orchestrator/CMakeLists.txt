@@ -1,0 +1,11 @@
+# Multi-process tests of the distributed run: `scole run` starts the component processes.
+# Every test uses its own DDS domain (200..230, listed in distributed_test.cpp), a ctest
+# timeout, and kills every process it started by PID.
+add_executable(orchestrator_distributed_test distributed_test.cpp)
+target_link_libraries(orchestrator_distributed_test PRIVATE nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(orchestrator_distributed_test PRIVATE
+  SCOLE_EXE="$<TARGET_FILE:scole>" SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+add_dependencies(orchestrator_distributed_test scole)
+gtest_discover_tests(orchestrator_distributed_test TEST_PREFIX "distributed." NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 90 ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")

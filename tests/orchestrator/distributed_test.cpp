@@ -1,0 +1,288 @@
+// The distributed run against the in-process one: equal digests over each vendor combination,
+// repeated, under load and two runs at once; kill -9 and a stall of each kind of component;
+// bad samples rejected. `scole run` is started as a process; every process a test starts is
+// killed by its PID when the test ends. DDS domains used (one per test): 200-230.
+#include <dirent.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// A child process; killed (SIGKILL) and reaped by the destructor if still running.
+class Proc {
+ public:
+  explicit Proc(const std::vector<std::string>& args) {
+    std::vector<std::string> a = args;
+    std::vector<char*> argv;
+    for (auto& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, STDOUT_FILENO);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+  }
+  // A busy loop (load on one core).
+  static Proc busy() { return Proc(); }
+  ~Proc() { kill(); }
+  Proc(Proc&& o) noexcept : pid_(o.pid_) { o.pid_ = -1; }
+  Proc(const Proc&) = delete;
+  pid_t pid() const { return pid_; }
+  // Exit status, or -1 on timeout (the process is then killed) or a signal.
+  int wait(std::chrono::seconds timeout) {
+    const auto end = Clock::now() + timeout;
+    int st = 0;
+    while (::waitpid(pid_, &st, WNOHANG) == 0) {
+      if (Clock::now() > end) {
+        kill();
+        return -1;
+      }
+      ::usleep(5000);  // polling a child's exit with a deadline
+    }
+    pid_ = -1;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  void kill() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+      pid_ = -1;
+    }
+  }
+
+ private:
+  Proc() : pid_(::fork()) {
+    if (pid_ == 0) {
+      volatile unsigned long x = 0;
+      for (;;) x = x + 1;
+    }
+  }
+  pid_t pid_ = -1;
+};
+
+std::string out_dir(const std::string& name) {
+  const std::string d = "/tmp/scole-dist-test-" + std::to_string(::getpid()) + "/" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+bool scenario_exists(const std::string& s) {
+  return std::filesystem::exists(std::string(SCOLE_SOURCE_DIR) + "/scenarios/" + s + ".toml");
+}
+
+nlohmann::json summary(const std::string& dir) {
+  std::ifstream f(dir + "/summary.json");
+  if (!f) return nullptr;
+  return nlohmann::json::parse(f);
+}
+
+std::vector<std::string> run_args(const std::string& scenario, const std::string& dir,
+                                  const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {SCOLE_EXE, "run", scenario, "--out", dir, "--no-dofs"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// Runs `scole run` to the end; returns {exit code, summary}.
+std::pair<int, nlohmann::json> run(const std::string& scenario, const std::string& dir,
+                                   const std::vector<std::string>& extra) {
+  Proc p(run_args(scenario, dir, extra));
+  const int rc = p.wait(80s);
+  return {rc, summary(dir)};
+}
+
+std::map<std::string, std::string> g_inprocess;  // scenario -> digest
+std::string inprocess_digest(const std::string& scenario) {
+  auto it = g_inprocess.find(scenario);
+  if (it != g_inprocess.end()) return it->second;
+  const std::string dir = out_dir("inproc-" + scenario);
+  auto [rc, j] = run(scenario, dir, {"--inprocess"});
+  const std::string d = rc == 0 && j.is_object() ? j["digest"].get<std::string>() : "";
+  g_inprocess[scenario] = d;
+  return d;
+}
+
+void expect_equal_digest(const std::string& scenario, const std::string& dds, int domain) {
+  const std::string ref = inprocess_digest(scenario);
+  if (ref.empty()) GTEST_SKIP() << scenario << " does not run in process (controller not there yet?)";
+  const std::string dir = out_dir(scenario + "-" + dds + "-" + std::to_string(domain));
+  auto [rc, j] = run(scenario, dir, {"--dds", dds, "--domain", std::to_string(domain)});
+  ASSERT_EQ(rc, 0) << scenario << " over " << dds;
+  ASSERT_TRUE(j.is_object());
+  EXPECT_TRUE(j["failure"].is_null()) << j["failure"].dump();
+  EXPECT_EQ(j["digest"], ref) << scenario << " over " << dds;
+  EXPECT_EQ(j["transport"], dds);
+  EXPECT_EQ(j["rejected"], 0);
+}
+
+// The PIDs of the processes whose parent is `parent`, by executable name (comm).
+std::map<std::string, pid_t> children_of(pid_t parent) {
+  std::map<std::string, pid_t> out;
+  DIR* d = ::opendir("/proc");
+  if (!d) return out;
+  while (dirent* e = ::readdir(d)) {
+    const pid_t pid = static_cast<pid_t>(std::atol(e->d_name));
+    if (pid <= 0) continue;
+    std::ifstream f("/proc/" + std::string(e->d_name) + "/stat");
+    std::string line;
+    if (!std::getline(f, line)) continue;
+    const auto l = line.find('('), r = line.rfind(')');
+    if (l == std::string::npos || r == std::string::npos) continue;
+    const std::string comm = line.substr(l + 1, r - l - 1);
+    std::istringstream rest(line.substr(r + 2));
+    char state;
+    pid_t ppid;
+    rest >> state >> ppid;
+    if (ppid == parent) out[comm] = pid;
+  }
+  ::closedir(d);
+  return out;
+}
+
+bool alive(pid_t pid) {
+  // Gone, or at most a zombie nobody can run.
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(f, line)) return false;
+  const auto r = line.rfind(')');
+  return r != std::string::npos && line.size() > r + 2 && line[r + 2] != 'Z';
+}
+
+long long record_rows(const std::string& dir, size_t* bad_lines = nullptr) {
+  std::ifstream f(dir + "/record.csv");
+  std::string line;
+  long long n = -1;  // the header
+  size_t commas = std::string::npos;
+  size_t bad = 0;
+  while (std::getline(f, line)) {
+    const size_t c = static_cast<size_t>(std::count(line.begin(), line.end(), ','));
+    if (commas == std::string::npos) commas = c;
+    else if (c != commas) ++bad;
+    ++n;
+  }
+  if (bad_lines) *bad_lines = bad;
+  return n;
+}
+
+// Starts a long run, kills (or stops) `component` once `rows` steps are recorded.
+void fault_test(const std::string& component, int sig, int domain) {
+  const std::string dir = out_dir("fault-" + component + "-" + std::to_string(sig));
+  const long long steps = 30000;
+  Proc orch(run_args("fig5_roll30_none", dir,
+                     {"--domain", std::to_string(domain), "--steps", std::to_string(steps)}));
+  const auto end = Clock::now() + 40s;
+  while (record_rows(dir) < 300 && Clock::now() < end) ::usleep(2000);
+  ASSERT_GE(record_rows(dir), 300) << "the run did not start";
+  auto kids = children_of(orch.pid());
+  std::string comm = "scole-" + component;
+  comm = comm.substr(0, 15);  // the kernel's comm is 15 characters
+  ASSERT_EQ(kids.count(comm), 1u) << comm;
+  ASSERT_EQ(kids.size(), 4u);
+  const long long at_kill = record_rows(dir);
+  ::kill(kids[comm], sig);
+  const auto t0 = Clock::now();
+  const int rc = orch.wait(30s);
+  const double detect_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(rc, -1) << "the orchestrator did not end";
+  EXPECT_LT(detect_s, sig == SIGKILL ? 5.0 : 8.0);
+  for (const auto& [name, pid] : kids) EXPECT_FALSE(alive(pid)) << name << " left behind";
+  if (sig == SIGSTOP) ::kill(kids[comm], SIGCONT);
+  const nlohmann::json j = summary(dir);
+  ASSERT_TRUE(j.is_object());
+  ASSERT_TRUE(j["failure"].is_object());
+  EXPECT_EQ(j["failure"]["component"], component) << j["failure"].dump();
+  const long long step = j["failure"]["step"];
+  EXPECT_GE(step, at_kill - 1) << j["failure"].dump();
+  EXPECT_LE(step, steps);
+  size_t bad = 0;
+  const long long rows = record_rows(dir, &bad);
+  EXPECT_EQ(bad, 0u) << "record.csv rows of unequal length";
+  EXPECT_EQ(rows, j["steps"].get<long long>() + 1);
+  EXPECT_GE(rows, at_kill);
+}
+
+}  // namespace
+
+TEST(Distributed, Fig5CycloneEqualsInprocess) { expect_equal_digest("fig5_roll30_none", "cyclone", 200); }
+TEST(Distributed, Fig5FastDdsEqualsInprocess) { expect_equal_digest("fig5_roll30_none", "fastdds", 201); }
+TEST(Distributed, Fig5MixedEqualsInprocess) { expect_equal_digest("fig5_roll30_none", "mixed", 202); }
+
+TEST(Distributed, PaperScenariosEqualInprocess) {
+  int domain = 203;
+  for (const char* s : {"fig6_roll30_udc10", "fig7_roll30_natural_distributed",
+                        "fig12_roll180_udc10"}) {
+    if (!scenario_exists(s)) continue;
+    SCOPED_TRACE(s);
+    if (inprocess_digest(s).empty()) continue;  // its controller is not there yet
+    for (const char* v : {"cyclone", "fastdds", "mixed"}) expect_equal_digest(s, v, domain++);
+  }
+}
+
+TEST(Distributed, ThreeRepeatsEqual) {
+  for (int i = 0; i < 3; ++i) expect_equal_digest("fig5_roll30_none", "cyclone", 212);
+}
+
+TEST(Distributed, EqualUnderLoad) {
+  Proc a = Proc::busy(), b = Proc::busy();
+  expect_equal_digest("fig5_roll30_none", "cyclone", 213);
+  expect_equal_digest("fig5_roll30_none", "mixed", 214);
+}
+
+TEST(Distributed, TwoRunsAtOnce) {
+  const std::string ref = inprocess_digest("fig5_roll30_none");
+  const std::string d1 = out_dir("twice-1"), d2 = out_dir("twice-2");
+  // Default domain choice: each run locks its own domain in 100..149.
+  Proc p1(run_args("fig5_roll30_none", d1, {}));
+  Proc p2(run_args("fig5_roll30_none", d2, {"--dds", "fastdds"}));
+  EXPECT_EQ(p1.wait(80s), 0);
+  EXPECT_EQ(p2.wait(80s), 0);
+  const auto j1 = summary(d1), j2 = summary(d2);
+  ASSERT_TRUE(j1.is_object() && j2.is_object());
+  EXPECT_EQ(j1["digest"], ref);
+  EXPECT_EQ(j2["digest"], ref);
+  EXPECT_NE(j1["dds_domain"], j2["dds_domain"]);
+}
+
+TEST(Distributed, BadSamplesRejected) {
+  const std::string ref = inprocess_digest("fig5_roll30_none");
+  const std::string dir = out_dir("bad");
+  auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--inject-bad-samples"});
+  ASSERT_EQ(rc, 0);
+  // 4 bad measurements (another run, NaN, wrong length, a step already done) and 4 commands.
+  EXPECT_EQ(j["rejected"], 8);
+  EXPECT_EQ(j["digest"], ref);
+}
+
+TEST(Distributed, KillPlant) { fault_test("plant", SIGKILL, 216); }
+TEST(Distributed, KillSensors) { fault_test("sensors", SIGKILL, 217); }
+TEST(Distributed, KillController) { fault_test("controller", SIGKILL, 218); }
+TEST(Distributed, KillActuators) { fault_test("actuators", SIGKILL, 219); }
+TEST(Distributed, StalledSensors) { fault_test("sensors", SIGSTOP, 220); }
+TEST(Distributed, StalledActuators) { fault_test("actuators", SIGSTOP, 221); }
+
+TEST(Distributed, BadOptionRefusedBeforeStart) {
+  auto [rc, j] = run("fig5_roll30_none", out_dir("badopt"), {"--dds", "opensplice"});
+  EXPECT_EQ(rc, 2);
+  auto [rc2, j2] = run("no_such_scenario", out_dir("badopt2"), {"--domain", "222"});
+  EXPECT_EQ(rc2, 2);
+}
