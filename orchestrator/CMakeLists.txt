@@ -3,6 +3,7 @@ add_library(scole_sim STATIC
   scenario.cpp
   simulation.cpp
   components.cpp
+  report.cpp
   record.cpp
 )
 target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})

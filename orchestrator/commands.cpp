@@ -12,6 +12,7 @@
 #include "scole_model.hpp"
 #include "bench.hpp"
 #include "distributed.hpp"
+#include "report.hpp"
 #include "simulation.hpp"
 
 namespace scole::cli {
@@ -155,10 +156,30 @@ int run(const RunOptions& o, std::ostream& out) {
       << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
       << " lbf s\ndigest " << j["digest"].get<std::string>() << "\nrecord: " << dir
       << "/record.csv, " << dir << "/summary.json\n";
+  if (!o.no_plots) {
+    try {
+      report::plot_run(dir);
+      out << "plots: " << dir << "/*.png\n";
+    } catch (const std::exception& e) {
+      out << "plots not drawn: " << e.what() << "\n";  // the record is complete regardless
+    }
+  }
   if (!j["failure"].is_null()) {
     out << "FAILED: " << j["failure"].dump() << "\n";
     return 4;
   }
+  return 0;
+}
+
+int plot(const std::string& dir, std::ostream& out) {
+  report::plot_run(dir);
+  out << "plots written to " << dir << "\n";
+  return 0;
+}
+
+int paper(const std::string& dir, std::ostream& out) {
+  const int disagreements = report::paper(dir, out);
+  (void)disagreements;  // reported on the page; measured disagreement is not a failure
   return 0;
 }
 

@@ -28,6 +28,7 @@ struct RunOptions {
   bool inprocess = false;
   std::string dds = "cyclone";
   bool no_dofs = false;
+  bool no_plots = false;
   // Distributed runs only:
   int domain = -1;                // DDS domain; -1: the first free of 100..149
   long long steps = -1;           // override of the scenario's step count
@@ -36,6 +37,10 @@ struct RunOptions {
   bool inject_bad_samples = false;  // test: bad samples that must be rejected
 };
 int run(const RunOptions& o, std::ostream& out);
+
+// PNG figures of a run's record (gnuplot); the results page of every Sec. VII case.
+int plot(const std::string& dir, std::ostream& out);
+int paper(const std::string& dir, std::ostream& out);
 
 struct BenchOptions {
   std::string scenario;           // empty: the default scenario if its controller exists, else fig5

@@ -125,6 +125,7 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   const Scenario& sc = s_.sc;
   nlohmann::json j;
   j["scenario"] = sc.name;
+  j["scenario_file"] = sc.source_path;
   j["steps"] = rows_ > 0 ? rows_ - 1 : 0;
   j["dt_s"] = sc.dt_s();
   j["wall_s"] = wall_s;

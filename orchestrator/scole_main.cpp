@@ -30,6 +30,14 @@ int main(int argc, char** argv) {
   run->add_flag("--inprocess", ro.inprocess, "run every component in this process");
   run->add_option("--dds", ro.dds, "DDS vendor: cyclone, fastdds or mixed");
   run->add_flag("--no-dofs", ro.no_dofs, "leave the node displacements out of record.csv");
+  run->add_flag("--no-plots", ro.no_plots, "do not draw the PNG figures");
+
+  std::string plot_dir;
+  CLI::App* plot = app.add_subcommand("plot", "draw a run's record as PNG figures (gnuplot)");
+  plot->add_option("dir", plot_dir, "the run's output directory")->required();
+  std::string paper_dir = "out/paper";
+  CLI::App* paper = app.add_subcommand("paper", "run every Sec. VII case; write paper.md");
+  paper->add_option("--out", paper_dir, "output directory (default: out/paper)");
   run->add_option("--domain", ro.domain, "DDS domain id (default: the first free of 100..149)");
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
   run->add_option("--grant-window", ro.grant_window, "steps granted ahead of the record")
@@ -69,6 +77,8 @@ int main(int argc, char** argv) {
     if (*cal) return scole::cli::calibrate(co, std::cout);
     if (*run) return scole::cli::run(ro, std::cout);
     if (*bench) return scole::cli::bench(bo, std::cout);
+    if (*plot) return scole::cli::plot(plot_dir, std::cout);
+    if (*paper) return scole::cli::paper(paper_dir, std::cout);
     if (*pong)
       return scole::distributed::bench_pong(scole::dds::vendor_from_string(pong_dds),
                                             static_cast<std::uint32_t>(pong_domain));
