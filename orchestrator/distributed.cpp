@@ -187,8 +187,6 @@ nlohmann::json run_distributed(const Options& o) {
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto r_force = part->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
-  auto r_meas = part->make_reader<dds::MeasurementSample>(lockstep::kTopicMeasurement);
-  auto r_cmd = part->make_reader<dds::CommandSample>(lockstep::kTopicCommand);
   std::unique_ptr<dds::Writer<dds::MeasurementSample>> w_bad_meas;
   std::unique_ptr<dds::Writer<dds::CommandSample>> w_bad_cmd;
   if (o.inject_bad_samples) {
@@ -229,6 +227,7 @@ nlohmann::json run_distributed(const Options& o) {
     return false;
   };
 
+  std::string controller_name = sc.controller.type;
   // Status: membership, ready, done, failure, rejected counts.
   std::map<std::string, dds::StatusSample> status;
   std::vector<dds::StatusSample> status_buf;
@@ -236,13 +235,18 @@ nlohmann::json run_distributed(const Options& o) {
     status_buf.clear();
     r_status->take(status_buf, timeout);
     for (auto& s : status_buf)
-      if (s.run_id == run_id) status[s.component] = s;
+      if (s.run_id == run_id) {
+        if (s.component == "controller" && s.state == lockstep::Ready) controller_name = s.text;
+        status[s.component] = s;
+      }
   };
   auto count_state = [&](int state) {
     int n = 0;
     for (const char* c : kComponents) {
       auto it = status.find(c);
-      if (it != status.end() && it->second.state >= state) ++n;
+      if (it != status.end() &&
+          (state == lockstep::Ready ? it->second.state >= state : it->second.state == state))
+        ++n;
     }
     return n;
   };
@@ -265,8 +269,7 @@ nlohmann::json run_distributed(const Options& o) {
   if (failure.is_null()) {
     const auto left = startup_deadline - Clock::now();
     if (!(w_grant->wait_for_readers(4, left) && r_state->wait_for_writers(1, left) &&
-          r_force->wait_for_writers(1, left) && r_meas->wait_for_writers(1, left) &&
-          r_cmd->wait_for_writers(1, left)))
+          r_force->wait_for_writers(1, left)))
       fail("orchestrator", -1, "own endpoints not matched at startup");
   }
 
@@ -282,23 +285,16 @@ nlohmann::json run_distributed(const Options& o) {
 
   const int dof = setup.fe.dof();
   const size_t ns = setup.sensors.size(), p = setup.actuators.size();
-  long long P = -1, A = -1, M = -1, C = -1, recorded = -1;
+  long long P = -1, A = -1, recorded = -1;
   std::map<long long, dds::PlantStateSample> states;
   std::map<long long, dds::ActuatorForceSample> forces;
   std::vector<dds::PlantStateSample> sbuf;
   std::vector<dds::ActuatorForceSample> fbuf;
-  std::vector<dds::MeasurementSample> mbuf;
-  std::vector<dds::CommandSample> cbuf;
-  std::string controller_name = sc.controller.type;
   auto drain = [&](std::chrono::nanoseconds timeout) {
     sbuf.clear();
     fbuf.clear();
-    mbuf.clear();
-    cbuf.clear();
     r_state->take(sbuf, timeout);
     r_force->take(fbuf, 0ns);
-    r_meas->take(mbuf, 0ns);
-    r_cmd->take(cbuf, 0ns);
     for (auto& s : sbuf)
       if (s.run_id == run_id && s.step > recorded && s.step <= steps &&
           check_plant_state(s, dof).empty()) {
@@ -310,14 +306,6 @@ nlohmann::json run_distributed(const Options& o) {
           check_actuator_force(f, static_cast<int>(p)).empty()) {
         A = std::max<long long>(A, f.step);
         forces.emplace(f.step, std::move(f));
-      }
-    for (auto& m : mbuf)
-      if (m.run_id == run_id && m.step <= last && check_values(m.values, ns, "").empty())
-        M = std::max<long long>(M, m.step);
-    for (auto& c : cbuf)
-      if (c.run_id == run_id && c.step <= last && check_values(c.values, p, "").empty()) {
-        C = std::max<long long>(C, c.step);
-        controller_name = c.controller;
       }
   };
 
@@ -358,8 +346,8 @@ nlohmann::json run_distributed(const Options& o) {
       dds::CommandSample c{run_id, "intruder", f, std::vector<double>(p, 0.0)};
       auto bad_m = m;
       auto bad_c = c;
-      w_bad_meas->wait_for_readers(2, 1s);
-      w_bad_cmd->wait_for_readers(2, 1s);
+      w_bad_meas->wait_for_readers(1, 1s);
+      w_bad_cmd->wait_for_readers(1, 1s);
       bad_m.run_id = bad_c.run_id = "another-run";  // from another run
       w_bad_meas->write(bad_m);
       w_bad_cmd->write(bad_c);
@@ -392,35 +380,46 @@ nlohmann::json run_distributed(const Options& o) {
     }
     for (auto& c : children) {
       if (c.running && !reap(c)) {
-        // Whatever it wrote before dying is in flight: take it before naming the step.
-        drain(50ms);
-        const long long out = c.name == "plant" ? P : c.name == "sensors" ? M
-                            : c.name == "controller" ? C : A;
-        fail(c.name, out + 1,
+        // The others run on into the step the dead one cannot deliver: take what they (and
+        // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
+        // sensors, controller and actuators work on step P and the plant on P + 1.
+        for (int i = 0; i < 5; ++i) drain(20ms);
+        fail(c.name, c.name == "plant" ? P + 1 : P,
              WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status))
                                    : "exited with status " + std::to_string(WEXITSTATUS(c.status)));
         break;
       }
     }
     if (failure.is_null() && Clock::now() - last_progress > deadline) {
-      // The first component in the data flow whose output for the current step is missing.
-      std::string who = "plant";
-      long long at = P + 1;
+      // Stalled: the step in flight is P (P + 1 for the plant once ActuatorForce(P) is in).
+      // Sensors, controller and actuators that are done with P report Waiting for P + 1; the
+      // first of them in the data flow that does not is the one that stalled.
+      auto waiting = [&](const char* c, long long k) {
+        auto it = status.find(c);
+        return it != status.end() && it->second.state == lockstep::Waiting && it->second.step == k;
+      };
+      std::string who;
+      long long at = P;
       if (recorded == steps) {
         for (const char* c : kComponents)
-          if (count_state(lockstep::Done) < 4 &&
-              (!status.count(c) || status[c].state < lockstep::Done)) {
+          if (!status.count(c) || status[c].state < lockstep::Done ||
+              status[c].state == lockstep::Waiting) {
             who = c;
-            at = steps;
             break;
           }
-      } else if (M < P && P <= last) {
-        who = "sensors", at = M + 1;
-      } else if (C < M) {
-        who = "controller", at = C + 1;
-      } else if (A < C) {
-        who = "actuators", at = A + 1;
+        at = steps;
+      } else if (A >= P) {
+        who = "plant";
+        at = P + 1;
+      } else {
+        for (const char* c : {"sensors", "controller", "actuators"})
+          if (!waiting(c, P + 1)) {
+            who = c;
+            break;
+          }
+        if (who.empty()) who = "plant";
       }
+      if (who.empty()) who = "orchestrator";
       fail(who, at, "no step recorded in " + std::to_string(o.step_deadline_s) + " s (stalled)");
     }
   }

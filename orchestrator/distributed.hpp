@@ -8,8 +8,6 @@
 //   in   scole/status          Status          membership, ready, done, failure, rejected
 //   in   scole/plant_state     PlantState      recorded
 //   in   scole/actuator_force  ActuatorForce   recorded
-//   in   scole/measurement     Measurement     progress only (which component stalled)
-//   in   scole/command         Command         progress only
 #pragma once
 
 #include <map>

@@ -109,7 +109,7 @@ int run_sensors(const lockstep::ProcessOptions& o) {
   Inbox<dds::PlantStateSample> states(
       ls.dds().make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState), o.run_id,
       sc.steps, [dof](const dds::PlantStateSample& x) { return check_plant_state(x, dof); });
-  require(w_meas->wait_for_readers(2, kMatchTimeout), "measurement (controller, recorder)");
+  require(w_meas->wait_for_readers(1, kMatchTimeout), "measurement (controller)");
   require(states.reader().wait_for_writers(1, kMatchTimeout), "plant_state (plant)");
   ready(ls);
 
@@ -138,7 +138,7 @@ int run_controller(const lockstep::ProcessOptions& o) {
   auto r_design =
       ls.dds().make_reader<dds::DesignModelSampleData>(lockstep::kTopicDesign, {true});
   auto r_meas = ls.dds().make_reader<dds::MeasurementSample>(lockstep::kTopicMeasurement);
-  require(w_cmd->wait_for_readers(2, kMatchTimeout), "command (actuators, recorder)");
+  require(w_cmd->wait_for_readers(1, kMatchTimeout), "command (actuators)");
   require(r_meas->wait_for_writers(1, kMatchTimeout), "measurement (sensors)");
   require(r_design->wait_for_writers(1, kMatchTimeout), "design_model (plant)");
   std::vector<dds::DesignModelSampleData> got;
@@ -162,7 +162,8 @@ int run_controller(const lockstep::ProcessOptions& o) {
                                      [ns](const dds::MeasurementSample& m) {
                                        return check_values(m.values, ns, "measurement");
                                      });
-  ready(ls);
+  require(ls.wait_matched(kMatchTimeout), "grant/status");
+  ls.status(lockstep::Ready, -1, 0, controller->name());
 
   long long k = 0;
   try {

@@ -42,7 +42,10 @@ inline constexpr const char* kTopicActuatorForce = "scole/actuator_force";
 inline constexpr const char* kTopicDesign = "scole/design_model";
 
 // StatusSample::state codes.
-enum State : std::int32_t { Starting = 0, Ready = 1, Running = 2, Done = 3, Failed = 4 };
+// Waiting: the input of `step` has not come for kWaitReport (tells the orchestrator which
+// step is missing when a run stalls).
+enum State : std::int32_t { Starting = 0, Ready = 1, Running = 2, Done = 3, Failed = 4, Waiting = 5 };
+inline constexpr std::chrono::milliseconds kWaitReport{500};
 
 // Thrown out of a wait when the orchestrator has finished the run.
 struct Finished {};
@@ -145,9 +148,15 @@ class Participant {
   // the orchestrator ends the run, std::runtime_error after give_up_s without any input.
   template <class T>
   T await(Inbox<T>& inbox, long long k) {
-    auto last_input = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_input = t0;
+    bool reported = false;
     for (;;) {
       if (granted_ >= k && inbox.has(k)) return inbox.pop(k);
+      if (!reported && granted_ >= k && std::chrono::steady_clock::now() - t0 > kWaitReport) {
+        status(Waiting, k, inbox.rejected(), "waiting for the input of step " + std::to_string(k));
+        reported = true;
+      }
       bool got;
       if (granted_ < k) {
         const long long before = granted_;

@@ -279,6 +279,8 @@ TEST(Distributed, KillController) { fault_test("controller", SIGKILL, 218); }
 TEST(Distributed, KillActuators) { fault_test("actuators", SIGKILL, 219); }
 TEST(Distributed, StalledSensors) { fault_test("sensors", SIGSTOP, 220); }
 TEST(Distributed, StalledActuators) { fault_test("actuators", SIGSTOP, 221); }
+TEST(Distributed, StalledController) { fault_test("controller", SIGSTOP, 223); }
+TEST(Distributed, StalledPlant) { fault_test("plant", SIGSTOP, 224); }
 
 TEST(Distributed, BadOptionRefusedBeforeStart) {
   auto [rc, j] = run("fig5_roll30_none", out_dir("badopt"), {"--dds", "opensplice"});
