@@ -139,7 +139,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   sc.seed = static_cast<std::uint64_t>(seed);
 
   if (const toml::table* p = r.table_opt("plant")) {
-    r.only(*p, "plant", {"order", "modes", "rtol", "atol"});
+    r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator"});
+    const std::string integ = r.string_or(*p, "plant", "integrator", "cvode");
+    if (integ == "cvode") sc.plant.exact_when_constant = false;
+    else if (integ == "exact_when_constant") sc.plant.exact_when_constant = true;
+    else r.fail("'plant.integrator' = \"" + integ + "\": expected \"cvode\" or \"exact_when_constant\"");
     const std::string order = r.string_or(*p, "plant", "order", "quasi_modal");
     if (order == "quasi_modal") sc.plant.order = PlantOrder::QuasiModal;
     else if (order == "full") sc.plant.order = PlantOrder::Full;

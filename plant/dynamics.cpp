@@ -7,6 +7,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
 #include <stdexcept>
 
@@ -235,6 +236,10 @@ void Plant::advance(const ForceProfile& profile) {
   // force of Eq. 27 is; only its derivative jumps); it restarts when the input jumps (ideal or
   // failed actuators, a disturbance switched on or off) and at the reference motion's
   // breakpoints, where theta_ddot jumps.
+  if (opt_.exact_when_constant && constant_over(t_, t_ + profile.dt_s)) {
+    advance_exact(profile);
+    return;
+  }
   bool restart = !started_;
   if (!restart) {
     const Eigen::VectorXd before = profile_.force_at(t_ - t_interval_);
@@ -276,6 +281,80 @@ void Plant::advance(const ForceProfile& profile) {
   }
   started_ = true;
   t_ = t_end;
+}
+
+bool Plant::constant_over(double t0, double t1) const {
+  for (double b : ref_.breakpoints_s)
+    if (b > t0 + 1e-12 && b < t1 - 1e-12) return false;
+  const double tm = 0.5 * (t0 + t1);
+  return ref_.theta_dot(t0) == 0.0 && ref_.theta_ddot(tm) == 0.0 && ref_.theta_dot(t1) == 0.0;
+}
+
+// The first-order system y' = A y + Bc F(t) with A = [[0, I], [-M^-1 K, 0]], Bc = [0; M^-1 B].
+// Van Loan: exp([[A, Bc], [0, a I]] dt) holds int_0^dt e^{A (dt - s)} Bc e^{a s} ds in its
+// top-right block; with a = 0 the constant-input response; with the chain [[A, Bc, 0],
+// [0, 0, I], [0, 0, 0]] the response to Bc s.
+const Eigen::MatrixXd& Plant::exact_input(double a) const {
+  for (const auto& g : G_exp_)
+    if (g.first == a) return g.second;
+  const int n2 = 2 * nq_, p = static_cast<int>(B_.cols());
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n2 + p, n2 + p);
+  Z.topLeftCorner(nq_, nq_).setZero();
+  Z.block(0, nq_, nq_, nq_).setIdentity();
+  if (identity_mass_) Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
+  else Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
+  Z.block(nq_, n2, nq_, p) = identity_mass_ ? B_ : Eigen::MatrixXd(Minv_ * B_);
+  Z.bottomRightCorner(p, p) = a * Eigen::MatrixXd::Identity(p, p);
+  const Eigen::MatrixXd E = (Z * exact_dt_).exp();
+  G_exp_.emplace_back(a, E.topRightCorner(n2, p));
+  return G_exp_.back().second;
+}
+
+void Plant::advance_exact(const ForceProfile& pr) {
+  const int n2 = 2 * nq_, p = static_cast<int>(B_.cols());
+  if (pr.dt_s != exact_dt_) {
+    exact_dt_ = pr.dt_s;
+    G_exp_.clear();
+    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n2 + 2 * p, n2 + 2 * p);
+    Z.block(0, nq_, nq_, nq_).setIdentity();
+    if (identity_mass_) Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
+    else Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
+    Z.block(nq_, n2 + p, nq_, p) = identity_mass_ ? B_ : Eigen::MatrixXd(Minv_ * B_);
+    Z.block(n2 + p, n2, p, p).setIdentity();
+    const Eigen::MatrixXd E = (Z * exact_dt_).exp();
+    Phi_ = E.topLeftCorner(n2, n2);
+    G_const_ = E.block(0, n2 + p, n2, p);  // int e^{A (dt - s)} Bc ds
+    G_lin_ = E.block(0, n2, n2, p);        // int e^{A (dt - s)} Bc s ds
+  }
+  // Eq. (27) held: F_i(s) = P_i e^{a_i s} + Q_i, with P = F0 + (b/a) Fc, Q = -(b/a) Fc;
+  // a_i = 0: F_i = F0_i + b_i Fc_i s.
+  Eigen::VectorXd y = Phi_ * y_;
+  Eigen::VectorXd Q = Eigen::VectorXd::Zero(p), S = Eigen::VectorXd::Zero(p);
+  std::vector<double> rates;
+  for (int i = 0; i < p; ++i) {
+    const double a = pr.a_per_s(i);
+    if (a == 0.0) {
+      Q(i) = pr.F_start(i);
+      S(i) = pr.b(i) * pr.Fc_applied(i);
+    } else {
+      Q(i) = -pr.b(i) / a * pr.Fc_applied(i);
+      if (std::find(rates.begin(), rates.end(), a) == rates.end()) rates.push_back(a);
+    }
+  }
+  y.noalias() += G_const_ * Q;
+  y.noalias() += G_lin_ * S;
+  for (double a : rates) {
+    Eigen::VectorXd P = Eigen::VectorXd::Zero(p);
+    for (int i = 0; i < p; ++i)
+      if (pr.a_per_s(i) == a) P(i) = pr.F_start(i) + pr.b(i) / a * pr.Fc_applied(i);
+    y.noalias() += exact_input(a) * P;
+  }
+  y_ = y;
+  profile_ = pr;
+  t_interval_ = t_;
+  t_ += pr.dt_s;
+  started_ = false;  // CVODE restarts from here if it is needed again
+  ++exact_steps_;
 }
 
 PlantOutput Plant::output() const {

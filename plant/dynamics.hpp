@@ -39,6 +39,11 @@ struct PlantOptions {
   // full-order plant is stiff (modes up to ~1e4 Hz) and always uses BDF; the quasi-modal one
   // uses Adams unless this is set.
   bool stiff = false;
+  // Where the coefficients are constant (no maneuver under way) the interval can be stepped
+  // exactly instead: y(t+dt) = e^{A dt} y + the exact response to Eq. 27's exponential force
+  // (matrix exponentials of augmented matrices, computed once per actuator decay rate).
+  // CVODE integrates every interval of the maneuver either way.
+  bool exact_when_constant = false;
 };
 
 struct ReferenceMotion {
@@ -80,6 +85,7 @@ class Plant {
   int state_size() const { return static_cast<int>(y_.size()); }
   long rhs_evaluations() const;
   long internal_steps() const;
+  long exact_steps() const { return exact_steps_; }  // intervals stepped exactly
   int dof() const { return n_dof_; }
   int n_modes() const { return n_modes_; }
   PlantOrder order() const { return opt_.order; }
@@ -96,6 +102,9 @@ class Plant {
              Eigen::Ref<Eigen::VectorXd> qdd) const;
 
   void actuator_force(double tau, Eigen::VectorXd& F) const;
+  bool constant_over(double t0, double t1) const;
+  void advance_exact(const ForceProfile& p);
+  const Eigen::MatrixXd& exact_input(double a) const;  // 2n x p response to B e^{a s}
 
   PlantOptions opt_;
   Eigen::VectorXd lam_diag_;
@@ -115,6 +124,12 @@ class Plant {
   double t_interval_ = 0;
   long total_rhs_ = 0, total_steps_ = 0;
   bool started_ = false;
+  // Exact stepping (exact_when_constant): e^{A dt}, the responses to constant and linear
+  // inputs, and to e^{a s} per decay rate a.
+  double exact_dt_ = -1;
+  Eigen::MatrixXd Phi_, G_const_, G_lin_;
+  mutable std::vector<std::pair<double, Eigen::MatrixXd>> G_exp_;
+  long exact_steps_ = 0;
 
   struct Cvode;
   std::unique_ptr<Cvode> cv_;

@@ -43,6 +43,34 @@ void BM_Roll30InProcess(benchmark::State& state) {
 // Modes kept, rigid-body modes included: 5, 9 (the default 15), 15 and 30 elastic modes.
 BENCHMARK(BM_Roll30InProcess)->Arg(11)->Arg(15)->Arg(21)->Arg(36)->Unit(benchmark::kMillisecond);
 
+// The same with exact stepping where no maneuver is under way (CVODE for the maneuver).
+void BM_Roll30InProcessExactWhenConstant(benchmark::State& state) {
+  scole::Scenario sc = scole::load_scenario(scenario("fig5_roll30_none"));
+  sc.plant.modes = static_cast<int>(state.range(0));
+  sc.plant.exact_when_constant = true;
+  const scole::RunSetup s = scole::make_setup(sc);
+  long steps = 0;
+  for (auto _ : state) steps += scole::run_inprocess(s, {})["steps"].get<long>();
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] = benchmark::Counter(steps * sc.dt_s(), benchmark::Counter::kIsRate);
+  state.counters["modes"] = sc.plant.modes;
+}
+BENCHMARK(BM_Roll30InProcessExactWhenConstant)->Arg(11)->Arg(15)->Arg(21)->Arg(36)
+    ->Unit(benchmark::kMillisecond);
+
+// The default scenario (UDC on 10 collocated pairs), in process, both integrators.
+void BM_DefaultScenarioInProcess(benchmark::State& state) {
+  scole::Scenario sc = scole::load_scenario(scenario("fig6_roll30_udc10"));
+  sc.plant.exact_when_constant = state.range(0) != 0;
+  const scole::RunSetup s = scole::make_setup(sc);
+  long steps = 0;
+  for (auto _ : state) steps += scole::run_inprocess(s, {})["steps"].get<long>();
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] = benchmark::Counter(steps * sc.dt_s(), benchmark::Counter::kIsRate);
+  state.counters["exact_when_constant"] = state.range(0);
+}
+BENCHMARK(BM_DefaultScenarioInProcess)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The plant alone, during the maneuver (time-varying coefficients), per step of 10 ms.
 void PlantSteps(benchmark::State& state, scole::Scenario sc) {
   const scole::RunSetup s = scole::make_setup(sc);

@@ -259,3 +259,48 @@ TEST(Plant, DistributedManeuverLeavesElasticEnergyNearZeroShuttleTorqueExcitesIt
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Plant, ExactSteppingWhereCoefficientsAreConstantMatchesCvode) {
+  Fixture f;
+  const int dof = f.fe.dof();
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, Eigen::Vector3d::UnitX(),
+                                                        f.ma.mass.cm_ft);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, 3);
+  B(6 * f.fe.structure.node_index("hub") + 1, 0) = 1.0;
+  B(6 * f.fe.structure.node_index("shuttle") + 3, 1) = 1.0;
+  B(6 * f.fe.structure.node_index("mast_tip") + 0, 2) = 1.0;
+  scole::PlantOptions cv, ex;
+  cv.rtol = 1e-11;
+  cv.atol = 1e-14;
+  ex.exact_when_constant = true;
+  scole::Plant a(f.fe, f.ma, rt, cv, B, Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof),
+                 scole::ReferenceMotion::rest());
+  scole::Plant b(f.fe, f.ma, rt, ex, B, Eigen::VectorXd::Zero(dof), Eigen::VectorXd::Zero(dof),
+                 scole::ReferenceMotion::rest());
+  // Eq. 27 profiles with changing commands, one actuator ideal (a = 0, constant force).
+  scole::ForceProfile p;
+  p.dt_s = 0.01;
+  p.a_per_s = Eigen::Vector3d(-10, 0, -25);
+  p.b = Eigen::Vector3d(10, 0, 25);
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(3);
+  double scale = 0, diff = 0;
+  for (int k = 0; k < 300; ++k) {
+    p.F_start = F;
+    p.Fc_applied = Eigen::Vector3d(0.1 * std::sin(0.1 * k), 0.0, 0.05 * std::cos(0.07 * k));
+    p.F_start(1) = k < 50 ? 0.2 : 0.0;
+    a.advance(p);
+    b.advance(p);
+    F = p.force_at(p.dt_s);
+    scale = std::max(scale, a.output().x.cwiseAbs().maxCoeff());
+    diff = std::max(diff, (a.output().x - b.output().x).cwiseAbs().maxCoeff());
+  }
+  EXPECT_EQ(b.exact_steps(), 300);
+  EXPECT_EQ(b.rhs_evaluations(), 0);
+  ASSERT_GT(scale, 1e-5);
+  // CVODE at rtol 1e-11 against the exact solution: agreement to ~1e-8 of the response.
+  EXPECT_LT(diff, 1e-7 * scale) << diff << " of " << scale;
+}
+
+}  // namespace
