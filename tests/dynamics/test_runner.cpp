@@ -50,7 +50,9 @@ TEST(Runner, ContinuousBangBangTimeIsTwoSqrtThetaIOverM) {
 }
 
 TEST(Runner, ShuttleTorqueManeuverExcitesTheAppendageDistributedDoesNot) {
+  // Both with the exact (continuous-time) bang-bang: a moment at the shuttle, or Eq. (22).
   std::string text = scenario_text("fig3a_roll30_m20");
+  text.replace(text.find("switching = \"discrete\""), 22, "switching = \"continuous\"");
   scole::RunOptions o;
   const auto shuttle = scole::run_inprocess(scole::make_setup(parse(text)), o);
   std::string dist = text;
