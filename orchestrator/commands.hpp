@@ -32,7 +32,7 @@ struct RunOptions {
   // Distributed runs only:
   int domain = -1;                // DDS domain; -1: the first free of 100..149
   long long steps = -1;           // override of the scenario's step count
-  long long grant_window = 128;   // steps granted ahead
+  long long grant_window = 64;    // steps granted ahead
   double step_deadline_s = 2.0;   // a step not recorded in this time: stalled
   bool inject_bad_samples = false;  // test: bad samples that must be rejected
 };

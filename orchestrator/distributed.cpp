@@ -45,6 +45,7 @@ struct Child {
   bool running = false;
   int status = 0;
   long peak_rss_kb = 0;
+  double cpu_s = 0;  // user + system
 };
 
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args) {
@@ -77,6 +78,8 @@ bool reap(Child& c, bool block = false) {
     c.running = false;
     c.status = st;
     c.peak_rss_kb = ru.ru_maxrss;
+    c.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+              1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   }
   return c.running;
 }
@@ -465,10 +468,12 @@ nlohmann::json run_distributed(const Options& o) {
   nlohmann::json procs = nlohmann::json::array();
   procs.push_back({{"component", "orchestrator"}, {"pid", ::getpid()},
                    {"vendor", dds::to_string(vendors.at("orchestrator"))},
-                   {"peak_rss_kb", self.ru_maxrss}});
+                   {"peak_rss_kb", self.ru_maxrss},
+                   {"cpu_s", self.ru_utime.tv_sec + self.ru_stime.tv_sec +
+                                 1e-6 * (self.ru_utime.tv_usec + self.ru_stime.tv_usec)}});
   for (const auto& c : children)
     procs.push_back({{"component", c.name}, {"pid", c.pid}, {"vendor", dds::to_string(c.vendor)},
-                     {"peak_rss_kb", c.peak_rss_kb},
+                     {"peak_rss_kb", c.peak_rss_kb}, {"cpu_s", c.cpu_s},
                      {"exit", WIFEXITED(c.status) ? WEXITSTATUS(c.status) : -WTERMSIG(c.status)}});
   extra["processes"] = procs;
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();

@@ -29,7 +29,8 @@ struct Options {
   long long steps = -1;                 // override of the scenario's steps (-1: its own)
   std::string dds = "cyclone";          // cyclone, fastdds or mixed
   int domain = -1;                      // -1: the first free of 100..149 (a lock file each)
-  long long grant_window = 128;         // steps granted ahead of the record
+  long long grant_window = 64;          // steps granted ahead of the record (bounds
+                                        // every writer's unacknowledged history)
   double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
   double startup_timeout_s = 30.0;      // discovery and ready handshake
   bool progress = false;                // a progress bar on stderr (only if it is a tty)

@@ -84,15 +84,16 @@ int run_plant(const lockstep::ProcessOptions& o) {
       return 0;
     }
     w_state->write(to_sample(o.run_id, 0, plant.output()));
-    for (; k < sc.steps; ++k) {
-      const ActuatorStep a = from_sample(ls.await(forces, k));
-      bad = plant.advance(a);
-      if (!bad.empty()) {
-        ls.status(lockstep::Failed, k + 1, forces.rejected(), bad);
-        ls.await_finish();
-        return 0;
-      }
-      w_state->write(to_sample(o.run_id, k + 1, plant.output()));
+    k = ls.drive(forces, 0, sc.steps - 1, [&](long long j, const dds::ActuatorForceSample& f) {
+      bad = plant.advance(from_sample(f));
+      if (!bad.empty()) return false;
+      w_state->write(to_sample(o.run_id, j + 1, plant.output()));
+      return true;
+    });
+    if (!bad.empty()) {
+      ls.status(lockstep::Failed, k + 1, forces.rejected(), bad);
+      ls.await_finish();
+      return 0;
     }
     finish(ls, k, forces.rejected());
   } catch (const lockstep::Finished&) {
@@ -118,12 +119,12 @@ int run_sensors(const lockstep::ProcessOptions& o) {
   try {
     dds::MeasurementSample m;
     m.run_id = o.run_id;
-    for (; k < sc.steps; ++k) {
-      const PlantOutput out = from_sample(ls.await(states, k));
-      m.step = k;
-      m.values = vec(sensors.measure(k, out));
+    k = ls.drive(states, 0, sc.steps - 1, [&](long long j, const dds::PlantStateSample& x) {
+      m.step = j;
+      m.values = vec(sensors.measure(j, from_sample(x)));
       w_meas->write(m);
-    }
+      return true;
+    });
     finish(ls, k, states.rejected());
   } catch (const lockstep::Finished&) {
   }
@@ -170,15 +171,16 @@ int run_controller(const lockstep::ProcessOptions& o) {
     dds::CommandSample c;
     c.run_id = o.run_id;
     c.controller = controller->name();
-    for (; k < sc.steps; ++k) {
-      const Eigen::VectorXd y = vec(ls.await(meas, k).values);
-      const Eigen::VectorXd fb = controller->command(k, y);
+    k = ls.drive(meas, 0, sc.steps - 1, [&](long long j, const dds::MeasurementSample& m) {
+      const Eigen::VectorXd y = vec(m.values);
+      const Eigen::VectorXd fb = controller->command(j, y);
       if (static_cast<size_t>(fb.size()) != p)
         throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");
-      c.step = k;
+      c.step = j;
       c.values = vec(fb);
       w_cmd->write(c);
-    }
+      return true;
+    });
     finish(ls, k, meas.rejected());
   } catch (const lockstep::Finished&) {
   }
@@ -201,10 +203,11 @@ int run_actuators(const lockstep::ProcessOptions& o) {
   ActuatorComponent actuators(s);
   long long k = 0;
   try {
-    for (; k < sc.steps; ++k) {
-      const Eigen::VectorXd fb = vec(ls.await(cmds, k).values);
-      w_force->write(to_sample(o.run_id, actuators.step(k, fb)));
-    }
+    k = ls.drive(cmds, 0, sc.steps - 1, [&](long long j, const dds::CommandSample& c) {
+      const Eigen::VectorXd fb = vec(c.values);
+      w_force->write(to_sample(o.run_id, actuators.step(j, fb)));
+      return true;
+    });
     finish(ls, k, cmds.rejected());
   } catch (const lockstep::Finished&) {
   }

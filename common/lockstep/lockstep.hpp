@@ -173,6 +173,12 @@ class Participant {
                                  std::to_string(o_.give_up_s) + " s");
     }
   }
+  // Computes steps first..last, each when it is granted and its input is in `inbox` (await):
+  // `compute(k, sample)` returns false to stop early. Returns the first step not computed;
+  // throws like await. (Measured here: computing inside data-available listeners instead of
+  // this waitset loop was slower, 1,600 against 2,600-2,800 steps/s, and could stall.)
+  template <class T, class F>
+  long long drive(Inbox<T>& inbox, long long first, long long last, F compute);
   // Waits until step k is granted (throws like await).
   void await_grant(long long k);
   // Waits for the finish grant (bounded by give_up_s).
@@ -188,5 +194,13 @@ class Participant {
   long long granted_ = -1;
   bool finished_ = false;
 };
+
+template <class T, class F>
+long long Participant::drive(Inbox<T>& inbox, long long first, long long last, F compute) {
+  long long k = first;
+  for (; k <= last; ++k)
+    if (!compute(k, await(inbox, k))) break;
+  return k;
+}
 
 }  // namespace scole::lockstep
