@@ -318,6 +318,11 @@ nlohmann::json run_distributed(const Options& o) {
       std::chrono::duration<double>(o.step_deadline_s));
   bool injected = false;
   while (failure.is_null()) {
+    // Batching: while the grants are well ahead of the record the run does not wait for
+    // us, so take several steps per wake-up (this halves the orchestrator's CPU time, which
+    // on two cores is the chain's). Pacing only: no sample or decision depends on it.
+    if (o.record_batch_us > 0 && grant.step_max - recorded > o.grant_window / 4)
+      ::usleep(static_cast<useconds_t>(o.record_batch_us));
     drain(20ms);
     // Record every complete step: PlantState(k) and the ActuatorForce(k-1) that led to it.
     for (;;) {

@@ -32,6 +32,8 @@ struct Options {
   long long grant_window = 64;          // steps granted ahead of the record (bounds
                                         // every writer's unacknowledged history)
   double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
+  int record_batch_us = 300;            // pause before taking more samples while the grants
+                                        // are more than a quarter window ahead (0: never)
   double startup_timeout_s = 30.0;      // discovery and ready handshake
   bool progress = false;                // a progress bar on stderr (only if it is a tty)
   bool inject_bad_samples = false;      // test: write 8 bad samples that must be rejected

@@ -213,6 +213,10 @@ void fault_test(const std::string& component, int sig, int domain) {
   EXPECT_EQ(j["failure"]["component"], component) << j["failure"].dump();
   const long long step = j["failure"]["step"];
   EXPECT_GE(step, at_kill - 1) << j["failure"].dump();
+  // One step is in flight: PlantState(P) is the last recorded, so the plant failed to deliver
+  // P + 1 and the others their output of step P.
+  EXPECT_EQ(step, j["steps"].get<long long>() + (component == "plant" ? 1 : 0))
+      << j["failure"].dump();
   EXPECT_LE(step, steps);
   size_t bad = 0;
   const long long rows = record_rows(dir, &bad);
