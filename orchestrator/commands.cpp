@@ -146,6 +146,7 @@ int run(const RunOptions& o, std::ostream& out) {
     d.grant_window = o.grant_window;
     d.step_deadline_s = o.step_deadline_s;
     d.record_batch_us = o.record_batch_us;
+    d.dds_profile = o.dds_profile;
     d.progress = true;
     d.inject_bad_samples = o.inject_bad_samples;
     j = distributed::run_distributed(d);

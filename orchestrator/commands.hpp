@@ -35,6 +35,7 @@ struct RunOptions {
   long long grant_window = 64;    // steps granted ahead
   double step_deadline_s = 2.0;   // a step not recorded in this time: stalled
   int record_batch_us = 300;      // the recorder's batching pause (0: none)
+  std::string dds_profile = "loopback";  // config/{cyclonedds,fastdds}-<profile>.xml
   bool inject_bad_samples = false;  // test: bad samples that must be rejected
 };
 int run(const RunOptions& o, std::ostream& out);

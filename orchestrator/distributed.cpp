@@ -171,7 +171,7 @@ nlohmann::json run_distributed(const Options& o) {
     if (::access(exe.c_str(), X_OK) != 0)
       throw std::invalid_argument("component executable " + exe + " not found");
   }
-  dds::apply_config("loopback");
+  dds::apply_config(o.dds_profile);  // throws naming a missing profile, before anything starts
   DomainLock domain(o.domain);
   const std::string run_id = sc.name + "-" + std::to_string(::getpid()) + "-" +
                              std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -207,6 +207,7 @@ nlohmann::json run_distributed(const Options& o) {
     po.domain = static_cast<uint32_t>(domain.domain());
     po.vendor = vendors.at(c);
     po.steps = sc.steps;
+    po.dds_profile = o.dds_profile;
     Child ch;
     ch.name = c;
     ch.vendor = po.vendor;

@@ -28,6 +28,7 @@ struct Options {
   bool record_dofs = true;
   long long steps = -1;                 // override of the scenario's steps (-1: its own)
   std::string dds = "cyclone";          // cyclone, fastdds or mixed
+  std::string dds_profile = "loopback"; // DDS XML profile in config/ (dds/config.hpp)
   int domain = -1;                      // -1: the first free of 100..149 (a lock file each)
   long long grant_window = 64;          // steps granted ahead of the record (bounds
                                         // every writer's unacknowledged history)

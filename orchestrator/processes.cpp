@@ -370,7 +370,7 @@ int component_main(const std::string& component, int argc, char** argv) {
   lockstep::ProcessOptions o;
   try {
     o = lockstep::parse_process_options(component, argc, argv);
-    dds::apply_config("loopback");
+    dds::apply_config(o.dds_profile);
   } catch (const std::exception& e) {
     std::cerr << "scole-" << component << ": error: " << e.what() << "\n";
     return 2;

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   run->add_option("--step-deadline-s", ro.step_deadline_s,
                   "a step not recorded within this time is a stall")
       ->check(CLI::Range(0.05, 3600.0));
+  run->add_option("--dds-profile", ro.dds_profile,
+                  "DDS configuration in config/ (SCOLE_CONFIG_DIR): loopback (default) or a "
+                  "filled unicast-peers profile for several hosts");
   run->add_option("--record-batch-us", ro.record_batch_us,
                   "recorder pause between takes while the grants are well ahead (0: none)")
       ->check(CLI::Range(0, 100000));

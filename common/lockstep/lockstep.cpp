@@ -36,6 +36,7 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     } else if (key == "--dds") o.vendor = dds::vendor_from_string(v);
     else if (key == "--steps") o.steps = parse_int(key, v);
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
+    else if (key == "--dds-profile") o.dds_profile = v;
     else throw std::invalid_argument("unknown option " + key);
   }
   if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");
@@ -48,7 +49,7 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
   return {"--scenario", o.scenario_path, "--run-id", o.run_id,
           "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
           "--steps", std::to_string(o.steps), "--give-up-s",
-          std::to_string(static_cast<long long>(o.give_up_s))};
+          std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile};
 }
 
 Participant::Participant(const ProcessOptions& o)

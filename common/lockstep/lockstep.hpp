@@ -59,8 +59,10 @@ struct ProcessOptions {
   dds::Vendor vendor = dds::Vendor::Cyclone;
   long long steps = -1;       // override of the scenario's step count (-1: the scenario's)
   double give_up_s = 60;      // a wait with no input at all for this long ends the process
+  std::string dds_profile = "loopback";  // config/cyclonedds-<p>.xml, config/fastdds-<p>.xml
 };
-// --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S];
+// --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
+// [--dds-profile P];
 // throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
