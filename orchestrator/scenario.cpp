@@ -139,7 +139,20 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   sc.seed = static_cast<std::uint64_t>(seed);
 
   if (const toml::table* p = r.table_opt("plant")) {
-    r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator"});
+    r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient",
+                         "orbit_radius_ft", "local_vertical"});
+    if (r.boolean_or(*p, "plant", "gravity_gradient", false)) {
+      // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
+      const double R = r.number_or(*p, "plant", "orbit_radius_ft", 6678e3 / 0.3048);
+      if (!(R > 2.09e7)) r.fail("'plant.orbit_radius_ft' must exceed the Earth's radius (2.09e7 ft)");
+      sc.plant.orbit_rate2_per_s2 = 1.407645e16 / (R * R * R);
+      if (p->get("local_vertical")) {
+        const auto v = r.numbers(*p, "plant", "local_vertical");
+        if (v.size() != 3 || !(std::hypot(v[0], v[1], v[2]) > 0))
+          r.fail("'plant.local_vertical' must be a nonzero 3-vector");
+        sc.plant.local_vertical = Eigen::Vector3d(v[0], v[1], v[2]).normalized();
+      }
+    }
     const std::string integ = r.string_or(*p, "plant", "integrator", "cvode");
     if (integ == "cvode") sc.plant.exact_when_constant = false;
     else if (integ == "exact_when_constant") sc.plant.exact_when_constant = true;

@@ -171,6 +171,7 @@ std::unique_ptr<Plant> make_plant(const RunSetup& s) {
     ref.theta_dot = [m](double t) { return m.theta_dot(t); };
     ref.theta_ddot = [m](double t) { return m.theta_ddot(t); };
     ref.breakpoints_s = {m.switch_time(), m.duration()};
+    ref.theta = [m](double t) { return m.theta(t); };
   }
   auto p = std::make_unique<Plant>(s.fe, s.ma, s.rt, s.sc.plant, s.B, s.Va, s.Vc, ref);
   p->set_state(Eigen::VectorXd::Zero(s.fe.dof()), Eigen::VectorXd::Zero(s.fe.dof()));

@@ -14,7 +14,7 @@
 namespace scole {
 
 ReferenceMotion ReferenceMotion::rest() {
-  return {[](double) { return 0.0; }, [](double) { return 0.0; }, {}};
+  return {[](double) { return 0.0; }, [](double) { return 0.0; }, {}, [](double) { return 0.0; }};
 }
 
 Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts) {
@@ -128,6 +128,23 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
     Fa_ = Wa;
     Fcen_ = Wc;
   }
+  if (opt.orbit_rate2_per_s2 < 0 || !std::isfinite(opt.orbit_rate2_per_s2))
+    throw std::invalid_argument("plant: the orbital rate squared must be >= 0");
+  if (opt.orbit_rate2_per_s2 > 0) {
+    gg_ = true;
+    gg_axis_ = rt.axis;
+    if (!(opt.local_vertical.norm() > 0))
+      throw std::invalid_argument("plant: the local vertical must not be zero");
+    if (!ref_.theta) throw std::invalid_argument("plant: the gravity gradient needs theta(t)");
+    const GravityGradientBasis g = gravity_gradient_basis(fe, rt.centre_ft);
+    const bool modal = opt.order == PlantOrder::QuasiModal;
+    for (int j = 0; j < 6; ++j) {
+      GGK_[j] = modal ? Eigen::MatrixXd(Xk_.transpose() * g.K[j] * Xk_) : g.K[j];
+      GGF_[j] = modal ? Eigen::VectorXd(Xk_.transpose() * g.F[j]) : g.F[j];
+    }
+    GGKI_ = modal ? Eigen::MatrixXd(Xk_.transpose() * g.K_I * Xk_) : g.K_I;
+    GGFI_ = modal ? Eigen::VectorXd(Xk_.transpose() * g.F_I) : g.F_I;
+  }
   y_ = Eigen::VectorXd::Zero(2 * nq_);
   profile_.F_start = profile_.Fc_applied = profile_.a_per_s = profile_.b =
       Eigen::VectorXd::Zero(B.cols());
@@ -203,6 +220,18 @@ void Plant::accel(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
     f.noalias() -= (w * w) * (Kc1_ * q);
   }
   if (wd != 0.0) f.noalias() -= wd * (Kns1_ * q);
+  if (gg_) {
+    // Tidal load and stiffness: w_o^2 [(3 sum P_j F_j - F_I) + (3 sum P_j K_j - K_I) q].
+    Eigen::Matrix<double, 6, 1> P;
+    gravity_terms(t, P);
+    const double w2 = opt_.orbit_rate2_per_s2;
+    for (int j = 0; j < 6; ++j) {
+      f.noalias() += (3 * w2 * P(j)) * GGF_[j];
+      f.noalias() += (3 * w2 * P(j)) * (GGK_[j] * q);
+    }
+    f.noalias() -= w2 * GGFI_;
+    f.noalias() -= w2 * (GGKI_ * q);
+  }
   if (identity_mass_) f.noalias() -= lam_diag_.cwiseProduct(q);
   else f.noalias() -= K_ * q;
   if (identity_mass_) qdd = f;
@@ -218,11 +247,24 @@ int Plant::rhs(double t, const double* y, double* ydot) const {
   return dqd.allFinite() ? 0 : 1;  // recoverable: CVODE retries with a smaller step
 }
 
+void Plant::gravity_terms(double t, Eigen::Matrix<double, 6, 1>& P) const {
+  // The vertical fixed in inertial space seen from the frame turned by theta about n.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(ref_.theta(t), gg_axis_).toRotationMatrix();
+  P = dyad_entries(R.transpose() * opt_.local_vertical.normalized());
+}
+
 void Plant::jacobian(double t, Eigen::Ref<Eigen::MatrixXd> J) const {
   const double w = ref_.theta_dot(t), wd = ref_.theta_ddot(t);
   J.setZero();
   J.topRightCorner(nq_, nq_).setIdentity();
   Eigen::MatrixXd Keff = K_ + (w * w) * Kc1_ + wd * Kns1_;
+  if (gg_) {
+    Eigen::Matrix<double, 6, 1> P;
+    gravity_terms(t, P);
+    const double w2 = opt_.orbit_rate2_per_s2;
+    Keff += w2 * GGKI_;
+    for (int j = 0; j < 6; ++j) Keff -= (3 * w2 * P(j)) * GGK_[j];
+  }
   J.bottomLeftCorner(nq_, nq_).noalias() = -(Minv_ * Keff);
   J.bottomRightCorner(nq_, nq_).noalias() = -w * (Minv_ * G1_);
 }
@@ -236,7 +278,7 @@ void Plant::advance(const ForceProfile& profile) {
   // force of Eq. 27 is; only its derivative jumps); it restarts when the input jumps (ideal or
   // failed actuators, a disturbance switched on or off) and at the reference motion's
   // breakpoints, where theta_ddot jumps.
-  if (opt_.exact_when_constant && constant_over(t_, t_ + profile.dt_s)) {
+  if (opt_.exact_when_constant && !gg_ && constant_over(t_, t_ + profile.dt_s)) {
     advance_exact(profile);
     return;
   }

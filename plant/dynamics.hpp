@@ -44,12 +44,17 @@ struct PlantOptions {
   // (matrix exponentials of augmented matrices, computed once per actuator decay rate).
   // CVODE integrates every interval of the maneuver either way.
   bool exact_when_constant = false;
+  // Gravity gradient in orbit (zero gravity, as Table 1, when orbit_rate2 = 0): mu / R^3 in
+  // 1/s^2, and the local vertical in body axes at t = 0 (it turns with the maneuver).
+  double orbit_rate2_per_s2 = 0;
+  Eigen::Vector3d local_vertical = Eigen::Vector3d::UnitZ();
 };
 
 struct ReferenceMotion {
   std::function<double(double)> theta_dot;   // rad/s
   std::function<double(double)> theta_ddot;  // rad/s^2
   std::vector<double> breakpoints_s;         // where theta_ddot jumps
+  std::function<double(double)> theta;       // rad (the gravity gradient's turning vertical)
   static ReferenceMotion rest();
 };
 
@@ -130,6 +135,12 @@ class Plant {
   Eigen::MatrixXd Phi_, G_const_, G_lin_;
   mutable std::vector<std::pair<double, Eigen::MatrixXd>> G_exp_;
   long exact_steps_ = 0;
+  // Gravity gradient (projected on the kept modes when quasi-modal).
+  bool gg_ = false;
+  Eigen::MatrixXd GGK_[6], GGKI_;
+  Eigen::VectorXd GGF_[6], GGFI_;
+  Eigen::Vector3d gg_axis_;
+  void gravity_terms(double t, Eigen::Matrix<double, 6, 1>& P) const;
 
   struct Cvode;
   std::unique_ptr<Cvode> cv_;

@@ -10,6 +10,25 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return s;
 }
+// The rigid rotations about c along x0, y0, z0 (dof x 3).
+Eigen::MatrixXd rigid_rotations(const Structure& s, const Eigen::Vector3d& c) {
+  const Eigen::MatrixXd R = rigid_body_modes(s);
+  Eigen::MatrixXd Q(R.rows(), 3);
+  for (int d = 0; d < 3; ++d) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
+    Q.col(d) = R.middleCols(3, 3) * e - R.leftCols(3) * e.cross(c);
+  }
+  return Q;
+}
+
+// Adds M Q J^-1 (exact - Q^T A Q) J^-1 Q^T M to A.
+void make_rigid_consistent(Eigen::MatrixXd& A, const Eigen::Matrix3d& exact,
+                           const Eigen::MatrixXd& MQ, const Eigen::MatrixXd& Q,
+                           const Eigen::Matrix3d& Jinv) {
+  const Eigen::Matrix3d D = exact - Q.transpose() * A * Q;
+  A.noalias() += MQ * (Jinv * D * Jinv) * MQ.transpose();
+}
+
 }  // namespace
 
 Eigen::Matrix<double, 3, 12> element_shape(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
@@ -27,6 +46,110 @@ Eigen::Matrix<double, 3, 12> element_shape(const Eigen::Vector3d& p1, const Eige
   Eigen::Matrix<double, 12, 12> T = Eigen::Matrix<double, 12, 12>::Zero();
   for (int b = 0; b < 4; ++b) T.block<3, 3>(3 * b, 3 * b) = R;
   return R.transpose() * N * T;
+}
+
+Eigen::Matrix<double, 6, 1> dyad_entries(const Eigen::Vector3d& e) {
+  Eigen::Matrix<double, 6, 1> p;
+  p << e.x() * e.x(), e.y() * e.y(), e.z() * e.z(), e.x() * e.y(), e.x() * e.z(), e.y() * e.z();
+  return p;
+}
+
+GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vector3d& centre_ft) {
+  static const int ia[6] = {0, 1, 2, 0, 0, 1}, ib[6] = {0, 1, 2, 1, 2, 2};
+  const Structure& s = fe.structure;
+  const int n = fe.dof();
+  GravityGradientBasis g;
+  for (int j = 0; j < 6; ++j) {
+    g.K[j] = Eigen::MatrixXd::Zero(n, n);
+    g.F[j] = Eigen::VectorXd::Zero(n);
+  }
+  g.F_I = Eigen::VectorXd::Zero(n);
+  // E_j: the symmetric unit dyad of entry j (both off-diagonal entries set for j >= 3).
+  auto E = [&](int j) {
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    m(ia[j], ib[j]) = 1.0;
+    m(ib[j], ia[j]) = 1.0;
+    return m;
+  };
+  // The translational field: int rho Phi^T E_j Phi and int rho Phi^T E_j r (as rotating_terms).
+  const RotatingTerms unit = rotating_terms(fe, Eigen::Vector3d::UnitX(), centre_ft);
+  g.K_I = unit.M_translational;
+  const double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                        0.9305681557970263};
+  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                        0.1739274225687269};
+  for (const auto& e : s.elements) {
+    const Eigen::Vector3d& p1 = s.nodes[e.n1].p_ft;
+    const Eigen::Vector3d& p2 = s.nodes[e.n2].p_ft;
+    const double L = (p2 - p1).norm();
+    const double rhoA = s.materials.at(e.material).rho_slug_per_ft3 * e.section.area_ft2();
+    const int idx[2] = {6 * e.n1, 6 * e.n2};
+    for (int q = 0; q < 4; ++q) {
+      const Eigen::Matrix<double, 3, 12> N = element_shape(p1, p2, gx[q]);
+      const double w = gw[q] * L * rhoA;
+      const Eigen::Vector3d r = p1 + gx[q] * (p2 - p1) - centre_ft;
+      const Eigen::Matrix<double, 12, 1> fr = w * N.transpose() * r;
+      for (int a = 0; a < 2; ++a) g.F_I.segment<6>(idx[a]) += fr.segment<6>(6 * a);
+      for (int j = 0; j < 6; ++j) {
+        const Eigen::Matrix<double, 12, 12> k = w * N.transpose() * E(j) * N;
+        const Eigen::Matrix<double, 12, 1> f = w * N.transpose() * (E(j) * r);
+        for (int a = 0; a < 2; ++a) {
+          g.F[j].segment<6>(idx[a]) += f.segment<6>(6 * a);
+          for (int b = 0; b < 2; ++b) g.K[j].block<6, 6>(idx[a], idx[b]) += k.block<6, 6>(6 * a, 6 * b);
+        }
+      }
+    }
+  }
+  auto add_point = [&](int node, double m) {
+    const int o = 6 * node;
+    const Eigen::Vector3d r = s.nodes[node].p_ft - centre_ft;
+    g.F_I.segment<3>(o) += m * r;
+    for (int j = 0; j < 6; ++j) {
+      g.K[j].block<3, 3>(o, o) += m * E(j);
+      g.F[j].segment<3>(o) += m * E(j) * r;
+    }
+  };
+  for (const auto& pm : s.point_masses) add_point(pm.node, pm.mass_slug);
+  for (const auto& rb : s.rigid_bodies) {
+    add_point(rb.node, rb.mass_slug);
+    // Rigid body: torque 3 w^2 e x (J e) and its first-order change with the small rotation
+    // beta, 3 w^2 (e~ J e~ - (J e)~ e~) beta; both bilinear in e, hence linear in P.
+    const int o = 6 * rb.node + 3;
+    const Eigen::Matrix3d& J = rb.inertia_cm_slugft2;
+    auto B = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+      return Eigen::Matrix3d(skew(u) * J * skew(v) - skew(J * u) * skew(v));
+    };
+    auto C = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+      return Eigen::Vector3d(u.cross(J * v));
+    };
+    for (int j = 0; j < 6; ++j) {
+      const Eigen::Vector3d u = Eigen::Vector3d::Unit(ia[j]), v = Eigen::Vector3d::Unit(ib[j]);
+      // Diagonal entries: B(u, u); a pair (j >= 3): B(u, v) + B(v, u), P_ab counted once.
+      const Eigen::Matrix3d b = j < 3 ? B(u, u) : Eigen::Matrix3d(B(u, v) + B(v, u));
+      const Eigen::Vector3d c = j < 3 ? C(u, u) : Eigen::Vector3d(C(u, v) + C(v, u));
+      // The rigid body's terms enter as 3 w^2 P_j (...): divide out the 3 of the basis form.
+      g.K[j].block<3, 3>(o, o) += b;
+      g.F[j].segment<3>(o) += c;
+    }
+  }
+  // Rigid-body consistency (see the header): on the rigid rotations the tidal stiffness is
+  // -3 w^2 (e~ J e~ - (J e)~ e~) for the whole structure, i.e. in the basis form
+  // -w^2 (3 sum P_j K[j] - K_I): Q^T (3 sum P_j K[j] - K_I) Q must equal 3 sum P_j B_j(J).
+  // K_I has no rotation part (Q^T K_I Q = Q^T M_t Q); give each K[j] its share.
+  const Eigen::MatrixXd Q = rigid_rotations(s, centre_ft), MQ = fe.M * Q;
+  const Eigen::Matrix3d Jsys = Q.transpose() * MQ, Jinv = Jsys.inverse();
+  const Eigen::Matrix3d QKIQ = Q.transpose() * g.K_I * Q;
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::Vector3d u = Eigen::Vector3d::Unit(ia[j]), v = Eigen::Vector3d::Unit(ib[j]);
+    auto B = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+      return Eigen::Matrix3d(skew(x) * Jsys * skew(y) - skew(Jsys * x) * skew(y));
+    };
+    const Eigen::Matrix3d b = j < 3 ? B(u, u) : Eigen::Matrix3d(B(u, v) + B(v, u));
+    // With the diagonal entries summing to 1 (|e| = 1), K_I's part is shared among them.
+    const Eigen::Matrix3d target = j < 3 ? Eigen::Matrix3d(b + QKIQ / 3.0) : b;
+    make_rigid_consistent(g.K[j], target, MQ, Q, Jinv);
+  }
+  return g;
 }
 
 RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
@@ -107,6 +230,13 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
     rt.Fa.segment<3>(o) += J * rt.axis;
     rt.Fcen.segment<3>(o) += nx * (J * rt.axis);
   }
+  // The rigid rotations about the centre of mass obey the linearized Euler equations.
+  const Eigen::MatrixXd Q = rigid_rotations(s, centre_ft), MQ = fe.M * Q;
+  const Eigen::Matrix3d Jsys = Q.transpose() * MQ, Jinv = Jsys.inverse();
+  const Eigen::Matrix3d Jn = skew(Jsys * rt.axis);
+  make_rigid_consistent(rt.G1, Jsys * nx + nx * Jsys - Jn, MQ, Q, Jinv);
+  make_rigid_consistent(rt.Kc1, nx * Jsys * nx - Jn * nx, MQ, Q, Jinv);
+  make_rigid_consistent(rt.Kns1, Jsys * nx, MQ, Q, Jinv);
   return rt;
 }
 

@@ -12,6 +12,20 @@
 //   Fa   =   int rho Phi^T n~ r       (+ J n)        the load that makes every point follow the
 //   Fcen =   int rho Phi^T n~ n~ r    (+ n~ J n)     rigid rotation: Eq. 22 in FE form
 //
+// Rigid-body consistency: written for the node displacements, a small rigid rotation x = b x p
+// of the whole structure is exact only to first order, and under the zero-order accelerations
+// of the maneuver (or the tidal field) the neglected second-order part carries a first-order
+// load: without the preload's geometric stiffness the rigid rotations would feel a spurious
+// spring (-I theta_dot^2 for a perturbation of the roll itself). The terms are therefore
+// corrected on the rigid rotations about the centre of mass Q (Q^T M Q = J): with
+// D = (exact rigid-body term) - Q^T (term) Q, the term gains M Q J^-1 D J^-1 Q^T M, which
+// changes nothing for motions M-orthogonal to Q (the elastic modes) and makes the rigid
+// rotations obey the linearized Euler equations:
+//   G: J n~ + n~ J - (J n)~,   Kc: n~ J n~ - (J n)~ n~,   Kns: J n~,
+//   gravity gradient: -3 w_o^2 (e~ J e~ - (J e)~ e~).
+// The preload's coupling of the rigid rotations with the elastic modes, of relative size
+// theta_dot^2 / w_1^2, is not modeled.
+//
 // Phi(s) maps the element DOFs to the displacement of the tube's centreline (cubic Hermite
 // bending, linear axial), r the position from c. The tubes' polar rotary inertia (rho J, about
 // 1e-4 slug ft^2 for the mast) is left out of the rotating-frame terms: it is eight orders below
@@ -31,6 +45,22 @@ struct RotatingTerms {
   Eigen::VectorXd Fa, Fcen;
   Eigen::MatrixXd M_translational;  // int rho Phi^T Phi + point and rigid-body masses (check)
 };
+
+// Gravity-gradient (tidal) terms in orbit, zero gravity being the default (Table 1). With the
+// local vertical e (a unit vector in the body frame, turning with the maneuver) and the orbital
+// rate w_o^2 = mu / R^3, each mass element feels w_o^2 (3 e e^T - I) r and a rigid body the
+// torque 3 w_o^2 e x (J e). With P = e e^T, to first order
+//   M x'' + ... + K_gg x = F_gg,
+//   K_gg = -w_o^2 (3 sum_j P_j K[j] - K[I]),   F_gg = w_o^2 (3 sum_j P_j F[j] - F[I]),
+// j over the six entries (00, 11, 22, 01, 02, 12) of the symmetric P.
+struct GravityGradientBasis {
+  // K[j] carries the rigid-body correction for its dyad entry (see above), K_I none.
+  Eigen::MatrixXd K[6], K_I;
+  Eigen::VectorXd F[6], F_I;
+};
+GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vector3d& centre_ft);
+// The six entries of P = e e^T in the basis order.
+Eigen::Matrix<double, 6, 1> dyad_entries(const Eigen::Vector3d& e);
 
 RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
                              const Eigen::Vector3d& centre_ft);

@@ -91,14 +91,41 @@ TEST(Rotating, TangentialLoadIsMassTimesRigidRotationField) {
   for (const auto& rb : f.fe.structure.rigid_bodies)
     expected.segment<3>(6 * rb.node + 3) += rb.inertia_cm_slugft2 * n;
   EXPECT_LT((rt.Fa - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff());
-  // Gyroscopic matrix skew-symmetric; centrifugal symmetric negative semidefinite.
+  // Gyroscopic matrix skew-symmetric (the rigid-body correction keeps it so).
   EXPECT_LT((rt.G1 + rt.G1.transpose()).cwiseAbs().maxCoeff(), 1e-12 * rt.G1.cwiseAbs().maxCoeff());
-  // The tubes' and point masses' centrifugal stiffness is symmetric; the rigid body's
-  // n~ J n~ - (J n)~ n~ is not (linearized Euler equation), so leave its block out.
-  Eigen::MatrixXd kc = rt.Kc1;
-  for (const auto& rb : f.fe.structure.rigid_bodies)
-    kc.block<3, 3>(6 * rb.node + 3, 6 * rb.node + 3).setZero();
-  EXPECT_LT((kc - kc.transpose()).cwiseAbs().maxCoeff(), 1e-12 * kc.cwiseAbs().maxCoeff());
+  // (The centrifugal and Euler terms on the rigid rotations are checked against the
+  // linearized Euler equations in RigidRotationsObeyTheLinearizedEulerEquations.)
+}
+
+TEST(Rotating, RigidRotationsObeyTheLinearizedEulerEquations) {
+  Fixture f;
+  const Eigen::Vector3d n = Eigen::Vector3d(1, 0.2, 0.1).normalized(), c = f.ma.mass.cm_ft;
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, c);
+  const Eigen::MatrixXd R = scole::rigid_body_modes(f.fe.structure);
+  Eigen::MatrixXd Q(f.fe.dof(), 3);
+  for (int d = 0; d < 3; ++d) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
+    Q.col(d) = R.middleCols(3, 3) * e - R.leftCols(3) * e.cross(c);
+  }
+  const Eigen::Matrix3d J = Q.transpose() * f.fe.M * Q;
+  auto sk = [](const Eigen::Vector3d& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return m;
+  };
+  const Eigen::Matrix3d nx = sk(n), Jn = sk(J * n);
+  // Euler's equations linearized about the spin n: a rigid perturbation of the spin angle
+  // itself has no stiffness (J n~ n = 0 and the rest vanish along n).
+  const Eigen::Matrix3d Kc = Q.transpose() * rt.Kc1 * Q, Kn = Q.transpose() * rt.Kns1 * Q;
+  const Eigen::Matrix3d G = Q.transpose() * rt.G1 * Q;
+  const double s = J.norm();
+  EXPECT_LT((Kc - (nx * J * nx - Jn * nx)).norm(), 1e-9 * s);
+  EXPECT_LT((Kn - J * nx).norm(), 1e-9 * s);
+  EXPECT_LT((G - (J * nx + nx * J - Jn)).norm(), 1e-9 * s);
+  EXPECT_LT(std::abs(n.dot(Kc * n)), 1e-9 * s);
+  // Elastic modes are untouched: M-orthogonal to Q, they see no correction.
+  const Eigen::VectorXd xe = f.ma.X.col(7);
+  EXPECT_LT((Q.transpose() * f.fe.M * xe).norm(), 1e-9);
 }
 
 TEST(Rotating, ResultantOfInertialLoadIsRigidBodyEquation) {
@@ -301,6 +328,62 @@ TEST(Plant, ExactSteppingWhereCoefficientsAreConstantMatchesCvode) {
   ASSERT_GT(scale, 1e-5);
   // CVODE at rtol 1e-11 against the exact solution: agreement to ~1e-8 of the response.
   EXPECT_LT(diff, 1e-7 * scale) << diff << " of " << scale;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Rotating, GravityGradientGivesTheRigidBodyLibrationStiffness) {
+  Fixture f;
+  const Eigen::Vector3d c = f.ma.mass.cm_ft;
+  const scole::GravityGradientBasis g = scole::gravity_gradient_basis(f.fe, c);
+  const double w2 = 1.3e-6;  // (orbital rate)^2 in a low orbit, 1/s^2
+  const Eigen::Vector3d e = Eigen::Vector3d::UnitZ();  // local vertical along z0
+  const auto P = scole::dyad_entries(e);
+  Eigen::MatrixXd K = -w2 * g.K_I;
+  for (int j = 0; j < 6; ++j) K += 3 * w2 * P(j) * g.K[j];
+  K = -K;  // K_gg = -w^2 (3 sum P_j K_j - K_I)
+  const Eigen::MatrixXd R = scole::rigid_body_modes(f.fe.structure);
+  const Eigen::Matrix3d& I = f.ma.mass.inertia_cm_slugft2;
+  auto rot = [&](int d) {
+    const Eigen::Vector3d a = Eigen::Vector3d::Unit(d);
+    return Eigen::VectorXd(R.middleCols(3, 3) * a - R.leftCols(3) * a.cross(c));
+  };
+  // Rigid body in orbit, vertical along z: V = (3 w^2 / 2)[(Iyy - Izz) bx^2 + (Ixx - Izz) by^2]
+  // for small rotations about the centre of mass; none about the vertical (round-off bound).
+  EXPECT_NEAR(rot(0).dot(K * rot(0)) / (3 * w2 * (I(1, 1) - I(2, 2))), 1.0, 1e-9);
+  EXPECT_NEAR(rot(1).dot(K * rot(1)) / (3 * w2 * (I(0, 0) - I(2, 2))), 1.0, 1e-9);
+  EXPECT_LT(std::abs(rot(2).dot(K * rot(2))), 1e-9 * 3 * w2 * I(2, 2));
+  // Translation of the centre of mass: the tidal force stretches along the vertical
+  // (-2 w^2 m) and compresses across it (+w^2 m).
+  const double m = f.ma.mass.mass_slug;
+  EXPECT_NEAR(R.col(2).dot(K * R.col(2)) / (-2 * w2 * m), 1.0, 1e-12);
+  EXPECT_NEAR(R.col(0).dot(K * R.col(0)) / (w2 * m), 1.0, 1e-12);
+}
+
+TEST(Plant, GravityGradientOptionPerturbsTheRunSlightly) {
+  Fixture f;
+  const int dof = f.fe.dof();
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, Eigen::Vector3d::UnitX(),
+                                                        f.ma.mass.cm_ft);
+  scole::PlantOptions off, on;
+  on.orbit_rate2_per_s2 = 1.3e-6;
+  on.local_vertical = Eigen::Vector3d(0, 0.6, 0.8);
+  scole::Plant a(f.fe, f.ma, rt, off, Eigen::MatrixXd::Zero(dof, 1), Eigen::VectorXd::Zero(dof),
+                 Eigen::VectorXd::Zero(dof), scole::ReferenceMotion::rest());
+  scole::Plant b(f.fe, f.ma, rt, on, Eigen::MatrixXd::Zero(dof, 1), Eigen::VectorXd::Zero(dof),
+                 Eigen::VectorXd::Zero(dof), scole::ReferenceMotion::rest());
+  for (int k = 0; k < 100; ++k) {
+    a.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+    b.advance(constant_profile(1, 0.01, Eigen::VectorXd::Zero(1)));
+  }
+  // Zero gravity at rest: nothing moves. In orbit the gravity-gradient torque on the tilted
+  // structure starts a slow rotation: theta ~ 3 w^2 (I_a - I_b) sin cos / I t^2 / 2 ~ 1e-7 rad.
+  EXPECT_EQ(a.output().x.cwiseAbs().maxCoeff(), 0.0);
+  const double moved = b.output().x.cwiseAbs().maxCoeff();
+  EXPECT_GT(moved, 1e-9);
+  EXPECT_LT(moved, 1e-4);
 }
 
 }  // namespace
