@@ -265,7 +265,7 @@ nlohmann::json run_distributed(const Options& o) {
     if (g_signal) fail("orchestrator", -1, "interrupted by signal " + std::to_string(g_signal));
     if (Clock::now() > startup_deadline)
       for (const char* c : kComponents)
-        if (!status.count(c)) {
+        if (!status.count(c) || status[c].state < lockstep::Ready) {
           fail(c, -1, "not ready in " + std::to_string(o.startup_timeout_s) + " s");
           break;
         }
