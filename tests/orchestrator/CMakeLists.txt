@@ -9,3 +9,7 @@ target_compile_definitions(orchestrator_distributed_test PRIVATE
 add_dependencies(orchestrator_distributed_test scole)
 gtest_discover_tests(orchestrator_distributed_test TEST_PREFIX "distributed." NO_PRETTY_VALUES
   PROPERTIES TIMEOUT 90 ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+add_executable(orchestrator_inbox_test inbox_test.cpp)
+target_link_libraries(orchestrator_inbox_test PRIVATE scole_lockstep GTest::gtest_main)
+gtest_discover_tests(orchestrator_inbox_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)

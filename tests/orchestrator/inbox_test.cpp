@@ -1,0 +1,82 @@
+// lockstep::Inbox without DDS: an in-process reader feeds it. Every kind of bad sample is
+// rejected and counted, never applied; good samples come out by step.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+
+#include "lockstep/lockstep.hpp"
+
+namespace {
+
+using scole::dds::MeasurementSample;
+
+// A reader whose samples the test puts in.
+class FakeReader final : public scole::dds::Reader<MeasurementSample> {
+ public:
+  std::deque<MeasurementSample>* queue;
+  explicit FakeReader(std::deque<MeasurementSample>* q) : queue(q) {}
+  std::size_t take(std::vector<MeasurementSample>& out, std::chrono::nanoseconds) override {
+    const std::size_t n = queue->size();
+    for (auto& s : *queue) out.push_back(s);
+    queue->clear();
+    return n;
+  }
+  std::size_t matched_writers() override { return 1; }
+  bool wait_for_writers(std::size_t, std::chrono::nanoseconds) override { return true; }
+};
+
+struct InboxTest : ::testing::Test {
+  std::deque<MeasurementSample> q;
+  scole::lockstep::Inbox<MeasurementSample> inbox{
+      std::make_unique<FakeReader>(&q), "run-a", /*last_step=*/9,
+      [](const MeasurementSample& m) -> std::string {
+        if (m.values.size() != 2) return "wrong length";
+        return scole::lockstep::all_finite(m.values) ? "" : "NaN";
+      }};
+  void put(const std::string& run, long long step, std::vector<double> v) {
+    q.push_back({run, step, std::move(v)});
+  }
+};
+
+TEST_F(InboxTest, GoodSamplesByStep) {
+  put("run-a", 1, {1, 2});
+  put("run-a", 0, {3, 4});
+  EXPECT_TRUE(inbox.poll(std::chrono::nanoseconds(0)));
+  ASSERT_TRUE(inbox.has(0));
+  EXPECT_EQ(inbox.pop(0).values[0], 3);
+  EXPECT_EQ(inbox.pop(1).values[0], 1);
+  EXPECT_EQ(inbox.rejected(), 0);
+}
+
+TEST_F(InboxTest, BadSamplesRejectedAndCounted) {
+  put("run-a", 0, {1, 2});
+  inbox.poll(std::chrono::nanoseconds(0));
+  inbox.pop(0);                      // step 0 done
+  put("run-b", 1, {1, 2});           // another run
+  put("run-a", 0, {1, 2});           // a step already done
+  put("run-a", 1, {NAN, 2});         // NaN
+  put("run-a", 1, {1, 2, 3});        // wrong length
+  put("run-a", 10, {1, 2});          // beyond the run
+  put("run-a", -1, {1, 2});          // negative step
+  put("run-a", 1, {5, 6});           // good
+  put("run-a", 1, {7, 8});           // duplicate of a pending step
+  inbox.poll(std::chrono::nanoseconds(0));
+  EXPECT_EQ(inbox.rejected(), 7);
+  ASSERT_TRUE(inbox.has(1));
+  EXPECT_EQ(inbox.pop(1).values[0], 5);  // the first good one, never the duplicate
+  EXPECT_FALSE(inbox.has(1));
+}
+
+TEST_F(InboxTest, PopMakesEarlierStepsStale) {
+  put("run-a", 2, {1, 2});
+  put("run-a", 3, {1, 2});
+  inbox.poll(std::chrono::nanoseconds(0));
+  inbox.pop(3);
+  EXPECT_FALSE(inbox.has(2));
+  put("run-a", 2, {1, 2});
+  inbox.poll(std::chrono::nanoseconds(0));
+  EXPECT_EQ(inbox.rejected(), 1);
+}
+
+}  // namespace
