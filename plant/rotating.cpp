@@ -10,6 +10,12 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return s;
 }
+// 4-point Gauss-Legendre on [0, 1]: exact for the degree-6 products of cubic shapes.
+constexpr double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
+                          0.9305681557970263};
+constexpr double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
+                          0.1739274225687269};
+
 // The rigid rotations about c along x0, y0, z0 (dof x 3).
 Eigen::MatrixXd rigid_rotations(const Structure& s, const Eigen::Vector3d& c) {
   const Eigen::MatrixXd R = rigid_body_modes(s);
@@ -74,10 +80,6 @@ GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vect
   // The translational field: int rho Phi^T E_j Phi and int rho Phi^T E_j r (as rotating_terms).
   const RotatingTerms unit = rotating_terms(fe, Eigen::Vector3d::UnitX(), centre_ft);
   g.K_I = unit.M_translational;
-  const double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
-                        0.9305681557970263};
-  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
-                        0.1739274225687269};
   for (const auto& e : s.elements) {
     const Eigen::Vector3d& p1 = s.nodes[e.n1].p_ft;
     const Eigen::Vector3d& p2 = s.nodes[e.n2].p_ft;
@@ -167,11 +169,6 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
   rt.Fa = Eigen::VectorXd::Zero(n);
   rt.Fcen = Eigen::VectorXd::Zero(n);
 
-  // 4-point Gauss-Legendre on [0, 1]: exact for the degree-6 products of cubic shapes.
-  const double gx[4] = {0.0694318442029737, 0.3300094782075719, 0.6699905217924281,
-                        0.9305681557970263};
-  const double gw[4] = {0.1739274225687269, 0.3260725774312731, 0.3260725774312731,
-                        0.1739274225687269};
   for (const auto& e : s.elements) {
     const Eigen::Vector3d& p1 = s.nodes[e.n1].p_ft;
     const Eigen::Vector3d& p2 = s.nodes[e.n2].p_ft;
