@@ -204,7 +204,8 @@ nlohmann::json bench(const BenchConfig& c) {
     std::filesystem::remove_all(dir, ec);
     nlohmann::json m;
     bool ok = small["failure"].is_null() && big["failure"].is_null();
-    for (const char* comp : {"orchestrator", "plant", "sensors", "controller", "actuators"}) {
+    for (const char* comp :
+         {"orchestrator", "plant", "sensors", "controller", "maneuver", "actuators"}) {
       const long a = peak_of(small, comp), b = peak_of(big, comp);
       m[comp] = {{"peak_rss_kb_1000", a}, {"peak_rss_kb_100000", b},
                  {"ratio", a > 0 ? static_cast<double>(b) / a : 0.0}};

@@ -38,10 +38,14 @@ Eigen::VectorXd SensorComponent::measure(long long k, const PlantOutput& o) cons
 
 ActuatorComponent::ActuatorComponent(const RunSetup& s) : s_(s), bank_(s.actuators) {}
 
-ActuatorStep ActuatorComponent::step(long long k, const Eigen::VectorXd& feedback) {
+ActuatorStep ActuatorComponent::step(long long k, const Eigen::VectorXd& maneuver,
+                                     const Eigen::VectorXd& feedback) {
   const int p = static_cast<int>(s_.actuators.size());
   if (feedback.size() != p || !feedback.allFinite())
     throw std::invalid_argument("feedback command of step " + std::to_string(k) + ": expected " +
+                                std::to_string(p) + " finite values");
+  if (maneuver.size() != p || !maneuver.allFinite())
+    throw std::invalid_argument("maneuver command of step " + std::to_string(k) + ": expected " +
                                 std::to_string(p) + " finite values");
   ActuatorStep a;
   a.step = k;
@@ -53,7 +57,7 @@ ActuatorStep ActuatorComponent::step(long long k, const Eigen::VectorXd& feedbac
   } else {
     a.feedback = Eigen::VectorXd::Zero(p);
   }
-  a.command = maneuver_command(s_, k) + a.feedback;
+  a.command = maneuver + a.feedback;
   a.profile = with_disturbance(s_, k, bank_.step(k, actuator_input(s_, a.command), s_.sc.dt_s()));
   a.force_end = bank_.force();
   return a;

@@ -2,7 +2,7 @@
 // co-simulation, and the samples that pass between them at step k:
 //
 //   plant     --PlantOutput(k)-->  sensors   --y(k)-->  controller  --fb(k)-->  actuators
-//     ^                                                                           |
+//     ^                                         maneuver_command --m(k)-------->  |
 //     +------------------------ ActuatorStep(k): force profile over [t_k, t_k+1] -+
 //
 // The recorder joins as an observer of PlantOutput(k) and ActuatorStep(k-1). The in-process
@@ -61,8 +61,9 @@ class SensorComponent {
 class ActuatorComponent {
  public:
   explicit ActuatorComponent(const RunSetup& s);
-  // Applies the command delay, adds the maneuver command, runs Eq. (27).
-  ActuatorStep step(long long k, const Eigen::VectorXd& feedback);
+  // Applies the command delay to `feedback`, adds it to `maneuver` (maneuver_command(s, k),
+  // from the maneuver process in a distributed run), runs Eq. (27).
+  ActuatorStep step(long long k, const Eigen::VectorXd& maneuver, const Eigen::VectorXd& feedback);
 
  private:
   const RunSetup& s_;

@@ -149,9 +149,11 @@ std::map<std::string, dds::Vendor> vendors_for(const std::string& dds) {
   const auto C = dds::Vendor::Cyclone, F = dds::Vendor::FastDds;
   if (dds == "cyclone" || dds == "fastdds") {
     const auto x = dds == "cyclone" ? C : F;
-    v = {{"orchestrator", x}, {"plant", x}, {"sensors", x}, {"controller", x}, {"actuators", x}};
+    v = {{"orchestrator", x}, {"plant", x},    {"sensors", x},
+         {"controller", x},   {"maneuver", x}, {"actuators", x}};
   } else if (dds == "mixed") {
-    v = {{"orchestrator", C}, {"plant", C}, {"sensors", C}, {"controller", F}, {"actuators", F}};
+    v = {{"orchestrator", C}, {"plant", C},    {"sensors", C},
+         {"controller", F},   {"maneuver", F}, {"actuators", F}};
   } else {
     throw std::invalid_argument("--dds " + dds + ": expected cyclone, fastdds or mixed");
   }
@@ -192,9 +194,11 @@ nlohmann::json run_distributed(const Options& o) {
   auto r_force = part->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
   std::unique_ptr<dds::Writer<dds::MeasurementSample>> w_bad_meas;
   std::unique_ptr<dds::Writer<dds::CommandSample>> w_bad_cmd;
+  std::unique_ptr<dds::Writer<dds::ManeuverCommandSample>> w_bad_man;
   if (o.inject_bad_samples) {
     w_bad_meas = part->make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement);
     w_bad_cmd = part->make_writer<dds::CommandSample>(lockstep::kTopicCommand);
+    w_bad_man = part->make_writer<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand);
   }
   RecordComponent recorder(setup, o.out_dir, o.record_dofs);
 
@@ -259,7 +263,7 @@ nlohmann::json run_distributed(const Options& o) {
   // sides, the controller holding the design model), then our own endpoints matched.
   const auto startup_deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(o.startup_timeout_s));
-  while (failure.is_null() && count_state(lockstep::Ready) < 4) {
+  while (failure.is_null() && count_state(lockstep::Ready) < kComponentCount) {
     read_status(50ms);
     if (reap_all()) break;
     if (g_signal) fail("orchestrator", -1, "interrupted by signal " + std::to_string(g_signal));
@@ -272,7 +276,7 @@ nlohmann::json run_distributed(const Options& o) {
   }
   if (failure.is_null()) {
     const auto left = startup_deadline - Clock::now();
-    if (!(w_grant->wait_for_readers(4, left) && r_state->wait_for_writers(1, left) &&
+    if (!(w_grant->wait_for_readers(kComponentCount, left) && r_state->wait_for_writers(1, left) &&
           r_force->wait_for_writers(1, left)))
       fail("orchestrator", -1, "own endpoints not matched at startup");
   }
@@ -318,6 +322,8 @@ nlohmann::json run_distributed(const Options& o) {
   const auto deadline = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(o.step_deadline_s));
   bool injected = false;
+  std::string maneuver_death;  // how the maneuver process ended, while the chain runs on
+  Clock::time_point maneuver_dead_at{};
   while (failure.is_null()) {
     // Batching: while the grants are well ahead of the record the run does not wait for
     // us, so take several steps per wake-up (this halves the orchestrator's CPU time, which
@@ -353,27 +359,35 @@ nlohmann::json run_distributed(const Options& o) {
       const long long f = std::min(last, recorded + 3);
       dds::MeasurementSample m{run_id, f, std::vector<double>(ns, 0.0)};
       dds::CommandSample c{run_id, "intruder", f, std::vector<double>(p, 0.0)};
+      dds::ManeuverCommandSample mc{run_id, f, std::vector<double>(p, 0.0)};
       auto bad_m = m;
       auto bad_c = c;
+      auto bad_mc = mc;
       w_bad_meas->wait_for_readers(1, 1s);
       w_bad_cmd->wait_for_readers(1, 1s);
-      bad_m.run_id = bad_c.run_id = "another-run";  // from another run
+      w_bad_man->wait_for_readers(1, 1s);
+      bad_m.run_id = bad_c.run_id = bad_mc.run_id = "another-run";  // from another run
       w_bad_meas->write(bad_m);
       w_bad_cmd->write(bad_c);
-      bad_m = m, bad_c = c;  // NaN
+      w_bad_man->write(bad_mc);
+      bad_m = m, bad_c = c, bad_mc = mc;  // NaN
       if (ns) bad_m.values[0] = std::nan("");
-      if (p) bad_c.values[0] = std::nan("");
+      if (p) bad_c.values[0] = bad_mc.values[0] = std::nan("");
       w_bad_meas->write(bad_m);
       w_bad_cmd->write(bad_c);
-      bad_m = m, bad_c = c;  // wrong length
+      w_bad_man->write(bad_mc);
+      bad_m = m, bad_c = c, bad_mc = mc;  // wrong length
       bad_m.values.push_back(0.0);
       bad_c.values.push_back(0.0);
+      bad_mc.values.push_back(0.0);
       w_bad_meas->write(bad_m);
       w_bad_cmd->write(bad_c);
-      bad_m = m, bad_c = c;  // a step already done
-      bad_m.step = bad_c.step = 0;
+      w_bad_man->write(bad_mc);
+      bad_m = m, bad_c = c, bad_mc = mc;  // a step already done
+      bad_m.step = bad_c.step = bad_mc.step = 0;
       w_bad_meas->write(bad_m);
       w_bad_cmd->write(bad_c);
+      w_bad_man->write(bad_mc);
     }
     read_status(0ns);
     for (const char* c : kComponents) {
@@ -381,32 +395,49 @@ nlohmann::json run_distributed(const Options& o) {
       if (it != status.end() && it->second.state == lockstep::Failed)
         fail(c, it->second.step, it->second.text);
     }
-    if (recorded == steps && count_state(lockstep::Done) == 4) break;
+    if (recorded == steps && count_state(lockstep::Done) == kComponentCount) break;
     if (!failure.is_null()) break;
     if (g_signal) {
       fail("orchestrator", recorded + 1, "interrupted by signal " + std::to_string(g_signal));
       break;
     }
+    auto waiting = [&](const char* c, long long k) {
+      auto it = status.find(c);
+      return it != status.end() && it->second.state == lockstep::Waiting && it->second.step == k;
+    };
+    // The maneuver process runs ahead of the chain (up to the grant): when it dies the chain
+    // runs on through the commands it wrote, so record on until the actuators wait for the
+    // step it did not deliver (or, bounded, the step deadline passes).
+    if (!maneuver_death.empty() &&
+        ((recorded == P && A < P && waiting("actuators", P)) ||
+         Clock::now() - maneuver_dead_at > deadline)) {
+      fail("maneuver", P, maneuver_death);
+      break;
+    }
     for (auto& c : children) {
       if (c.running && !reap(c)) {
+        const std::string cause =
+            WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status))
+                                  : "exited with status " + std::to_string(WEXITSTATUS(c.status));
+        if (c.name == "maneuver") {
+          maneuver_death = cause;
+          maneuver_dead_at = Clock::now();
+          continue;
+        }
         // The others run on into the step the dead one cannot deliver: take what they (and
         // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
         // sensors, controller and actuators work on step P and the plant on P + 1.
         for (int i = 0; i < 5; ++i) drain(20ms);
-        fail(c.name, c.name == "plant" ? P + 1 : P,
-             WIFSIGNALED(c.status) ? "killed by signal " + std::to_string(WTERMSIG(c.status))
-                                   : "exited with status " + std::to_string(WEXITSTATUS(c.status)));
+        fail(c.name, c.name == "plant" ? P + 1 : P, cause);
         break;
       }
     }
-    if (failure.is_null() && Clock::now() - last_progress > deadline) {
+    if (failure.is_null() && maneuver_death.empty() && Clock::now() - last_progress > deadline) {
       // Stalled: the step in flight is P (P + 1 for the plant once ActuatorForce(P) is in).
       // Sensors, controller and actuators that are done with P report Waiting for P + 1; the
-      // first of them in the data flow that does not is the one that stalled.
-      auto waiting = [&](const char* c, long long k) {
-        auto it = status.find(c);
-        return it != status.end() && it->second.state == lockstep::Waiting && it->second.step == k;
-      };
+      // first of them in the data flow that does not is the one that stalled. The maneuver
+      // process, ahead of the chain, reports Waiting for the first step not yet granted: past
+      // P when it has written ManeuverCommand(P).
       std::string who;
       long long at = P;
       if (recorded == steps) {
@@ -421,11 +452,19 @@ nlohmann::json run_distributed(const Options& o) {
         who = "plant";
         at = P + 1;
       } else {
-        for (const char* c : {"sensors", "controller", "actuators"})
-          if (!waiting(c, P + 1)) {
+        for (const char* c : {"sensors", "controller", "maneuver", "actuators"}) {
+          if (std::string(c) == "maneuver") {
+            auto it = status.find(c);
+            if (it == status.end() || it->second.state != lockstep::Waiting ||
+                it->second.step <= P) {
+              who = c;
+              break;
+            }
+          } else if (!waiting(c, P + 1)) {
             who = c;
             break;
           }
+        }
         if (who.empty()) who = "plant";
       }
       if (who.empty()) who = "orchestrator";

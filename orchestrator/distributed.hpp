@@ -2,7 +2,9 @@
 // (fork/exec, PIDs kept), waits for discovery and the ready handshake, grants steps ahead,
 // records the run as an observer of PlantState and ActuatorForce (RecordComponent: the same
 // record.csv and summary.json as run_inprocess, flushed every step), detects a component that
-// dies (waitpid) or stalls (step deadline), and ends every process it started.
+// dies (waitpid) or stalls (step deadline), and ends every process it started. The maneuver
+// process runs ahead of the chain up to the grant: its death is reported once the chain has
+// used what it wrote, at the step the actuators wait for.
 //
 //   out  scole/grant           StepGrant       to every component
 //   in   scole/status          Status          membership, ready, done, failure, rejected
@@ -10,6 +12,7 @@
 //   in   scole/actuator_force  ActuatorForce   recorded
 #pragma once
 
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -20,7 +23,9 @@
 namespace scole::distributed {
 
 // The component processes, in data-flow order.
-inline const char* const kComponents[] = {"plant", "sensors", "controller", "actuators"};
+inline const char* const kComponents[] = {"plant", "sensors", "controller", "maneuver",
+                                          "actuators"};
+inline constexpr int kComponentCount = static_cast<int>(std::size(kComponents));
 
 struct Options {
   std::string scenario_path;
@@ -37,12 +42,13 @@ struct Options {
                                         // are more than a quarter window ahead (0: never)
   double startup_timeout_s = 30.0;      // discovery and ready handshake
   bool progress = false;                // a progress bar on stderr (only if it is a tty)
-  bool inject_bad_samples = false;      // test: write 8 bad samples that must be rejected
+  bool inject_bad_samples = false;      // test: write 12 bad samples that must be rejected
   std::string bin_dir;                  // where scole-<component> are; empty: beside scole
 };
 
 // The vendor of each process (and "orchestrator") for --dds cyclone|fastdds|mixed; mixed puts
-// the orchestrator, plant and sensors on Cyclone DDS, controller and actuators on Fast DDS.
+// the orchestrator, plant and sensors on Cyclone DDS, controller, maneuver and actuators on
+// Fast DDS.
 // Throws std::invalid_argument naming a wrong value.
 std::map<std::string, dds::Vendor> vendors_for(const std::string& dds);
 

@@ -187,6 +187,48 @@ int run_controller(const lockstep::ProcessOptions& o) {
   return 0;
 }
 
+int run_maneuver(const lockstep::ProcessOptions& o) {
+  const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  const RunSetup s = make_setup(sc);
+  lockstep::Participant ls(o);
+  auto w_man =
+      ls.dds().make_writer<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand);
+  require(w_man->wait_for_readers(1, kMatchTimeout), "maneuver_command (actuators)");
+  ready(ls);
+
+  // No input but the grants: ManeuverCommand(k) for every granted k, zeros when the scenario
+  // has no sampled maneuver (the actuators wait for it at every step all the same).
+  long long k = 0;
+  try {
+    dds::ManeuverCommandSample m;
+    m.run_id = o.run_id;
+    for (; k < sc.steps; ++k) {
+      if (ls.granted() < k) {
+        // Waiting for the grant of k: done with k - 1 (the orchestrator's stall detection).
+        const auto t0 = std::chrono::steady_clock::now();
+        bool reported = false;
+        while (ls.granted() < k) {
+          ls.poll_grants(100ms);
+          const auto waited = std::chrono::steady_clock::now() - t0;
+          if (!reported && waited > lockstep::kWaitReport) {
+            ls.status(lockstep::Waiting, k, 0, "waiting for the grant of step " + std::to_string(k));
+            reported = true;
+          }
+          if (waited > std::chrono::duration<double>(o.give_up_s))
+            throw std::runtime_error("no grant of step " + std::to_string(k) + " in " +
+                                     std::to_string(o.give_up_s) + " s");
+        }
+      }
+      m.step = k;
+      m.values = vec(maneuver_command(s, k));
+      w_man->write(m);
+    }
+    finish(ls, k, 0);
+  } catch (const lockstep::Finished&) {
+  }
+  return 0;
+}
+
 int run_actuators(const lockstep::ProcessOptions& o) {
   const Scenario sc = load_for_run(o.scenario_path, o.steps);
   const RunSetup s = make_setup(sc);
@@ -196,19 +238,26 @@ int run_actuators(const lockstep::ProcessOptions& o) {
   Inbox<dds::CommandSample> cmds(
       ls.dds().make_reader<dds::CommandSample>(lockstep::kTopicCommand), o.run_id, sc.steps - 1,
       [p](const dds::CommandSample& c) { return check_values(c.values, p, "command"); });
+  Inbox<dds::ManeuverCommandSample> mans(
+      ls.dds().make_reader<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand),
+      o.run_id, sc.steps - 1, [p](const dds::ManeuverCommandSample& m) {
+        return check_values(m.values, p, "maneuver command");
+      });
   require(w_force->wait_for_readers(2, kMatchTimeout), "actuator_force (plant, recorder)");
   require(cmds.reader().wait_for_writers(1, kMatchTimeout), "command (controller)");
+  require(mans.reader().wait_for_writers(1, kMatchTimeout), "maneuver_command (maneuver)");
   ready(ls);
 
   ActuatorComponent actuators(s);
   long long k = 0;
   try {
-    k = ls.drive(cmds, 0, sc.steps - 1, [&](long long j, const dds::CommandSample& c) {
-      const Eigen::VectorXd fb = vec(c.values);
-      w_force->write(to_sample(o.run_id, actuators.step(j, fb)));
-      return true;
-    });
-    finish(ls, k, cmds.rejected());
+    k = ls.drive(cmds, mans, 0, sc.steps - 1,
+                 [&](long long j, const dds::CommandSample& c, const dds::ManeuverCommandSample& m) {
+                   const Eigen::VectorXd fb = vec(c.values), man = vec(m.values);
+                   w_force->write(to_sample(o.run_id, actuators.step(j, man, fb)));
+                   return true;
+                 });
+    finish(ls, k, cmds.rejected() + mans.rejected());
   } catch (const lockstep::Finished&) {
   }
   return 0;
@@ -379,6 +428,7 @@ int component_main(const std::string& component, int argc, char** argv) {
     if (component == "plant") return run_plant(o);
     if (component == "sensors") return run_sensors(o);
     if (component == "controller") return run_controller(o);
+    if (component == "maneuver") return run_maneuver(o);
     if (component == "actuators") return run_actuators(o);
     throw std::invalid_argument("unknown component " + component);
   } catch (const std::exception& e) {

@@ -7,10 +7,13 @@
 //                                                            design_model DesignModelSample (durable)
 //   sensors      plant_state PlantState(k)                   measurement Measurement(k)
 //   controller   design_model (durable), measurement(k)      command Command(k)
-//   actuators    command Command(k)                          actuator_force ActuatorForce(k)
+//   maneuver     (grants only)                               maneuver_command ManeuverCommand(k)
+//   actuators    command Command(k),                         actuator_force ActuatorForce(k)
+//                maneuver_command ManeuverCommand(k)
 //   every one    grant StepGrant                             status Status
 //
-// Step k is granted: sensors measure k, the controller commands k, the actuators act over
+// Step k is granted: sensors measure k, the controller commands k, the maneuver process issues
+// maneuver_command(setup, k) (it runs ahead up to the grant), the actuators act over
 // [t_k, t_k+1] and the plant advances to k+1 (PlantState(0) needs grant 0).
 #pragma once
 

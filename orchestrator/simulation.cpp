@@ -282,7 +282,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   for (long long k = 0; k < s.sc.steps && failure.is_null(); ++k) {
     const Eigen::VectorXd y = sensors.measure(k, plant.output());
     const Eigen::VectorXd fb = controller->command(k, y);
-    const ActuatorStep a = actuators.step(k, fb);
+    const ActuatorStep a = actuators.step(k, maneuver_command(s, k), fb);
     bad = plant.advance(a);
     if (!bad.empty()) {
       failure = {{"component", "plant"}, {"step", k + 1}, {"cause", bad}};

@@ -156,6 +156,20 @@ struct Traits<CommandSample> {
 };
 
 template <>
+struct Traits<ManeuverCommandSample> {
+  using Wire = scole_ManeuverCommand;
+  static const dds_topic_descriptor_t& desc() { return scole_ManeuverCommand_desc; }
+  static void to_wire(const ManeuverCommandSample& s, Wire& w, Lending&) {
+    w.run_id = lend(s.run_id);
+    w.step = s.step;
+    lend(w.values, s.values);
+  }
+  static ManeuverCommandSample from_wire(const Wire& w) {
+    return {copy(w.run_id), w.step, copy(w.values)};
+  }
+};
+
+template <>
 struct Traits<ActuatorForceSample> {
   using Wire = scole_ActuatorForce;
   static const dds_topic_descriptor_t& desc() { return scole_ActuatorForce_desc; }

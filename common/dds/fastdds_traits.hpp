@@ -108,6 +108,20 @@ struct Traits<CommandSample> {
 };
 
 template <>
+struct Traits<ManeuverCommandSample> {
+  using Wire = scole::ManeuverCommand;
+  using PubSub = scole::ManeuverCommandPubSubType;
+  static void to_wire(const ManeuverCommandSample& s, Wire& w) {
+    w.run_id(s.run_id);
+    w.step(s.step);
+    w.values(s.values);
+  }
+  static ManeuverCommandSample from_wire(const Wire& w) {
+    return {w.run_id(), w.step(), w.values()};
+  }
+};
+
+template <>
 struct Traits<ActuatorForceSample> {
   using Wire = scole::ActuatorForce;
   using PubSub = scole::ActuatorForcePubSubType;

@@ -10,6 +10,7 @@
 //   scole::PlantState        PlantStateSample        plant -> sensors, recorder
 //   scole::Measurement       MeasurementSample       sensors -> controller, recorder
 //   scole::Command           CommandSample           controller -> actuators, recorder
+//   scole::ManeuverCommand   ManeuverCommandSample   maneuver -> actuators
 //   scole::ActuatorForce     ActuatorForceSample     actuators -> plant, recorder
 //   scole::DesignModelSample DesignModelSampleData   plant -> controllers (durable)
 //
@@ -139,6 +140,12 @@ struct CommandSample {
   std::vector<double> values;
 };
 
+struct ManeuverCommandSample {
+  std::string run_id;          // key
+  std::int64_t step = 0;
+  std::vector<double> values;  // [lbf, ft lbf] per actuator
+};
+
 struct ActuatorForceSample {
   std::string run_id;          // key
   std::int64_t step = 0;
@@ -198,6 +205,7 @@ class Reader {
   X(PlantStateSample)             \
   X(MeasurementSample)            \
   X(CommandSample)                \
+  X(ManeuverCommandSample)        \
   X(ActuatorForceSample)          \
   X(DesignModelSampleData)
 

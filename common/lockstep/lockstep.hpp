@@ -26,6 +26,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dds/transport.hpp"
@@ -38,6 +39,7 @@ inline constexpr const char* kTopicStatus = "scole/status";
 inline constexpr const char* kTopicPlantState = "scole/plant_state";
 inline constexpr const char* kTopicMeasurement = "scole/measurement";
 inline constexpr const char* kTopicCommand = "scole/command";
+inline constexpr const char* kTopicManeuverCommand = "scole/maneuver_command";
 inline constexpr const char* kTopicActuatorForce = "scole/actuator_force";
 inline constexpr const char* kTopicDesign = "scole/design_model";
 
@@ -52,7 +54,7 @@ struct Finished {};
 
 // What every component process is started with (the orchestrator's command line for it).
 struct ProcessOptions {
-  std::string component;      // plant, sensors, controller, actuators
+  std::string component;      // plant, sensors, controller, maneuver, actuators
   std::string scenario_path;  // the scenario file every process builds its parts from
   std::string run_id;
   std::uint32_t domain = 0;
@@ -175,12 +177,47 @@ class Participant {
                                  std::to_string(o_.give_up_s) + " s");
     }
   }
+  // The same with two inboxes: waits until step k is granted and both hold step k.
+  template <class A, class B>
+  std::pair<A, B> await(Inbox<A>& a, Inbox<B>& b, long long k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_input = t0;
+    bool reported = false;
+    for (;;) {
+      if (granted_ >= k && a.has(k) && b.has(k)) {
+        A x = a.pop(k);
+        return {std::move(x), b.pop(k)};
+      }
+      if (!reported && granted_ >= k && std::chrono::steady_clock::now() - t0 > kWaitReport) {
+        status(Waiting, k, a.rejected() + b.rejected(),
+               "waiting for the input of step " + std::to_string(k));
+        reported = true;
+      }
+      bool got;
+      if (granted_ < k) {
+        const long long before = granted_;
+        poll_grants(kPoll);
+        got = granted_ != before;
+      } else {
+        got = !a.has(k) ? a.poll(kPoll) : b.poll(kPoll);
+        if (!got) poll_grants(std::chrono::nanoseconds(0));
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (got) last_input = now;
+      else if (now - last_input > std::chrono::duration<double>(o_.give_up_s))
+        throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
+                                 std::to_string(o_.give_up_s) + " s");
+    }
+  }
   // Computes steps first..last, each when it is granted and its input is in `inbox` (await):
   // `compute(k, sample)` returns false to stop early. Returns the first step not computed;
   // throws like await. (Measured here: computing inside data-available listeners instead of
   // this waitset loop was slower, 1,600 against 2,600-2,800 steps/s, and could stall.)
   template <class T, class F>
   long long drive(Inbox<T>& inbox, long long first, long long last, F compute);
+  // The same with two inboxes: `compute(k, a_sample, b_sample)`.
+  template <class A, class B, class F>
+  long long drive(Inbox<A>& a, Inbox<B>& b, long long first, long long last, F compute);
   // Waits until step k is granted (throws like await).
   void await_grant(long long k);
   // Waits for the finish grant (bounded by give_up_s).
@@ -202,6 +239,17 @@ long long Participant::drive(Inbox<T>& inbox, long long first, long long last, F
   long long k = first;
   for (; k <= last; ++k)
     if (!compute(k, await(inbox, k))) break;
+  return k;
+}
+
+template <class A, class B, class F>
+long long Participant::drive(Inbox<A>& a, Inbox<B>& b, long long first, long long last,
+                             F compute) {
+  long long k = first;
+  for (; k <= last; ++k) {
+    auto in = await(a, b, k);
+    if (!compute(k, in.first, in.second)) break;
+  }
   return k;
 }
 

@@ -1,7 +1,8 @@
 // The distributed run against the in-process one: equal digests over each vendor combination,
-// repeated, under load and two runs at once; kill -9 and a stall of each kind of component;
-// bad samples rejected. `scole run` is started as a process; every process a test starts is
-// killed by its PID when the test ends. DDS domains used (one per test): 200-230.
+// repeated, under load and two runs at once; kill -9 and a stall of each kind of component
+// (the maneuver process too); bad samples rejected. `scole run` is started as a process; every
+// process a test starts is killed by its PID when the test ends. DDS domains used (one per
+// test): 200-230.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -196,7 +197,7 @@ void fault_test(const std::string& component, int sig, int domain) {
   std::string comm = "scole-" + component;
   comm = comm.substr(0, 15);  // the kernel's comm is 15 characters
   ASSERT_EQ(kids.count(comm), 1u) << comm;
-  ASSERT_EQ(kids.size(), 4u);
+  ASSERT_EQ(kids.size(), 5u);
   const long long at_kill = record_rows(dir);
   ::kill(kids[comm], sig);
   const auto t0 = Clock::now();
@@ -272,8 +273,9 @@ TEST(Distributed, BadSamplesRejected) {
   const std::string dir = out_dir("bad");
   auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--inject-bad-samples"});
   ASSERT_EQ(rc, 0);
-  // 4 bad measurements (another run, NaN, wrong length, a step already done) and 4 commands.
-  EXPECT_EQ(j["rejected"], 8);
+  // 4 bad measurements (another run, NaN, wrong length, a step already done), 4 commands and
+  // 4 maneuver commands.
+  EXPECT_EQ(j["rejected"], 12);
   EXPECT_EQ(j["digest"], ref);
 }
 
@@ -285,6 +287,20 @@ TEST(Distributed, StalledSensors) { fault_test("sensors", SIGSTOP, 220); }
 TEST(Distributed, StalledActuators) { fault_test("actuators", SIGSTOP, 221); }
 TEST(Distributed, StalledController) { fault_test("controller", SIGSTOP, 223); }
 TEST(Distributed, StalledPlant) { fault_test("plant", SIGSTOP, 224); }
+TEST(Distributed, KillManeuver) { fault_test("maneuver", SIGKILL, 225); }
+TEST(Distributed, StalledManeuver) { fault_test("maneuver", SIGSTOP, 226); }
+
+TEST(Distributed, ManeuverProcessInSummary) {
+  const std::string dir = out_dir("maneuver-procs");
+  auto [rc, j] = run("fig5_roll30_none", dir, {"--dds", "mixed", "--domain", "227", "--steps", "50"});
+  ASSERT_EQ(rc, 0);
+  ASSERT_TRUE(j.is_object());
+  std::map<std::string, std::string> vendor;
+  for (const auto& p : j["processes"]) vendor[p["component"]] = p["vendor"];
+  EXPECT_EQ(vendor.size(), 6u);
+  EXPECT_EQ(vendor["maneuver"], "fastdds");
+  EXPECT_EQ(vendor["plant"], "cyclone");
+}
 
 TEST(Distributed, BadOptionRefusedBeforeStart) {
   auto [rc, j] = run("fig5_roll30_none", out_dir("badopt"), {"--dds", "opensplice"});

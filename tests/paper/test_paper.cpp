@@ -139,7 +139,8 @@ TEST(ClosedLoop, UdcGivesEveryModeTheDecayRateAlpha) {
   std::vector<Eigen::VectorXd> E;
   scole::PlantOutput o = p.output();
   for (long long k = 0; k < sc.steps; ++k) {
-    const auto a = actuators.step(k, ctl->command(k, sensors.measure(k, o)));
+    const auto a =
+        actuators.step(k, scole::maneuver_command(s, k), ctl->command(k, sensors.measure(k, o)));
     p.advance(a.profile);
     o = p.output();
     E.push_back(o.energy_mode);
