@@ -438,6 +438,9 @@ nlohmann::json run_distributed(const Options& o) {
       // first of them in the data flow that does not is the one that stalled. The maneuver
       // process, ahead of the chain, reports Waiting for the first step not yet granted: past
       // P when it has written ManeuverCommand(P).
+      // Take whatever is still in flight first, so the decision sees the last statuses.
+      for (int i = 0; i < 3; ++i) drain(20ms);
+      read_status(0ns);
       std::string who;
       long long at = P;
       if (recorded == steps) {
@@ -448,7 +451,9 @@ nlohmann::json run_distributed(const Options& o) {
             break;
           }
         at = steps;
-      } else if (A >= P) {
+      } else if (A >= P || waiting("sensors", P)) {
+        // The plant is on P + 1, or it stopped while sending PlantState(P): the recorder has
+        // it, the sensors still wait for it (a stopped writer cannot repair the delivery).
         who = "plant";
         at = P + 1;
       } else {
