@@ -319,19 +319,8 @@ nlohmann::json run_distributed(const Options& o) {
 
   ProgressBar bar(o.progress, steps);
   auto last_progress = Clock::now();
-  const auto deadline = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(o.step_deadline_s));
-  bool injected = false;
-  std::string maneuver_death;  // how the maneuver process ended, while the chain runs on
-  Clock::time_point maneuver_dead_at{};
-  while (failure.is_null()) {
-    // Batching: while the grants are well ahead of the record the run does not wait for
-    // us, so take several steps per wake-up (this halves the orchestrator's CPU time, which
-    // on two cores is the chain's). Pacing only: no sample or decision depends on it.
-    if (o.record_batch_us > 0 && grant.step_max - recorded > o.grant_window / 4)
-      ::usleep(static_cast<useconds_t>(o.record_batch_us));
-    drain(20ms);
-    // Record every complete step: PlantState(k) and the ActuatorForce(k-1) that led to it.
+  // Record every complete step: PlantState(k) and the ActuatorForce(k-1) that led to it.
+  auto record_complete = [&]() {
     for (;;) {
       const long long k = recorded + 1;
       auto st = states.find(k);
@@ -349,6 +338,20 @@ nlohmann::json run_distributed(const Options& o) {
       recorded = k;
       last_progress = Clock::now();
     }
+  };
+  const auto deadline = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(o.step_deadline_s));
+  bool injected = false;
+  std::string maneuver_death;  // how the maneuver process ended, while the chain runs on
+  Clock::time_point maneuver_dead_at{};
+  while (failure.is_null()) {
+    // Batching: while the grants are well ahead of the record the run does not wait for
+    // us, so take several steps per wake-up (this halves the orchestrator's CPU time, which
+    // on two cores is the chain's). Pacing only: no sample or decision depends on it.
+    if (o.record_batch_us > 0 && grant.step_max - recorded > o.grant_window / 4)
+      ::usleep(static_cast<useconds_t>(o.record_batch_us));
+    drain(20ms);
+    record_complete();
     bar.show(std::max<long long>(recorded, 0));
     if (grant.step_max < last && recorded + o.grant_window / 2 >= grant.step_max) {
       grant.step_max = std::min(last, recorded + o.grant_window);
@@ -428,6 +431,7 @@ nlohmann::json run_distributed(const Options& o) {
         // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
         // sensors, controller and actuators work on step P and the plant on P + 1.
         for (int i = 0; i < 5; ++i) drain(20ms);
+        record_complete();  // the failure step is stated against what the record holds
         fail(c.name, c.name == "plant" ? P + 1 : P, cause);
         break;
       }
@@ -440,6 +444,7 @@ nlohmann::json run_distributed(const Options& o) {
       // P when it has written ManeuverCommand(P).
       // Take whatever is still in flight first, so the decision sees the last statuses.
       for (int i = 0; i < 3; ++i) drain(20ms);
+      record_complete();
       read_status(0ns);
       std::string who;
       long long at = P;
