@@ -40,23 +40,7 @@ std::vector<int> channels_of_kind(const DesignModel& d, int kind) {
   return c;
 }
 
-// For each actuator, the sensor channel of each kind at the same DOF (collocation).
-std::vector<std::array<int, 3>> collocated(const DesignModel& d) {
-  std::vector<std::array<int, 3>> out;
-  for (const auto& a : d.actuators) {
-    std::array<int, 3> ch{-1, -1, -1};
-    for (size_t i = 0; i < d.sensors.size(); ++i)
-      if (d.sensors[i].dof == a.dof && d.sensors[i].kind >= 0 && d.sensors[i].kind < 3)
-        ch[d.sensors[i].kind] = static_cast<int>(i);
-    for (int k = 0; k < 3; ++k)
-      if (ch[k] < 0)
-        throw std::invalid_argument("uniform damping control needs displacement, velocity and "
-                                    "acceleration sensors collocated with actuator '" +
-                                    a.name + "' (sensors.set = \"collocated\")");
-    out.push_back(ch);
-  }
-  return out;
-}
+std::vector<std::array<int, 3>> collocated(const DesignModel& d) { return collocated_channels(d); }
 
 // Modal control (natural control or pole allocation): estimate u, u', u'' of the controlled
 // modes, form f_c = -(g1 u + g2 u' + g3 u'') per mode (Eq. 43), realize it with the actuators.
@@ -204,6 +188,64 @@ class UdcController : public Controller {
 };
 
 }  // namespace
+
+// For each actuator, the sensor channel of each kind at the same DOF (collocation).
+std::vector<std::array<int, 3>> collocated_channels(const DesignModel& d) {
+  std::vector<std::array<int, 3>> out;
+  for (const auto& a : d.actuators) {
+    std::array<int, 3> ch{-1, -1, -1};
+    for (size_t i = 0; i < d.sensors.size(); ++i)
+      if (d.sensors[i].dof == a.dof && d.sensors[i].kind >= 0 && d.sensors[i].kind < 3)
+        ch[d.sensors[i].kind] = static_cast<int>(i);
+    for (int k = 0; k < 3; ++k)
+      if (ch[k] < 0)
+        throw std::invalid_argument("uniform damping control needs displacement, velocity and "
+                                    "acceleration sensors collocated with actuator '" +
+                                    a.name + "' (sensors.set = \"collocated\")");
+    out.push_back(ch);
+  }
+  return out;
+}
+
+DesignModel sub_design(const DesignModel& d, const std::vector<int>& sensors,
+                       const std::vector<int>& actuators) {
+  const Eigen::Index nm = d.omega_rad_s.size();
+  DesignModel s;
+  s.omega_rad_s = d.omega_rad_s;
+  s.act_a_per_s = d.act_a_per_s;
+  s.act_b = d.act_b;
+  s.dt_s = d.dt_s;
+  const auto ns = static_cast<Eigen::Index>(sensors.size());
+  const auto na = static_cast<Eigen::Index>(actuators.size());
+  s.X_sensor.resize(ns, nm);
+  s.MX_sensor.resize(ns, nm);
+  s.m_sensor.resize(ns);
+  for (Eigen::Index i = 0; i < ns; ++i) {
+    const int c = sensors[static_cast<size_t>(i)];
+    if (c < 0 || c >= static_cast<int>(d.sensors.size()))
+      throw std::invalid_argument("sub_design: sensor channel " + std::to_string(c) + " out of range");
+    s.sensors.push_back(d.sensors[static_cast<size_t>(c)]);
+    s.X_sensor.row(i) = d.X_sensor.row(c);
+    s.MX_sensor.row(i) = d.MX_sensor.row(c);
+    s.m_sensor(i) = d.m_sensor(c);
+  }
+  s.X_actuator.resize(na, nm);
+  s.MX_actuator.resize(na, nm);
+  s.m_actuator.resize(na);
+  s.M_actuator.resize(na, na);
+  for (Eigen::Index i = 0; i < na; ++i) {
+    const int a = actuators[static_cast<size_t>(i)];
+    if (a < 0 || a >= static_cast<int>(d.actuators.size()))
+      throw std::invalid_argument("sub_design: actuator " + std::to_string(a) + " out of range");
+    s.actuators.push_back(d.actuators[static_cast<size_t>(a)]);
+    s.X_actuator.row(i) = d.X_actuator.row(a);
+    s.MX_actuator.row(i) = d.MX_actuator.row(a);
+    s.m_actuator(i) = d.m_actuator(a);
+    for (Eigen::Index j = 0; j < na; ++j)
+      s.M_actuator(i, j) = d.M_actuator(a, actuators[static_cast<size_t>(j)]);
+  }
+  return s;
+}
 
 double udc_alpha(const DesignModel& d, const ControllerParams& p) {
   if (p.numbers.count("alpha_per_s")) {

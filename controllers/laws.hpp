@@ -15,9 +15,11 @@
 // or R through Eq. 63; channel (per-node UDC: the one actuator it drives).
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "controller.hpp"
 
@@ -36,5 +38,15 @@ std::unique_ptr<Controller> make_law(const DesignModel& d, const ControllerParam
 // The decay rate alpha (< 0) of uniform damping control: the parameter alpha_per_s, or
 // Eq. 63 inverted from R: alpha = -|b| / (|a| sqrt(2 R)).
 double udc_alpha(const DesignModel& d, const ControllerParams& p);
+
+// For each actuator, its collocated sensor channels {displacement, velocity, acceleration}
+// (the channels at the actuator's DOF); throws std::invalid_argument naming an actuator that
+// lacks one.
+std::vector<std::array<int, 3>> collocated_channels(const DesignModel& d);
+
+// The design model seen by a controller that reads only `sensors` and drives only `actuators`
+// (indices into d's channels, kept in the order given).
+DesignModel sub_design(const DesignModel& d, const std::vector<int>& sensors,
+                       const std::vector<int>& actuators);
 
 }  // namespace scole

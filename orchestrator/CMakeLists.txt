@@ -1,6 +1,7 @@
 # orchestrator: scenarios, the in-process runner, the record, and the `scole` front end.
 add_library(scole_sim STATIC
   scenario.cpp
+  roster.cpp
   simulation.cpp
   components.cpp
   report.cpp

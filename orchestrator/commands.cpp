@@ -149,6 +149,8 @@ int run(const RunOptions& o, std::ostream& out) {
     d.dds_profile = o.dds_profile;
     d.progress = true;
     d.inject_bad_samples = o.inject_bad_samples;
+    d.run_id = o.run_id;
+    d.announce = true;
     j = distributed::run_distributed(d);
   }
   out << "scenario " << sc.name << " (" << j["transport"].get<std::string>() << "): "
@@ -156,7 +158,12 @@ int run(const RunOptions& o, std::ostream& out) {
       << j["wall_s"].get<double>() << " s wall\n"
       << "final energy " << j["final_energy"].get<double>() << " ft lbf, peak "
       << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
-      << " lbf s\ndigest " << j["digest"].get<std::string>() << "\nrecord: " << dir
+      << " lbf s\n";
+  if (j.contains("swaps"))
+    for (const auto& w : j["swaps"])
+      out << "swap at step " << w["step"].get<long long>() << ": " << w["from"].get<std::string>()
+          << " -> " << w["to"].get<std::string>() << " (" << w["how"].get<std::string>() << ")\n";
+  out << "digest " << j["digest"].get<std::string>() << "\nrecord: " << dir
       << "/record.csv, " << dir << "/summary.json\n";
   if (!o.no_plots) {
     try {
@@ -183,6 +190,32 @@ int paper(const std::string& dir, std::ostream& out) {
   const int disagreements = report::paper(dir, out);
   (void)disagreements;  // reported on the page; measured disagreement is not a failure
   return 0;
+}
+
+int swap(const SwapOptions& o, std::ostream& out) {
+  distributed::SwapRequestOptions r;
+  r.run_id = o.run_id;
+  r.to = o.to;
+  r.at_step = o.at_step;
+  r.domain = o.domain;
+  r.dds = o.dds;
+  r.dds_profile = o.dds_profile;
+  r.timeout_s = o.timeout_s;
+  r.wait_done = !o.no_wait;
+  const nlohmann::json j = distributed::request_swap(r);
+  const std::string state = j["state"];
+  if (o.json) {
+    out << j.dump(2) << "\n";
+  } else if (state == "refused" || state == "no reply") {
+    out << "swap to " << o.to << " " << state << ": " << j["reason"].get<std::string>() << "\n";
+  } else {
+    out << "swap " << j["from"].get<std::string>() << " -> " << o.to << " at step "
+        << j["step"].get<long long>() << ": " << state;
+    if (j.contains("done_after_s"))
+      out << " (" << 1e3 * j["done_after_s"].get<double>() << " ms after the request)";
+    out << "\n";
+  }
+  return state == "done" || (o.no_wait && state == "scheduled") ? 0 : 3;
 }
 
 int bench(const BenchOptions& o, std::ostream& out) {

@@ -37,8 +37,20 @@ struct RunOptions {
   int record_batch_us = 300;      // the recorder's batching pause (0: none)
   std::string dds_profile = "loopback";  // config/{cyclonedds,fastdds}-<profile>.xml
   bool inject_bad_samples = false;  // test: bad samples that must be rejected
+  std::string run_id;               // empty: <scenario>-<pid>-<ms>
 };
 int run(const RunOptions& o, std::ostream& out);
+
+struct SwapOptions {
+  std::string run_id, to, dds = "cyclone", dds_profile;
+  long long at_step = -1;
+  int domain = -1;
+  double timeout_s = 60;
+  bool no_wait = false;  // return once scheduled
+  bool json = false;
+};
+// 0: taken over (or scheduled with no_wait); 3: refused or no reply; 2: bad options.
+int swap(const SwapOptions& o, std::ostream& out);
 
 // PNG figures of a run's record (gnuplot); the results page of every Sec. VII case.
 int plot(const std::string& dir, std::ostream& out);

@@ -10,6 +10,9 @@
 //   in   scole/status          Status          membership, ready, done, failure, rejected
 //   in   scole/plant_state     PlantState      recorded
 //   in   scole/actuator_force  ActuatorForce   recorded
+//   in   scole/shadow_command  Command         shadow commands, recorded in shadow.csv
+//   in   scole/swap_request    SwapRequest     from scole swap
+//   out  scole/swap_reply      SwapReply       refused, scheduled (step), done
 #pragma once
 
 #include <iterator>
@@ -44,13 +47,36 @@ struct Options {
   bool progress = false;                // a progress bar on stderr (only if it is a tty)
   bool inject_bad_samples = false;      // test: write 12 bad samples that must be rejected
   std::string bin_dir;                  // where scole-<component> are; empty: beside scole
+  std::string run_id;                   // empty: <scenario>-<pid>-<ms>
+  double swap_startup_timeout_s = 10;   // a swapped-in controller must be ready in this time
+  bool announce = false;                // print the run id and domain on stderr
 };
+
+// Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):
+// SCOLE_RUN_REGISTRY, else /tmp/scole-runs.
+std::string registry_dir();
 
 // The vendor of each process (and "orchestrator") for --dds cyclone|fastdds|mixed; mixed puts
 // the orchestrator, plant and sensors on Cyclone DDS, controller, maneuver and actuators on
 // Fast DDS.
 // Throws std::invalid_argument naming a wrong value.
 std::map<std::string, dds::Vendor> vendors_for(const std::string& dds);
+
+// scole swap: asks a running orchestrator to swap a controller in.
+struct SwapRequestOptions {
+  std::string run_id;        // empty: the only run in the registry
+  std::string to;            // the scenario's controller name
+  long long at_step = -1;    // earliest takeover step; -1: the next one possible
+  int domain = -1;           // -1: from the registry
+  std::string dds = "cyclone";
+  std::string dds_profile;   // empty: from the registry (else loopback)
+  double timeout_s = 60;     // give up waiting for the reply after this
+  bool wait_done = true;     // wait for the takeover, not only for the schedule
+};
+// Returns {run_id, state: "refused" | "scheduled" | "done" | "no reply", step, from, to,
+// reason, scheduled_after_s, done_after_s}; throws std::invalid_argument naming a run that is
+// not found or an ambiguous choice.
+nlohmann::json request_swap(const SwapRequestOptions& o);
 
 // Runs the scenario distributed. Returns summary.json's content (failure null on success);
 // throws std::invalid_argument on a bad scenario or option before anything starts.

@@ -2,10 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <deque>
 #include <iostream>
+#include <map>
 
 #include "dds/config.hpp"
+#include "roster.hpp"
 
 namespace scole::distributed {
 
@@ -105,24 +109,63 @@ int run_sensors(const lockstep::ProcessOptions& o) {
   const Scenario sc = load_for_run(o.scenario_path, o.steps);
   const RunSetup s = make_setup(sc);
   lockstep::Participant ls(o);
-  auto w_meas = ls.dds().make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement);
+  // Who reads what: the full measurement for every centralized controller, one topic per
+  // actuator for the per-node ones. TRANSIENT_LOCAL: a controller that joins late (swapped
+  // in, restarted) gets the step in flight.
+  bool full = false;
+  std::vector<int> node_acts;
+  for (const auto& d : sc.controllers) {
+    if (!d.per_node) full = true;
+    else
+      for (int a : d.actuators)
+        if (std::find(node_acts.begin(), node_acts.end(), a) == node_acts.end()) node_acts.push_back(a);
+  }
+  std::sort(node_acts.begin(), node_acts.end());
+  size_t full_readers = 0;
+  std::map<int, size_t> node_readers;
+  for (const auto& c : startup_instances(sc)) {
+    if (c.per_node) ++node_readers[c.actuators[0]];
+    else ++full_readers;
+  }
+  std::unique_ptr<dds::Writer<dds::MeasurementSample>> w_meas;
+  if (full) w_meas = ls.dds().make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement, {true});
+  struct Node {
+    std::vector<int> channels;
+    std::unique_ptr<dds::Writer<dds::MeasurementSample>> w;
+  };
+  std::vector<Node> nodes;
+  for (int a : node_acts)
+    nodes.push_back({node_channels(s.design, a),
+                     ls.dds().make_writer<dds::MeasurementSample>(
+                         lockstep::node_measurement_topic(sc.actuators[static_cast<size_t>(a)].name), {true})});
   const int dof = s.fe.dof();
   Inbox<dds::PlantStateSample> states(
       ls.dds().make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState), o.run_id,
       sc.steps, [dof](const dds::PlantStateSample& x) { return check_plant_state(x, dof); });
-  require(w_meas->wait_for_readers(1, kMatchTimeout), "measurement (controller)");
+  if (w_meas) require(w_meas->wait_for_readers(full_readers, kMatchTimeout), "measurement (controllers)");
+  for (size_t i = 0; i < nodes.size(); ++i)
+    require(nodes[i].w->wait_for_readers(node_readers[node_acts[i]], kMatchTimeout),
+            "measurement of " + sc.actuators[static_cast<size_t>(node_acts[i])].name);
   require(states.reader().wait_for_writers(1, kMatchTimeout), "plant_state (plant)");
   ready(ls);
 
   SensorComponent sensors(s);
   long long k = 0;
   try {
-    dds::MeasurementSample m;
-    m.run_id = o.run_id;
+    dds::MeasurementSample m, mn;
+    m.run_id = mn.run_id = o.run_id;
     k = ls.drive(states, 0, sc.steps - 1, [&](long long j, const dds::PlantStateSample& x) {
-      m.step = j;
-      m.values = vec(sensors.measure(j, from_sample(x)));
-      w_meas->write(m);
+      const Eigen::VectorXd y = sensors.measure(j, from_sample(x));
+      m.step = mn.step = j;
+      if (w_meas) {
+        m.values = vec(y);
+        w_meas->write(m);
+      }
+      for (const auto& n : nodes) {
+        mn.values.resize(n.channels.size());
+        for (size_t i = 0; i < n.channels.size(); ++i) mn.values[i] = y(n.channels[i]);
+        n.w->write(mn);
+      }
       return true;
     });
     finish(ls, k, states.rejected());
@@ -131,16 +174,27 @@ int run_sensors(const lockstep::ProcessOptions& o) {
   return 0;
 }
 
+// One controller instance (a whole controller or one node of a per-node one). It computes
+// the command of every step it gets a measurement for; the roster (scenario + the grants'
+// swap list) says whether that command drives the actuators (scole/command), is a shadow
+// (scole/shadow_command, recorded only), or whether the instance has retired (exit).
 int run_controller(const lockstep::ProcessOptions& o) {
   // No FE code here: the design model comes from the plant over DDS.
   const Scenario sc = load_for_run(o.scenario_path, o.steps);
+  const ControllerInstance inst = find_instance(sc, o.name);
+  Roster roster(sc);
   lockstep::Participant ls(o);
-  auto w_cmd = ls.dds().make_writer<dds::CommandSample>(lockstep::kTopicCommand);
+  auto w_cmd = ls.dds().make_writer<dds::CommandSample>(lockstep::kTopicCommand, {true});
+  auto w_shadow = ls.dds().make_writer<dds::CommandSample>(lockstep::kTopicShadowCommand);
   auto r_design =
       ls.dds().make_reader<dds::DesignModelSampleData>(lockstep::kTopicDesign, {true});
-  auto r_meas = ls.dds().make_reader<dds::MeasurementSample>(lockstep::kTopicMeasurement);
+  const std::string in_topic =
+      inst.per_node ? lockstep::node_measurement_topic(sc.actuators[static_cast<size_t>(inst.actuators[0])].name)
+                    : std::string(lockstep::kTopicMeasurement);
+  auto r_meas = ls.dds().make_reader<dds::MeasurementSample>(in_topic, {true});
   require(w_cmd->wait_for_readers(1, kMatchTimeout), "command (actuators)");
-  require(r_meas->wait_for_writers(1, kMatchTimeout), "measurement (sensors)");
+  require(w_shadow->wait_for_readers(1, kMatchTimeout), "shadow_command (recorder)");
+  require(r_meas->wait_for_writers(1, kMatchTimeout), in_topic + " (sensors)");
   require(r_design->wait_for_writers(1, kMatchTimeout), "design_model (plant)");
   std::vector<dds::DesignModelSampleData> got;
   const auto t0 = std::chrono::steady_clock::now();
@@ -157,30 +211,94 @@ int run_controller(const lockstep::ProcessOptions& o) {
     if (!have && std::chrono::steady_clock::now() - t0 > kMatchTimeout)
       throw std::runtime_error("no design model from the plant in 30 s");
   }
-  auto controller = make_controller(design, sc.controller);
-  const size_t ns = design.sensors.size(), p = design.actuators.size();
+  InstanceLaw law = make_instance_law(design, sc, inst);
+  const size_t ns = law.sensors.size(), p = inst.actuators.size();
   Inbox<dds::MeasurementSample> meas(std::move(r_meas), o.run_id, sc.steps - 1,
                                      [ns](const dds::MeasurementSample& m) {
                                        return check_values(m.values, ns, "measurement");
                                      });
   require(ls.wait_matched(kMatchTimeout), "grant/status");
-  ls.status(lockstep::Ready, -1, 0, controller->name());
+  ls.status(lockstep::Ready, -1, 0, law.law->name());
 
-  long long k = 0;
+  // Commands computed and not yet known to be final: a fallback swap can make this instance
+  // active at a step it computed in shadow; those are then sent to the actuators.
+  struct Computed {
+    long long step;
+    std::vector<double> values;
+    bool sent_active;
+  };
+  std::deque<Computed> history;
+  int version = 0;  // Participant::swaps_version() before any grant
+  auto update_roster = [&]() {
+    if (version == ls.swaps_version()) return;
+    version = ls.swaps_version();
+    const auto& g = ls.last_grant();
+    roster.set(g.swap_step, g.swap_from, g.swap_to);
+    dds::CommandSample c{o.run_id, o.name, 0, {}};
+    for (auto& h : history)
+      if (!h.sent_active && roster.active(inst.def, h.step)) {
+        c.step = h.step;
+        c.values = h.values;
+        w_cmd->write(c);
+        h.sent_active = true;
+      }
+  };
+
+  long long k = -1, last_done = -1;
   try {
     dds::CommandSample c;
     c.run_id = o.run_id;
-    c.controller = controller->name();
-    k = ls.drive(meas, 0, sc.steps - 1, [&](long long j, const dds::MeasurementSample& m) {
-      const Eigen::VectorXd y = vec(m.values);
-      const Eigen::VectorXd fb = controller->command(j, y);
-      if (static_cast<size_t>(fb.size()) != p)
-        throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");
-      c.step = j;
-      c.values = vec(fb);
-      w_cmd->write(c);
-      return true;
-    });
+    c.controller = o.name;
+    auto last_input = std::chrono::steady_clock::now();
+    auto waiting_since = last_input;
+    bool reported = false;
+    for (;;) {
+      update_roster();
+      if (k < 0 && meas.first() >= 0) k = meas.first();
+      if (k >= 0 && !meas.has(k) && meas.first() > k && !roster.active(inst.def, k))
+        k = meas.first();  // a shadow that fell behind skips ahead; an active one never does
+      if (k >= 0 && ls.granted() >= k && meas.has(k)) {
+        if (k > 0 && roster.active(inst.def, k - 1) && !roster.active(inst.def, k) &&
+            last_done == k - 1) {
+          ls.status(lockstep::Done, k - 1, meas.rejected(), "retired at step " + std::to_string(k));
+          return 0;  // swapped out: the new controller drives from step k
+        }
+        const dds::MeasurementSample m = meas.pop(k);
+        const Eigen::VectorXd fb = law.law->command(k, vec(m.values));
+        if (static_cast<size_t>(fb.size()) != p)
+          throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");
+        c.step = k;
+        c.values = vec(fb);
+        const bool on = roster.active(inst.def, k);
+        (on ? w_cmd : w_shadow)->write(c);
+        history.push_back({k, c.values, on});
+        if (history.size() > 512) history.pop_front();
+        last_done = k;
+        ++k;
+        reported = false;
+        waiting_since = last_input = std::chrono::steady_clock::now();
+        if (k == sc.steps) break;
+        continue;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!reported && k >= 0 && ls.granted() >= k && now - waiting_since > lockstep::kWaitReport) {
+        ls.status(lockstep::Waiting, k, meas.rejected(), "waiting for the input of step " + std::to_string(k));
+        reported = true;
+      }
+      bool any;
+      if (k < 0 || ls.granted() >= k) {
+        any = meas.poll(100ms);
+        ls.poll_grants(0ns);
+      } else {
+        const long long before = ls.granted();
+        ls.poll_grants(100ms);
+        any = ls.granted() != before;
+      }
+      if (any) last_input = std::chrono::steady_clock::now();
+      else if (std::chrono::steady_clock::now() - last_input > std::chrono::duration<double>(o.give_up_s))
+        throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
+                                 std::to_string(o.give_up_s) + " s");
+    }
     finish(ls, k, meas.rejected());
   } catch (const lockstep::Finished&) {
   }
@@ -229,34 +347,130 @@ int run_maneuver(const lockstep::ProcessOptions& o) {
   return 0;
 }
 
+// The feedback commands of the controller instances, kept by instance and step until used.
+class CommandInbox {
+ public:
+  CommandInbox(std::unique_ptr<dds::Reader<dds::CommandSample>> r, const Scenario& sc,
+               std::string run_id)
+      : r_(std::move(r)), run_id_(std::move(run_id)), last_(sc.steps - 1) {
+    for (auto& c : all_instances(sc)) sizes_[c.name] = c.actuators.size();
+  }
+  dds::Reader<dds::CommandSample>& reader() { return *r_; }
+  bool poll(std::chrono::nanoseconds timeout) {
+    buf_.clear();
+    if (r_->take(buf_, timeout) == 0) return false;
+    for (auto& c : buf_) {
+      auto it = sizes_.find(c.controller);
+      auto& q = pending_[c.controller];
+      if (c.run_id != run_id_ || it == sizes_.end() || c.step < next_ || c.step > last_ ||
+          q.count(c.step) || !check_values(c.values, it->second, "command").empty()) {
+        ++rejected_;
+        continue;
+      }
+      q.emplace(c.step, std::move(c));
+    }
+    return true;
+  }
+  bool has(const std::string& instance, long long k) const {
+    auto it = pending_.find(instance);
+    return it != pending_.end() && it->second.count(k);
+  }
+  const dds::CommandSample& get(const std::string& instance, long long k) const {
+    return pending_.at(instance).at(k);
+  }
+  // Step k is used: it and everything before it is stale now.
+  void consume(long long k) {
+    for (auto& [name, q] : pending_) q.erase(q.begin(), q.upper_bound(k));
+    next_ = k + 1;
+  }
+  long long rejected() const { return rejected_; }
+
+ private:
+  std::unique_ptr<dds::Reader<dds::CommandSample>> r_;
+  std::string run_id_;
+  long long last_;
+  std::map<std::string, size_t> sizes_;
+  std::map<std::string, std::map<long long, dds::CommandSample>> pending_;
+  std::vector<dds::CommandSample> buf_;
+  long long next_ = 0;
+  long long rejected_ = 0;
+};
+
 int run_actuators(const lockstep::ProcessOptions& o) {
   const Scenario sc = load_for_run(o.scenario_path, o.steps);
   const RunSetup s = make_setup(sc);
+  Roster roster(sc);
   lockstep::Participant ls(o);
   auto w_force = ls.dds().make_writer<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
   const size_t p = s.actuators.size();
-  Inbox<dds::CommandSample> cmds(
-      ls.dds().make_reader<dds::CommandSample>(lockstep::kTopicCommand), o.run_id, sc.steps - 1,
-      [p](const dds::CommandSample& c) { return check_values(c.values, p, "command"); });
+  CommandInbox cmds(ls.dds().make_reader<dds::CommandSample>(lockstep::kTopicCommand, {true}), sc,
+                    o.run_id);
   Inbox<dds::ManeuverCommandSample> mans(
       ls.dds().make_reader<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand),
       o.run_id, sc.steps - 1, [p](const dds::ManeuverCommandSample& m) {
         return check_values(m.values, p, "maneuver command");
       });
   require(w_force->wait_for_readers(2, kMatchTimeout), "actuator_force (plant, recorder)");
-  require(cmds.reader().wait_for_writers(1, kMatchTimeout), "command (controller)");
+  require(cmds.reader().wait_for_writers(startup_instances(sc).size(), kMatchTimeout),
+          "command (controllers)");
   require(mans.reader().wait_for_writers(1, kMatchTimeout), "maneuver_command (maneuver)");
   ready(ls);
 
   ActuatorComponent actuators(s);
+  const auto instances = all_instances(sc);
   long long k = 0;
   try {
-    k = ls.drive(cmds, mans, 0, sc.steps - 1,
-                 [&](long long j, const dds::CommandSample& c, const dds::ManeuverCommandSample& m) {
-                   const Eigen::VectorXd fb = vec(c.values), man = vec(m.values);
-                   w_force->write(to_sample(o.run_id, actuators.step(j, man, fb)));
-                   return true;
-                 });
+    int version = 0;  // Participant::swaps_version() before any grant
+    Eigen::VectorXd fb(static_cast<Eigen::Index>(p));
+    for (; k < sc.steps; ++k) {
+      auto t0 = std::chrono::steady_clock::now(), last_input = t0;
+      bool reported = false;
+      for (;;) {
+        if (version != ls.swaps_version()) {
+          version = ls.swaps_version();
+          const auto& g = ls.last_grant();
+          roster.set(g.swap_step, g.swap_from, g.swap_to);
+        }
+        const std::string* missing = nullptr;
+        if (ls.granted() >= k)
+          for (const auto& c : instances)
+            if (roster.active(c.def, k) && !cmds.has(c.name, k)) {
+              missing = &c.name;
+              break;
+            }
+        if (ls.granted() >= k && !missing && mans.has(k)) break;
+        if (!reported && ls.granted() >= k && std::chrono::steady_clock::now() - t0 > lockstep::kWaitReport) {
+          ls.status(lockstep::Waiting, k, cmds.rejected() + mans.rejected(),
+                    "waiting for the input of step " + std::to_string(k) +
+                        (missing ? " (command of " + *missing + ")" : " (maneuver command)"));
+          reported = true;
+        }
+        bool got;
+        if (ls.granted() < k) {
+          const long long before = ls.granted();
+          ls.poll_grants(100ms);
+          got = ls.granted() != before;
+        } else {
+          got = missing ? cmds.poll(100ms) : mans.poll(100ms);
+          ls.poll_grants(0ns);
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (got) last_input = now;
+        else if (now - last_input > std::chrono::duration<double>(o.give_up_s))
+          throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
+                                   std::to_string(o.give_up_s) + " s");
+      }
+      // Scatter each active instance's command to its actuators (a fixed order; no sums).
+      fb.setZero();
+      for (const auto& c : instances)
+        if (roster.active(c.def, k)) {
+          const auto& v = cmds.get(c.name, k).values;
+          for (size_t i = 0; i < c.actuators.size(); ++i) fb(c.actuators[i]) = v[i];
+        }
+      cmds.consume(k);
+      const Eigen::VectorXd man = vec(mans.pop(k).values);
+      w_force->write(to_sample(o.run_id, actuators.step(k, man, fb)));
+    }
     finish(ls, k, cmds.rejected() + mans.rejected());
   } catch (const lockstep::Finished&) {
   }

@@ -1,9 +1,13 @@
 #include "scenario.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
+#include "roster.hpp"
 #include "scole_model.hpp"
 #include "toml_reader.hpp"
 
@@ -95,6 +99,190 @@ std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure
   return out;
 }
 
+namespace {
+
+ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::string& tn,
+                             std::initializer_list<const char*> structural) {
+  ControllerSettings law;
+  law.type = r.string(c, tn, "type");
+  std::set<std::string> skip(structural.begin(), structural.end());
+  skip.insert("type");
+  for (const auto& [k, v] : c) {
+    const std::string key(k.str());
+    if (skip.count(key)) continue;
+    if (v.is_string()) law.words[key] = v.as_string()->get();
+    else law.numbers[key] = r.number(c, tn, key);
+  }
+  return law;
+}
+
+std::vector<int> actuator_indices(const Reader& r, const toml::table& c, const std::string& tn,
+                                  const Scenario& sc) {
+  std::vector<int> idx;
+  for (const std::string& n : r.strings(c, tn, "actuators")) {
+    int found = -1;
+    for (size_t i = 0; i < sc.actuators.size(); ++i)
+      if (sc.actuators[i].name == n) found = static_cast<int>(i);
+    if (found < 0) r.fail("'" + tn + ".actuators': unknown actuator \"" + n + "\"");
+    if (std::find(idx.begin(), idx.end(), found) != idx.end())
+      r.fail("'" + tn + ".actuators': \"" + n + "\" named twice");
+    idx.push_back(found);
+  }
+  if (idx.empty()) r.fail("'" + tn + ".actuators' must name at least one actuator");
+  std::sort(idx.begin(), idx.end());
+  return idx;
+}
+
+void valid_name(const Reader& r, const std::string& key, const std::string& name) {
+  if (name.empty() || name.size() > 64)
+    r.fail("'" + key + "' = \"" + name + "\": expected 1 to 64 characters");
+  for (char ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+      r.fail("'" + key + "' = \"" + name + "\": only letters, digits, '_' and '-'");
+}
+
+// [controller], [[controllers]], [[swap]], [faults], [[launch]].
+void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
+  const int p = static_cast<int>(sc.actuators.size());
+  std::vector<ControllerDef> extra;
+  if (const toml::node* n = root.get("controllers")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      r.fail("'controllers' must be an array of tables [[controllers]]");
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *arr->get(i)->as_table();
+      const std::string tn = "controllers[" + std::to_string(i) + "]";
+      ControllerDef d;
+      d.name = r.string(t, tn, "name");
+      valid_name(r, tn + ".name", d.name);
+      d.law = parse_law(r, t, tn, {"name", "actuators", "per_node", "active", "shadow"});
+      if (t.get("actuators")) d.actuators = actuator_indices(r, t, tn, sc);
+      else
+        for (int a = 0; a < p; ++a) d.actuators.push_back(a);
+      d.per_node = r.boolean_or(t, tn, "per_node", false);
+      d.active = r.boolean_or(t, tn, "active", false);
+      d.shadow = r.boolean_or(t, tn, "shadow", false);
+      if (d.active && d.shadow) r.fail("'" + tn + "': 'active' and 'shadow' exclude each other");
+      extra.push_back(d);
+    }
+  }
+  ControllerDef main;
+  main.name = "controller";
+  main.active = true;
+  if (const toml::table* c = r.table_opt("controller")) {
+    main.law = parse_law(r, *c, "controller", {"name", "actuators", "per_node"});
+    main.name = r.string_or(*c, "controller", "name", "controller");
+    valid_name(r, "controller.name", main.name);
+    main.per_node = r.boolean_or(*c, "controller", "per_node", false);
+    if (c->get("actuators")) main.actuators = actuator_indices(r, *c, "controller", sc);
+  }
+  if (main.actuators.empty()) {
+    // Every actuator no other active controller drives.
+    std::vector<bool> taken(p, false);
+    for (const auto& d : extra)
+      if (d.active)
+        for (int a : d.actuators) taken[a] = true;
+    for (int a = 0; a < p; ++a)
+      if (!taken[a]) main.actuators.push_back(a);
+    if (main.actuators.empty()) main.active = false;  // the others drive everything
+  }
+  sc.controller = main.law;
+  sc.controllers.clear();
+  sc.controllers.push_back(main);
+  for (auto& d : extra) {
+    if (controller_index(sc, d.name) >= 0)
+      r.fail("'controllers': the name \"" + d.name + "\" is used twice");
+    sc.controllers.push_back(d);
+  }
+  if (p > 0) {
+    std::vector<std::string> owner(p);
+    for (const auto& d : sc.controllers) {
+      if (!d.active) continue;
+      for (int a : d.actuators) {
+        if (!owner[a].empty())
+          r.fail("actuator '" + sc.actuators[a].name + "' is driven by two active controllers, '" +
+                 owner[a] + "' and '" + d.name + "' (set 'active' or 'actuators')");
+        owner[a] = d.name;
+      }
+    }
+    for (int a = 0; a < p; ++a)
+      if (owner[a].empty())
+        r.fail("actuator '" + sc.actuators[a].name + "' is driven by no active controller");
+  }
+
+  if (const toml::node* n = root.get("swap")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail("'swap' must be an array of tables [[swap]]");
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *arr->get(i)->as_table();
+      const std::string tn = "swap[" + std::to_string(i) + "]";
+      r.only(t, tn, {"step", "to", "from"});
+      SwapEntry e;
+      const toml::node* st = t.get("step");
+      if (!st || !st->as_integer()) r.fail("'" + tn + ".step' must be an integer step");
+      e.step = st->as_integer()->get();
+      e.to = r.string(t, tn, "to");
+      e.from = r.string_or(t, tn, "from", "");
+      e.how = "scheduled";
+      if (e.step < 1 || e.step >= sc.steps)
+        r.fail("'" + tn + ".step' = " + std::to_string(e.step) + ": expected 1 to " +
+               std::to_string(sc.steps - 1));
+      if (!sc.swaps.empty() && e.step < sc.swaps.back().step)
+        r.fail("'" + tn + ".step': swaps must be listed in step order");
+      sc.swaps.push_back(e);
+    }
+  }
+  if (const toml::table* f = r.table_opt("faults")) {
+    r.only(*f, "faults", {"controller", "fallback", "max_restarts", "restart_timeout_s"});
+    const std::string pol = r.string_or(*f, "faults", "controller", "abort");
+    if (pol == "abort") sc.faults.controller = ControllerFaultPolicy::Abort;
+    else if (pol == "restart") sc.faults.controller = ControllerFaultPolicy::Restart;
+    else if (pol == "fallback") sc.faults.controller = ControllerFaultPolicy::Fallback;
+    else r.fail("'faults.controller' = \"" + pol + "\": expected abort, restart or fallback");
+    sc.faults.fallback = r.string_or(*f, "faults", "fallback", "");
+    sc.faults.max_restarts = r.integer_or(*f, "faults", "max_restarts", 3);
+    sc.faults.restart_timeout_s = r.number_or(*f, "faults", "restart_timeout_s", 30);
+    if (sc.faults.max_restarts < 0) r.fail("'faults.max_restarts' must be >= 0");
+    if (!(sc.faults.restart_timeout_s > 0)) r.fail("'faults.restart_timeout_s' must be positive");
+    if (sc.faults.controller == ControllerFaultPolicy::Fallback) {
+      if (sc.faults.fallback.empty()) r.fail("'faults.fallback': policy fallback needs the standby's name");
+      const int i = controller_index(sc, sc.faults.fallback);
+      if (i < 0) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\": no such controller");
+      if (sc.controllers[i].active) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\" is active from step 0, not a standby");
+    }
+  }
+  if (const toml::node* n = root.get("launch")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail("'launch' must be an array of tables [[launch]]");
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const toml::table& t = *arr->get(i)->as_table();
+      const std::string tn = "launch[" + std::to_string(i) + "]";
+      r.only(t, tn, {"components", "command", "join"});
+      LaunchEntry e;
+      e.components = r.strings(t, tn, "components");
+      e.command = r.string_or(t, tn, "command", "");
+      e.join = r.boolean_or(t, tn, "join", false);
+      if (e.join == !e.command.empty())
+        r.fail("'" + tn + "': give either 'command' (a template) or 'join = true'");
+      if (!e.command.empty() && e.command.find("{exe}") == std::string::npos)
+        r.fail("'" + tn + ".command' must contain {exe} (and usually {args})");
+      for (const auto& c : e.components)
+        if (c != "plant" && c != "sensors" && c != "maneuver" && c != "actuators" &&
+            c != "controllers" && controller_index(sc, c) < 0)
+          r.fail("'" + tn + ".components': unknown component \"" + c + "\"");
+      sc.launch.push_back(e);
+    }
+  }
+}
+
+}  // namespace
+
+int controller_index(const Scenario& sc, const std::string& name) {
+  for (size_t i = 0; i < sc.controllers.size(); ++i)
+    if (sc.controllers[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& source_path) {
   toml::table root;
   try {
@@ -108,7 +296,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   Reader r(root, source_path);
   static const std::set<std::string> top = {"scenario", "plant",   "limits",   "maneuver",
                                             "actuators", "actuator", "sensors", "sensor",
-                                            "disturbance", "controller"};
+                                            "disturbance", "controller", "controllers",
+                                            "swap", "faults", "launch"};
   for (const auto& [k, v] : root)
     if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
 
@@ -314,15 +503,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     if (ds.start_step < 0 || ds.duration_steps < 1)
       r.fail("'disturbance.start_step' must be >= 0 and 'disturbance.duration_steps' >= 1");
   }
-  if (const toml::table* c = r.table_opt("controller")) {
-    sc.controller.type = r.string(*c, "controller", "type");
-    for (const auto& [k, v] : *c) {
-      const std::string key(k.str());
-      if (key == "type") continue;
-      if (v.is_string()) sc.controller.words[key] = v.as_string()->get();
-      else sc.controller.numbers[key] = r.number(*c, "controller", key);
-    }
-  }
+  parse_controllers(r, root, sc);
   if (sc.plant.modes > st.dof())
     r.fail("'plant.modes' = " + std::to_string(sc.plant.modes) + ": the model has only " +
            std::to_string(st.dof()) + " DOF");
@@ -335,6 +516,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       r.fail("'maneuver': discrete switching on the shuttle needs the shuttle's moment "
              "actuators (actuators.set = shuttle6, scole10 or scole12)");
   }
+  Roster check_swaps(sc);  // throws naming a [[swap]] that cannot happen
   return sc;
 }
 

@@ -54,6 +54,43 @@ struct ControllerSettings {
   std::map<std::string, std::string> words;
 };
 
+// One controller of a scenario: a law driving a set of actuators, as one process or (per_node)
+// as one process per actuator reading only its collocated sensor channels.
+struct ControllerDef {
+  std::string name;              // "controller" for [controller]; [[controllers]] name
+  ControllerSettings law;
+  std::vector<int> actuators;    // indices into Scenario::actuators, ascending
+  bool per_node = false;
+  bool active = false;           // drives its actuators from step 0 (else a standby)
+  bool shadow = false;           // a standby started with the run, computing in shadow
+};
+
+// A controller swap: from `step` on, `to` drives the actuators `from` drove.
+struct SwapEntry {
+  long long step = 0;
+  std::string from, to;
+  std::string how = "scheduled";  // scheduled, live or fallback (summary.json only)
+};
+
+enum class ControllerFaultPolicy { Abort, Restart, Fallback };
+
+struct FaultSettings {
+  ControllerFaultPolicy controller = ControllerFaultPolicy::Abort;
+  std::string fallback;       // the standby that takes over (policy fallback)
+  int max_restarts = 3;       // per controller process (policy restart)
+  double restart_timeout_s = 30;
+};
+
+// How components are started: on this host by the orchestrator (the default), through a
+// command template (e.g. ssh or ip netns exec), or by someone else (join: the orchestrator
+// waits for them to join the run by its id).
+struct LaunchEntry {
+  std::vector<std::string> components;  // plant, sensors, maneuver, actuators, a controller
+                                        // name, or "controllers" (every controller)
+  std::string command;                  // template: {exe} {args} {component} {run_id} {domain}
+  bool join = false;
+};
+
 struct Scenario {
   std::string name, description, source_path, model_path;
   long long dt_ns = 10'000'000;
@@ -74,10 +111,17 @@ struct Scenario {
   double sensor_noise_std = 0, sensor_quantum = 0, sensor_bias = 0;
   std::uint64_t seed = 1;
   Disturbance disturbance;
-  ControllerSettings controller;
+  ControllerSettings controller;          // the law of controllers[0] ([controller])
+  std::vector<ControllerDef> controllers;  // [controller] first, then [[controllers]]
+  std::vector<SwapEntry> swaps;            // [[swap]], in step order
+  FaultSettings faults;
+  std::vector<LaunchEntry> launch;
 
   double dt_s() const { return dt_ns * 1e-9; }
 };
+
+// The index of the controller named `name` in sc.controllers, or -1.
+int controller_index(const Scenario& sc, const std::string& name);
 
 // Reads and validates; throws std::invalid_argument "<file>: <what is wrong, naming the key>".
 Scenario load_scenario(const std::string& path);

@@ -55,6 +55,25 @@ int main(int argc, char** argv) {
                 "test: write bad samples the components must reject")
       ->group("");
 
+  run->add_option("--run-id", ro.run_id,
+                  "the run's id (default: <scenario>-<pid>-<ms>); scole swap and joining "
+                  "components name the run by it");
+
+  scole::cli::SwapOptions so;
+  CLI::App* swap = app.add_subcommand("swap", "swap a controller into a run going on");
+  swap->add_option("--run", so.run_id, "run id (default: the only run going on here)");
+  swap->add_option("--to", so.to, "the scenario's controller to swap in")->required();
+  swap->add_option("--at-step", so.at_step, "earliest takeover step (default: the next possible)")
+      ->check(CLI::Range(0LL, 100000000LL));
+  swap->add_option("--domain", so.domain, "DDS domain of the run (default: from the run registry)")
+      ->check(CLI::Range(0, 230));
+  swap->add_option("--dds", so.dds, "DDS vendor of this request: cyclone or fastdds");
+  swap->add_option("--dds-profile", so.dds_profile, "DDS configuration (default: the run's)");
+  swap->add_option("--timeout-s", so.timeout_s, "give up waiting after this")
+      ->check(CLI::Range(0.1, 3600.0));
+  swap->add_flag("--no-wait", so.no_wait, "return once the swap is scheduled");
+  swap->add_flag("--json", so.json, "print the outcome as JSON");
+
   scole::cli::BenchOptions bo;
   CLI::App* bench = app.add_subcommand("bench", "lockstep and round-trip benchmark (JSON)");
   bench->add_option("scenario", bo.scenario, "scenario (default: the default, else fig5)");
@@ -83,6 +102,7 @@ int main(int argc, char** argv) {
     if (*cal) return scole::cli::calibrate(co, std::cout);
     if (*run) return scole::cli::run(ro, std::cout);
     if (*bench) return scole::cli::bench(bo, std::cout);
+    if (*swap) return scole::cli::swap(so, std::cout);
     if (*plot) return scole::cli::plot(plot_dir, std::cout);
     if (*paper) return scole::cli::paper(paper_dir, std::cout);
     if (*pong)

@@ -10,6 +10,7 @@
 #include "controllers/laws.hpp"
 #include "record.hpp"
 #include "scole_model.hpp"
+#include "roster.hpp"
 
 namespace scole {
 
@@ -272,7 +273,8 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   PlantComponent plant(s);
   SensorComponent sensors(s);
   ActuatorComponent actuators(s);
-  auto controller = make_controller(s.design, s.sc.controller);
+  const Roster roster(s.sc);
+  ControllerBank controllers(s.design, s.sc, roster);
   RecordComponent recorder(s, opt.out_dir, opt.record_dofs);
   nlohmann::json failure = nullptr;
 
@@ -281,7 +283,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   else recorder.add(0, plant.output(), nullptr);
   for (long long k = 0; k < s.sc.steps && failure.is_null(); ++k) {
     const Eigen::VectorXd y = sensors.measure(k, plant.output());
-    const Eigen::VectorXd fb = controller->command(k, y);
+    const Eigen::VectorXd fb = controllers.command(k, y, roster);
     const ActuatorStep a = actuators.step(k, maneuver_command(s, k), fb);
     bad = plant.advance(a);
     if (!bad.empty()) {
@@ -297,8 +299,9 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
                     {"modes", plant.plant().n_modes()},
                     {"rhs_evaluations", plant.plant().rhs_evaluations()},
                     {"internal_steps", plant.plant().internal_steps()}};
-  extra["controller"] = controller->name();
+  extra["controller"] = controllers.names();
   extra["transport"] = "inprocess";
+  extra["swaps"] = swaps_json(roster.swaps());
   return recorder.finish(failure, wall, extra);
 }
 

@@ -114,6 +114,21 @@ class Reader {
     }
     return out;
   }
+  std::vector<std::string> strings(const toml::table& t, const std::string& tname,
+                                   const std::string& key) const {
+    const toml::node* n = t.get(key);
+    const std::string full = tname + "." + key;
+    if (!n) fail("missing key '" + full + "'");
+    auto arr = n->as_array();
+    if (!arr) fail("'" + full + "' must be an array of strings");
+    std::vector<std::string> out;
+    for (size_t i = 0; i < arr->size(); ++i) {
+      auto e = arr->get(i)->as_string();
+      if (!e) fail("'" + full + "[" + std::to_string(i) + "]' must be a string");
+      out.push_back(e->get());
+    }
+    return out;
+  }
 
  private:
   const toml::table& root_;

@@ -24,6 +24,11 @@ inline void lend(dds_sequence_long& q, const std::vector<std::int32_t>& v) {
   q._buffer = const_cast<std::int32_t*>(v.data());
   q._release = false;
 }
+inline void lend(dds_sequence_long_long& q, const std::vector<std::int64_t>& v) {
+  q._maximum = q._length = static_cast<uint32_t>(v.size());
+  q._buffer = const_cast<int64_t*>(reinterpret_cast<const int64_t*>(v.data()));
+  q._release = false;
+}
 // `ptrs` holds the char* array for the lifetime of the write.
 inline void lend(dds_sequence_string& q, const std::vector<std::string>& v,
                  std::vector<char*>& ptrs) {
@@ -43,6 +48,10 @@ inline std::vector<std::int32_t> copy(const dds_sequence_long& q) {
   return q._length == 0 ? std::vector<std::int32_t>{}
                         : std::vector<std::int32_t>(q._buffer, q._buffer + q._length);
 }
+inline std::vector<std::int64_t> copy(const dds_sequence_long_long& q) {
+  return q._length == 0 ? std::vector<std::int64_t>{}
+                        : std::vector<std::int64_t>(q._buffer, q._buffer + q._length);
+}
 inline std::vector<std::string> copy(const dds_sequence_string& q) {
   std::vector<std::string> v;
   for (uint32_t i = 0; i < q._length; ++i) v.push_back(copy(q._buffer[i]));
@@ -61,14 +70,18 @@ template <>
 struct Traits<StepGrantSample> {
   using Wire = scole_StepGrant;
   static const dds_topic_descriptor_t& desc() { return scole_StepGrant_desc; }
-  static void to_wire(const StepGrantSample& s, Wire& w, Lending&) {
+  static void to_wire(const StepGrantSample& s, Wire& w, Lending& l) {
     w.run_id = lend(s.run_id);
     w.step_max = s.step_max;
     w.dt_ns = s.dt_ns;
     w.finish = s.finish;
+    lend(w.swap_step, s.swap_step);
+    lend(w.swap_from, s.swap_from, l.a);
+    lend(w.swap_to, s.swap_to, l.b);
   }
   static StepGrantSample from_wire(const Wire& w) {
-    return {copy(w.run_id), w.step_max, w.dt_ns, w.finish};
+    return {copy(w.run_id), w.step_max, w.dt_ns, w.finish, copy(w.swap_step),
+            copy(w.swap_from), copy(w.swap_to)};
   }
 };
 
@@ -246,6 +259,40 @@ struct Traits<DesignModelSampleData> {
     s.act_b = w.act_b;
     s.dt_s = w.dt_s;
     return s;
+  }
+};
+
+template <>
+struct Traits<SwapRequestSample> {
+  using Wire = scole_SwapRequest;
+  static const dds_topic_descriptor_t& desc() { return scole_SwapRequest_desc; }
+  static void to_wire(const SwapRequestSample& s, Wire& w, Lending&) {
+    w.run_id = lend(s.run_id);
+    w.request_id = lend(s.request_id);
+    w.to = lend(s.to);
+    w.at_step = s.at_step;
+  }
+  static SwapRequestSample from_wire(const Wire& w) {
+    return {copy(w.run_id), copy(w.request_id), copy(w.to), w.at_step};
+  }
+};
+
+template <>
+struct Traits<SwapReplySample> {
+  using Wire = scole_SwapReply;
+  static const dds_topic_descriptor_t& desc() { return scole_SwapReply_desc; }
+  static void to_wire(const SwapReplySample& s, Wire& w, Lending&) {
+    w.run_id = lend(s.run_id);
+    w.request_id = lend(s.request_id);
+    w.state = s.state;
+    w.step = s.step;
+    w.from = lend(s.from);
+    w.to = lend(s.to);
+    w.reason = lend(s.reason);
+  }
+  static SwapReplySample from_wire(const Wire& w) {
+    return {copy(w.run_id), copy(w.request_id), w.state, w.step, copy(w.from), copy(w.to),
+            copy(w.reason)};
   }
 };
 

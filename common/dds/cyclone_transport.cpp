@@ -157,13 +157,15 @@ class CycloneProbeReader final : public ProbeReader {
   cyclone::WaitSet match_waitset_;
 };
 
-// QoS of a typed endpoint: the probe's, or durable (TRANSIENT_LOCAL, KEEP_LAST 1, with the
-// durability_service history Cyclone keeps for late joiners set to the same depth).
-cyclone::Qos typed_qos(const EndpointQos& o) {
+// QoS of a typed endpoint: the probe's, or durable: TRANSIENT_LOCAL; a writer keeps the last
+// sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for
+// late joiners set to the same depth); a reader keeps everything it receives (KEEP_ALL), so a
+// burst of samples on one instance, bad ones included, never overwrites one not yet taken.
+cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
   cyclone::Qos qos = cyclone::reliable_keep_all_qos(kMaxBlocking);
   if (o.transient_local) {
     dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
+    if (writer) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
     dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
@@ -177,7 +179,7 @@ class CycloneWriter final : public Writer<T> {
   CycloneWriter(const std::shared_ptr<cyclone::Participant>& participant,
                 const std::string& topic_name, const EndpointQos& o)
       : writer_(std::make_shared<cyclone::Topic>(participant, Tr::desc(), topic_name),
-                typed_qos(o).get()),
+                typed_qos(o, true).get()),
         waitset_(*participant) {
     cyclone::check(dds_set_status_mask(writer_.get(), DDS_PUBLICATION_MATCHED_STATUS),
                    "dds_set_status_mask(writer)");
@@ -227,7 +229,7 @@ class CycloneReader final : public Reader<T> {
   CycloneReader(const std::shared_ptr<cyclone::Participant>& participant,
                 const std::string& topic_name, const EndpointQos& o)
       : reader_(std::make_shared<cyclone::Topic>(participant, Tr::desc(), topic_name),
-                typed_qos(o).get()),
+                typed_qos(o, false).get()),
         data_condition_(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
                         "dds_create_readcondition"),
         data_waitset_(*participant),

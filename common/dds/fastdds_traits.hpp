@@ -20,9 +20,18 @@ struct Traits<StepGrantSample> {
     w.step_max(s.step_max);
     w.dt_ns(s.dt_ns);
     w.finish(s.finish);
+    w.swap_step(std::vector<int64_t>(s.swap_step.begin(), s.swap_step.end()));
+    w.swap_from(s.swap_from);
+    w.swap_to(s.swap_to);
   }
   static StepGrantSample from_wire(const Wire& w) {
-    return {w.run_id(), w.step_max(), w.dt_ns(), w.finish()};
+    return {w.run_id(),
+            w.step_max(),
+            w.dt_ns(),
+            w.finish(),
+            std::vector<std::int64_t>(w.swap_step().begin(), w.swap_step().end()),
+            w.swap_from(),
+            w.swap_to()};
   }
 };
 
@@ -198,6 +207,39 @@ struct Traits<DesignModelSampleData> {
     s.act_b = w.act_b();
     s.dt_s = w.dt_s();
     return s;
+  }
+};
+
+template <>
+struct Traits<SwapRequestSample> {
+  using Wire = scole::SwapRequest;
+  using PubSub = scole::SwapRequestPubSubType;
+  static void to_wire(const SwapRequestSample& s, Wire& w) {
+    w.run_id(s.run_id);
+    w.request_id(s.request_id);
+    w.to(s.to);
+    w.at_step(s.at_step);
+  }
+  static SwapRequestSample from_wire(const Wire& w) {
+    return {w.run_id(), w.request_id(), w.to(), w.at_step()};
+  }
+};
+
+template <>
+struct Traits<SwapReplySample> {
+  using Wire = scole::SwapReply;
+  using PubSub = scole::SwapReplyPubSubType;
+  static void to_wire(const SwapReplySample& s, Wire& w) {
+    w.run_id(s.run_id);
+    w.request_id(s.request_id);
+    w.state(s.state);
+    w.step(s.step);
+    w.from(s.from);
+    w.to(s.to);
+    w.reason(s.reason);
+  }
+  static SwapReplySample from_wire(const Wire& w) {
+    return {w.run_id(), w.request_id(), w.state(), w.step(), w.from(), w.to(), w.reason()};
   }
 };
 

@@ -148,12 +148,17 @@ class FastDdsProbeReader final : public ProbeReader {
   StatusWaiter matched_;
 };
 
+// Durable: TRANSIENT_LOCAL; the writer keeps the last sample per instance (KEEP_LAST 1), a
+// reader everything it receives (KEEP_ALL: a burst on one instance never overwrites a sample
+// not yet taken).
 void make_durable(fdds::DurabilityQosPolicy& d, fdds::HistoryQosPolicy& h,
-                  const EndpointQos& o) {
+                  const EndpointQos& o, bool writer) {
   if (o.transient_local) {
     d.kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-    h.kind = fdds::KEEP_LAST_HISTORY_QOS;
-    h.depth = 1;
+    if (writer) {
+      h.kind = fdds::KEEP_LAST_HISTORY_QOS;
+      h.depth = 1;
+    }
   }
 }
 
@@ -194,7 +199,7 @@ class FastDdsWriter final : public Writer<T> {
  private:
   static fdds::DataWriterQos qos(const fastdds::Publisher& publisher, const EndpointQos& o) {
     fdds::DataWriterQos q = fastdds::reliable_keep_all_writer_qos(publisher, kMaxBlocking);
-    make_durable(q.durability(), q.history(), o);
+    make_durable(q.durability(), q.history(), o, true);
     return q;
   }
   fastdds::Writer writer_;
@@ -241,7 +246,7 @@ class FastDdsReader final : public Reader<T> {
  private:
   static fdds::DataReaderQos qos(const fastdds::Subscriber& subscriber, const EndpointQos& o) {
     fdds::DataReaderQos q = fastdds::reliable_keep_all_reader_qos(subscriber);
-    make_durable(q.durability(), q.history(), o);
+    make_durable(q.durability(), q.history(), o, false);
     return q;
   }
   fastdds::Reader reader_;

@@ -13,10 +13,16 @@
 //   scole::ManeuverCommand   ManeuverCommandSample   maneuver -> actuators
 //   scole::ActuatorForce     ActuatorForceSample     actuators -> plant, recorder
 //   scole::DesignModelSample DesignModelSampleData   plant -> controllers (durable)
+//   scole::SwapRequest       SwapRequestSample       scole swap -> orchestrator
+//   scole::SwapReply         SwapReplySample         orchestrator -> scole swap (durable)
 //
 // QoS of every endpoint made here: RELIABLE, KEEP_ALL history, VOLATILE durability; with
-// EndpointQos::transient_local, TRANSIENT_LOCAL and KEEP_LAST 1 (Cyclone's durability_service
-// history depth 1) instead, so a late-joining reader gets the last sample of each instance.
+// EndpointQos::transient_local, TRANSIENT_LOCAL instead, the writer keeping KEEP_LAST 1
+// (Cyclone's durability_service history depth 1) so a late-joining reader gets the last sample
+// of each instance, the reader still KEEP_ALL (nothing received is overwritten before taken).
+// A durable writer can drop a sample not yet acknowledged when it writes the next one on the
+// same instance: use it where the next sample is written only after the last was consumed
+// (the lock-stepped chain) or where only the latest matters (grants, status).
 // A writer's write() blocks up to 5 s when its history is full of unacknowledged samples.
 //
 // Lifetime: a Participant may be destroyed before the writers and readers it made; each of
@@ -105,6 +111,8 @@ struct StepGrantSample {
   std::int64_t step_max = -1;  // [step] highest granted step (inclusive)
   std::int64_t dt_ns = 0;      // [ns]
   bool finish = false;         // the run is over: exit
+  std::vector<std::int64_t> swap_step;       // [step] controller swaps so far, in order
+  std::vector<std::string> swap_from, swap_to;
 };
 
 struct StatusSample {
@@ -163,6 +171,21 @@ struct DesignModelSampleData {
   double act_a_per_s = 0, act_b = 0, dt_s = 0;
 };
 
+struct SwapRequestSample {
+  std::string run_id;          // key
+  std::string request_id;      // key
+  std::string to;
+  std::int64_t at_step = -1;   // [step] -1: the next step possible
+};
+
+struct SwapReplySample {
+  std::string run_id;          // key
+  std::string request_id;      // key
+  std::int32_t state = 0;      // 0 refused, 1 scheduled, 2 done
+  std::int64_t step = -1;
+  std::string from, to, reason;
+};
+
 struct EndpointQos {
   bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
 };
@@ -207,7 +230,9 @@ class Reader {
   X(CommandSample)                \
   X(ManeuverCommandSample)        \
   X(ActuatorForceSample)          \
-  X(DesignModelSampleData)
+  X(DesignModelSampleData)        \
+  X(SwapRequestSample)            \
+  X(SwapReplySample)
 
 // One DDS domain participant of one vendor. Create one per vendor and domain in a process.
 class Participant {

@@ -37,11 +37,13 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--steps") o.steps = parse_int(key, v);
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
     else if (key == "--dds-profile") o.dds_profile = v;
+    else if (key == "--instance") o.name = v;
     else throw std::invalid_argument("unknown option " + key);
   }
   if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");
   if (o.run_id.empty()) throw std::invalid_argument("--run-id is required");
   if (!have_domain) throw std::invalid_argument("--domain is required");
+  if (o.name.empty()) o.name = component;
   return o;
 }
 
@@ -49,13 +51,14 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
   return {"--scenario", o.scenario_path, "--run-id", o.run_id,
           "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
           "--steps", std::to_string(o.steps), "--give-up-s",
-          std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile};
+          std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile,
+          "--instance", o.name.empty() ? o.component : o.name};
 }
 
 Participant::Participant(const ProcessOptions& o)
     : o_(o),
       dds_(dds::make_participant(o.vendor, o.domain)),
-      grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant)),
+      grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true})),
       status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true})) {}
 
 bool Participant::wait_matched(std::chrono::nanoseconds timeout) {
@@ -66,7 +69,7 @@ void Participant::status(State state, long long step, long long rejected,
                          const std::string& text) {
   dds::StatusSample s;
   s.run_id = o_.run_id;
-  s.component = o_.component;
+  s.component = o_.name.empty() ? o_.component : o_.name;
   s.step = step;
   s.state = state;
   s.text = text;
@@ -83,6 +86,8 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
     if (g.run_id != o_.run_id) continue;
     if (g.finish) finished_ = true;
     if (g.step_max > granted_) granted_ = g.step_max;
+    if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
+    last_grant_ = g;
   }
   if (finished_) throw Finished{};
 }

@@ -6,6 +6,10 @@
 //   in   scole/grant          StepGrantSample   orchestrator -> every component (KEEP_ALL)
 //   out  scole/status         StatusSample      component -> orchestrator
 //
+// Grants are TRANSIENT_LOCAL (KEEP_LAST 1): each carries the whole state (highest step, the
+// swap list, finish), so a component that joins late (a controller swapped in, a restarted
+// one) needs only the latest.
+//
 // Protocol (orchestrator side in orchestrator/distributed.cpp):
 //   1. a component creates every endpoint, waits for the writer-side and the reader-side
 //      match of each (counts known from the wiring), then writes Status{ready = true};
@@ -42,6 +46,13 @@ inline constexpr const char* kTopicCommand = "scole/command";
 inline constexpr const char* kTopicManeuverCommand = "scole/maneuver_command";
 inline constexpr const char* kTopicActuatorForce = "scole/actuator_force";
 inline constexpr const char* kTopicDesign = "scole/design_model";
+inline constexpr const char* kTopicShadowCommand = "scole/shadow_command";
+inline constexpr const char* kTopicSwapRequest = "scole/swap_request";
+inline constexpr const char* kTopicSwapReply = "scole/swap_reply";
+// A per-node controller's input: the collocated channels of one actuator.
+inline std::string node_measurement_topic(const std::string& actuator) {
+  return std::string(kTopicMeasurement) + "/" + actuator;
+}
 
 // StatusSample::state codes.
 // Waiting: the input of `step` has not come for kWaitReport (tells the orchestrator which
@@ -55,6 +66,8 @@ struct Finished {};
 // What every component process is started with (the orchestrator's command line for it).
 struct ProcessOptions {
   std::string component;      // plant, sensors, controller, maneuver, actuators
+  std::string name;           // the component's name in the run (Status key); controllers:
+                              // the controller instance (--instance), else = component
   std::string scenario_path;  // the scenario file every process builds its parts from
   std::string run_id;
   std::uint32_t domain = 0;
@@ -64,7 +77,7 @@ struct ProcessOptions {
   std::string dds_profile = "loopback";  // config/cyclonedds-<p>.xml, config/fastdds-<p>.xml
 };
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P];
+// [--dds-profile P] [--instance NAME];
 // throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
@@ -108,6 +121,8 @@ class Inbox {
     return true;
   }
   bool has(long long k) const { return pending_.count(k) != 0; }
+  // The lowest pending step, or -1.
+  long long first() const { return pending_.empty() ? -1 : pending_.begin()->first; }
   // Removes step k (which must be pending); every earlier step is now stale.
   T pop(long long k) {
     auto it = pending_.find(k);
@@ -147,6 +162,9 @@ class Participant {
   // Reads grants (waiting up to `timeout`); throws Finished when the run is over.
   void poll_grants(std::chrono::nanoseconds timeout);
   long long granted() const { return granted_; }
+  // The swap list of the latest grant (StepGrant swap_*), and a counter that changes with it.
+  const dds::StepGrantSample& last_grant() const { return last_grant_; }
+  int swaps_version() const { return swaps_version_; }
 
   // Waits until step k is granted and `inbox` holds step k; returns it. Throws Finished when
   // the orchestrator ends the run, std::runtime_error after give_up_s without any input.
@@ -232,6 +250,8 @@ class Participant {
   std::vector<dds::StepGrantSample> grant_buf_;
   long long granted_ = -1;
   bool finished_ = false;
+  dds::StepGrantSample last_grant_;
+  int swaps_version_ = 0;
 };
 
 template <class T, class F>

@@ -1,0 +1,213 @@
+#include "roster.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "controllers/laws.hpp"
+#include "simulation.hpp"
+
+namespace scole {
+
+std::vector<ControllerInstance> instances_of(const Scenario& sc, int def) {
+  const ControllerDef& d = sc.controllers.at(static_cast<size_t>(def));
+  std::vector<ControllerInstance> out;
+  if (d.per_node) {
+    for (int a : d.actuators)
+      out.push_back({d.name + "." + sc.actuators[static_cast<size_t>(a)].name, def, {a}, true});
+  } else {
+    out.push_back({d.name, def, d.actuators, false});
+  }
+  return out;
+}
+
+std::vector<ControllerInstance> all_instances(const Scenario& sc) {
+  std::vector<ControllerInstance> out;
+  for (size_t i = 0; i < sc.controllers.size(); ++i)
+    for (auto& c : instances_of(sc, static_cast<int>(i))) out.push_back(std::move(c));
+  return out;
+}
+
+ControllerInstance find_instance(const Scenario& sc, const std::string& name) {
+  for (auto& c : all_instances(sc))
+    if (c.name == name) return c;
+  throw std::invalid_argument("no controller process '" + name + "' in the scenario");
+}
+
+std::vector<int> startup_defs(const Scenario& sc) {
+  std::vector<int> out;
+  for (size_t i = 0; i < sc.controllers.size(); ++i) {
+    const auto& d = sc.controllers[i];
+    bool on = d.active || d.shadow || d.name == sc.faults.fallback;
+    for (const auto& s : sc.swaps) on = on || s.to == d.name;
+    if (on) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+std::vector<ControllerInstance> startup_instances(const Scenario& sc) {
+  std::vector<ControllerInstance> out;
+  for (int d : startup_defs(sc))
+    for (auto& c : instances_of(sc, d)) out.push_back(std::move(c));
+  return out;
+}
+
+std::vector<int> node_channels(const DesignModel& d, int a) {
+  std::vector<int> all(d.sensors.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const auto ch = collocated_channels(sub_design(d, all, {a}));
+  return {ch[0][0], ch[0][1], ch[0][2]};
+}
+
+Roster::Roster(const Scenario& sc) : sc_(&sc) {
+  for (SwapEntry e : sc.swaps) {
+    const std::string why = check(e);
+    if (!why.empty())
+      throw std::invalid_argument(sc.source_path + ": [[swap]] at step " +
+                                  std::to_string(e.step) + ": " + why);
+    add(e);
+  }
+}
+
+std::string Roster::check(SwapEntry& e) const {
+  const Scenario& sc = *sc_;
+  const int to = controller_index(sc, e.to);
+  if (to < 0) {
+    std::string names;
+    for (const auto& d : sc.controllers) names += (names.empty() ? "" : ", ") + d.name;
+    return "unknown controller '" + e.to + "' (the scenario has: " + names + ")";
+  }
+  if (e.step < 1 || e.step >= sc.steps)
+    return "step " + std::to_string(e.step) + " is outside the run (1 to " +
+           std::to_string(sc.steps - 1) + ")";
+  if (!swaps_.empty() && e.step < swaps_.back().step)
+    return "step " + std::to_string(e.step) + " is before the last swap (step " +
+           std::to_string(swaps_.back().step) + ")";
+  if (active(to, e.step)) return "'" + e.to + "' is already active at step " + std::to_string(e.step);
+  const auto& want = sc.controllers[static_cast<size_t>(to)].actuators;
+  if (e.from.empty()) {
+    for (int d : active_defs(e.step))
+      if (sc.controllers[static_cast<size_t>(d)].actuators == want) e.from = sc.controllers[static_cast<size_t>(d)].name;
+    if (e.from.empty())
+      return "no active controller drives exactly the actuators of '" + e.to + "'";
+    return "";
+  }
+  const int from = controller_index(sc, e.from);
+  if (from < 0) return "unknown controller '" + e.from + "'";
+  if (!active(from, e.step)) return "'" + e.from + "' is not active at step " + std::to_string(e.step);
+  if (sc.controllers[static_cast<size_t>(from)].actuators != want)
+    return "'" + e.to + "' does not drive the same actuators as '" + e.from + "'";
+  return "";
+}
+
+void Roster::add(const SwapEntry& e) { swaps_.push_back(e); }
+
+void Roster::set(const std::vector<std::int64_t>& step, const std::vector<std::string>& from,
+                 const std::vector<std::string>& to) {
+  if (step.size() != from.size() || step.size() != to.size())
+    throw std::invalid_argument("swap list: inconsistent lengths");
+  if (step.size() < swaps_.size())
+    throw std::invalid_argument("swap list: shorter than the one already known");
+  for (size_t i = 0; i < swaps_.size(); ++i)
+    if (swaps_[i].step != step[i] || swaps_[i].from != from[i] || swaps_[i].to != to[i])
+      throw std::invalid_argument("swap list: changes a swap already known (step " +
+                                  std::to_string(step[i]) + ")");
+  for (size_t i = swaps_.size(); i < step.size(); ++i) {
+    SwapEntry e{step[i], from[i], to[i], ""};
+    const std::string why = check(e);
+    if (!why.empty()) throw std::invalid_argument("swap list: " + why);
+    add(e);
+  }
+}
+
+bool Roster::active(int def, long long k) const {
+  const Scenario& sc = *sc_;
+  bool on = sc.controllers.at(static_cast<size_t>(def)).active;
+  const std::string& name = sc.controllers[static_cast<size_t>(def)].name;
+  for (const auto& s : swaps_) {
+    if (s.step > k) break;
+    if (s.from == name) on = false;
+    if (s.to == name) on = true;
+  }
+  return on;
+}
+
+std::vector<int> Roster::active_defs(long long k) const {
+  std::vector<int> out;
+  for (size_t i = 0; i < sc_->controllers.size(); ++i)
+    if (active(static_cast<int>(i), k)) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+std::vector<int> Roster::ever_active() const {
+  std::vector<int> out;
+  for (size_t i = 0; i < sc_->controllers.size(); ++i) {
+    bool on = sc_->controllers[i].active;
+    for (const auto& s : swaps_) on = on || s.to == sc_->controllers[i].name;
+    if (on) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
+                              const ControllerInstance& inst) {
+  const ControllerDef& def = sc.controllers.at(static_cast<size_t>(inst.def));
+  InstanceLaw out;
+  out.inst = inst;
+  std::vector<int> all(d.sensors.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  try {
+    if (inst.per_node) {
+      // Eq. 64 needs only the node's own displacement, velocity and acceleration.
+      out.sensors = node_channels(d, inst.actuators.at(0));
+    } else {
+      out.sensors = all;
+    }
+    // [controller]'s law is Scenario::controller (callers may adjust it after parsing).
+    const ControllerSettings& law = inst.def == 0 ? sc.controller : def.law;
+    out.law = make_controller(sub_design(d, out.sensors, inst.actuators), law);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("controller '" + inst.name + "': " + e.what());
+  }
+  return out;
+}
+
+ControllerBank::ControllerBank(const DesignModel& d, const Scenario& sc, const Roster& roster)
+    : p_(static_cast<int>(d.actuators.size())) {
+  for (int def : roster.ever_active())
+    for (const auto& inst : instances_of(sc, def)) laws_.push_back(make_instance_law(d, sc, inst));
+}
+
+Eigen::VectorXd ControllerBank::command(long long k, const Eigen::VectorXd& y,
+                                        const Roster& roster) {
+  Eigen::VectorXd fb = Eigen::VectorXd::Zero(p_);
+  for (auto& l : laws_) {
+    if (!roster.active(l.inst.def, k)) continue;
+    Eigen::VectorXd ys(static_cast<Eigen::Index>(l.sensors.size()));
+    for (size_t i = 0; i < l.sensors.size(); ++i) ys(static_cast<Eigen::Index>(i)) = y(l.sensors[i]);
+    const Eigen::VectorXd c = l.law->command(k, ys);
+    for (size_t i = 0; i < l.inst.actuators.size(); ++i)
+      fb(l.inst.actuators[i]) = c(static_cast<Eigen::Index>(i));
+  }
+  return fb;
+}
+
+std::string ControllerBank::names() const {
+  std::string out;
+  int last_def = -1;
+  for (const auto& l : laws_) {
+    if (l.inst.def == last_def) continue;
+    last_def = l.inst.def;
+    out += (out.empty() ? "" : "; ") + l.law->name();
+    if (l.inst.per_node) out += " per node";
+  }
+  return out;
+}
+
+nlohmann::json swaps_json(const std::vector<SwapEntry>& swaps) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& s : swaps)
+    j.push_back({{"step", s.step}, {"from", s.from}, {"to", s.to}, {"how", s.how}});
+  return j;
+}
+
+}  // namespace scole

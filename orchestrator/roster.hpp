@@ -1,0 +1,93 @@
+// Which controller drives which actuators at a step: the scenario's controllers (active from
+// step 0 or standby), their processes (instances), and the swaps decided so far. Every
+// process of a run derives the same answer from the scenario and the swap list the grants
+// carry, so a swap takes effect at the same step everywhere. Knows nothing of DDS.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "controllers/controller.hpp"
+#include "scenario.hpp"
+
+namespace scole {
+
+// One controller process: a whole controller, or (per_node) one actuator of it.
+struct ControllerInstance {
+  std::string name;            // component name: the controller's, or "<controller>.<actuator>"
+  int def = 0;                 // index into Scenario::controllers
+  std::vector<int> actuators;  // indices into Scenario::actuators, ascending
+  bool per_node = false;
+};
+
+std::vector<ControllerInstance> instances_of(const Scenario& sc, int def);
+// Every instance of every controller, in controller order.
+std::vector<ControllerInstance> all_instances(const Scenario& sc);
+// Throws std::invalid_argument naming an unknown instance.
+ControllerInstance find_instance(const Scenario& sc, const std::string& name);
+
+// The controllers a run starts with: the active ones, the targets of the scenario's swaps and
+// the fallback standby (the others start when a live swap names them).
+std::vector<int> startup_defs(const Scenario& sc);
+std::vector<ControllerInstance> startup_instances(const Scenario& sc);
+
+// The collocated {displacement, velocity, acceleration} channels of actuator `a` (indices into
+// d's sensors): what a per-node controller reads.
+std::vector<int> node_channels(const DesignModel& d, int a);
+
+class Roster {
+ public:
+  // Starts from the scenario's active controllers and its [[swap]] entries (checked: throws
+  // std::invalid_argument naming a bad one).
+  explicit Roster(const Scenario& sc);
+  const std::vector<SwapEntry>& swaps() const { return swaps_; }
+  // "" when `e` can be added after the swaps so far, else why not. An empty e.from is filled
+  // with the active controller that drives exactly the actuators of e.to.
+  std::string check(SwapEntry& e) const;
+  void add(const SwapEntry& e);
+  // Replaces the swap list by the one a grant carries; throws std::invalid_argument if it
+  // does not extend the current list consistently.
+  void set(const std::vector<std::int64_t>& step, const std::vector<std::string>& from,
+           const std::vector<std::string>& to);
+  bool active(int def, long long k) const;
+  std::vector<int> active_defs(long long k) const;  // ascending
+  // Every controller that is active at some step (the ones a run may have to start).
+  std::vector<int> ever_active() const;
+
+ private:
+  const Scenario* sc_;
+  std::vector<SwapEntry> swaps_;
+};
+
+// A controller instance ready to compute: the channels it reads and its law, built from the
+// design model alone (what a controller process on another machine receives).
+struct InstanceLaw {
+  ControllerInstance inst;
+  std::vector<int> sensors;  // indices into the design's sensor channels, in the order read
+  std::unique_ptr<Controller> law;
+};
+// Throws std::invalid_argument when the law cannot serve these channels.
+InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
+                              const ControllerInstance& inst);
+
+// Every instance of every controller that is ever active, in the in-process runner: the
+// feedback of step k is each active instance's command scattered to its actuators.
+class ControllerBank {
+ public:
+  ControllerBank(const DesignModel& d, const Scenario& sc, const Roster& roster);
+  Eigen::VectorXd command(long long k, const Eigen::VectorXd& y, const Roster& roster);
+  // The laws' names, by controller (for summary.json).
+  std::string names() const;
+
+ private:
+  std::vector<InstanceLaw> laws_;
+  int p_ = 0;
+};
+
+// summary.json's "swaps": [{step, from, to, how}].
+nlohmann::json swaps_json(const std::vector<SwapEntry>& swaps);
+
+}  // namespace scole
