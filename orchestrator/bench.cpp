@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "dds/config.hpp"
 #include "distributed.hpp"
@@ -183,7 +185,96 @@ nlohmann::json bench(const BenchConfig& c) {
              {"peak_rss_kb", rss}};
   }
   j["lockstep"] = ls;
-  j["targets"] = {{"cyclone_steps_per_s", 5000}, {"ratio_to_bound", 2.0}};
+  j["targets"] = {{"cyclone_steps_per_s", 5000}, {"ratio_to_bound", 2.0},
+                  {"per_node_12_steps_per_s", 2000}, {"swap_latency_ms", 100}};
+
+  // Twelve per-node controller processes (UDC Eq. 64, one process per actuator).
+  if (c.per_node) {
+    const std::string path = resolve_scenario("fig12_roll180_udc12_pernode");
+    const Scenario sc12 = load_for_run(path, c.steps);
+    const nlohmann::json ref = run_inprocess(make_setup(sc12), scole::RunOptions{});
+    const nlohmann::json r = lockstep_run(path, "cyclone", c.domain + 4, c.steps, "");
+    const double sps = r["steps_per_s"].get<double>();
+    double cpu = 0, cpu_ctl = 0;
+    int n_ctl = 0;
+    for (const auto& p : r["processes"]) {
+      cpu += p["cpu_s"].get<double>();
+      if (p["component"].get<std::string>().rfind("udc.", 0) == 0) {
+        cpu_ctl += p["cpu_s"].get<double>();
+        ++n_ctl;
+      }
+    }
+    j["per_node"] = {{"scenario", sc12.name},
+                     {"controller_processes", n_ctl},
+                     {"processes", r["processes"].size()},
+                     {"steps_per_s", sps},
+                     {"us_per_step", sps > 0 ? 1e6 / sps : 0.0},
+                     {"cpu_us_per_step_all_processes", 1e6 * cpu / c.steps},
+                     {"cpu_us_per_step_per_controller", n_ctl ? 1e6 * cpu_ctl / n_ctl / c.steps : 0.0},
+                     {"digest_equal_inprocess", r["digest"] == ref["digest"]},
+                     {"failure", r["failure"]},
+                     {"target_steps_per_s", 2000}};
+  }
+
+  // Live swap latency: `scole run` of the swap scenario as a child, with one more standby
+  // started with the run (in shadow); swap to it (running), then to the per-node UDC standby
+  // (started on request). Latency: from the request to the reply that the new controller's
+  // command was applied at the takeover step.
+  if (c.swap) {
+    std::error_code ec;
+    const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    const std::string dir = "/tmp/scole-bench-swap-" + std::to_string(::getpid());
+    std::filesystem::create_directories(dir, ec);
+    std::ifstream in(resolve_scenario("swap_roll30_natural_to_udc"));
+    std::stringstream text;
+    text << in.rdbuf()
+         << "\n[[controllers]]\nname = \"udc_shadow\"\ntype = \"udc_decentralized\"\nR = 0.01\n"
+            "per_node = true\nshadow = true\n";
+    const std::string scen = dir + "/swap_bench.toml";
+    std::ofstream(scen) << text.str();
+    const std::string run_id = "bench-swap-" + std::to_string(::getpid());
+    const long long steps = std::max<long long>(c.steps, 20000);
+    const std::string cmd = "'" + exe + "' run '" + scen + "' --steps " + std::to_string(steps) +
+                            " --domain " + std::to_string(c.domain + 5) + " --run-id " + run_id +
+                            " --no-dofs --no-plots --out '" + dir + "/out' > '" + dir + "/log' 2>&1";
+    std::thread child([&]() { (void)std::system(cmd.c_str()); });
+    const std::string reg = registry_dir() + "/" + run_id + ".json";
+    const auto t0 = Clock::now();
+    while (!std::filesystem::exists(reg) && Clock::now() - t0 < 60s) ::usleep(20000);  // polling a file
+    nlohmann::json sw;
+    auto ask = [&](const std::string& to) {
+      SwapRequestOptions q;
+      q.run_id = run_id;
+      q.to = to;
+      q.timeout_s = 60;
+      return request_swap(q);
+    };
+    // Let the shadow standby come up (the run goes on meanwhile).
+    const nlohmann::json a = ask("udc_shadow");
+    const nlohmann::json b = ask("udc_nodes");
+    auto ms = [](const nlohmann::json& x, const char* key) {
+      return x.contains(key) ? 1e3 * x[key].get<double>() : -1.0;
+    };
+    sw["to_running_standby"] = {{"state", a["state"]}, {"step", a["step"]},
+                                {"scheduled_ms", ms(a, "scheduled_after_s")},
+                                {"takeover_ms", ms(a, "done_after_s")}, {"reason", a["reason"]}};
+    sw["to_standby_started_on_request"] = {{"state", b["state"]}, {"step", b["step"]},
+                                           {"scheduled_ms", ms(b, "scheduled_after_s")},
+                                           {"takeover_ms", ms(b, "done_after_s")}, {"reason", b["reason"]}};
+    sw["target_ms"] = 100;
+    child.join();
+    std::ifstream f(dir + "/out/summary.json");
+    try {
+      const nlohmann::json r = nlohmann::json::parse(f);
+      sw["run_failure"] = r["failure"];
+      sw["swaps"] = r["swaps"];
+      sw["steps_per_s"] = r["steps_per_s"];
+    } catch (const std::exception& e) {
+      sw["run_failure"] = std::string("no summary: ") + e.what();
+    }
+    std::filesystem::remove_all(dir, ec);
+    j["swap_latency"] = sw;
+  }
 
   // Streaming: a 100,000-step run needs no more memory than a 1,000-step one (within 10 %).
   if (c.memory) {

@@ -236,6 +236,8 @@ int bench(const BenchOptions& o, std::ostream& out) {
   c.roundtrips = o.roundtrips;
   c.memory = o.memory;
   c.domain = o.domain;
+  c.per_node = o.per_node;
+  c.swap = o.swap;
   out << distributed::bench(c).dump(2) << "\n";
   return 0;
 }

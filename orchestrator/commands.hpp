@@ -61,7 +61,9 @@ struct BenchOptions {
   long long steps = 2000;         // lockstep steps per vendor combination
   long long roundtrips = 2000;    // ping-pong round trips per vendor pair
   bool memory = true;             // the 1,000 vs 100,000 step streaming check
-  int domain = 220;               // first of the DDS domains used
+  int domain = 220;               // first of the DDS domains used (6 consecutive)
+  bool per_node = true;           // 12 per-node controller processes
+  bool swap = true;               // live swap latency
 };
 int bench(const BenchOptions& o, std::ostream& out);
 

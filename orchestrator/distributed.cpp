@@ -256,25 +256,6 @@ nlohmann::json run_distributed(const Options& o) {
   }
   RecordComponent recorder(setup, o.out_dir, o.record_dofs);
 
-  // Where the run can be found by `scole swap` (removed at the end).
-  const std::string reg_path = registry_dir() + "/" + run_id + ".json";
-  {
-    std::error_code ec;
-    std::filesystem::create_directories(registry_dir(), ec);
-    std::ofstream reg(reg_path);
-    reg << nlohmann::json{{"run_id", run_id},
-                          {"domain", domain.domain()},
-                          {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
-                          {"dds_profile", o.dds_profile},
-                          {"pid", ::getpid()},
-                          {"scenario", scenario_path}}
-               .dump()
-        << "\n";
-  }
-  if (o.announce)
-    std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
-                 run_id.c_str(), domain.domain(), run_id.c_str());
-
   // The members: plant, sensors, maneuver, actuators and the controllers the run starts with.
   std::vector<Member> members;
   for (const char* c : {"plant", "sensors", "maneuver", "actuators"}) {
@@ -419,6 +400,25 @@ nlohmann::json run_distributed(const Options& o) {
   };
   set_swaps();
   if (failure.is_null()) w_grant->write(grant);
+  // Where the run can be found by `scole swap` once it goes on (removed at the end).
+  const std::string reg_path = registry_dir() + "/" + run_id + ".json";
+  {
+    std::error_code ec;
+    std::filesystem::create_directories(registry_dir(), ec);
+    std::ofstream reg(reg_path);
+    reg << nlohmann::json{{"run_id", run_id},
+                          {"domain", domain.domain()},
+                          {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
+                          {"dds_profile", o.dds_profile},
+                          {"pid", ::getpid()},
+                          {"scenario", scenario_path}}
+               .dump()
+        << "\n";
+  }
+  if (o.announce)
+    std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
+                 run_id.c_str(), domain.domain(), run_id.c_str());
+
 
   const int dof = setup.fe.dof();
   const size_t ns = setup.sensors.size(), p = setup.actuators.size();

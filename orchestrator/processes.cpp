@@ -287,8 +287,11 @@ int run_controller(const lockstep::ProcessOptions& o) {
       }
       bool any;
       if (k < 0 || ls.granted() >= k) {
+        // Step k is granted, so its roster is settled (a live swap always lands on a step not
+        // granted yet); grants are read again only when the input is late (a fallback swap
+        // comes while the chain is held).
         any = meas.poll(100ms);
-        ls.poll_grants(0ns);
+        if (!any) ls.poll_grants(0ns);
       } else {
         const long long before = ls.granted();
         ls.poll_grants(100ms);
@@ -452,7 +455,7 @@ int run_actuators(const lockstep::ProcessOptions& o) {
           got = ls.granted() != before;
         } else {
           got = missing ? cmds.poll(100ms) : mans.poll(100ms);
-          ls.poll_grants(0ns);
+          if (!got) ls.poll_grants(0ns);  // a fallback swap comes while the chain is held
         }
         const auto now = std::chrono::steady_clock::now();
         if (got) last_input = now;
