@@ -184,7 +184,12 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
         for (int a : d.actuators) taken[a] = true;
     for (int a = 0; a < p; ++a)
       if (!taken[a]) main.actuators.push_back(a);
-    if (main.actuators.empty()) main.active = false;  // the others drive everything
+    if (main.actuators.empty()) {
+      if (r.table_opt("controller") && main.law.type != "none")
+        r.fail("'controller' drives no actuator: the active [[controllers]] drive them all "
+               "(give 'controller.actuators', or make the other controllers standbys)");
+      main.active = false;  // the others drive everything
+    }
   }
   sc.controller = main.law;
   sc.controllers.clear();
