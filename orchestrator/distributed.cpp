@@ -195,6 +195,15 @@ struct Member {
   Clock::time_point restart_deadline{};
 };
 
+Member controller_member(const ControllerInstance& inst) {
+  Member m;
+  m.name = inst.name;
+  m.component = "controller";
+  m.controller = true;
+  m.inst = inst;
+  return m;
+}
+
 }  // namespace
 
 std::string registry_dir() {
@@ -263,14 +272,7 @@ nlohmann::json run_distributed(const Options& o) {
     m.name = m.component = c;
     members.push_back(m);
   }
-  for (const auto& inst : startup_instances(sc)) {
-    Member m;
-    m.name = inst.name;
-    m.component = "controller";
-    m.controller = true;
-    m.inst = inst;
-    members.push_back(m);
-  }
+  for (const auto& inst : startup_instances(sc)) members.push_back(controller_member(inst));
   auto launch_of = [&](const Member& m) -> const LaunchEntry* {
     for (const auto& l : sc.launch)
       for (const auto& c : l.components)
@@ -582,12 +584,7 @@ nlohmann::json run_distributed(const Options& o) {
     }
     for (const auto& inst : instances_of(sc, def)) {
       if (member_index(inst.name) >= 0) continue;
-      Member m;
-      m.name = inst.name;
-      m.component = "controller";
-      m.controller = true;
-      m.inst = inst;
-      members.push_back(m);
+      members.push_back(controller_member(inst));
       start(members.back());
       ls.launched.push_back(members.size() - 1);
     }
@@ -816,10 +813,15 @@ nlohmann::json run_distributed(const Options& o) {
         fail(fallback->from, P, "fallback: the chain did not come to rest at a step boundary");
       }
     }
+    // Done: every step recorded and every member that the last step needs says so (a
+    // standby or shadow controller is ended with the run, whatever it is doing).
+    auto needed = [&](const Member& m) {
+      return !m.gone && !(m.controller && !roster.active(m.inst.def, last));
+    };
     bool done = recorded == steps;
     if (done)
       for (const auto& m : members)
-        if (!m.gone && (!status.count(m.name) || status[m.name].state != lockstep::Done)) done = false;
+        if (needed(m) && (!status.count(m.name) || status[m.name].state != lockstep::Done)) done = false;
     if (done) break;
     if (!failure.is_null()) break;
     if (g_signal) {
@@ -871,8 +873,8 @@ nlohmann::json run_distributed(const Options& o) {
       long long at = P;
       if (recorded == steps) {
         for (const auto& m : members)
-          if (!m.gone && (!status.count(m.name) || status[m.name].state < lockstep::Done ||
-                          status[m.name].state == lockstep::Waiting)) {
+          if (needed(m) && (!status.count(m.name) || status[m.name].state < lockstep::Done ||
+                            status[m.name].state == lockstep::Waiting)) {
             who = m.name;
             break;
           }

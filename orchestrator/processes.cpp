@@ -43,10 +43,12 @@ Eigen::MatrixXd rows(const std::vector<double>& v, size_t r, size_t c, const cha
   return m;
 }
 
-constexpr std::chrono::seconds kMatchTimeout{30};
+// Shorter than the orchestrator's startup timeout (30 s), so that the component names the
+// endpoint that did not match before the orchestrator gives up on it.
+constexpr std::chrono::seconds kMatchTimeout{20};
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::runtime_error("discovery: " + what + " not matched in 30 s");
+  if (!ok) throw std::runtime_error("discovery: " + what + " not matched in 20 s");
 }
 
 // Endpoints matched, durable inputs in: tell the orchestrator.

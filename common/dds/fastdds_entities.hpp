@@ -150,8 +150,16 @@ class Subscriber {
   fdds::Subscriber* subscriber_;
 };
 
+// Fast DDS keeps at most 10 instances per endpoint by default: a keyed topic with more (the
+// status of 17 processes, the commands of 12 per-node controllers) silently loses the rest.
+inline void instance_limits(fdds::ResourceLimitsQosPolicy& r) {
+  r.max_instances = 256;
+  r.max_samples_per_instance = 400;  // the default
+  r.max_samples = r.max_instances * r.max_samples_per_instance;
+}
+
 // The writer's QoS starts from the publisher's default (the XML default data_writer profile:
-// heartbeat period) and is then made RELIABLE, KEEP_ALL, VOLATILE.
+// heartbeat period) and is then made RELIABLE, KEEP_ALL, VOLATILE, with room for 256 instances.
 inline fdds::DataWriterQos reliable_keep_all_writer_qos(const Publisher& publisher,
                                                         std::chrono::nanoseconds max_blocking) {
   fdds::DataWriterQos qos = publisher.get()->get_default_datawriter_qos();
@@ -159,6 +167,7 @@ inline fdds::DataWriterQos reliable_keep_all_writer_qos(const Publisher& publish
   qos.reliability().max_blocking_time = to_duration(max_blocking);
   qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;  // Fast DDS defaults to TRANSIENT_LOCAL
+  instance_limits(qos.resource_limits());
   return qos;
 }
 
@@ -167,6 +176,7 @@ inline fdds::DataReaderQos reliable_keep_all_reader_qos(const Subscriber& subscr
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;  // Fast DDS defaults to BEST_EFFORT
   qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  instance_limits(qos.resource_limits());
   return qos;
 }
 

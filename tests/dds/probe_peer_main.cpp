@@ -34,6 +34,7 @@ struct Options {
   std::string run_id;
   std::int64_t count = 100;
   std::size_t values = 600;
+  std::string dds_profile = "loopback";
 };
 
 int fail(const std::string& reason) {
@@ -106,10 +107,12 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", o.run_id, "run_id key of every sample")->required();
   app.add_option("--count", o.count, "number of samples");
   app.add_option("--values", o.values, "doubles per sample");
+  app.add_option("--dds-profile", o.dds_profile,
+                 "DDS configuration in config/ (SCOLE_CONFIG_DIR): loopback (default) or unicast");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    scole::dds::apply_config("loopback");
+    scole::dds::apply_config(o.dds_profile);
     auto participant =
         scole::dds::make_participant(scole::dds::vendor_from_string(o.vendor), o.domain_id);
     return o.role == "read" ? run_reader(*participant, o) : run_writer(*participant, o);
