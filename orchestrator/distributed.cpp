@@ -407,7 +407,9 @@ nlohmann::json run_distributed(const Options& o) {
   {
     std::error_code ec;
     std::filesystem::create_directories(registry_dir(), ec);
-    std::ofstream reg(reg_path);
+    // Written whole, then renamed: a reader never sees half a file.
+    const std::string tmp = reg_path + ".tmp";
+    std::ofstream reg(tmp);
     reg << nlohmann::json{{"run_id", run_id},
                           {"domain", domain.domain()},
                           {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
@@ -416,6 +418,8 @@ nlohmann::json run_distributed(const Options& o) {
                           {"scenario", scenario_path}}
                .dump()
         << "\n";
+    reg.close();
+    std::filesystem::rename(tmp, reg_path, ec);
   }
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
@@ -554,7 +558,7 @@ nlohmann::json run_distributed(const Options& o) {
       ::kill(m.child.pid, SIGKILL);
       reap(m.child, true);
     }
-    finished_children.push_back(m.child);
+    if (!m.joined) finished_children.push_back(m.child);
     m.gone = true;
   };
   // Starts handling a request: checks what can be checked now, starts missing processes.
@@ -712,7 +716,7 @@ nlohmann::json run_distributed(const Options& o) {
     drain(20ms);
     record_complete();
     bar.show(std::max<long long>(recorded, 0));
-    if (grant.step_max < last && recorded + o.grant_window / 2 >= grant.step_max && !live) {
+    if (grant.step_max < last && recorded + o.grant_window / 2 >= grant.step_max) {
       grant.step_max = std::min(last, recorded + o.grant_window);
       w_grant->write(grant);
     }

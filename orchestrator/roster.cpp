@@ -59,11 +59,12 @@ std::vector<int> node_channels(const DesignModel& d, int a) {
 }
 
 Roster::Roster(const Scenario& sc) : sc_(&sc) {
-  for (SwapEntry e : sc.swaps) {
+  for (size_t i = 0; i < sc.swaps.size(); ++i) {
+    SwapEntry e = sc.swaps[i];
     const std::string why = check(e);
     if (!why.empty())
-      throw std::invalid_argument(sc.source_path + ": [[swap]] at step " +
-                                  std::to_string(e.step) + ": " + why);
+      throw std::invalid_argument(sc.source_path + ": 'swap[" + std::to_string(i) + "]' (step " +
+                                  std::to_string(e.step) + ", to \"" + e.to + "\"): " + why);
     add(e);
   }
 }

@@ -16,3 +16,27 @@ gtest_discover_tests(orchestrator_distributed_test TEST_PREFIX "distributed." NO
 add_executable(orchestrator_inbox_test inbox_test.cpp)
 target_link_libraries(orchestrator_inbox_test PRIVATE scole_lockstep GTest::gtest_main)
 gtest_discover_tests(orchestrator_inbox_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
+
+# The controller roster, the controller keys of a scenario and in-process swaps (one process).
+add_executable(orchestrator_roster_test roster_test.cpp)
+target_link_libraries(orchestrator_roster_test PRIVATE scole_sim GTest::gtest_main)
+gtest_discover_tests(orchestrator_roster_test TEST_PREFIX "roster." NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 60)
+
+# Live swaps, refused swaps, restart and fallback after a controller is killed, per-node
+# controller processes: `scole run` and `scole swap` as processes, each test with its own run
+# registry. DDS domains (one per test, see swap_test.cpp), apart from scole run's own choice
+# (100..149), the dds tests' (150..199) and the distributed and netns tests' (200..230):
+#   60  live swap natural -> udc_nodes and its distributed replay
+#   61  refused swaps           62  a swap target that never comes up
+#   63  restart                 64  fallback
+#   65  per-node UDC            66  centralized + per-node mix
+#   67  shadow commands of a live swap's target before it takes over
+add_executable(orchestrator_swap_test swap_test.cpp)
+target_link_libraries(orchestrator_swap_test PRIVATE nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(orchestrator_swap_test PRIVATE
+  SCOLE_EXE="$<TARGET_FILE:scole>" SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+add_dependencies(orchestrator_swap_test scole)
+gtest_discover_tests(orchestrator_swap_test TEST_PREFIX "swap." NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
