@@ -4,7 +4,7 @@
 // with the in-process run of the same scenario (a live or fallback swap replayed as a
 // [[swap]] at the step it took). Every process a test starts is killed by its PID when the
 // test ends, and so is any process left with one of the test's run ids. DDS domains used (one
-// per test): 60-67.
+// per test): 60-68.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -769,4 +769,31 @@ TEST_F(Swap, MixedCentralizedAndPerNodeEqualsInprocess) {
   EXPECT_EQ(controller_processes(j), want);
   EXPECT_EQ(controller_processes(j).size(), 5u);
   expect_clean_exits(j);
+}
+
+// A component started by someone else joins the run by its id: the orchestrator starts the
+// others and waits for it (a [[launch]] join entry); the run is the same as the in-process one.
+TEST_F(Swap, JoinedControllerEqualsInprocess) {
+  const int domain = 68;
+  const long long steps = 300;
+  const std::string scenario = dir_ + "/join.toml";
+  write_text(scenario, scenario_text("fig6_roll30_udc10") + R"(
+[[launch]]
+components = ["controller"]
+join = true
+)");
+  const std::string id = run_id("join");
+  Proc& orch = start_run(scenario, id, domain, steps);
+  const std::string bin = std::filesystem::path(SCOLE_EXE).parent_path().string();
+  Proc& ctl = start({bin + "/scole-controller", "--scenario", scenario, "--run-id", id, "--domain",
+                     std::to_string(domain), "--dds", "cyclone", "--steps", std::to_string(steps),
+                     "--instance", "controller"},
+                    "joined-controller");
+  ASSERT_EQ(orch.wait(100s), 0) << orch.out() << orch.err();
+  EXPECT_EQ(ctl.wait(30s), 0) << ctl.out() << ctl.err();
+  const nlohmann::json j = read_json(out(id) + "/summary.json");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_TRUE(j["failure"].is_null()) << j["failure"].dump();
+  EXPECT_EQ(j["digest"], inprocess_digest(scenario, steps));
+  for (const auto& p : j["processes"]) EXPECT_NE(p["component"], "controller") << "not started here";
 }
