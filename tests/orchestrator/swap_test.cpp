@@ -4,7 +4,7 @@
 // with the in-process run of the same scenario (a live or fallback swap replayed as a
 // [[swap]] at the step it took). Every process a test starts is killed by its PID when the
 // test ends, and so is any process left with one of the test's run ids. DDS domains used (one
-// per test): 60-68.
+// per test): 60-69.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -796,4 +796,21 @@ join = true
   EXPECT_TRUE(j["failure"].is_null()) << j["failure"].dump();
   EXPECT_EQ(j["digest"], inprocess_digest(scenario, steps));
   for (const auto& p : j["processes"]) EXPECT_NE(p["component"], "controller") << "not started here";
+}
+
+// Twelve per-node processes over Fast DDS alone: 17 participants, keyed topics with more
+// than Fast DDS's default 10 instances per endpoint (the status of every process).
+TEST_F(Swap, TwelvePerNodeOverFastDdsEqualsInprocess) {
+  const std::string scenario = "fig12_roll180_udc12_pernode";
+  const std::string id = run_id("pernode-fastdds");
+  const long long steps = 300;
+  Proc& p = start_run(scenario, id, 69, steps, {"--dds", "fastdds"});
+  ASSERT_EQ(p.wait(100s), 0) << p.out() << p.err();
+  nlohmann::json j = read_json(out(id) + "/summary.json");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_TRUE(j["failure"].is_null()) << j["failure"].dump();
+  EXPECT_EQ(j["digest"], inprocess_digest(scenario, steps));
+  EXPECT_EQ(j["digest"], inprocess_digest("fig12_roll180_udc12", steps));
+  EXPECT_EQ(controller_processes(j).size(), 12u);
+  expect_clean_exits(j);
 }
