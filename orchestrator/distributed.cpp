@@ -582,6 +582,17 @@ nlohmann::json run_distributed(const Options& o) {
         why = e.what();
       }
     }
+    if (why.empty()) {
+      // Processes of a controller swapped out earlier end at its retirement step: they cannot
+      // come back; new ones start once they have gone.
+      bool was_active = sc.controllers[static_cast<size_t>(def)].active;
+      for (const auto& w : roster.swaps()) was_active = was_active || w.to == r.to;
+      if (was_active)
+        for (const auto& inst : instances_of(sc, def))
+          if (member_index(inst.name) >= 0)
+            why = "'" + r.to + "' is still retiring (its processes end at its swap step); ask "
+                  "again once they have";
+    }
     if (!why.empty()) {
       refuse(r, ls.e.from, why);
       return;
@@ -1061,9 +1072,14 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
   const auto t_req = Clock::now();
   w_req->write(req);
   std::vector<dds::SwapReplySample> buf;
+  const std::string reg_file = registry_dir() + "/" + run_id + ".json";
+  const bool local = fs::exists(reg_file, ec);
+  out["reason"] = "no answer from the orchestrator in " + std::to_string(o.timeout_s) + " s";
   while (Clock::now() - t0 < limit) {
+    // The run has ended (its registry entry is gone): take what it answered, then stop.
+    const bool ended = local && !fs::exists(reg_file, ec);
     buf.clear();
-    r_reply->take(buf, 100ms);
+    r_reply->take(buf, ended ? 200ms : 100ms);
     for (const auto& r : buf) {
       if (r.run_id != run_id || r.request_id != req.request_id) continue;
       const double after = std::chrono::duration<double>(Clock::now() - t_req).count();
@@ -1084,6 +1100,10 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
         out["done_after_s"] = after;
         return out;
       }
+    }
+    if (ended) {
+      out["reason"] = "the run ended before the swap was done";
+      return out;
     }
   }
   return out;
