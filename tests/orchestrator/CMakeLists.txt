@@ -33,6 +33,7 @@ gtest_discover_tests(orchestrator_roster_test TEST_PREFIX "roster." NO_PRETTY_VA
 #   65  per-node UDC            66  centralized + per-node mix
 #   67  shadow commands of a live swap's target before it takes over
 #   68  a controller that joins the run by its id   69  12 per-node processes over Fast DDS
+#   70  live swap there and back
 add_executable(orchestrator_swap_test swap_test.cpp)
 target_link_libraries(orchestrator_swap_test PRIVATE nlohmann_json::nlohmann_json
                       GTest::gtest_main)

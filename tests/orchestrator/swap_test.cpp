@@ -4,7 +4,7 @@
 // with the in-process run of the same scenario (a live or fallback swap replayed as a
 // [[swap]] at the step it took). Every process a test starts is killed by its PID when the
 // test ends, and so is any process left with one of the test's run ids. DDS domains used (one
-// per test): 60-69.
+// per test): 60-70.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -23,6 +23,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 extern char** environ;
@@ -812,5 +813,43 @@ TEST_F(Swap, TwelvePerNodeOverFastDdsEqualsInprocess) {
   EXPECT_EQ(j["digest"], inprocess_digest(scenario, steps));
   EXPECT_EQ(j["digest"], inprocess_digest("fig12_roll180_udc12", steps));
   EXPECT_EQ(controller_processes(j).size(), 12u);
+  expect_clean_exits(j);
+}
+
+// There and back: natural -> per-node UDC -> natural again (new processes for natural control
+// once the old one has retired); the replay with both swaps gives the same digest.
+TEST_F(Swap, LiveSwapThereAndBackEqualsItsReplay) {
+  const int domain = 70;
+  const long long steps = 8000;
+  const std::string scenario = "swap_roll30_natural_to_udc";
+  const std::string id = run_id("back");
+  Proc& orch = start_run(scenario, id, domain, steps, {"--record-batch-us", "50000"});
+  ASSERT_TRUE(wait_registered(orch, id)) << orch.out() << orch.err();
+  auto [rc1, r1] = swap(id, "udc_nodes");
+  ASSERT_EQ(rc1, 0) << r1.dump();
+  // The old process ends at its retirement step; until it has, swapping it back is refused
+  // with that reason.
+  int rc2 = -1;
+  nlohmann::json r2;
+  const auto end = Clock::now() + 30s;
+  do {
+    std::tie(rc2, r2) = swap(id, "natural");
+  } while (rc2 != 0 && r2.value("reason", "").find("still retiring") != std::string::npos &&
+           Clock::now() < end);
+  ASSERT_EQ(rc2, 0) << r2.dump();
+  ASSERT_EQ(orch.wait(100s), 0) << orch.out() << orch.err();
+  nlohmann::json j = read_json(out(id) + "/summary.json");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_TRUE(j["failure"].is_null()) << j["failure"].dump();
+  ASSERT_EQ(j["swaps"].size(), 2u) << j["swaps"].dump();
+  const long long S1 = j["swaps"][0]["step"], S2 = j["swaps"][1]["step"];
+  EXPECT_EQ(j["swaps"][1]["from"], "udc_nodes");
+  EXPECT_EQ(j["swaps"][1]["to"], "natural");
+  EXPECT_LT(S1, S2);
+  const std::string replay = dir_ + "/replay.toml";
+  write_text(replay, with_steps(scenario_text(scenario), steps) +
+                         swap_entry(S1, "natural", "udc_nodes") +
+                         swap_entry(S2, "udc_nodes", "natural"));
+  EXPECT_EQ(j["digest"], inprocess_digest(replay, -1));
   expect_clean_exits(j);
 }
