@@ -101,6 +101,18 @@ std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure
 
 namespace {
 
+// Calls fn(table, "key[i]") for each table of the array of tables [[key]], if present.
+template <class F>
+void each_table(const Reader& r, const toml::table& root, const char* key, F&& fn) {
+  const toml::node* n = root.get(key);
+  if (!n) return;
+  const toml::array* arr = n->as_array();
+  if (!arr || !arr->is_array_of_tables())
+    r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
+  for (size_t i = 0; i < arr->size(); ++i)
+    fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
+}
+
 ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::string& tn,
                              std::initializer_list<const char*> structural) {
   ControllerSettings law;
@@ -145,27 +157,20 @@ void valid_name(const Reader& r, const std::string& key, const std::string& name
 void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
   const int p = static_cast<int>(sc.actuators.size());
   std::vector<ControllerDef> extra;
-  if (const toml::node* n = root.get("controllers")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables())
-      r.fail("'controllers' must be an array of tables [[controllers]]");
-    for (size_t i = 0; i < arr->size(); ++i) {
-      const toml::table& t = *arr->get(i)->as_table();
-      const std::string tn = "controllers[" + std::to_string(i) + "]";
-      ControllerDef d;
-      d.name = r.string(t, tn, "name");
-      valid_name(r, tn + ".name", d.name);
-      d.law = parse_law(r, t, tn, {"name", "actuators", "per_node", "active", "shadow"});
-      if (t.get("actuators")) d.actuators = actuator_indices(r, t, tn, sc);
-      else
-        for (int a = 0; a < p; ++a) d.actuators.push_back(a);
-      d.per_node = r.boolean_or(t, tn, "per_node", false);
-      d.active = r.boolean_or(t, tn, "active", false);
-      d.shadow = r.boolean_or(t, tn, "shadow", false);
-      if (d.active && d.shadow) r.fail("'" + tn + "': 'active' and 'shadow' exclude each other");
-      extra.push_back(d);
-    }
-  }
+  each_table(r, root, "controllers", [&](const toml::table& t, const std::string& tn) {
+    ControllerDef d;
+    d.name = r.string(t, tn, "name");
+    valid_name(r, tn + ".name", d.name);
+    d.law = parse_law(r, t, tn, {"name", "actuators", "per_node", "active", "shadow"});
+    if (t.get("actuators")) d.actuators = actuator_indices(r, t, tn, sc);
+    else
+      for (int a = 0; a < p; ++a) d.actuators.push_back(a);
+    d.per_node = r.boolean_or(t, tn, "per_node", false);
+    d.active = r.boolean_or(t, tn, "active", false);
+    d.shadow = r.boolean_or(t, tn, "shadow", false);
+    if (d.active && d.shadow) r.fail("'" + tn + "': 'active' and 'shadow' exclude each other");
+    extra.push_back(d);
+  });
   ControllerDef main;
   main.name = "controller";
   main.active = true;
@@ -215,28 +220,22 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
         r.fail("actuator '" + sc.actuators[a].name + "' is driven by no active controller");
   }
 
-  if (const toml::node* n = root.get("swap")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) r.fail("'swap' must be an array of tables [[swap]]");
-    for (size_t i = 0; i < arr->size(); ++i) {
-      const toml::table& t = *arr->get(i)->as_table();
-      const std::string tn = "swap[" + std::to_string(i) + "]";
-      r.only(t, tn, {"step", "to", "from"});
-      SwapEntry e;
-      const toml::node* st = t.get("step");
-      if (!st || !st->as_integer()) r.fail("'" + tn + ".step' must be an integer step");
-      e.step = st->as_integer()->get();
-      e.to = r.string(t, tn, "to");
-      e.from = r.string_or(t, tn, "from", "");
-      e.how = "scheduled";
-      if (e.step < 1 || e.step >= sc.steps)
-        r.fail("'" + tn + ".step' = " + std::to_string(e.step) + ": expected 1 to " +
-               std::to_string(sc.steps - 1));
-      if (!sc.swaps.empty() && e.step < sc.swaps.back().step)
-        r.fail("'" + tn + ".step': swaps must be listed in step order");
-      sc.swaps.push_back(e);
-    }
-  }
+  each_table(r, root, "swap", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"step", "to", "from"});
+    SwapEntry e;
+    const toml::node* st = t.get("step");
+    if (!st || !st->as_integer()) r.fail("'" + tn + ".step' must be an integer step");
+    e.step = st->as_integer()->get();
+    e.to = r.string(t, tn, "to");
+    e.from = r.string_or(t, tn, "from", "");
+    e.how = "scheduled";
+    if (e.step < 1 || e.step >= sc.steps)
+      r.fail("'" + tn + ".step' = " + std::to_string(e.step) + ": expected 1 to " +
+             std::to_string(sc.steps - 1));
+    if (!sc.swaps.empty() && e.step < sc.swaps.back().step)
+      r.fail("'" + tn + ".step': swaps must be listed in step order");
+    sc.swaps.push_back(e);
+  });
   if (const toml::table* f = r.table_opt("faults")) {
     r.only(*f, "faults", {"controller", "fallback", "max_restarts", "restart_timeout_s"});
     const std::string pol = r.string_or(*f, "faults", "controller", "abort");
@@ -256,28 +255,22 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
       if (sc.controllers[i].active) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\" is active from step 0, not a standby");
     }
   }
-  if (const toml::node* n = root.get("launch")) {
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) r.fail("'launch' must be an array of tables [[launch]]");
-    for (size_t i = 0; i < arr->size(); ++i) {
-      const toml::table& t = *arr->get(i)->as_table();
-      const std::string tn = "launch[" + std::to_string(i) + "]";
-      r.only(t, tn, {"components", "command", "join"});
-      LaunchEntry e;
-      e.components = r.strings(t, tn, "components");
-      e.command = r.string_or(t, tn, "command", "");
-      e.join = r.boolean_or(t, tn, "join", false);
-      if (e.join == !e.command.empty())
-        r.fail("'" + tn + "': give either 'command' (a template) or 'join = true'");
-      if (!e.command.empty() && e.command.find("{exe}") == std::string::npos)
-        r.fail("'" + tn + ".command' must contain {exe} (and usually {args})");
-      for (const auto& c : e.components)
-        if (c != "plant" && c != "sensors" && c != "maneuver" && c != "actuators" &&
-            c != "controllers" && controller_index(sc, c) < 0)
-          r.fail("'" + tn + ".components': unknown component \"" + c + "\"");
-      sc.launch.push_back(e);
-    }
-  }
+  each_table(r, root, "launch", [&](const toml::table& t, const std::string& tn) {
+    r.only(t, tn, {"components", "command", "join"});
+    LaunchEntry e;
+    e.components = r.strings(t, tn, "components");
+    e.command = r.string_or(t, tn, "command", "");
+    e.join = r.boolean_or(t, tn, "join", false);
+    if (e.join == !e.command.empty())
+      r.fail("'" + tn + "': give either 'command' (a template) or 'join = true'");
+    if (!e.command.empty() && e.command.find("{exe}") == std::string::npos)
+      r.fail("'" + tn + ".command' must contain {exe} (and usually {args})");
+    for (const auto& c : e.components)
+      if (c != "plant" && c != "sensors" && c != "maneuver" && c != "actuators" &&
+          c != "controllers" && controller_index(sc, c) < 0)
+        r.fail("'" + tn + ".components': unknown component \"" + c + "\"");
+    sc.launch.push_back(e);
+  });
 }
 
 }  // namespace
@@ -431,15 +424,6 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("'actuators.set': ") + e.what());
   }
-  auto each = [&](const char* key, auto&& fn) {
-    const toml::node* n = root.get(key);
-    if (!n) return;
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables())
-      r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
-    for (size_t i = 0; i < arr->size(); ++i)
-      fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
-  };
   auto check_node = [&](const std::string& key, const std::string& node) {
     try {
       st.node_index(node);
@@ -447,7 +431,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       r.fail("'" + key + "' = \"" + node + "\": unknown node");
     }
   };
-  each("actuator", [&](const toml::table& t, const std::string& tn) {
+  each_table(r, root, "actuator", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "dir", "limit", "failure", "fail_step"});
     ActuatorEntry e;
     e.node = r.string(t, tn, "node");
@@ -483,7 +467,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
           sc.sensors.push_back({n.name + "_" + dir_name(d) + "_" + kind_names[static_cast<int>(k)],
                                 n.name, d, k});
   }
-  each("sensor", [&](const toml::table& t, const std::string& tn) {
+  each_table(r, root, "sensor", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "dir", "kind"});
     SensorEntry e;
     e.node = r.string(t, tn, "node");
