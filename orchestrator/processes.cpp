@@ -51,6 +51,16 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::runtime_error("discovery: " + what + " not matched in 20 s");
 }
 
+// Takes the swap list of the latest grant into `roster` when it changed since `version`;
+// returns whether it did.
+bool follow_swaps(const lockstep::Participant& ls, Roster& roster, int& version) {
+  if (version == ls.swaps_version()) return false;
+  version = ls.swaps_version();
+  const auto& g = ls.last_grant();
+  roster.set(g.swap_step, g.swap_from, g.swap_to);
+  return true;
+}
+
 // Endpoints matched, durable inputs in: tell the orchestrator.
 void ready(lockstep::Participant& ls) {
   require(ls.wait_matched(kMatchTimeout), "grant/status");
@@ -232,10 +242,7 @@ int run_controller(const lockstep::ProcessOptions& o) {
   std::deque<Computed> history;
   int version = 0;  // Participant::swaps_version() before any grant
   auto update_roster = [&]() {
-    if (version == ls.swaps_version()) return;
-    version = ls.swaps_version();
-    const auto& g = ls.last_grant();
-    roster.set(g.swap_step, g.swap_from, g.swap_to);
+    if (!follow_swaps(ls, roster, version)) return;
     dds::CommandSample c{o.run_id, o.name, 0, {}};
     for (auto& h : history)
       if (!h.sent_active && roster.active(inst.def, h.step)) {
@@ -428,43 +435,23 @@ int run_actuators(const lockstep::ProcessOptions& o) {
     int version = 0;  // Participant::swaps_version() before any grant
     Eigen::VectorXd fb(static_cast<Eigen::Index>(p));
     for (; k < sc.steps; ++k) {
-      auto t0 = std::chrono::steady_clock::now(), last_input = t0;
-      bool reported = false;
-      for (;;) {
-        if (version != ls.swaps_version()) {
-          version = ls.swaps_version();
-          const auto& g = ls.last_grant();
-          roster.set(g.swap_step, g.swap_from, g.swap_to);
-        }
-        const std::string* missing = nullptr;
-        if (ls.granted() >= k)
-          for (const auto& c : instances)
-            if (roster.active(c.def, k) && !cmds.has(c.name, k)) {
-              missing = &c.name;
-              break;
-            }
-        if (ls.granted() >= k && !missing && mans.has(k)) break;
-        if (!reported && ls.granted() >= k && std::chrono::steady_clock::now() - t0 > lockstep::kWaitReport) {
-          ls.status(lockstep::Waiting, k, cmds.rejected() + mans.rejected(),
-                    "waiting for the input of step " + std::to_string(k) +
-                        (missing ? " (command of " + *missing + ")" : " (maneuver command)"));
-          reported = true;
-        }
-        bool got;
-        if (ls.granted() < k) {
-          const long long before = ls.granted();
-          ls.poll_grants(100ms);
-          got = ls.granted() != before;
-        } else {
-          got = missing ? cmds.poll(100ms) : mans.poll(100ms);
-          if (!got) ls.poll_grants(0ns);  // a fallback swap comes while the chain is held
-        }
-        const auto now = std::chrono::steady_clock::now();
-        if (got) last_input = now;
-        else if (now - last_input > std::chrono::duration<double>(o.give_up_s))
-          throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
-                                   std::to_string(o.give_up_s) + " s");
-      }
+      // Every active controller's command of step k, and the maneuver command.
+      const std::string* missing = nullptr;
+      ls.await_until(
+          k,
+          [&] {
+            follow_swaps(ls, roster, version);
+            missing = nullptr;
+            for (const auto& c : instances)
+              if (roster.active(c.def, k) && !cmds.has(c.name, k)) {
+                missing = &c.name;
+                break;
+              }
+            return !missing && mans.has(k);
+          },
+          [&](auto t) { return missing ? cmds.poll(t) : mans.poll(t); },
+          [&] { return cmds.rejected() + mans.rejected(); },
+          [&] { return missing ? " (command of " + *missing + ")" : std::string(" (maneuver command)"); });
       // Scatter each active instance's command to its actuators (a fixed order; no sums).
       fb.setZero();
       for (const auto& c : instances)

@@ -166,17 +166,20 @@ class Participant {
   const dds::StepGrantSample& last_grant() const { return last_grant_; }
   int swaps_version() const { return swaps_version_; }
 
-  // Waits until step k is granted and `inbox` holds step k; returns it. Throws Finished when
-  // the orchestrator ends the run, std::runtime_error after give_up_s without any input.
-  template <class T>
-  T await(Inbox<T>& inbox, long long k) {
+  // Waits until step k is granted and `ready()` holds (called only once k is granted).
+  // `poll(timeout)` takes input, waiting up to `timeout`, and returns whether any came; after
+  // kWaitReport the component reports Waiting for step k (with `rejected()` and `detail()`).
+  // Throws Finished when the orchestrator ends the run, std::runtime_error after give_up_s
+  // without any input.
+  template <class Ready, class Poll, class Rejected, class Detail>
+  void await_until(long long k, Ready ready, Poll poll, Rejected rejected, Detail detail) {
     const auto t0 = std::chrono::steady_clock::now();
     auto last_input = t0;
     bool reported = false;
     for (;;) {
-      if (granted_ >= k && inbox.has(k)) return inbox.pop(k);
+      if (granted_ >= k && ready()) return;
       if (!reported && granted_ >= k && std::chrono::steady_clock::now() - t0 > kWaitReport) {
-        status(Waiting, k, inbox.rejected(), "waiting for the input of step " + std::to_string(k));
+        status(Waiting, k, rejected(), "waiting for the input of step " + std::to_string(k) + detail());
         reported = true;
       }
       bool got;
@@ -185,7 +188,7 @@ class Participant {
         poll_grants(kPoll);
         got = granted_ != before;
       } else {
-        got = inbox.poll(kPoll);
+        got = poll(kPoll);
         if (!got) poll_grants(std::chrono::nanoseconds(0));
       }
       const auto now = std::chrono::steady_clock::now();
@@ -195,37 +198,23 @@ class Participant {
                                  std::to_string(o_.give_up_s) + " s");
     }
   }
+  // Waits until step k is granted and `inbox` holds step k; returns it.
+  template <class T>
+  T await(Inbox<T>& inbox, long long k) {
+    await_until(
+        k, [&] { return inbox.has(k); }, [&](auto t) { return inbox.poll(t); },
+        [&] { return inbox.rejected(); }, [] { return std::string(); });
+    return inbox.pop(k);
+  }
   // The same with two inboxes: waits until step k is granted and both hold step k.
   template <class A, class B>
   std::pair<A, B> await(Inbox<A>& a, Inbox<B>& b, long long k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_input = t0;
-    bool reported = false;
-    for (;;) {
-      if (granted_ >= k && a.has(k) && b.has(k)) {
-        A x = a.pop(k);
-        return {std::move(x), b.pop(k)};
-      }
-      if (!reported && granted_ >= k && std::chrono::steady_clock::now() - t0 > kWaitReport) {
-        status(Waiting, k, a.rejected() + b.rejected(),
-               "waiting for the input of step " + std::to_string(k));
-        reported = true;
-      }
-      bool got;
-      if (granted_ < k) {
-        const long long before = granted_;
-        poll_grants(kPoll);
-        got = granted_ != before;
-      } else {
-        got = !a.has(k) ? a.poll(kPoll) : b.poll(kPoll);
-        if (!got) poll_grants(std::chrono::nanoseconds(0));
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (got) last_input = now;
-      else if (now - last_input > std::chrono::duration<double>(o_.give_up_s))
-        throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
-                                 std::to_string(o_.give_up_s) + " s");
-    }
+    await_until(
+        k, [&] { return a.has(k) && b.has(k); },
+        [&](auto t) { return !a.has(k) ? a.poll(t) : b.poll(t); },
+        [&] { return a.rejected() + b.rejected(); }, [] { return std::string(); });
+    A x = a.pop(k);
+    return {std::move(x), b.pop(k)};
   }
   // Computes steps first..last, each when it is granted and its input is in `inbox` (await):
   // `compute(k, sample)` returns false to stop early. Returns the first step not computed;
