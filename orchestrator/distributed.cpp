@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -534,13 +535,17 @@ nlohmann::json run_distributed(const Options& o) {
   std::optional<LiveSwap> live;
   std::vector<dds::SwapRequestSample> rqbuf;
   std::vector<std::pair<long long, dds::SwapReplySample>> awaiting_done;  // takeover step, reply
-  auto reply = [&](const dds::SwapRequestSample& r, int state, long long step, const std::string& from,
-                   const std::string& to, const std::string& reason) {
-    dds::SwapReplySample s{run_id, r.request_id, state, step, from, to, reason};
+  // A reply that cannot be written (the requester gone) must not stop the run.
+  auto send_reply = [&](const dds::SwapReplySample& s) {
     try {
       w_reply->write(s);
     } catch (const std::exception&) {
     }
+  };
+  auto reply = [&](const dds::SwapRequestSample& r, int state, long long step, const std::string& from,
+                   const std::string& to, const std::string& reason) {
+    dds::SwapReplySample s{run_id, r.request_id, state, step, from, to, reason};
+    send_reply(s);
     return s;
   };
   auto member_index = [&](const std::string& name) -> int {
@@ -585,9 +590,8 @@ nlohmann::json run_distributed(const Options& o) {
     if (why.empty()) {
       // Processes of a controller swapped out earlier end at its retirement step: they cannot
       // come back; new ones start once they have gone.
-      bool was_active = sc.controllers[static_cast<size_t>(def)].active;
-      for (const auto& w : roster.swaps()) was_active = was_active || w.to == r.to;
-      if (was_active)
+      const auto ever = roster.ever_active();
+      if (std::find(ever.begin(), ever.end(), def) != ever.end())
         for (const auto& inst : instances_of(sc, def))
           if (member_index(inst.name) >= 0)
             why = "'" + r.to + "' is still retiring (its processes end at its swap step); ask "
@@ -668,13 +672,9 @@ nlohmann::json run_distributed(const Options& o) {
     const bool said_done = st != status.end() && st->second.state == lockstep::Done &&
                            st->second.pid == m.child.pid;
     const bool clean = WIFEXITED(m.child.status) && WEXITSTATUS(m.child.status) == 0;
-    bool active_now = false, retires = false;
-    for (long long k = std::max<long long>(recorded, 0); k <= last; ++k) {
-      if (roster.active(def, k)) active_now = true;
-      else if (active_now) retires = true;
-      if (k > grant.step_max + 1 && !active_now) break;
-      if (retires) break;
-    }
+    const long long k0 = std::max<long long>(recorded, 0);
+    const bool active_now = roster.active_from(def, k0);
+    const bool retires = roster.retires_after(def, k0);
     if ((clean && (said_done || retires)) || !active_now) {
       // Retired after a swap, or finished; or a shadow or standby ended (nothing depends on it).
       finished_children.push_back(m.child);
@@ -745,10 +745,7 @@ nlohmann::json run_distributed(const Options& o) {
     for (auto it = awaiting_done.begin(); it != awaiting_done.end();)
       if (recorded > it->first) {  // ActuatorForce(step) is recorded: the new command applied
         it->second.state = 2;
-        try {
-          w_reply->write(it->second);
-        } catch (const std::exception&) {
-        }
+        send_reply(it->second);
         it = awaiting_done.erase(it);
       } else {
         ++it;
@@ -933,10 +930,7 @@ nlohmann::json run_distributed(const Options& o) {
   for (auto& [k, rep] : awaiting_done) {
     rep.state = 0;
     rep.reason = "the run ended before step " + std::to_string(k);
-    try {
-      w_reply->write(rep);
-    } catch (const std::exception&) {
-    }
+    send_reply(rep);
   }
 
   // End every process: the finish grant, then by PID whatever is still running.

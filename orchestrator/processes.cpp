@@ -455,10 +455,7 @@ int run_actuators(const lockstep::ProcessOptions& o) {
       // Scatter each active instance's command to its actuators (a fixed order; no sums).
       fb.setZero();
       for (const auto& c : instances)
-        if (roster.active(c.def, k)) {
-          const auto& v = cmds.get(c.name, k).values;
-          for (size_t i = 0; i < c.actuators.size(); ++i) fb(c.actuators[i]) = v[i];
-        }
+        if (roster.active(c.def, k)) scatter(c, cmds.get(c.name, k).values.data(), fb);
       cmds.consume(k);
       const Eigen::VectorXd man = vec(mans.pop(k).values);
       w_force->write(to_sample(o.run_id, actuators.step(k, man, fb)));

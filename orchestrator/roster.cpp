@@ -132,6 +132,21 @@ bool Roster::active(int def, long long k) const {
   return on;
 }
 
+bool Roster::active_from(int def, long long k) const {
+  if (active(def, k)) return true;
+  const std::string& name = sc_->controllers.at(static_cast<size_t>(def)).name;
+  for (const auto& s : swaps_)
+    if (s.step > k && s.to == name) return true;
+  return false;
+}
+
+bool Roster::retires_after(int def, long long k) const {
+  const std::string& name = sc_->controllers.at(static_cast<size_t>(def)).name;
+  for (const auto& s : swaps_)
+    if (s.step > k && s.from == name) return true;
+  return false;
+}
+
 std::vector<int> Roster::active_defs(long long k) const {
   std::vector<int> out;
   for (size_t i = 0; i < sc_->controllers.size(); ++i)
@@ -172,6 +187,10 @@ InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
   return out;
 }
 
+void scatter(const ControllerInstance& inst, const double* values, Eigen::VectorXd& fb) {
+  for (size_t i = 0; i < inst.actuators.size(); ++i) fb(inst.actuators[i]) = values[i];
+}
+
 ControllerBank::ControllerBank(const DesignModel& d, const Scenario& sc, const Roster& roster)
     : p_(static_cast<int>(d.actuators.size())) {
   for (int def : roster.ever_active())
@@ -185,9 +204,7 @@ Eigen::VectorXd ControllerBank::command(long long k, const Eigen::VectorXd& y,
     if (!roster.active(l.inst.def, k)) continue;
     Eigen::VectorXd ys(static_cast<Eigen::Index>(l.sensors.size()));
     for (size_t i = 0; i < l.sensors.size(); ++i) ys(static_cast<Eigen::Index>(i)) = y(l.sensors[i]);
-    const Eigen::VectorXd c = l.law->command(k, ys);
-    for (size_t i = 0; i < l.inst.actuators.size(); ++i)
-      fb(l.inst.actuators[i]) = c(static_cast<Eigen::Index>(i));
+    scatter(l.inst, l.law->command(k, ys).data(), fb);
   }
   return fb;
 }

@@ -54,6 +54,10 @@ class Roster {
            const std::vector<std::string>& to);
   bool active(int def, long long k) const;
   std::vector<int> active_defs(long long k) const;  // ascending
+  // Whether `def` drives at step k or, by a swap known now, at a later step.
+  bool active_from(int def, long long k) const;
+  // Whether a swap known now, after step k, retires `def`.
+  bool retires_after(int def, long long k) const;
   // Every controller that is active at some step (the ones a run may have to start).
   std::vector<int> ever_active() const;
 
@@ -61,6 +65,10 @@ class Roster {
   const Scenario* sc_;
   std::vector<SwapEntry> swaps_;
 };
+
+// Puts an instance's commands (one per its actuator, in its order) into the feedback vector of
+// every actuator.
+void scatter(const ControllerInstance& inst, const double* values, Eigen::VectorXd& fb);
 
 // A controller instance ready to compute: the channels it reads and its law, built from the
 // design model alone (what a controller process on another machine receives).
