@@ -26,6 +26,8 @@ readonly SKIP=77
 PEER="$1"
 NETNS="$2/scripts/netns.sh"
 readonly PEER NETNS
+# shellcheck source=netns_lib.sh
+source "$(dirname "$0")/netns_lib.sh"
 readonly STEP_TIMEOUT=25  # seconds; each dds_probe_peer gives up after 20 s itself
 readonly COUNT=100 VALUES=600
 
@@ -75,38 +77,8 @@ trap 'exit 143' TERM
 [[ -r "$NETNS" ]] || fail "netns.sh not found: $NETNS"
 
 # --- may this machine create network namespaces? ----------------------------------------------
-[[ "$(id -u)" -eq 0 ]] || skip "network namespaces need root (running as uid $(id -u))"
-command -v ip >/dev/null 2>&1 || skip "'ip' (iproute2) is not installed"
-if ! err="$(ip netns add "${prefix}_probe" 2>&1)"; then
-  skip "'ip netns add' is not permitted here: ${err}"
-fi
-if ! err="$(ip -n "${prefix}_probe" link add p0 type veth peer name p1 2>&1)"; then
-  skip "veth links cannot be created in a network namespace here: ${err}"
-fi
-ip netns delete "${prefix}_probe"
-
-# Namespaces of earlier runs of this test that were killed before their cleanup ran, once the
-# peers such a run left behind have ended on their own (each gives up within 20 s): deleting the
-# links under a live Cyclone participant makes it hang on exit.
-stale=()
-while read -r ns _; do
-  [[ "$ns" =~ ^(scnp([0-9]+))_(a|b|c|br)$ ]] || continue
-  if [[ "${BASH_REMATCH[2]}" == "$$" ]] || kill -0 "${BASH_REMATCH[2]}" 2>/dev/null; then
-    continue  # this run's, or its run is still going
-  fi
-  [[ " ${stale[*]} " == *" ${BASH_REMATCH[1]} "* ]] || stale+=("${BASH_REMATCH[1]}")
-done < <(ip netns list 2>/dev/null)
-for old in "${stale[@]}"; do
-  busy=""
-  for h in a b c; do
-    [[ -z "$(ip netns pids "${old}_${h}" 2>/dev/null)" ]] || busy=1
-  done
-  if [[ -n "$busy" ]]; then
-    log "namespaces of an earlier killed run ($old) still hold processes; left for a later run"
-  else
-    netns down "$old" || true
-  fi
-done
+require_netns "$prefix"
+remove_stale_runs scnp
 
 work="$(mktemp -d "${TMPDIR:-/tmp}/scole_netns_probe.XXXXXX")"
 netns up "$prefix"
