@@ -444,15 +444,14 @@ nlohmann::json run_distributed(const Options& o) {
     return std::string(b);
   };
   long long shadow_rows = 0;
+  std::map<std::string, ControllerInstance> instance_by_name;
+  for (auto& inst : all_instances(sc)) instance_by_name.emplace(inst.name, inst);
   auto write_shadow = [&](long long upto, const ActuatorStep* applied) {
     while (!shadow.empty() && shadow.begin()->first <= upto) {
       for (const auto& c : shadow.begin()->second) {
-        ControllerInstance inst;
-        try {
-          inst = find_instance(sc, c.controller);
-        } catch (const std::invalid_argument&) {
-          continue;
-        }
+        auto found = instance_by_name.find(c.controller);
+        if (found == instance_by_name.end()) continue;  // not a controller of this scenario
+        const ControllerInstance& inst = found->second;
         if (c.values.size() != inst.actuators.size() || o.out_dir.empty()) continue;
         if (!shadow_csv) {
           make_dirs(o.out_dir);
