@@ -70,3 +70,32 @@ set_target_properties(scole_idl_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(scole_idl_fastdds PUBLIC ${scole_idl_include_root})
 target_link_libraries(scole_idl_fastdds PUBLIC fastrtps fastcdr)
 target_compile_options(scole_idl_fastdds PRIVATE -w)
+
+# scole_idl_samples: the facade's sample structs and both vendors' conversions, generated from
+# the same IDL by gen_samples.py (Python standard library only) into the build tree:
+#   #include "dds/generated/samples.hpp"          structs, key_of, fields, SCOLE_DDS_SAMPLE_TYPES
+#   #include "dds/generated/cyclone_traits.hpp"   scole::dds::cyclone::Traits<T>
+#   #include "dds/generated/fastdds_traits.hpp"   scole::dds::fastdds::Traits<T>
+# An IDL construct the generator does not support fails the build with "scole.idl:LINE: ...".
+# Only samples.hpp is for application code (through dds/transport.hpp); the traits are for
+# scole_dds's vendor .cpp files.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(SCOLE_GEN_SAMPLES ${CMAKE_CURRENT_SOURCE_DIR}/gen_samples.py CACHE INTERNAL "")
+set(SCOLE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")
+set(scole_samples_root ${CMAKE_CURRENT_BINARY_DIR}/gen_samples)
+set(scole_samples_out
+    ${scole_samples_root}/dds/generated/samples.hpp
+    ${scole_samples_root}/dds/generated/cyclone_traits.hpp
+    ${scole_samples_root}/dds/generated/fastdds_traits.hpp)
+get_filename_component(scole_samples_idl scole.idl ABSOLUTE)
+add_custom_command(
+  OUTPUT ${scole_samples_out}
+  COMMAND Python3::Interpreter ${SCOLE_GEN_SAMPLES} --idl ${scole_samples_idl}
+          --out-dir ${scole_samples_root}
+  DEPENDS ${scole_samples_idl} ${SCOLE_GEN_SAMPLES}
+  COMMENT "gen_samples.py (facade sample structs and traits): scole.idl"
+  VERBATIM)
+add_custom_target(scole_idl_samples_generate DEPENDS ${scole_samples_out})
+add_library(scole_idl_samples INTERFACE)
+target_include_directories(scole_idl_samples INTERFACE ${scole_samples_root})
+add_dependencies(scole_idl_samples scole_idl_samples_generate)
