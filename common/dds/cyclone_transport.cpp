@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dds/cyclone_entities.hpp"
-#include "dds/cyclone_traits.hpp"
+#include "dds/generated/cyclone_traits.hpp"
 #include "dds/vendor_factories.hpp"
 #include "scole_idl/cyclone/scole.h"
 
@@ -19,145 +19,7 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::seconds kMaxBlocking{5};
 constexpr std::size_t kTakeBatch = 64;
 
-class CycloneProbeWriter final : public ProbeWriter {
- public:
-  CycloneProbeWriter(const std::shared_ptr<cyclone::Participant>& participant,
-                     const std::string& topic_name)
-      : writer_(std::make_shared<cyclone::Topic>(participant, scole_Probe_desc, topic_name),
-                cyclone::reliable_keep_all_qos(kMaxBlocking).get()),
-        waitset_(*participant) {
-    cyclone::check(dds_set_status_mask(writer_.get(), DDS_PUBLICATION_MATCHED_STATUS),
-                   "dds_set_status_mask(writer)");
-    waitset_.attach(writer_.get());
-  }
-
-  void write(const ProbeSample& sample) override {
-    // Borrow the caller's storage: dds_write serializes before returning.
-    scole_Probe wire{};
-    wire.run_id = const_cast<char*>(sample.run_id.c_str());
-    wire.step = sample.step;
-    wire.values._maximum = static_cast<uint32_t>(sample.values.size());
-    wire.values._length = static_cast<uint32_t>(sample.values.size());
-    wire.values._buffer = const_cast<double*>(sample.values.data());
-    wire.values._release = false;
-    cyclone::check(dds_write(writer_.get(), &wire),
-                   "dds_write(Probe step " + std::to_string(sample.step) + ")");
-  }
-
-  std::size_t matched_readers() override {
-    dds_publication_matched_status_t status{};
-    cyclone::check(dds_get_publication_matched_status(writer_.get(), &status),
-                   "dds_get_publication_matched_status");
-    return status.current_count;
-  }
-
-  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
-    const auto deadline = Clock::now() + timeout;
-    for (;;) {
-      // Reading the status resets its trigger, so the wait below sleeps until the next change.
-      if (matched_readers() >= count) {
-        return true;
-      }
-      const auto left = deadline - Clock::now();
-      if (left <= Clock::duration::zero()) {
-        return false;
-      }
-      waitset_.wait(left);
-    }
-  }
-
-  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
-    const dds_return_t ret = dds_wait_for_acks(writer_.get(), cyclone::to_duration(timeout));
-    if (ret == DDS_RETCODE_TIMEOUT) {
-      return false;
-    }
-    cyclone::check(ret, "dds_wait_for_acks");
-    return true;
-  }
-
- private:
-  cyclone::Writer writer_;
-  cyclone::WaitSet waitset_;
-};
-
-class CycloneProbeReader final : public ProbeReader {
- public:
-  CycloneProbeReader(const std::shared_ptr<cyclone::Participant>& participant,
-                     const std::string& topic_name)
-      : reader_(std::make_shared<cyclone::Topic>(participant, scole_Probe_desc, topic_name),
-                cyclone::reliable_keep_all_qos(kMaxBlocking).get()),
-        data_condition_(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
-                        "dds_create_readcondition"),
-        data_waitset_(*participant),
-        match_waitset_(*participant) {
-    // Level-triggered: the read condition is true while any sample is in the reader.
-    data_waitset_.attach(data_condition_.get());
-    cyclone::check(dds_set_status_mask(reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS),
-                   "dds_set_status_mask(reader)");
-    match_waitset_.attach(reader_.get());
-  }
-
-  std::size_t take(std::vector<ProbeSample>& out, std::chrono::nanoseconds timeout) override {
-    if (data_waitset_.wait(timeout) == 0) {
-      return 0;
-    }
-    std::size_t taken = 0;
-    for (;;) {
-      std::array<void*, kTakeBatch> loaned{};  // loaned[0] == nullptr: Cyclone lends buffers
-      std::array<dds_sample_info_t, kTakeBatch> infos{};
-      const dds_return_t n = cyclone::check(
-          dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch),
-          "dds_take(Probe)");
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[static_cast<std::size_t>(i)].valid_data) {
-          continue;  // dispose / unregister notifications carry no sample
-        }
-        const auto* wire = static_cast<const scole_Probe*>(loaned[static_cast<std::size_t>(i)]);
-        ProbeSample sample;
-        sample.run_id = wire->run_id != nullptr ? wire->run_id : "";
-        sample.step = wire->step;
-        sample.values.assign(wire->values._buffer, wire->values._buffer + wire->values._length);
-        out.push_back(std::move(sample));
-        ++taken;
-      }
-      if (n > 0) {
-        cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
-      }
-      if (static_cast<std::size_t>(n) < kTakeBatch) {
-        return taken;
-      }
-    }
-  }
-
-  std::size_t matched_writers() override {
-    dds_subscription_matched_status_t status{};
-    cyclone::check(dds_get_subscription_matched_status(reader_.get(), &status),
-                   "dds_get_subscription_matched_status");
-    return status.current_count;
-  }
-
-  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
-    const auto deadline = Clock::now() + timeout;
-    for (;;) {
-      if (matched_writers() >= count) {
-        return true;
-      }
-      const auto left = deadline - Clock::now();
-      if (left <= Clock::duration::zero()) {
-        return false;
-      }
-      match_waitset_.wait(left);
-    }
-  }
-
- private:
-  cyclone::Reader reader_;
-  cyclone::Entity data_condition_;
-  cyclone::WaitSet data_waitset_;
-  cyclone::WaitSet match_waitset_;
-};
-
-// QoS of a typed endpoint: the probe's, or durable: TRANSIENT_LOCAL; a writer keeps the last
+// QoS of an endpoint: RELIABLE KEEP_ALL VOLATILE, or durable: TRANSIENT_LOCAL; a writer keeps the last
 // sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for
 // late joiners set to the same depth); a reader keeps everything it receives (KEEP_ALL), so a
 // burst of samples on one instance, bad ones included, never overwrites one not yet taken.
@@ -188,7 +50,7 @@ class CycloneWriter final : public Writer<T> {
 
   void write(const T& sample) override {
     typename Tr::Wire wire{};
-    cyclone::Lending lending;
+    typename Tr::Lending lending;
     Tr::to_wire(sample, wire, lending);
     cyclone::check(dds_write(writer_.get(), &wire), std::string("dds_write(") + Tr::desc().m_typename + ")");
   }
@@ -294,27 +156,19 @@ class CycloneParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::Cyclone; }
   std::uint32_t domain_id() const override { return domain_id_; }
 
-  std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) override {
-    return std::make_unique<CycloneProbeWriter>(participant_, topic);
-  }
-  std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) override {
-    return std::make_unique<CycloneProbeReader>(participant_, topic);
-  }
-
  protected:
-#define SCOLE_CYCLONE_ENDPOINTS(T)                                                         \
-  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,                \
-                                        const EndpointQos& qos) override {                 \
-    return std::make_unique<CycloneWriter<T>>(participant_, topic, qos);                   \
-  }                                                                                        \
-  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,                \
-                                        const EndpointQos& qos) override {                 \
-    return std::make_unique<CycloneReader<T>>(participant_, topic, qos);                   \
-  }
-  SCOLE_DDS_SAMPLE_TYPES(SCOLE_CYCLONE_ENDPOINTS)
-#undef SCOLE_CYCLONE_ENDPOINTS
+  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
 
  private:
+  template <class T>
+  std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
+    return std::make_unique<CycloneWriter<T>>(participant_, topic, qos);
+  }
+  template <class T>
+  std::unique_ptr<Reader<T>> reader_of(const std::string& topic, const EndpointQos& qos) {
+    return std::make_unique<CycloneReader<T>>(participant_, topic, qos);
+  }
+
   std::shared_ptr<cyclone::Participant> participant_;
   std::uint32_t domain_id_;
 };

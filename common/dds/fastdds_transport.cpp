@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "dds/fastdds_entities.hpp"
-#include "dds/fastdds_traits.hpp"
+#include "dds/generated/fastdds_traits.hpp"
 #include "dds/vendor_factories.hpp"
 #include "scole_idl/fastdds/scole.h"
 #include "scole_idl/fastdds/scolePubSubTypes.h"
@@ -60,92 +60,6 @@ class StatusWaiter {
  private:
   fdds::StatusCondition& condition_;
   fdds::WaitSet waitset_;
-};
-
-class FastDdsProbeWriter final : public ProbeWriter {
- public:
-  FastDdsProbeWriter(std::shared_ptr<fastdds::Publisher> publisher,
-                     std::shared_ptr<fastdds::Topic> topic)
-      : writer_(publisher, std::move(topic),
-                fastdds::reliable_keep_all_writer_qos(*publisher, kMaxBlocking)),
-        matched_(writer_.get()->get_statuscondition(), fdds::StatusMask::publication_matched()) {}
-
-  void write(const ProbeSample& sample) override {
-    scole::Probe wire;
-    wire.run_id(sample.run_id);
-    wire.step(sample.step);
-    wire.values(sample.values);
-    if (!writer_.get()->write(&wire)) {
-      throw std::runtime_error("Fast DDS DataWriter::write(Probe step " +
-                               std::to_string(sample.step) + ") failed");
-    }
-  }
-
-  std::size_t matched_readers() override {
-    fdds::PublicationMatchedStatus status;
-    if (writer_.get()->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("Fast DDS get_publication_matched_status failed");
-    }
-    return static_cast<std::size_t>(status.current_count);
-  }
-
-  bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) override {
-    return matched_.wait_until([&] { return matched_readers() >= count; }, timeout);
-  }
-
-  bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
-    return writer_.get()->wait_for_acknowledgments(fastdds::to_duration(timeout)) ==
-           ReturnCode_t::RETCODE_OK;
-  }
-
- private:
-  fastdds::Writer writer_;
-  StatusWaiter matched_;
-};
-
-class FastDdsProbeReader final : public ProbeReader {
- public:
-  FastDdsProbeReader(std::shared_ptr<fastdds::Subscriber> subscriber,
-                     std::shared_ptr<fastdds::Topic> topic)
-      : reader_(subscriber, std::move(topic), fastdds::reliable_keep_all_reader_qos(*subscriber)),
-        matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
-
-  std::size_t take(std::vector<ProbeSample>& out, std::chrono::nanoseconds timeout) override {
-    if (!reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
-      return 0;
-    }
-    std::size_t taken = 0;
-    scole::Probe wire;
-    fdds::SampleInfo info;
-    while (reader_.get()->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {
-        continue;  // dispose / unregister notifications carry no sample
-      }
-      ProbeSample sample;
-      sample.run_id = wire.run_id();
-      sample.step = wire.step();
-      sample.values = wire.values();
-      out.push_back(std::move(sample));
-      ++taken;
-    }
-    return taken;
-  }
-
-  std::size_t matched_writers() override {
-    fdds::SubscriptionMatchedStatus status;
-    if (reader_.get()->get_subscription_matched_status(status) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("Fast DDS get_subscription_matched_status failed");
-    }
-    return static_cast<std::size_t>(status.current_count);
-  }
-
-  bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
-    return matched_.wait_until([&] { return matched_writers() >= count; }, timeout);
-  }
-
- private:
-  fastdds::Reader reader_;
-  StatusWaiter matched_;
 };
 
 // Durable: TRANSIENT_LOCAL; the writer keeps the last sample per instance (KEEP_LAST 1), a
@@ -265,35 +179,22 @@ class FastDdsParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::FastDds; }
   std::uint32_t domain_id() const override { return domain_id_; }
 
-  std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) override {
-    return std::make_unique<FastDdsProbeWriter>(publisher_, probe_topic(topic));
-  }
-  std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) override {
-    return std::make_unique<FastDdsProbeReader>(subscriber_, probe_topic(topic));
-  }
-
  protected:
-#define SCOLE_FASTDDS_ENDPOINTS(T)                                                         \
-  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,                \
-                                        const EndpointQos& qos) override {                 \
-    return std::make_unique<FastDdsWriter<T>>(publisher_, typed_topic<T>(topic), qos);     \
-  }                                                                                        \
-  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,                \
-                                        const EndpointQos& qos) override {                 \
-    return std::make_unique<FastDdsReader<T>>(subscriber_, typed_topic<T>(topic), qos);    \
-  }
-  SCOLE_DDS_SAMPLE_TYPES(SCOLE_FASTDDS_ENDPOINTS)
-#undef SCOLE_FASTDDS_ENDPOINTS
+  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
 
  private:
   template <class T>
+  std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
+    return std::make_unique<FastDdsWriter<T>>(publisher_, typed_topic<T>(topic), qos);
+  }
+  template <class T>
+  std::unique_ptr<Reader<T>> reader_of(const std::string& topic, const EndpointQos& qos) {
+    return std::make_unique<FastDdsReader<T>>(subscriber_, typed_topic<T>(topic), qos);
+  }
+
+  template <class T>
   std::shared_ptr<fastdds::Topic> typed_topic(const std::string& name) {
     fdds::TypeSupport type(new typename fastdds::Traits<T>::PubSub());
-    participant_->register_type(type);
-    return fastdds::Participant::topic(participant_, name, type.get_type_name());
-  }
-  std::shared_ptr<fastdds::Topic> probe_topic(const std::string& name) {
-    fdds::TypeSupport type(new scole::ProbePubSubType());
     participant_->register_type(type);
     return fastdds::Participant::topic(participant_, name, type.get_type_name());
   }

@@ -1,7 +1,6 @@
 // Vendor-neutral parts of the transport facade.
 #include "dds/transport.hpp"
 
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +14,8 @@ std::string_view to_string(Vendor vendor) {
       return "cyclone";
     case Vendor::FastDds:
       return "fastdds";
+    case Vendor::InProcess:
+      return "inprocess";
   }
   return "unknown";
 }
@@ -26,15 +27,14 @@ Vendor vendor_from_string(std::string_view name) {
   if (name == "fastdds") {
     return Vendor::FastDds;
   }
+  if (name == "inprocess") {
+    return Vendor::InProcess;
+  }
   throw std::invalid_argument("DDS vendor: got '" + std::string(name) +
-                              "', expected 'cyclone' or 'fastdds'");
+                              "', expected 'cyclone', 'fastdds' or 'inprocess'");
 }
 
-bool operator==(const ProbeSample& a, const ProbeSample& b) {
-  return a.run_id == b.run_id && a.step == b.step && a.values.size() == b.values.size() &&
-         (a.values.empty() ||
-          std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0);
-}
+bool operator==(const ProbeSample& a, const ProbeSample& b) { return bit_equal(a, b); }
 
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id) {
   switch (vendor) {
@@ -42,6 +42,8 @@ std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domai
       return make_cyclone_participant(domain_id);
     case Vendor::FastDds:
       return make_fastdds_participant(domain_id);
+    case Vendor::InProcess:
+      return make_inprocess_participant(domain_id);
   }
   throw std::invalid_argument("make_participant: unknown vendor");
 }

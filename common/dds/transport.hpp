@@ -34,40 +34,53 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <type_traits>
 #include <vector>
+
+// The sample structs (FooSample per IDL struct Foo, DesignModelSampleData for
+// DesignModelSample), key_of(), fields() and SCOLE_DDS_SAMPLE_TYPES, generated from
+// idl/scole.idl by idl/gen_samples.py.
+#include "dds/generated/samples.hpp"
 
 namespace scole::dds {
 
-enum class Vendor { Cyclone, FastDds };
+enum class Vendor { Cyclone, FastDds, InProcess };
 
-// "cyclone" or "fastdds".
+// "cyclone", "fastdds" or "inprocess".
 std::string_view to_string(Vendor vendor);
-// Parses "cyclone" or "fastdds"; throws std::invalid_argument naming the value otherwise.
+// Parses "cyclone", "fastdds" or "inprocess"; throws std::invalid_argument naming the value
+// otherwise.
 Vendor vendor_from_string(std::string_view name);
 
-// Mirror of scole::Probe.
-struct ProbeSample {
-  std::string run_id;          // key
-  std::int64_t step = 0;       // [step] sequence number
-  std::vector<double> values;  // [-] payload
-};
+// Bit-for-bit equality of two samples, member by member (fields(), generated): floating-point
+// values compare by their bit patterns (the same NaN is equal to itself, 0.0 differs from
+// -0.0), which is what "arrived exactly" means.
+template <class T>
+bool bit_equal(const T& a, const T& b);
 
-// Bit-for-bit equality: values compare by their bit patterns (the same NaN is equal to
-// itself, 0.0 differs from -0.0), which is what "arrived exactly" means.
+// ProbeSample compares bit for bit (bit_equal).
 bool operator==(const ProbeSample& a, const ProbeSample& b);
 inline bool operator!=(const ProbeSample& a, const ProbeSample& b) { return !(a == b); }
 
-class ProbeWriter {
+struct EndpointQos {
+  bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
+};
+
+// A typed writer of one topic.
+template <class T>
+class Writer {
  public:
-  virtual ~ProbeWriter() = default;
-  ProbeWriter(const ProbeWriter&) = delete;
-  ProbeWriter& operator=(const ProbeWriter&) = delete;
+  virtual ~Writer() = default;
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
 
   // Throws std::runtime_error if the sample cannot be written (e.g. history full for 5 s).
-  virtual void write(const ProbeSample& sample) = 0;
+  virtual void write(const T& sample) = 0;
   // Readers this writer has matched (the writer-side view of discovery).
   virtual std::size_t matched_readers() = 0;
   // Blocks until the writer has matched at least `count` readers or `timeout` passes.
@@ -80,19 +93,21 @@ class ProbeWriter {
   virtual bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) = 0;
 
  protected:
-  ProbeWriter() = default;
+  Writer() = default;
 };
 
-class ProbeReader {
+// A typed reader of one topic.
+template <class T>
+class Reader {
  public:
-  virtual ~ProbeReader() = default;
-  ProbeReader(const ProbeReader&) = delete;
-  ProbeReader& operator=(const ProbeReader&) = delete;
+  virtual ~Reader() = default;
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
 
   // Waits up to `timeout` until at least one sample is available, then takes every available
   // sample and appends it to `out` in reception order. Returns the number appended (0 on
-  // timeout). Throws std::runtime_error on a vendor error.
-  virtual std::size_t take(std::vector<ProbeSample>& out, std::chrono::nanoseconds timeout) = 0;
+  // timeout); a zero timeout polls. Throws std::runtime_error on a vendor error.
+  virtual std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) = 0;
   // Writers this reader has matched (the reader-side view of discovery).
   virtual std::size_t matched_writers() = 0;
   // Blocks until the reader has matched at least `count` writers or `timeout` passes.
@@ -102,137 +117,8 @@ class ProbeReader {
   virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
 
  protected:
-  ProbeReader() = default;
-};
-
-// Mirrors of the IDL types (units in idl/scole.idl). Matrices are row-major.
-struct StepGrantSample {
-  std::string run_id;         // key
-  std::int64_t step_max = -1;  // [step] highest granted step (inclusive)
-  std::int64_t dt_ns = 0;      // [ns]
-  bool finish = false;         // the run is over: exit
-  std::vector<std::int64_t> swap_step;       // [step] controller swaps so far, in order
-  std::vector<std::string> swap_from, swap_to;
-};
-
-struct StatusSample {
-  std::string run_id;          // key
-  std::string component;       // key
-  std::int64_t step = -1;      // [step] last step completed
-  std::int32_t state = 0;      // lifecycle code (orchestrator-defined)
-  std::string text;            // human-readable detail
-  std::int32_t pid = 0;
-  bool ready = false;
-  std::int64_t rejected = 0;   // input samples rejected so far
-};
-
-struct PlantStateSample {
-  std::string run_id;          // key
-  std::int64_t step = 0;
-  double t_s = 0;
-  std::vector<double> x, x_dot, x_ddot, u, u_dot;
-  double energy_total = 0, energy_elastic = 0;
-  std::vector<double> energy_mode;
-};
-
-struct MeasurementSample {
-  std::string run_id;          // key
-  std::int64_t step = 0;
-  std::vector<double> values;
-};
-
-struct CommandSample {
-  std::string run_id;          // key
-  std::string controller;      // key
-  std::int64_t step = 0;
-  std::vector<double> values;
-};
-
-struct ManeuverCommandSample {
-  std::string run_id;          // key
-  std::int64_t step = 0;
-  std::vector<double> values;  // [lbf, ft lbf] per actuator
-};
-
-struct ActuatorForceSample {
-  std::string run_id;          // key
-  std::int64_t step = 0;
-  double dt_s = 0;
-  std::vector<double> F_start, Fc, a, b, command_total, feedback, force_end;
-};
-
-struct DesignModelSampleData {
-  std::string run_id;          // key
-  std::vector<std::string> sensor_names, actuator_names;
-  std::vector<std::int32_t> sensor_dof, sensor_kind, actuator_dof;
-  std::int32_t n_modes = 0;
-  std::vector<double> omega_rad_s, X_sensor, MX_sensor, X_actuator, MX_actuator, M_block,
-      m_sensor_diag, m_actuator_diag;
-  double act_a_per_s = 0, act_b = 0, dt_s = 0;
-};
-
-struct SwapRequestSample {
-  std::string run_id;          // key
-  std::string request_id;      // key
-  std::string to;
-  std::int64_t at_step = -1;   // [step] -1: the next step possible
-};
-
-struct SwapReplySample {
-  std::string run_id;          // key
-  std::string request_id;      // key
-  std::int32_t state = 0;      // 0 refused, 1 scheduled, 2 done
-  std::int64_t step = -1;
-  std::string from, to, reason;
-};
-
-struct EndpointQos {
-  bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
-};
-
-// A typed writer of one topic. Same contract as ProbeWriter.
-template <class T>
-class Writer {
- public:
-  virtual ~Writer() = default;
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  virtual void write(const T& sample) = 0;
-  virtual std::size_t matched_readers() = 0;
-  virtual bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
-  virtual bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) = 0;
-
- protected:
-  Writer() = default;
-};
-
-// A typed reader of one topic. Same contract as ProbeReader; a zero timeout polls.
-template <class T>
-class Reader {
- public:
-  virtual ~Reader() = default;
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-  virtual std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) = 0;
-  virtual std::size_t matched_writers() = 0;
-  virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
-
- protected:
   Reader() = default;
 };
-
-// Every typed sample of the catalogue but Probe, for the per-type virtuals below.
-#define SCOLE_DDS_SAMPLE_TYPES(X) \
-  X(StepGrantSample)              \
-  X(StatusSample)                 \
-  X(PlantStateSample)             \
-  X(MeasurementSample)            \
-  X(CommandSample)                \
-  X(ManeuverCommandSample)        \
-  X(ActuatorForceSample)          \
-  X(DesignModelSampleData)        \
-  X(SwapRequestSample)            \
-  X(SwapReplySample)
 
 // One DDS domain participant of one vendor. Create one per vendor and domain in a process.
 class Participant {
@@ -243,11 +129,9 @@ class Participant {
 
   virtual Vendor vendor() const = 0;
   virtual std::uint32_t domain_id() const = 0;
-  // Throws std::runtime_error if the vendor refuses to create the topic or the endpoint.
-  virtual std::unique_ptr<ProbeWriter> make_probe_writer(const std::string& topic) = 0;
-  virtual std::unique_ptr<ProbeReader> make_probe_reader(const std::string& topic) = 0;
-
-  // Typed endpoints: make_writer<PlantStateSample>("scole/plant_state").
+  // Typed endpoints: make_writer<PlantStateSample>("scole/plant_state"), for every type of
+  // SCOLE_DDS_SAMPLE_TYPES. Throw std::runtime_error if the vendor refuses to create the topic
+  // or the endpoint.
   template <class T>
   std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const EndpointQos& qos = {}) {
     return new_writer(static_cast<const T*>(nullptr), topic, qos);
@@ -272,6 +156,34 @@ class Participant {
 // Creates a participant in `domain_id` (0..230 with the default RTPS port mapping and 60
 // participant indices; this project's tests use 150..199). Call apply_config() (dds/config.hpp)
 // once before the first participant of the process. Throws std::runtime_error on failure.
+// Vendor::InProcess: an in-memory bus per domain id shared by every participant of this
+// process (no network, no config needed); see common/dds/inprocess_transport.cpp.
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id);
+
+namespace detail {
+template <class V>
+bool bit_equal_member(const V& a, const V& b) {
+  if constexpr (std::is_arithmetic_v<V>) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  } else if constexpr (std::is_same_v<V, std::string>) {
+    return a == b;
+  } else if constexpr (std::is_arithmetic_v<typename V::value_type>) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0);
+  } else {
+    return a == b;  // std::vector<std::string>
+  }
+}
+}  // namespace detail
+
+template <class T>
+bool bit_equal(const T& a, const T& b) {
+  return std::apply(
+      [&](const auto&... x) {
+        return std::apply(
+            [&](const auto&... y) { return (detail::bit_equal_member(x, y) && ...); }, fields(b));
+      },
+      fields(a));
+}
 
 }  // namespace scole::dds

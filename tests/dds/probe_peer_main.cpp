@@ -43,7 +43,7 @@ int fail(const std::string& reason) {
 }
 
 int run_reader(scole::dds::Participant& participant, const Options& o) {
-  auto reader = participant.make_probe_reader(o.topic);
+  auto reader = participant.make_reader<scole::dds::ProbeSample>(o.topic);
   if (!reader->wait_for_writers(1, kTimeout)) {
     return fail("reader never matched a writer");
   }
@@ -74,7 +74,7 @@ int run_reader(scole::dds::Participant& participant, const Options& o) {
 }
 
 int run_writer(scole::dds::Participant& participant, const Options& o) {
-  auto writer = participant.make_probe_writer(o.topic);
+  auto writer = participant.make_writer<scole::dds::ProbeSample>(o.topic);
   if (!writer->wait_for_readers(1, kTimeout)) {
     return fail("writer never matched a reader");
   }

@@ -1,6 +1,7 @@
 // One process, two participants: a Probe writer of one vendor and a reader of the same or the
 // other vendor. 100 samples of 600 doubles must arrive bit for bit and in order.
-// Each case runs in its own DDS domain (150..153) with its own topic and run_id.
+// Each case runs in its own DDS domain (150..153; the in-process bus 179) with its own topic
+// and run_id.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -53,8 +54,8 @@ TEST_P(ProbeRoundtrip, EverySampleArrivesExactlyAndInOrder) {
   const auto t0 = Clock::now();
   auto writer_participant = make_participant(c.writer, c.domain_id);
   auto reader_participant = make_participant(c.reader, c.domain_id);
-  auto reader = reader_participant->make_probe_reader(topic);
-  auto writer = writer_participant->make_probe_writer(topic);
+  auto reader = reader_participant->make_reader<ProbeSample>(topic);
+  auto writer = writer_participant->make_writer<ProbeSample>(topic);
 
   // Handshake: both sides must see the match. A writer-side match alone is not enough for a
   // VOLATILE reader that has not yet matched the writer.
@@ -94,7 +95,8 @@ INSTANTIATE_TEST_SUITE_P(InProcess, ProbeRoundtrip,
                          ::testing::Values(Case{Vendor::Cyclone, Vendor::Cyclone, 150},
                                            Case{Vendor::FastDds, Vendor::FastDds, 151},
                                            Case{Vendor::Cyclone, Vendor::FastDds, 152},
-                                           Case{Vendor::FastDds, Vendor::Cyclone, 153}),
+                                           Case{Vendor::FastDds, Vendor::Cyclone, 153},
+                                           Case{Vendor::InProcess, Vendor::InProcess, 179}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return case_name(info.param);
                          });

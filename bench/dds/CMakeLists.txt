@@ -1,0 +1,2 @@
+add_executable(bench_inprocess_bus bench_inprocess_bus.cpp)
+target_link_libraries(bench_inprocess_bus PRIVATE scole_dds benchmark::benchmark)
