@@ -1,10 +1,17 @@
-# actuators: first-order actuator dynamics (Eq. 27), saturation, failures. No DDS.
+# actuators: first-order actuator dynamics (Eq. 27), saturation, failures (no DDS); the
+# ActuatorForce sample; the actuators node and its process.
 add_library(scole_actuators STATIC
   actuator.cpp
 )
 target_include_directories(scole_actuators PUBLIC ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_actuators PUBLIC Eigen3::Eigen)
 
-# scole-actuators: the actuators process of a distributed run (logic in orchestrator/processes.cpp).
-add_executable(scole-actuators actuators_process.cpp)
-target_link_libraries(scole-actuators PRIVATE scole_distributed)
+add_library(scole_actuator_samples STATIC actuator_samples.cpp)
+target_link_libraries(scole_actuator_samples PUBLIC scole_lockstep scole_actuators)
+
+add_library(scole_actuators_node STATIC actuators_node.cpp)
+target_link_libraries(scole_actuators_node
+  PUBLIC scole_lockstep scole_scenario scole_actuator_samples)
+
+add_executable(scole-actuators main.cpp)
+target_link_libraries(scole-actuators PRIVATE scole_actuators_node)

@@ -77,6 +77,15 @@ struct ForceProfile {
   void validate() const;
 };
 
+// What the actuators did over [t_k, t_k+1]: what the plant applies and the record shows.
+struct ActuatorStep {
+  long long step = 0;
+  ForceProfile profile;       // actuators, then the disturbance column: what the plant applies
+  Eigen::VectorXd command;    // maneuver + applied feedback, output units (lbf, ft-lbf)
+  Eigen::VectorXd feedback;   // the feedback applied at this step (after the command delay)
+  Eigen::VectorXd force_end;  // actuator outputs at t_{k+1}
+};
+
 class ActuatorBank {
  public:
   // Validates every spec; throws std::invalid_argument naming the actuator and field.

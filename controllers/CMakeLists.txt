@@ -1,4 +1,5 @@
-# controllers: maneuver command, natural control, pole allocation, UDC. No DDS.
+# controllers: maneuver command, natural control, pole allocation, UDC (no DDS); the controller
+# node and the maneuver node with their processes.
 add_library(scole_controllers STATIC
   maneuver.cpp
   control_laws.cpp
@@ -8,10 +9,15 @@ add_library(scole_controllers STATIC
 target_include_directories(scole_controllers PUBLIC ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_controllers PUBLIC Eigen3::Eigen)
 
-# scole-controller: the controller process of a distributed run (logic in orchestrator/processes.cpp).
-add_executable(scole-controller controller_process.cpp)
-target_link_libraries(scole-controller PRIVATE scole_distributed)
+# The controller node builds its law from the design model it receives: no FE code.
+add_library(scole_controller_node STATIC controller_node.cpp)
+target_link_libraries(scole_controller_node PUBLIC scole_lockstep scole_scenario scole_plant_samples)
 
-# scole-maneuver: the maneuver command process of a distributed run (logic in orchestrator/processes.cpp).
-add_executable(scole-maneuver maneuver_process.cpp)
-target_link_libraries(scole-maneuver PRIVATE scole_distributed)
+add_library(scole_maneuver_node STATIC maneuver_node.cpp)
+target_link_libraries(scole_maneuver_node PUBLIC scole_lockstep scole_scenario)
+
+add_executable(scole-controller controller_main.cpp)
+target_link_libraries(scole-controller PRIVATE scole_controller_node)
+
+add_executable(scole-maneuver maneuver_main.cpp)
+target_link_libraries(scole-maneuver PRIVATE scole_maneuver_node)

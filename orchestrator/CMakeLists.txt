@@ -1,31 +1,28 @@
-# orchestrator: scenarios, the in-process runner, the record, and the `scole` front end.
+# orchestrator: the record, the in-process run (the nodes on the in-process bus), the report,
+# the orchestrator of a distributed run, and the `scole` front end.
 add_library(scole_sim STATIC
-  scenario.cpp
-  roster.cpp
-  simulation.cpp
-  components.cpp
+  inprocess.cpp
   report.cpp
   record.cpp
 )
 target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_sim
-  PUBLIC scole_plant scole_actuators scole_sensors scole_controllers nlohmann_json::nlohmann_json
+  PUBLIC scole_scenario scole_plant_node scole_sensors_node scole_actuators_node
+         scole_controller_node scole_maneuver_node nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto)
 target_compile_definitions(scole_sim PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
 
+# scole_distributed: the orchestrator of a distributed run (distributed.hpp) and the
+# benchmark, over the DDS facade and the lock-stepped participant.
+add_library(scole_distributed STATIC distributed.cpp bench.cpp)
+target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
+
 add_library(scole_cli STATIC commands.cpp)
 target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE scole_distributed nlohmann_json::nlohmann_json)
 target_compile_definitions(scole_cli PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
 
 add_executable(scole scole_main.cpp)
-target_link_libraries(scole PRIVATE scole_cli CLI11::CLI11)
-
-# scole_distributed: the component processes and the orchestrator of a distributed run
-# (processes.hpp, distributed.hpp) over the DDS facade and the lock-stepped participant.
-add_library(scole_distributed STATIC processes.cpp distributed.cpp bench.cpp)
-target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
-target_link_libraries(scole_cli PRIVATE scole_distributed)
+target_link_libraries(scole PRIVATE scole_cli scole_distributed CLI11::CLI11)
 add_dependencies(scole scole-plant scole-sensors scole-controller scole-maneuver scole-actuators)
-target_link_libraries(scole PRIVATE scole_distributed)

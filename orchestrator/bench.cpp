@@ -15,8 +15,10 @@
 #include "dds/config.hpp"
 #include "distributed.hpp"
 #include "lockstep/lockstep.hpp"
-#include "processes.hpp"
-#include "simulation.hpp"
+#include "actuators/actuator_samples.hpp"
+#include "plant/plant_samples.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace scole::distributed {
 

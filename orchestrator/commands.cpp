@@ -13,7 +13,9 @@
 #include "bench.hpp"
 #include "distributed.hpp"
 #include "report.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "roster.hpp"
+#include "setup.hpp"
 
 namespace scole::cli {
 

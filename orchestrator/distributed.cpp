@@ -22,10 +22,11 @@
 #include <cmath>
 #include <cctype>
 
-#include "components.hpp"
+#include "record.hpp"
 #include "dds/config.hpp"
 #include "lockstep/lockstep.hpp"
-#include "processes.hpp"
+#include "actuators/actuator_samples.hpp"
+#include "plant/plant_samples.hpp"
 #include "record.hpp"
 #include "roster.hpp"
 

@@ -21,7 +21,8 @@
 #include <string>
 
 #include "dds/transport.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace scole::distributed {
 

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "setup.hpp"
+
 namespace scole {
 
 class Sha256 {
@@ -44,5 +46,31 @@ class CsvWriter {
 
 void make_dirs(const std::string& dir);
 void write_json(const std::string& path, const nlohmann::json& j);
+
+// The recorder of a run (in process and distributed alike): PlantState(k) with the
+// ActuatorStep(k-1) that led to it, in step order.
+class RecordComponent {
+ public:
+  // out_dir empty: digest and summary only, no files.
+  RecordComponent(const RunSetup& s, const std::string& out_dir, bool record_dofs);
+  // Step k's plant output; `a` is the actuator step k-1 that led to it (null for k = 0).
+  void add(long long k, const PlantOutput& o, const ActuatorStep* a);
+  // Writes summary.json (when there is an out_dir) and returns it.
+  nlohmann::json finish(const nlohmann::json& failure, double wall_s, const nlohmann::json& extra);
+  long long steps_recorded() const { return rows_; }
+
+ private:
+  const RunSetup& s_;
+  std::string dir_;
+  bool dofs_;
+  std::unique_ptr<CsvWriter> csv_;
+  Sha256 sha_;
+  double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0;
+  double energy_integral_ = 0;  // int E dt, ft lbf s
+  Eigen::Vector3d rot_peak_ = Eigen::Vector3d::Zero();
+  Eigen::VectorXd last_cmd_, last_force_;
+  std::vector<double> row_;
+  long long rows_ = 0;
+};
 
 }  // namespace scole

@@ -11,7 +11,8 @@
 
 #include "record.hpp"
 #include "scenario.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace scole::report {
 

@@ -1,5 +1,6 @@
-# plant: the SCOLE finite-element model, eigen-analysis, calibration, and the maneuvering
-# flexible-body dynamics (perturbation and quasi-modal equations, CVODE). No DDS.
+# plant: the SCOLE finite-element model, eigen-analysis, calibration (scole_plant), the
+# maneuvering flexible-body dynamics (perturbation and quasi-modal equations, CVODE:
+# scole_dynamics), both without DDS; the plant node, its samples and its process.
 add_library(scole_plant STATIC
   structure.cpp
   fem.cpp
@@ -7,17 +8,25 @@ add_library(scole_plant STATIC
   modes.cpp
   calibrate.cpp
   rotating.cpp
-  dynamics.cpp
 )
 target_include_directories(scole_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
-target_link_libraries(scole_plant
-  PUBLIC Eigen3::Eigen scole_actuators
-  PUBLIC tomlplusplus::tomlplusplus
+target_link_libraries(scole_plant PUBLIC Eigen3::Eigen scole_actuators PRIVATE scole_toml)
+target_compile_definitions(scole_plant PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+
+add_library(scole_dynamics STATIC dynamics.cpp)
+target_link_libraries(scole_dynamics
+  PUBLIC scole_plant
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunnonlinsolfixedpoint_shared)
-target_compile_definitions(scole_plant PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
 
-# scole-plant: the plant process of a distributed run (logic in orchestrator/processes.cpp).
-add_executable(scole-plant plant_process.cpp)
-target_link_libraries(scole-plant PRIVATE scole_distributed)
+# PlantState and DesignModelSample to and from the plant's values.
+add_library(scole_plant_samples STATIC plant_samples.cpp)
+target_link_libraries(scole_plant_samples PUBLIC scole_lockstep scole_plant scole_controllers)
+
+add_library(scole_plant_node STATIC plant_node.cpp)
+target_link_libraries(scole_plant_node
+  PUBLIC scole_lockstep scole_scenario scole_dynamics scole_plant_samples scole_actuator_samples)
+
+add_executable(scole-plant main.cpp)
+target_link_libraries(scole-plant PRIVATE scole_plant_node)

@@ -147,7 +147,6 @@ class Plant {
 };
 
 // Helpers to build the inputs.
-// B for actuators at (node, dir).
-Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts);
+// B for actuators at (node, dir): actuator_matrix (fem.hpp).
 
 }  // namespace scole

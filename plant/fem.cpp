@@ -136,4 +136,15 @@ MassProperties mass_properties(const FEModel& m) {
   return p;
 }
 
+Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts) {
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, static_cast<int>(acts.size()));
+  for (size_t r = 0; r < acts.size(); ++r) {
+    const int i = 6 * acts[r].node + acts[r].dir;
+    if (acts[r].node < 0 || acts[r].dir < 0 || acts[r].dir > 5 || i >= dof)
+      throw std::invalid_argument("actuator '" + acts[r].name + "': no such node or DOF");
+    B(i, static_cast<int>(r)) = 1.0;
+  }
+  return B;
+}
+
 }  // namespace scole

@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "actuators/actuator.hpp"
+
 #include "structure.hpp"
 
 namespace scole {
@@ -42,5 +44,9 @@ Eigen::MatrixXd rigid_body_modes(const Structure& s);
 
 // Mass, centre of mass and inertia from the assembled mass matrix: Phi_R^T M Phi_R.
 MassProperties mass_properties(const FEModel& m);
+
+// The input matrix of actuators at (node, dir): one unit column per actuator. Throws
+// std::invalid_argument naming an actuator whose node or DOF does not exist.
+Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts);
 
 }  // namespace scole

@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include "toml_reader.hpp"
+#include "toml/toml_reader.hpp"
 
 #ifndef SCOLE_SOURCE_DIR
 #define SCOLE_SOURCE_DIR "."

@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
-  libtomlplusplus-dev libcli11-dev libspdlog-dev nlohmann-json3-dev libssl-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox iproute2 procps
 )

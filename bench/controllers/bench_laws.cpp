@@ -4,7 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "scenario.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "roster.hpp"
+#include "setup.hpp"
 
 namespace {
 

@@ -9,7 +9,9 @@
 
 #include "scenario.hpp"
 #include "scole_model.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "plant/plant_node.hpp"
+#include "setup.hpp"
 
 namespace {
 

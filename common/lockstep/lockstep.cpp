@@ -56,8 +56,11 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
 }
 
 Participant::Participant(const ProcessOptions& o)
+    : Participant(o, dds::make_participant(o.vendor, o.domain)) {}
+
+Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),
-      dds_(dds::make_participant(o.vendor, o.domain)),
+      dds_(std::move(p)),
       grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true})),
       status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true})) {}
 
@@ -92,20 +95,11 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   if (finished_) throw Finished{};
 }
 
-void Participant::await_grant(long long k) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (granted_ < k) {
-    poll_grants(kPoll);
-    if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
-      throw std::runtime_error("no grant of step " + std::to_string(k));
-  }
-}
-
 void Participant::await_finish() {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     for (;;) {
-      poll_grants(kPoll);
+      poll_grants(std::chrono::milliseconds(100));
       if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
         return;
     }

@@ -88,6 +88,25 @@ inline bool all_finite(const std::vector<double>& v) {
     if (!std::isfinite(x)) return false;
   return true;
 }
+// "" when v holds n finite values, else what is wrong (naming `what`).
+inline std::string check_values(const std::vector<double>& v, std::size_t n, const char* what) {
+  if (v.size() != n)
+    return std::string(what) + ": " + std::to_string(v.size()) + " values, expected " +
+           std::to_string(n);
+  if (!all_finite(v)) return std::string(what) + ": non-finite value";
+  return "";
+}
+
+// One input of a node: samples kept by step until consumed (the node runtime polls it).
+class InputPort {
+ public:
+  virtual ~InputPort() = default;
+  // Takes what arrived (waiting up to `timeout` for the first sample); whether any did.
+  virtual bool poll(std::chrono::nanoseconds timeout) = 0;
+  virtual bool has(long long k) const = 0;
+  virtual long long rejected() const = 0;
+  virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+};
 
 class Participant;
 
@@ -95,7 +114,7 @@ class Participant;
 // never applied) when it is from another run, for a step already consumed or beyond the
 // run, a duplicate of a pending step, or fails `validate` (NaN, wrong length: returns why).
 template <class T>
-class Inbox {
+class Inbox : public InputPort {
  public:
   using Validate = std::function<std::string(const T&)>;
   Inbox(std::unique_ptr<dds::Reader<T>> reader, std::string run_id, long long last_step,
@@ -106,8 +125,11 @@ class Inbox {
         validate_(std::move(validate)) {}
 
   dds::Reader<T>& reader() { return *reader_; }
+  bool wait_for_writers(std::size_t n, std::chrono::nanoseconds t) override {
+    return reader_->wait_for_writers(n, t);
+  }
   // Takes what arrived (waiting up to `timeout` for the first sample); returns whether any did.
-  bool poll(std::chrono::nanoseconds timeout) {
+  bool poll(std::chrono::nanoseconds timeout) override {
     buf_.clear();
     if (reader_->take(buf_, timeout) == 0) return false;
     for (T& s : buf_) {
@@ -120,7 +142,7 @@ class Inbox {
     }
     return true;
   }
-  bool has(long long k) const { return pending_.count(k) != 0; }
+  bool has(long long k) const override { return pending_.count(k) != 0; }
   // The lowest pending step, or -1.
   long long first() const { return pending_.empty() ? -1 : pending_.begin()->first; }
   // Removes step k (which must be pending); every earlier step is now stale.
@@ -132,7 +154,7 @@ class Inbox {
     next_ = k + 1;
     return s;
   }
-  long long rejected() const { return rejected_; }
+  long long rejected() const override { return rejected_; }
 
  private:
   std::unique_ptr<dds::Reader<T>> reader_;
@@ -150,6 +172,8 @@ class Inbox {
 class Participant {
  public:
   explicit Participant(const ProcessOptions& o);
+  // On a participant made already (the in-process bus).
+  Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p);
   dds::Participant& dds() { return *dds_; }
   const ProcessOptions& options() const { return o_; }
   const std::string& run_id() const { return o_.run_id; }
@@ -166,72 +190,10 @@ class Participant {
   const dds::StepGrantSample& last_grant() const { return last_grant_; }
   int swaps_version() const { return swaps_version_; }
 
-  // Waits until step k is granted and `ready()` holds (called only once k is granted).
-  // `poll(timeout)` takes input, waiting up to `timeout`, and returns whether any came; after
-  // kWaitReport the component reports Waiting for step k (with `rejected()` and `detail()`).
-  // Throws Finished when the orchestrator ends the run, std::runtime_error after give_up_s
-  // without any input.
-  template <class Ready, class Poll, class Rejected, class Detail>
-  void await_until(long long k, Ready ready, Poll poll, Rejected rejected, Detail detail) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_input = t0;
-    bool reported = false;
-    for (;;) {
-      if (granted_ >= k && ready()) return;
-      if (!reported && granted_ >= k && std::chrono::steady_clock::now() - t0 > kWaitReport) {
-        status(Waiting, k, rejected(), "waiting for the input of step " + std::to_string(k) + detail());
-        reported = true;
-      }
-      bool got;
-      if (granted_ < k) {
-        const long long before = granted_;
-        poll_grants(kPoll);
-        got = granted_ != before;
-      } else {
-        got = poll(kPoll);
-        if (!got) poll_grants(std::chrono::nanoseconds(0));
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (got) last_input = now;
-      else if (now - last_input > std::chrono::duration<double>(o_.give_up_s))
-        throw std::runtime_error("no input for step " + std::to_string(k) + " in " +
-                                 std::to_string(o_.give_up_s) + " s");
-    }
-  }
-  // Waits until step k is granted and `inbox` holds step k; returns it.
-  template <class T>
-  T await(Inbox<T>& inbox, long long k) {
-    await_until(
-        k, [&] { return inbox.has(k); }, [&](auto t) { return inbox.poll(t); },
-        [&] { return inbox.rejected(); }, [] { return std::string(); });
-    return inbox.pop(k);
-  }
-  // The same with two inboxes: waits until step k is granted and both hold step k.
-  template <class A, class B>
-  std::pair<A, B> await(Inbox<A>& a, Inbox<B>& b, long long k) {
-    await_until(
-        k, [&] { return a.has(k) && b.has(k); },
-        [&](auto t) { return !a.has(k) ? a.poll(t) : b.poll(t); },
-        [&] { return a.rejected() + b.rejected(); }, [] { return std::string(); });
-    A x = a.pop(k);
-    return {std::move(x), b.pop(k)};
-  }
-  // Computes steps first..last, each when it is granted and its input is in `inbox` (await):
-  // `compute(k, sample)` returns false to stop early. Returns the first step not computed;
-  // throws like await. (Measured here: computing inside data-available listeners instead of
-  // this waitset loop was slower, 1,600 against 2,600-2,800 steps/s, and could stall.)
-  template <class T, class F>
-  long long drive(Inbox<T>& inbox, long long first, long long last, F compute);
-  // The same with two inboxes: `compute(k, a_sample, b_sample)`.
-  template <class A, class B, class F>
-  long long drive(Inbox<A>& a, Inbox<B>& b, long long first, long long last, F compute);
-  // Waits until step k is granted (throws like await).
-  void await_grant(long long k);
   // Waits for the finish grant (bounded by give_up_s).
   void await_finish();
 
  private:
-  static constexpr std::chrono::milliseconds kPoll{100};
   ProcessOptions o_;
   std::unique_ptr<dds::Participant> dds_;
   std::unique_ptr<dds::Reader<dds::StepGrantSample>> grants_;
@@ -243,23 +205,15 @@ class Participant {
   int swaps_version_ = 0;
 };
 
-template <class T, class F>
-long long Participant::drive(Inbox<T>& inbox, long long first, long long last, F compute) {
-  long long k = first;
-  for (; k <= last; ++k)
-    if (!compute(k, await(inbox, k))) break;
-  return k;
-}
-
-template <class A, class B, class F>
-long long Participant::drive(Inbox<A>& a, Inbox<B>& b, long long first, long long last,
-                             F compute) {
-  long long k = first;
-  for (; k <= last; ++k) {
-    auto in = await(a, b, k);
-    if (!compute(k, in.first, in.second)) break;
-  }
-  return k;
+// Takes the swap list of the latest grant into `roster` (anything with set(step, from, to))
+// when it changed since `version`; returns whether it did.
+template <class Roster>
+bool follow_swaps(const Participant& ls, Roster& roster, int& version) {
+  if (version == ls.swaps_version()) return false;
+  version = ls.swaps_version();
+  const auto& g = ls.last_grant();
+  roster.set(g.swap_step, g.swap_from, g.swap_to);
+  return true;
 }
 
 }  // namespace scole::lockstep

@@ -6,7 +6,8 @@
 #include <sstream>
 
 #include "scenario.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace {
 

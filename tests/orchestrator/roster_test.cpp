@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "scenario.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace {
 

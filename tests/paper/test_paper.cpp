@@ -9,9 +9,13 @@
 #include <sstream>
 
 #include "controllers/laws.hpp"
-#include "components.hpp"
+#include "actuators/actuators_node.hpp"
+#include "plant/plant_node.hpp"
+#include "roster.hpp"
+#include "sensors/sensors_node.hpp"
 #include "scenario.hpp"
-#include "simulation.hpp"
+#include "inprocess.hpp"
+#include "setup.hpp"
 
 namespace {
 

@@ -70,6 +70,10 @@ class Roster {
 // every actuator.
 void scatter(const ControllerInstance& inst, const double* values, Eigen::VectorXd& fb);
 
+// The controller a scenario names ("none": zero commands), from the design model alone (what
+// a controller process on another machine receives).
+std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c);
+
 // A controller instance ready to compute: the channels it reads and its law, built from the
 // design model alone (what a controller process on another machine receives).
 struct InstanceLaw {
@@ -80,20 +84,6 @@ struct InstanceLaw {
 // Throws std::invalid_argument when the law cannot serve these channels.
 InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
                               const ControllerInstance& inst);
-
-// Every instance of every controller that is ever active, in the in-process runner: the
-// feedback of step k is each active instance's command scattered to its actuators.
-class ControllerBank {
- public:
-  ControllerBank(const DesignModel& d, const Scenario& sc, const Roster& roster);
-  Eigen::VectorXd command(long long k, const Eigen::VectorXd& y, const Roster& roster);
-  // The laws' names, by controller (for summary.json).
-  std::string names() const;
-
- private:
-  std::vector<InstanceLaw> laws_;
-  int p_ = 0;
-};
 
 // summary.json's "swaps": [{step, from, to, how}].
 nlohmann::json swaps_json(const std::vector<SwapEntry>& swaps);

@@ -9,7 +9,7 @@
 
 #include "roster.hpp"
 #include "scole_model.hpp"
-#include "toml_reader.hpp"
+#include "toml/toml_reader.hpp"
 
 namespace scole {
 
@@ -506,6 +506,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
              "actuators (actuators.set = shuttle6, scole10 or scole12)");
   }
   Roster check_swaps(sc);  // throws naming a [[swap]] that cannot happen
+  return sc;
+}
+
+Scenario load_for_run(const std::string& path, long long steps) {
+  Scenario sc = load_scenario(path);
+  if (steps >= 0) sc.steps = steps;
   return sc;
 }
 

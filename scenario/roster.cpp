@@ -4,9 +4,33 @@
 #include <stdexcept>
 
 #include "controllers/laws.hpp"
-#include "simulation.hpp"
 
 namespace scole {
+
+namespace {
+
+class ZeroController : public Controller {
+ public:
+  explicit ZeroController(int n) : n_(n) {}
+  std::string name() const override { return "none"; }
+  Eigen::VectorXd command(long long, const Eigen::VectorXd&) override {
+    return Eigen::VectorXd::Zero(n_);
+  }
+
+ private:
+  int n_;
+};
+}  // namespace
+
+std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
+  if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
+  ControllerParams p;
+  p.type = c.type;
+  p.numbers = c.numbers;
+  p.words = c.words;
+  return make_law(d, p);
+}
+
 
 std::vector<ControllerInstance> instances_of(const Scenario& sc, int def) {
   const ControllerDef& d = sc.controllers.at(static_cast<size_t>(def));
@@ -189,36 +213,6 @@ InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
 
 void scatter(const ControllerInstance& inst, const double* values, Eigen::VectorXd& fb) {
   for (size_t i = 0; i < inst.actuators.size(); ++i) fb(inst.actuators[i]) = values[i];
-}
-
-ControllerBank::ControllerBank(const DesignModel& d, const Scenario& sc, const Roster& roster)
-    : p_(static_cast<int>(d.actuators.size())) {
-  for (int def : roster.ever_active())
-    for (const auto& inst : instances_of(sc, def)) laws_.push_back(make_instance_law(d, sc, inst));
-}
-
-Eigen::VectorXd ControllerBank::command(long long k, const Eigen::VectorXd& y,
-                                        const Roster& roster) {
-  Eigen::VectorXd fb = Eigen::VectorXd::Zero(p_);
-  for (auto& l : laws_) {
-    if (!roster.active(l.inst.def, k)) continue;
-    Eigen::VectorXd ys(static_cast<Eigen::Index>(l.sensors.size()));
-    for (size_t i = 0; i < l.sensors.size(); ++i) ys(static_cast<Eigen::Index>(i)) = y(l.sensors[i]);
-    scatter(l.inst, l.law->command(k, ys).data(), fb);
-  }
-  return fb;
-}
-
-std::string ControllerBank::names() const {
-  std::string out;
-  int last_def = -1;
-  for (const auto& l : laws_) {
-    if (l.inst.def == last_def) continue;
-    last_def = l.inst.def;
-    out += (out.empty() ? "" : "; ") + l.law->name();
-    if (l.inst.per_node) out += " per node";
-  }
-  return out;
 }
 
 nlohmann::json swaps_json(const std::vector<SwapEntry>& swaps) {

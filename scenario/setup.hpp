@@ -1,12 +1,12 @@
-// A run's parts, built from a scenario, and the in-process runner. The DDS processes run the
-// same parts, one per process: the plant (Plant), the sensor emulation (SensorBank on
-// sensor_truth), the controller (Controller), the maneuver command (maneuver_command) and the
-// actuators (ActuatorBank on actuator_command). Everything here is deterministic.
+// A run's setup, built from a scenario: the FE model and its modes, the maneuver, the actuator
+// and sensor specs, the input matrices and the design model the controllers are built from.
+// Every node builds its part from it (the plant node its Plant, the sensors node its SensorBank
+// on sensor_truth, the actuators node its ActuatorBank, the maneuver node maneuver_command);
+// no DDS here. Everything here is deterministic.
 #pragma once
 
 #include <Eigen/Dense>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -43,7 +43,8 @@ struct RunSetup {
 
 // Throws std::invalid_argument naming what is wrong.
 RunSetup make_setup(const Scenario& sc);
-std::unique_ptr<Plant> make_plant(const RunSetup& s);
+// make_setup(load_for_run(path, steps)), shared by the parts of one node.
+std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps);
 // The true value of each sensor channel from the plant's output.
 Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o);
 // The maneuver's command per actuator at step k, output units (zero unless the maneuver is
@@ -55,20 +56,8 @@ Eigen::VectorXd actuator_input(const RunSetup& s, const Eigen::VectorXd& command
 ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p);
 // Antenna (hub) rotation relative to the shuttle, rad about x0, y0, z0 (Fig. 8).
 Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x);
-// The controller a scenario names ("none": zero commands), from the design model alone (what
-// a controller process on another machine receives).
-std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c);
 
 // A small-motion or numerical failure of the plant at a step, or "" when the state is fine.
 std::string check_state(const RunSetup& s, const PlantOutput& o);
-
-struct RunOptions {
-  std::string out_dir;      // record.csv and summary.json are written there
-  bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
-  bool quiet = true;
-};
-
-// Runs the scenario in one process. Returns summary.json's content.
-nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt);
 
 }  // namespace scole

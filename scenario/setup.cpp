@@ -1,4 +1,4 @@
-#include "simulation.hpp"
+#include "setup.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,30 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "components.hpp"
-#include "controllers/laws.hpp"
-#include "record.hpp"
 #include "scole_model.hpp"
-#include "roster.hpp"
 
 namespace scole {
 
-namespace {
-
-class ZeroController : public Controller {
- public:
-  explicit ZeroController(int n) : n_(n) {}
-  std::string name() const override { return "none"; }
-  Eigen::VectorXd command(long long, const Eigen::VectorXd&) override {
-    return Eigen::VectorXd::Zero(n_);
-  }
-
- private:
-  int n_;
-};
-
-
-}  // namespace
+std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps) {
+  return std::make_shared<const RunSetup>(make_setup(load_for_run(path, steps)));
+}
 
 RunSetup make_setup(const Scenario& sc) {
   RunSetup s;
@@ -165,20 +148,6 @@ RunSetup make_setup(const Scenario& sc) {
   return s;
 }
 
-std::unique_ptr<Plant> make_plant(const RunSetup& s) {
-  ReferenceMotion ref = ReferenceMotion::rest();
-  if (s.sc.maneuver.enabled) {
-    const Maneuver m = s.reference;
-    ref.theta_dot = [m](double t) { return m.theta_dot(t); };
-    ref.theta_ddot = [m](double t) { return m.theta_ddot(t); };
-    ref.breakpoints_s = {m.switch_time(), m.duration()};
-    ref.theta = [m](double t) { return m.theta(t); };
-  }
-  auto p = std::make_unique<Plant>(s.fe, s.ma, s.rt, s.sc.plant, s.B, s.Va, s.Vc, ref);
-  p->set_state(Eigen::VectorXd::Zero(s.fe.dof()), Eigen::VectorXd::Zero(s.fe.dof()));
-  return p;
-}
-
 Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o) {
   Eigen::VectorXd y(s.sensors.size());
   for (size_t i = 0; i < s.sensors.size(); ++i) {
@@ -235,15 +204,6 @@ Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x) {
   return x.segment<3>(6 * s.hub + 3) - x.segment<3>(6 * s.shuttle + 3);
 }
 
-std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
-  if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
-  ControllerParams p;
-  p.type = c.type;
-  p.numbers = c.numbers;
-  p.words = c.words;
-  return make_law(d, p);
-}
-
 std::string check_state(const RunSetup& s, const PlantOutput& o) {
   if (!o.x.allFinite() || !o.x_dot.allFinite() || !o.x_ddot.allFinite())
     return "non-finite plant state";
@@ -266,43 +226,6 @@ std::string check_state(const RunSetup& s, const PlantOutput& o) {
     return os.str();
   }
   return "";
-}
-
-nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  PlantComponent plant(s);
-  SensorComponent sensors(s);
-  ActuatorComponent actuators(s);
-  const Roster roster(s.sc);
-  ControllerBank controllers(s.design, s.sc, roster);
-  RecordComponent recorder(s, opt.out_dir, opt.record_dofs);
-  nlohmann::json failure = nullptr;
-
-  std::string bad = check_state(s, plant.output());
-  if (!bad.empty()) failure = {{"component", "plant"}, {"step", 0}, {"cause", bad}};
-  else recorder.add(0, plant.output(), nullptr);
-  for (long long k = 0; k < s.sc.steps && failure.is_null(); ++k) {
-    const Eigen::VectorXd y = sensors.measure(k, plant.output());
-    const Eigen::VectorXd fb = controllers.command(k, y, roster);
-    const ActuatorStep a = actuators.step(k, maneuver_command(s, k), fb);
-    bad = plant.advance(a);
-    if (!bad.empty()) {
-      failure = {{"component", "plant"}, {"step", k + 1}, {"cause", bad}};
-      break;
-    }
-    recorder.add(k + 1, plant.output(), &a);
-  }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::json extra;
-  extra["plant"] = {{"order", s.sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
-                    {"modes", plant.plant().n_modes()},
-                    {"rhs_evaluations", plant.plant().rhs_evaluations()},
-                    {"internal_steps", plant.plant().internal_steps()}};
-  extra["controller"] = controllers.names();
-  extra["transport"] = "inprocess";
-  extra["swaps"] = swaps_json(roster.swaps());
-  return recorder.finish(failure, wall, extra);
 }
 
 }  // namespace scole

@@ -126,6 +126,8 @@ int controller_index(const Scenario& sc, const std::string& name);
 // Reads and validates; throws std::invalid_argument "<file>: <what is wrong, naming the key>".
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& text, const std::string& source_path);
+// The scenario a process runs: load_scenario(path) with the step count overridden when >= 0.
+Scenario load_for_run(const std::string& path, long long steps);
 // A scenario name (e.g. "fig6_roll30_udc10") is looked up in scenarios/; a path is used as is.
 std::string resolve_scenario(const std::string& name_or_path);
 std::string scenarios_dir();

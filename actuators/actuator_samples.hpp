@@ -1,0 +1,17 @@
+// The actuators' sample: ActuatorForce (actuators -> plant, recorder), the exact force profile
+// of one step, converted bit-exactly to and from an ActuatorStep, and its check.
+#pragma once
+
+#include <string>
+
+#include "actuator.hpp"
+#include "dds/transport.hpp"
+
+namespace scole {
+
+dds::ActuatorForceSample to_sample(const std::string& run_id, const ActuatorStep& a);
+ActuatorStep from_sample(const dds::ActuatorForceSample& s);
+// "" or what is wrong with an ActuatorForce of `actuators` actuators (+ the disturbance column).
+std::string check_actuator_force(const dds::ActuatorForceSample& s, int actuators);
+
+}  // namespace scole

@@ -1,0 +1,187 @@
+#include "lockstep/node.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "dds/config.hpp"
+
+namespace scole::lockstep {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr std::chrono::milliseconds kPoll{100};
+}  // namespace
+
+long long Node::last_step() const { return options().steps - 1; }
+
+bool Node::ready_for(long long k) {
+  for (InputPort* in : required_)
+    if (!in->has(k)) return false;
+  return true;
+}
+
+InputPort* Node::blocking_input(long long k) {
+  for (InputPort* in : required_)
+    if (!in->has(k)) return in;
+  return nullptr;
+}
+
+long long Node::rejected() const {
+  long long n = 0;
+  for (const InputPort* in : inputs_) n += in->rejected();
+  return n;
+}
+
+void Node::add_input(std::unique_ptr<InputPort> port, const std::string& topic,
+                     std::size_t peers, bool required) {
+  inputs_.push_back(port.get());
+  if (required) required_.push_back(port.get());
+  input_entries_.push_back({std::move(port), topic, peers, required});
+}
+
+void Runner::start(std::chrono::nanoseconds timeout) {
+  auto unmatched = [](const std::string& what) {
+    return std::runtime_error("discovery: " + what + " not matched in " +
+                              std::to_string(kMatchTimeout.count()) + " s");
+  };
+  for (auto& m : node_.matchers_)
+    if (!m->matched(timeout)) throw unmatched(m->name());
+  for (auto& in : node_.input_entries_)
+    if (!in.port->wait_for_writers(in.peers, timeout)) throw unmatched(in.topic);
+  node_.prepare();
+  Participant& ls = node_.participant();
+  if (!ls.wait_matched(timeout)) throw unmatched("grant/status");
+  ls.status(Ready, -1, 0, node_.ready_text());
+  k_ = node_.first_step();
+  phase_ = Phase::Stepping;
+}
+
+void Runner::done(long long step, const std::string& text) {
+  node_.participant().status(Done, step, node_.rejected(), text);
+  phase_ = Phase::Done;
+}
+
+bool Runner::compute_ready() {
+  Participant& ls = node_.participant();
+  bool any = false;
+  while (phase_ == Phase::Stepping) {
+    k_ = node_.adjust_step(k_);
+    if (k_ > node_.last_step()) {
+      done(k_);
+      break;
+    }
+    if (ls.granted() < node_.grant_needed(k_) || !node_.ready_for(k_)) break;
+    const Step r = node_.compute(k_);
+    any = true;
+    if (r == Step::Next) {
+      ++k_;
+    } else if (r == Step::Fail) {
+      ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause());
+      phase_ = Phase::Done;
+    } else {
+      ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason());
+      phase_ = Phase::Finished;
+    }
+  }
+  return any;
+}
+
+bool Runner::pump(std::chrono::nanoseconds timeout) {
+  Participant& ls = node_.participant();
+  try {
+    if (phase_ == Phase::Done) {
+      ls.poll_grants(timeout);
+      return false;
+    }
+    if (phase_ != Phase::Stepping) return false;
+    bool progress = compute_ready();
+    if (phase_ != Phase::Stepping) return progress;
+    bool got;
+    if (ls.granted() < node_.grant_needed(k_)) {
+      const long long before = ls.granted();
+      const int version = ls.swaps_version();
+      ls.poll_grants(timeout);
+      got = ls.granted() != before || ls.swaps_version() != version;
+    } else {
+      InputPort* in = node_.blocking_input(k_);
+      got = in != nullptr && in->poll(timeout);
+      if (!got) {
+        const int version = ls.swaps_version();
+        ls.poll_grants(in != nullptr ? std::chrono::nanoseconds(0) : timeout);
+        got = ls.swaps_version() != version;
+      }
+    }
+    node_.on_grant();
+    if (got) {
+      compute_ready();
+      progress = true;
+    }
+    return progress;
+  } catch (const Finished&) {
+    phase_ = Phase::Finished;
+    return true;
+  }
+}
+
+int Runner::run() {
+  start(kMatchTimeout);
+  Participant& ls = node_.participant();
+  const auto give_up = std::chrono::duration<double>(node_.options().give_up_s);
+  auto t0 = Clock::now(), last_input = t0;
+  long long wait_k = k_;
+  bool reported = false;
+  while (phase_ != Phase::Finished) {
+    if (phase_ == Phase::Done) {
+      ls.await_finish();
+      phase_ = Phase::Finished;
+      break;
+    }
+    const bool got = pump(kPoll);
+    if (phase_ != Phase::Stepping) continue;
+    const auto now = Clock::now();
+    if (k_ != wait_k) {
+      wait_k = k_;
+      t0 = last_input = now;
+      reported = false;
+    }
+    if (got) last_input = now;
+    const bool granted = ls.granted() >= node_.grant_needed(k_);
+    // A node with inputs reports what it waits for once its step is granted; a node with
+    // none (it runs ahead of the chain up to the grant) reports the grant it waits for.
+    if (!reported && now - t0 > kWaitReport && (granted || !node_.has_inputs())) {
+      const std::string what = granted ? "the input" : "the grant";
+      ls.status(Waiting, k_, node_.rejected(),
+                "waiting for " + what + " of step " + std::to_string(k_) + node_.waiting_detail(k_));
+      reported = true;
+    }
+    if (!got && now - last_input > give_up)
+      throw std::runtime_error("no input for step " + std::to_string(k_) + " in " +
+                               std::to_string(node_.options().give_up_s) + " s");
+  }
+  return 0;
+}
+
+int node_main(const std::string& component, int argc, char** argv,
+              std::unique_ptr<Node> (*make)(NodeContext&)) {
+  ProcessOptions o;
+  try {
+    o = parse_process_options(component, argc, argv);
+    dds::apply_config(o.dds_profile);
+  } catch (const std::exception& e) {
+    std::cerr << "scole-" << component << ": error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    NodeContext ctx(o);
+    std::unique_ptr<Node> node = make(ctx);
+    Runner r(*node);
+    return r.run();
+  } catch (const std::exception& e) {
+    std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
+              << "\n";
+    return 1;
+  }
+}
+
+}  // namespace scole::lockstep

@@ -1,0 +1,61 @@
+// The controller node: one controller instance (a whole controller, or one node of a per-node
+// one) computing the feedback command of every step it gets a measurement for, from the design
+// model alone (no FE code: the model comes from the plant over DDS).
+//
+//   in   scole/design_model               DesignModelSample  plant (durable), before Ready
+//   in   scole/measurement                Measurement(k)     sensors (durable); a per-node
+//        or scole/measurement/<actuator>                                 instance: its own
+//   out  scole/command                    Command(k)         actuators (durable): when active
+//   out  scole/shadow_command             Command(k)         recorder: when not (yet) active
+//
+// The roster (scenario + the grants' swap list) says whether a command drives the actuators,
+// is a shadow, or whether the instance has retired (it then ends). It starts at the first
+// measurement it gets (a late joiner: the step in flight); a shadow that fell behind skips
+// ahead, an active one never does.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "lockstep/node.hpp"
+#include "roster.hpp"
+
+namespace scole {
+
+class ControllerNode : public lockstep::Node {
+ public:
+  explicit ControllerNode(lockstep::NodeContext& c);
+  // In process: the design model (what the plant publishes) and the scenario given directly.
+  ControllerNode(lockstep::NodeContext& c, const Scenario& sc);
+  void prepare() override;
+  std::string ready_text() const override { return law_.law ? law_.law->name() : ""; }
+  long long adjust_step(long long k) override;
+  void on_grant() override;
+  lockstep::Step compute(long long k) override;
+
+ private:
+  // Commands computed and not yet known to be final: a fallback swap can make this instance
+  // active at a step it computed in shadow; those are then sent to the actuators.
+  struct Computed {
+    long long step;
+    std::vector<double> values;
+    bool sent_active;
+  };
+  Scenario sc_;
+  ControllerInstance inst_;
+  Roster roster_;
+  InstanceLaw law_;
+  size_t ns_ = 0;
+  lockstep::Output<dds::CommandSample>* cmd_;
+  lockstep::Output<dds::CommandSample>* shadow_;
+  dds::Reader<dds::DesignModelSampleData>* design_;
+  lockstep::Inbox<dds::MeasurementSample>* meas_;
+  std::deque<Computed> history_;
+  bool started_ = false;
+  long long last_done_ = -1;
+  int version_ = 0;  // Participant::swaps_version() before any grant
+  dds::CommandSample c_;
+};
+
+}  // namespace scole

@@ -1,0 +1,28 @@
+// The in-process run: the same nodes as a distributed run (plant, sensors, maneuver,
+// actuators, every controller instance the run starts with) on the in-process bus, driven by
+// the same node runtime and lockstep, on one thread. A conductor plays the orchestrator's
+// part: it grants steps ahead of the record, records PlantState and ActuatorForce in step
+// order (the same RecordComponent, so the same record.csv, summary.json and digest), watches
+// the statuses for a failure, and finishes the run. Nothing reads the clock but wall_s.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "setup.hpp"
+
+namespace scole {
+
+struct RunOptions {
+  std::string out_dir;      // record.csv and summary.json are written there
+  bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
+  bool quiet = true;
+  long long grant_window = 64;  // steps granted ahead of the record
+};
+
+// Runs the scenario in one process. Returns summary.json's content; throws
+// std::invalid_argument on a law that cannot be built, std::runtime_error if the nodes stop
+// without finishing (a node that waits for an input nobody writes).
+nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt);
+
+}  // namespace scole

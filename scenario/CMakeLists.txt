@@ -1,0 +1,13 @@
+# scenario: the scenario file, the run's setup (FE model and modes, maneuver, actuator and sensor
+# specs, the design model) and the controller roster. No DDS: every node and the orchestrator
+# build their parts from it.
+add_library(scole_scenario STATIC
+  scenario.cpp
+  roster.cpp
+  setup.cpp
+)
+target_include_directories(scole_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
+target_link_libraries(scole_scenario
+  PUBLIC scole_plant scole_actuators scole_sensors scole_controllers scole_toml
+         nlohmann_json::nlohmann_json)
+target_compile_definitions(scole_scenario PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
