@@ -45,6 +45,7 @@ add_subdirectory(sensors)
 add_subdirectory(actuators)
 add_subdirectory(controllers)
 add_subdirectory(orchestrator)
+include(cmake/install.cmake)
 
 if(SCOLE_BUILD_TESTS)
   find_package(GTest REQUIRED)

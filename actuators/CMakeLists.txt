@@ -3,7 +3,7 @@
 add_library(scole_actuators STATIC
   actuator.cpp
 )
-target_include_directories(scole_actuators PUBLIC ${SCOLE_SOURCE_DIR})
+target_include_directories(scole_actuators PUBLIC $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_actuators PUBLIC Eigen3::Eigen)
 
 add_library(scole_actuator_samples STATIC actuator_samples.cpp)

@@ -1,9 +1,10 @@
 # common: code every process shares.
+add_subdirectory(paths)
 add_subdirectory(dds)
 add_subdirectory(lockstep)
 
 # scole_toml: the generic TOML reader (keys with their file and path in every error) that the
 # model file and the scenario file are read with.
 add_library(scole_toml INTERFACE)
-target_include_directories(scole_toml INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(scole_toml INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(scole_toml INTERFACE tomlplusplus::tomlplusplus)

@@ -6,7 +6,7 @@ add_library(scole_controllers STATIC
   modal_estimation.cpp
   laws.cpp
 )
-target_include_directories(scole_controllers PUBLIC ${SCOLE_SOURCE_DIR})
+target_include_directories(scole_controllers PUBLIC $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_controllers PUBLIC Eigen3::Eigen)
 
 # The controller node builds its law from the design model it receives: no FE code.

@@ -15,12 +15,15 @@ std::string input_topic(const Scenario& sc, const ControllerInstance& inst) {
 }
 }  // namespace
 
-ControllerNode::ControllerNode(lockstep::NodeContext& c)
-    : ControllerNode(c, load_for_run(c.options.scenario_path, c.options.steps)) {}
+ControllerNode::ControllerNode(lockstep::NodeContext& c, LawFactory make_law)
+    : ControllerNode(c, load_for_run(c.options.scenario_path, c.options.steps),
+                     std::move(make_law)) {}
 
-ControllerNode::ControllerNode(lockstep::NodeContext& c, const Scenario& sc)
-    : Node(c), sc_(sc), inst_(find_instance(sc_, options().name)), roster_(sc_) {
+ControllerNode::ControllerNode(lockstep::NodeContext& c, const Scenario& sc, LawFactory make_law)
+    : Node(c), sc_(sc), make_law_(std::move(make_law)), inst_(find_instance(sc_, options().name)),
+      roster_(sc_) {
   using namespace lockstep;
+  set_run_steps(sc_.steps);
   cmd_ = output<dds::CommandSample>(kTopicCommand, 1, true);  // actuators
   shadow_ = output<dds::CommandSample>(kTopicShadowCommand, 1);  // recorder
   const std::string in = input_topic(sc_, inst_);
@@ -40,7 +43,7 @@ void ControllerNode::prepare() {
     design_->take(got, std::chrono::milliseconds(100));
     for (const auto& d : got)
       if (d.run_id == run_id()) {
-        law_ = make_instance_law(from_sample(d), sc_, inst_);
+        law_ = make_instance_law(from_sample(d), sc_, inst_, make_law_);
         ns_ = law_.sensors.size();
         return;
       }
@@ -89,6 +92,12 @@ lockstep::Step ControllerNode::compute(long long k) {
   if (history_.size() > 512) history_.pop_front();
   last_done_ = k;
   return lockstep::Step::Next;
+}
+
+int controller_main(int argc, char** argv, LawFactory make_law) {
+  return lockstep::node_main("controller", argc, argv, [&](lockstep::NodeContext& c) {
+    return std::unique_ptr<lockstep::Node>(std::make_unique<ControllerNode>(c, make_law));
+  });
 }
 
 }  // namespace scole

@@ -25,14 +25,16 @@ namespace scole {
 
 class ControllerNode : public lockstep::Node {
  public:
-  explicit ControllerNode(lockstep::NodeContext& c);
-  // In process: the design model (what the plant publishes) and the scenario given directly.
-  ControllerNode(lockstep::NodeContext& c, const Scenario& sc);
+  // `make_law`: a law of one's own (null: the project's laws, make_controller).
+  explicit ControllerNode(lockstep::NodeContext& c, LawFactory make_law = nullptr);
+  // In process: the scenario given directly (the design model still comes from the plant).
+  ControllerNode(lockstep::NodeContext& c, const Scenario& sc, LawFactory make_law = nullptr);
   void prepare() override;
   std::string ready_text() const override { return law_.law ? law_.law->name() : ""; }
   long long adjust_step(long long k) override;
   void on_grant() override;
   lockstep::Step compute(long long k) override;
+  const ControllerInstance& instance() const { return inst_; }
 
  private:
   // Commands computed and not yet known to be final: a fallback swap can make this instance
@@ -43,6 +45,7 @@ class ControllerNode : public lockstep::Node {
     bool sent_active;
   };
   Scenario sc_;
+  LawFactory make_law_;
   ControllerInstance inst_;
   Roster roster_;
   InstanceLaw law_;
@@ -57,5 +60,9 @@ class ControllerNode : public lockstep::Node {
   int version_ = 0;  // Participant::swaps_version() before any grant
   dds::CommandSample c_;
 };
+
+// The main of a controller process with a law of one's own: a controller built outside the
+// project (find_package(scole)) is this one line. Exit codes as lockstep::node_main.
+int controller_main(int argc, char** argv, LawFactory make_law);
 
 }  // namespace scole

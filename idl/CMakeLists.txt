@@ -60,14 +60,14 @@ endforeach()
 
 add_library(scole_idl_cyclone STATIC ${scole_idl_cyclone_sources})
 set_target_properties(scole_idl_cyclone PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
-target_include_directories(scole_idl_cyclone PUBLIC ${scole_idl_include_root})
+target_include_directories(scole_idl_cyclone PUBLIC $<BUILD_INTERFACE:${scole_idl_include_root}>)
 target_link_libraries(scole_idl_cyclone PUBLIC CycloneDDS::ddsc)
 # Generated code is not ours to fix: no warnings from it.
 target_compile_options(scole_idl_cyclone PRIVATE -w)
 
 add_library(scole_idl_fastdds STATIC ${scole_idl_fastdds_sources})
 set_target_properties(scole_idl_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(scole_idl_fastdds PUBLIC ${scole_idl_include_root})
+target_include_directories(scole_idl_fastdds PUBLIC $<BUILD_INTERFACE:${scole_idl_include_root}>)
 target_link_libraries(scole_idl_fastdds PUBLIC fastrtps fastcdr)
 target_compile_options(scole_idl_fastdds PRIVATE -w)
 
@@ -97,5 +97,5 @@ add_custom_command(
   VERBATIM)
 add_custom_target(scole_idl_samples_generate DEPENDS ${scole_samples_out})
 add_library(scole_idl_samples INTERFACE)
-target_include_directories(scole_idl_samples INTERFACE ${scole_samples_root})
+target_include_directories(scole_idl_samples INTERFACE $<BUILD_INTERFACE:${scole_samples_root}>)
 add_dependencies(scole_idl_samples scole_idl_samples_generate)

@@ -10,7 +10,6 @@ target_link_libraries(scole_sim
   PUBLIC scole_scenario scole_plant_node scole_sensors_node scole_actuators_node
          scole_controller_node scole_maneuver_node nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto)
-target_compile_definitions(scole_sim PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
 
 # scole_distributed: the orchestrator of a distributed run (distributed.hpp) and the
 # benchmark, over the DDS facade and the lock-stepped participant.
@@ -20,8 +19,7 @@ target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
 
 add_library(scole_cli STATIC commands.cpp)
 target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE scole_distributed nlohmann_json::nlohmann_json)
-target_compile_definitions(scole_cli PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE scole_distributed scole_paths nlohmann_json::nlohmann_json)
 
 add_executable(scole scole_main.cpp)
 target_link_libraries(scole PRIVATE scole_cli scole_distributed CLI11::CLI11)

@@ -15,13 +15,14 @@
 #include "report.hpp"
 #include "inprocess.hpp"
 #include "roster.hpp"
+#include "paths/paths.hpp"
 #include "setup.hpp"
 
 namespace scole::cli {
 
 namespace {
 std::string start_model_path() {
-  return std::string(SCOLE_SOURCE_DIR) + "/models/scole_start.toml";
+  return data_dir() + "/models/scole_start.toml";
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "actuators/actuator_samples.hpp"
@@ -170,13 +171,14 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   contexts.push_back(context("sensors", "sensors"));
   nodes.push_back(std::make_unique<SensorsNode>(*contexts.back(), setup));
   const auto instances = startup_instances(s.sc);
-  std::vector<const ControllerNode*> controllers;
+  std::vector<ControllerNode*> controllers;        // null once retired
   for (const auto& inst : instances) {
     contexts.push_back(context("controller", inst.name));
     auto c = std::make_unique<ControllerNode>(*contexts.back(), s.sc);
     controllers.push_back(c.get());
     nodes.push_back(std::move(c));
   }
+  std::vector<std::string> law_names(instances.size());
   contexts.push_back(context("maneuver", "maneuver"));
   nodes.push_back(std::make_unique<ManeuverNode>(*contexts.back(), setup));
   contexts.push_back(context("actuators", "actuators"));
@@ -186,16 +188,41 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   std::vector<std::unique_ptr<lockstep::Runner>> runners;
   for (auto& n : nodes) runners.push_back(std::make_unique<lockstep::Runner>(*n));
   for (auto& r : runners) r->start(std::chrono::nanoseconds(0));
+  for (size_t i = 0; i < instances.size(); ++i) law_names[i] = controllers[i]->ready_text();
   // Stepped with the plant last: one pass over the nodes is one step of the chain.
   std::vector<lockstep::Runner*> order;
   for (size_t i = 1; i < runners.size(); ++i) order.push_back(runners[i].get());
   order.push_back(runners[0].get());
 
+  // A controller swapped out and later swapped in again gets a new node, as a distributed run
+  // starts new processes for it: it joins at the step in flight and computes in shadow until
+  // its swap.
+  const Roster roster(s.sc);
+  std::set<std::string> names;
+  for (const auto& n : nodes) names.insert(n->options().name);
+  auto restart_retired = [&] {
+    for (size_t i = 0; i < controllers.size(); ++i) {
+      ControllerNode* c = controllers[i];
+      if (!c || c->retire_reason().empty()) continue;
+      controllers[i] = nullptr;
+      if (!roster.active_from(c->instance().def, c->fail_step() + 1)) continue;
+      contexts.push_back(context("controller", c->options().name));
+      auto fresh = std::make_unique<ControllerNode>(*contexts.back(), s.sc);
+      controllers.push_back(fresh.get());
+      nodes.push_back(std::move(fresh));
+      runners.push_back(std::make_unique<lockstep::Runner>(*nodes.back()));
+      runners.back()->start(std::chrono::nanoseconds(0));
+      order.insert(order.end() - 2, runners.back().get());  // before the actuators and plant
+    }
+  };
+
   conductor.begin();
   for (;;) {
     bool progress = false;
-    for (auto* r : order) progress = r->pump(std::chrono::nanoseconds(0)) || progress;
-    progress = conductor.pump(runners.size()) || progress;
+    for (size_t i = 0; i < order.size(); ++i)
+      progress = order[i]->pump(std::chrono::nanoseconds(0)) || progress;
+    restart_retired();
+    progress = conductor.pump(names.size()) || progress;
     bool all = true;
     for (auto* r : order) all = all && r->phase() == lockstep::Runner::Phase::Finished;
     if (all) break;
@@ -204,13 +231,12 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const Roster roster(s.sc);
-  std::string names;
+  std::string law_list;
   for (int def : roster.ever_active())
     for (size_t i = 0; i < instances.size(); ++i)
       if (instances[i].def == def) {
-        names += (names.empty() ? "" : "; ") + controllers[i]->ready_text();
-        if (instances[i].per_node) names += " per node";
+        law_list += (law_list.empty() ? "" : "; ") + law_names[i];
+        if (instances[i].per_node) law_list += " per node";
         break;
       }
   const Plant& p = plant_node.component().plant();
@@ -219,7 +245,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
                     {"modes", p.n_modes()},
                     {"rhs_evaluations", p.rhs_evaluations()},
                     {"internal_steps", p.internal_steps()}};
-  extra["controller"] = names;
+  extra["controller"] = law_list;
   extra["transport"] = "inprocess";
   extra["swaps"] = swaps_json(roster.swaps());
   return conductor.finish(wall, extra);

@@ -42,6 +42,7 @@ std::string PlantComponent::advance(const ActuatorStep& a) {
 
 PlantNode::PlantNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
     : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)), plant_(*s_) {
+  set_run_steps(s_->sc.steps);
   using namespace lockstep;
   const int p = static_cast<int>(s_->actuators.size());
   //                                       topic                 peers durable

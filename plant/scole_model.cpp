@@ -7,11 +7,9 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include "paths/paths.hpp"
 #include "toml/toml_reader.hpp"
 
-#ifndef SCOLE_SOURCE_DIR
-#define SCOLE_SOURCE_DIR "."
-#endif
 
 namespace scole {
 
@@ -442,7 +440,7 @@ void save_model_file(const ModelFile& m, const std::string& path) {
 
 std::string default_model_path() {
   if (const char* env = std::getenv("SCOLE_MODEL")) return env;
-  return std::string(SCOLE_SOURCE_DIR) + "/models/scole.toml";
+  return data_dir() + "/models/scole.toml";
 }
 
 }  // namespace scole

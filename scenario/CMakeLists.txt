@@ -6,8 +6,7 @@ add_library(scole_scenario STATIC
   roster.cpp
   setup.cpp
 )
-target_include_directories(scole_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
+target_include_directories(scole_scenario PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_scenario
   PUBLIC scole_plant scole_actuators scole_sensors scole_controllers scole_toml
-         nlohmann_json::nlohmann_json)
-target_compile_definitions(scole_scenario PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
+         nlohmann_json::nlohmann_json PRIVATE scole_paths)

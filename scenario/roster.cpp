@@ -24,6 +24,10 @@ class ZeroController : public Controller {
 
 std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
   if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
+  if (c.type == "external")
+    throw std::invalid_argument(
+        "law type 'external' is computed by a process of its own: run it distributed, with the "
+        "process started by [[launch]] or joining the run (docs/components.md)");
   ControllerParams p;
   p.type = c.type;
   p.numbers = c.numbers;
@@ -188,8 +192,10 @@ std::vector<int> Roster::ever_active() const {
   return out;
 }
 
+bool is_external(const ControllerDef& def) { return def.law.type == "external"; }
+
 InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
-                              const ControllerInstance& inst) {
+                              const ControllerInstance& inst, const LawFactory& make) {
   const ControllerDef& def = sc.controllers.at(static_cast<size_t>(inst.def));
   InstanceLaw out;
   out.inst = inst;
@@ -204,7 +210,8 @@ InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
     }
     // [controller]'s law is Scenario::controller (callers may adjust it after parsing).
     const ControllerSettings& law = inst.def == 0 ? sc.controller : def.law;
-    out.law = make_controller(sub_design(d, out.sensors, inst.actuators), law);
+    const DesignModel sub = sub_design(d, out.sensors, inst.actuators);
+    out.law = make ? make(sub, law) : make_controller(sub, law);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("controller '" + inst.name + "': " + e.what());
   }

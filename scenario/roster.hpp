@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -81,9 +82,17 @@ struct InstanceLaw {
   std::vector<int> sensors;  // indices into the design's sensor channels, in the order read
   std::unique_ptr<Controller> law;
 };
+// Builds a law from an instance's part of the design model (its sensor channels and actuators)
+// and the scenario's settings of its controller: make_controller, or a law of one's own.
+using LawFactory =
+    std::function<std::unique_ptr<Controller>(const DesignModel&, const ControllerSettings&)>;
 // Throws std::invalid_argument when the law cannot serve these channels.
 InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
-                              const ControllerInstance& inst);
+                              const ControllerInstance& inst, const LawFactory& make = nullptr);
+// A controller of type "external": its law is computed by a process built outside the project
+// (examples/outside_controller), which the run starts through [[launch]] or which joins it;
+// the orchestrator cannot build it to check it, and an in-process run cannot run it.
+bool is_external(const ControllerDef& def);
 
 // summary.json's "swaps": [{step, from, to, how}].
 nlohmann::json swaps_json(const std::vector<SwapEntry>& swaps);

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "paths/paths.hpp"
 #include "roster.hpp"
 #include "scole_model.hpp"
 #include "toml/toml_reader.hpp"
@@ -45,7 +46,7 @@ int parse_dir_key(const Reader& r, const std::string& key, const std::string& v)
 
 std::string scenarios_dir() {
   if (const char* env = std::getenv("SCOLE_SCENARIOS")) return env;
-  return std::string(SCOLE_SOURCE_DIR) + "/scenarios";
+  return data_dir() + "/scenarios";
 }
 std::string default_scenario_name() { return "fig6_roll30_udc10"; }
 

@@ -3,7 +3,7 @@
 add_library(scole_sensors STATIC
   sensor.cpp
 )
-target_include_directories(scole_sensors PUBLIC ${SCOLE_SOURCE_DIR})
+target_include_directories(scole_sensors PUBLIC $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_sensors PUBLIC Eigen3::Eigen)
 
 add_library(scole_sensors_node STATIC sensors_node.cpp)

@@ -18,6 +18,7 @@ Eigen::VectorXd SensorComponent::measure(long long k, const PlantOutput& o) cons
 SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
     : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)),
       sensors_(*s_) {
+  set_run_steps(s_->sc.steps);
   using namespace lockstep;
   const Scenario& sc = s_->sc;
   // Who reads what: the full measurement for every centralized controller, one topic per

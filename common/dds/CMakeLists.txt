@@ -8,8 +8,8 @@ add_library(scole_dds STATIC
   fastdds_transport.cpp
   inprocess_transport.cpp
   transport.cpp)
-target_include_directories(scole_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(scole_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
 # The sample structs are generated from the IDL (idl/CMakeLists.txt) and reach application code
 # through dds/transport.hpp; the vendor libraries stay private: their headers never do.
 target_link_libraries(scole_dds PUBLIC scole_idl_samples PRIVATE scole_idl_cyclone scole_idl_fastdds)
-target_compile_definitions(scole_dds PRIVATE SCOLE_CONFIG_DIR="${SCOLE_SOURCE_DIR}/config")
+target_link_libraries(scole_dds PRIVATE scole_paths)

@@ -7,9 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#ifndef SCOLE_CONFIG_DIR
-#error "SCOLE_CONFIG_DIR (the source tree's config/ directory) must be defined by the build"
-#endif
+#include "paths/paths.hpp"
+
 
 namespace scole::dds {
 namespace {
@@ -18,7 +17,7 @@ std::string existing_file(const std::filesystem::path& path, const std::string& 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw std::invalid_argument("DDS config profile '" + profile + "': file " + path.string() +
-                                " does not exist (config dir from SCOLE_CONFIG_DIR)");
+                                " does not exist (config dir: SCOLE_CONFIG_DIR, else the data directory's config/)");
   }
   return std::filesystem::absolute(path).lexically_normal().string();
 }
@@ -36,7 +35,7 @@ std::string config_dir() {
   if (from_env != nullptr && from_env[0] != '\0') {
     return from_env;
   }
-  return SCOLE_CONFIG_DIR;
+  return data_dir() + "/config";
 }
 
 AppliedConfig apply_config(const std::string& profile) {

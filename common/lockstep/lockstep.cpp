@@ -3,6 +3,10 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "paths/paths.hpp"
 
 namespace scole::lockstep {
 
@@ -18,10 +22,36 @@ long long parse_int(const std::string& key, const std::string& v) {
 }
 }  // namespace
 
+namespace {
+// --join RUN_ID: what the run's registry entry says (run id, domain, vendor, profile, scenario,
+// steps); options given on the command line win.
+void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_domain) {
+  const std::string path = run_registry_dir() + "/" + id + ".json";
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(f);
+    o.run_id = j.at("run_id").get<std::string>();
+    o.domain = j.at("domain").get<std::uint32_t>();
+    o.vendor = dds::vendor_from_string(j.at("dds").get<std::string>());
+    o.dds_profile = j.value("dds_profile", o.dds_profile);
+    o.scenario_path = j.at("scenario").get<std::string>();
+    o.steps = j.value("steps", o.steps);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
+  }
+  have_domain = true;
+}
+}  // namespace
+
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv) {
   ProcessOptions o;
   o.component = component;
   bool have_domain = false;
+  // --join first: the explicit options below override what the registry says.
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::string(argv[i]) == "--join") join_from_registry(argv[i + 1], o, have_domain);
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(key + ": missing value");
@@ -38,6 +68,7 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
     else if (key == "--dds-profile") o.dds_profile = v;
     else if (key == "--instance") o.name = v;
+    else if (key == "--join") continue;
     else throw std::invalid_argument("unknown option " + key);
   }
   if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");

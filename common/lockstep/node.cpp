@@ -163,7 +163,7 @@ int Runner::run() {
 }
 
 int node_main(const std::string& component, int argc, char** argv,
-              std::unique_ptr<Node> (*make)(NodeContext&)) {
+              const std::function<std::unique_ptr<Node>(NodeContext&)>& make) {
   ProcessOptions o;
   try {
     o = parse_process_options(component, argc, argv);

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -161,6 +162,11 @@ class Node {
   }
   // The last step an input sample may carry: the run's last step (scenario steps - 1).
   static constexpr long long kLastOfRun = -2;
+  // The run's step count from the scenario when the command line did not give one (--steps):
+  // call before declaring ports.
+  void set_run_steps(long long steps) {
+    if (ctx_.options.steps < 0) ctx_.options.steps = steps;
+  }
   // For compute(): report a failure at `step`, or a retirement.
   Step fail(long long step, std::string cause) {
     fail_step_ = step;
@@ -253,14 +259,14 @@ inline constexpr std::chrono::seconds kMatchTimeout{20};
 // configuration, makes the node and runs it. 0 after a finished run, 1 on an error (printed
 // on stderr), 2 on a bad option.
 int node_main(const std::string& component, int argc, char** argv,
-              std::unique_ptr<Node> (*make)(NodeContext&));
+              const std::function<std::unique_ptr<Node>(NodeContext&)>& make);
 template <class N>
 std::unique_ptr<Node> make_node(NodeContext& c) {
   return std::make_unique<N>(c);
 }
 template <class N>
 int node_main(const std::string& component, int argc, char** argv) {
-  return node_main(component, argc, argv, &make_node<N>);
+  return node_main(component, argc, argv, std::function<std::unique_ptr<Node>(NodeContext&)>(&make_node<N>));
 }
 
 }  // namespace scole::lockstep

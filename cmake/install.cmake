@@ -1,0 +1,64 @@
+# The install step and the CMake package: `cmake --install build --prefix P` puts the programs
+# in P/bin, the data (scenarios, models, DDS configurations, the IDL) in P/share/scole, the
+# libraries in P/lib, their headers in P/include/scole and the package in P/lib/cmake/scole, so
+# that another project builds a component with find_package(scole) (examples/).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The build tree's data directory: build/share/scole links to the source tree's data, so a
+# program finds it the same way built or installed (common/paths/paths.hpp).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/scole)
+foreach(d scenarios models config idl)
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${d} ${CMAKE_BINARY_DIR}/share/scole/${d} SYMBOLIC)
+endforeach()
+
+set(scole_sdk_libraries
+  scole_paths scole_toml scole_idl_samples scole_idl_cyclone scole_idl_fastdds scole_dds
+  scole_lockstep scole_plant scole_dynamics scole_plant_samples scole_plant_node
+  scole_actuators scole_actuator_samples scole_actuators_node scole_sensors
+  scole_sensors_node scole_controllers scole_controller_node scole_maneuver_node
+  scole_scenario)
+
+# Installed headers keep the source layout under include/scole; these are the roots the
+# sources include from.
+add_library(scole_install_includes INTERFACE)
+target_include_directories(scole_install_includes INTERFACE
+  $<INSTALL_INTERFACE:include/scole> $<INSTALL_INTERFACE:include/scole/common>
+  $<INSTALL_INTERFACE:include/scole/plant> $<INSTALL_INTERFACE:include/scole/scenario>
+  $<INSTALL_INTERFACE:include/scole/generated>)
+foreach(t IN LISTS scole_sdk_libraries)
+  get_target_property(type ${t} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(${t} INTERFACE scole_install_includes)
+  else()
+    target_link_libraries(${t} PUBLIC scole_install_includes)
+  endif()
+endforeach()
+
+install(TARGETS scole scole-plant scole-sensors scole-actuators scole-controller scole-maneuver
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${scole_sdk_libraries} scole_install_includes EXPORT scoleTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(d plant sensors actuators controllers scenario)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/${d}/ DESTINATION include/scole/${d}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+foreach(d lockstep dds toml paths)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/common/${d}/ DESTINATION include/scole/common/${d}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(DIRECTORY ${CMAKE_BINARY_DIR}/idl/gen_samples/ DESTINATION include/scole/generated
+        FILES_MATCHING PATTERN "*.hpp")
+foreach(d scenarios models config)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/${d}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scole/${d})
+endforeach()
+install(FILES ${CMAKE_SOURCE_DIR}/idl/scole.idl DESTINATION ${CMAKE_INSTALL_DATADIR}/scole/idl)
+
+install(EXPORT scoleTargets NAMESPACE scole:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/scoleConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/scoleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/scoleConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/scoleConfig.cmake ${CMAKE_BINARY_DIR}/scoleConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole)
