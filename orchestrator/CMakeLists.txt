@@ -23,7 +23,18 @@ target_link_libraries(scole PRIVATE scole_cli CLI11::CLI11)
 
 # scole_distributed: the component processes and the orchestrator of a distributed run
 # (processes.hpp, distributed.hpp) over the DDS facade and the lock-stepped participant.
-add_library(scole_distributed STATIC processes.cpp distributed.cpp bench.cpp)
+add_library(scole_distributed STATIC
+  processes.cpp
+  launch.cpp      # the run's child processes (spawn, reap, end) and the signal guard
+  registry.cpp    # the run registry entry and the DDS domain lock
+  members.cpp     # the members and their Status
+  grants.cpp      # the grant window and the record
+  swaps.cpp       # live swap requests
+  faults.cpp      # fault policies, death and stall attribution
+  summary.cpp     # the distributed run's summary.json keys
+  distributed.cpp
+  bench.cpp
+)
 target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
 target_link_libraries(scole_cli PRIVATE scole_distributed)

@@ -148,7 +148,6 @@ int run(const RunOptions& o, std::ostream& out) {
     d.record_batch_us = o.record_batch_us;
     d.dds_profile = o.dds_profile;
     d.progress = true;
-    d.inject_bad_samples = o.inject_bad_samples;
     d.run_id = o.run_id;
     d.announce = true;
     j = distributed::run_distributed(d);

@@ -36,7 +36,6 @@ struct RunOptions {
   double step_deadline_s = 2.0;   // a step not recorded in this time: stalled
   int record_batch_us = 300;      // the recorder's batching pause (0: none)
   std::string dds_profile = "loopback";  // config/{cyclonedds,fastdds}-<profile>.xml
-  bool inject_bad_samples = false;  // test: bad samples that must be rejected
   std::string run_id;               // empty: <scenario>-<pid>-<ms>
 };
 int run(const RunOptions& o, std::ostream& out);

@@ -45,7 +45,6 @@ struct Options {
                                         // are more than a quarter window ahead (0: never)
   double startup_timeout_s = 30.0;      // discovery and ready handshake
   bool progress = false;                // a progress bar on stderr (only if it is a tty)
-  bool inject_bad_samples = false;      // test: write 12 bad samples that must be rejected
   std::string bin_dir;                  // where scole-<component> are; empty: beside scole
   std::string run_id;                   // empty: <scenario>-<pid>-<ms>
   double swap_startup_timeout_s = 10;   // a swapped-in controller must be ready in this time

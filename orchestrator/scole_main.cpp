@@ -51,9 +51,6 @@ int main(int argc, char** argv) {
   run->add_option("--record-batch-us", ro.record_batch_us,
                   "recorder pause between takes while the grants are well ahead (0: none)")
       ->check(CLI::Range(0, 100000));
-  run->add_flag("--inject-bad-samples", ro.inject_bad_samples,
-                "test: write bad samples the components must reject")
-      ->group("");
 
   run->add_option("--run-id", ro.run_id,
                   "the run's id (default: <scenario>-<pid>-<ms>); scole swap and joining "

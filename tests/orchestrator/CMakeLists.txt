@@ -6,7 +6,12 @@ target_link_libraries(orchestrator_distributed_test PRIVATE nlohmann_json::nlohm
                       GTest::gtest_main)
 target_compile_definitions(orchestrator_distributed_test PRIVATE
   SCOLE_EXE="$<TARGET_FILE:scole>" SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")
-add_dependencies(orchestrator_distributed_test scole)
+add_dependencies(orchestrator_distributed_test scole scole_bad_samples)
+# Joins a run's domain and writes bad samples its components must reject (BadSamplesRejected).
+add_executable(scole_bad_samples bad_samples.cpp)
+target_link_libraries(scole_bad_samples PRIVATE scole_distributed)
+target_compile_definitions(orchestrator_distributed_test PRIVATE
+  BAD_SAMPLES_EXE="$<TARGET_FILE:scole_bad_samples>")
 # RUN_SERIAL: each test runs five or six processes on this 2-core machine; the fault tests
 # time a 2 s step deadline against the components' 0.5 s waiting reports, which another
 # multi-process test running beside them can delay.

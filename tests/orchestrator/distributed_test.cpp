@@ -271,8 +271,14 @@ TEST(Distributed, TwoRunsAtOnce) {
 TEST(Distributed, BadSamplesRejected) {
   const std::string ref = inprocess_digest("fig5_roll30_none");
   const std::string dir = out_dir("bad");
-  auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--inject-bad-samples"});
+  // The writer of bad samples joins domain 215 first, so it is matched by the time the run
+  // steps; it writes them once the run has recorded step 5.
+  const std::string run_id = "bad-samples-" + std::to_string(::getpid());
+  Proc bad({BAD_SAMPLES_EXE, std::string(SCOLE_SOURCE_DIR) + "/scenarios/fig5_roll30_none.toml",
+            "215", run_id, "70"});
+  auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--run-id", run_id});
   ASSERT_EQ(rc, 0);
+  EXPECT_EQ(bad.wait(10s), 0) << "the components did not report 12 rejected samples";
   // 4 bad measurements (another run, NaN, wrong length, a step already done), 4 commands and
   // 4 maneuver commands.
   EXPECT_EQ(j["rejected"], 12);

@@ -1,0 +1,227 @@
+#include "faults.hpp"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "lockstep/lockstep.hpp"
+
+namespace scole::distributed {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+Faults::Faults(FaultContext ctx)
+    : c_(ctx),
+      deadline_(std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(ctx.step_deadline_s))) {}
+
+void Faults::fail(const std::string& component, long long step, const std::string& cause) {
+  if (failure_.is_null()) failure_ = {{"component", component}, {"step", step}, {"cause", cause}};
+}
+
+bool Faults::holding() const {
+  if (fallback_) return true;
+  for (const auto& m : c_.members.list)
+    if (!m.gone && m.restart_pending) return true;
+  return false;
+}
+
+void Faults::check_reports() {
+  c_.status.read(0ns);
+  for (const auto& m : c_.members.list) {
+    if (m.gone) continue;
+    const auto* s = c_.status.find(m.name);
+    if (s && s->state == lockstep::Failed && (m.joined || s->pid == m.child.pid))
+      fail(m.name, s->step, s->text);
+  }
+  // Restarted controllers back, or not in time.
+  for (auto& m : c_.members.list)
+    if (!m.gone && m.restart_pending) {
+      if (c_.status.ready(m)) {
+        m.restart_pending = false;
+        c_.record.touch();
+      } else if (Clock::now() > m.restart_deadline) {
+        fail(m.name, c_.record.plant_step(),
+             "restarted, but not ready in " + std::to_string(c_.sc.faults.restart_timeout_s) +
+                 " s");
+      }
+    }
+  advance_fallback();
+}
+
+// Fallback: once the chain is held at the step the dead controller did not command (the
+// actuators wait for it, their force of the step before is recorded), the standby takes
+// over from exactly that step.
+void Faults::advance_fallback() {
+  if (!fallback_ || !failure_.is_null()) return;
+  const long long Q = c_.record.force_step() + 1;
+  if (c_.record.recorded() == Q && c_.status.waiting("actuators", Q) &&
+      Clock::now() - fallback_->since > 300ms) {
+    SwapEntry e{Q, fallback_->from, c_.sc.faults.fallback, "fallback"};
+    const std::string why = c_.roster.check(e);
+    if (!why.empty()) {
+      fail(fallback_->from, Q,
+           "fallback to '" + c_.sc.faults.fallback + "' impossible: " + why);
+    } else {
+      c_.roster.add(e);
+      c_.grants.set_swaps(c_.roster);
+      c_.grants.write();
+      c_.record.touch();
+    }
+    fallback_.reset();
+  } else if (Clock::now() - fallback_->since > std::chrono::seconds(30)) {
+    fail(fallback_->from, c_.record.plant_step(),
+         "fallback: the chain did not come to rest at a step boundary");
+  }
+}
+
+// The maneuver process runs ahead of the chain (up to the grant): when it dies the chain
+// runs on through the commands it wrote, so record on until the actuators wait for the
+// step it did not deliver (or, bounded, the step deadline passes).
+bool Faults::check_maneuver() {
+  if (maneuver_death_.empty()) return false;
+  const long long P = c_.record.plant_step();
+  if ((c_.record.recorded() == P && c_.record.force_step() < P &&
+       c_.status.waiting("actuators", P)) ||
+      Clock::now() - maneuver_dead_at_ > deadline_) {
+    fail("maneuver", P, maneuver_death_);
+    return true;
+  }
+  return false;
+}
+
+void Faults::check_deaths() {
+  for (auto& m : c_.members.list) {
+    if (m.gone || m.joined || !m.child.running || c_.procs.reap(m.child)) continue;
+    if (m.name == "maneuver") {
+      maneuver_death_ = exit_cause(m.child);
+      maneuver_dead_at_ = Clock::now();
+      continue;
+    }
+    if (m.controller && (c_.sc.faults.controller != ControllerFaultPolicy::Abort ||
+                         WIFEXITED(m.child.status))) {
+      controller_ended(m);
+      if (!failure_.is_null()) break;
+      continue;
+    }
+    // The others run on into the step the dead one cannot deliver: take what they (and
+    // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
+    // sensors, controllers and actuators work on step P and the plant on P + 1.
+    for (int i = 0; i < 5; ++i) c_.record.drain(20ms);
+    c_.record.record_complete();  // the failure step is stated against what the record holds
+    const long long P = c_.record.plant_step();
+    fail(m.name, m.name == "plant" ? P + 1 : P, exit_cause(m.child));
+    break;
+  }
+}
+
+// A controller process ended: retired as planned, or a fault handled by the policy.
+void Faults::controller_ended(Member& m) {
+  const int def = m.inst.def;
+  c_.status.read(0ns);
+  const auto* st = c_.status.find(m.name);
+  const bool said_done = st && st->state == lockstep::Done && st->pid == m.child.pid;
+  const bool clean = WIFEXITED(m.child.status) && WEXITSTATUS(m.child.status) == 0;
+  const long long k0 = std::max<long long>(c_.record.recorded(), 0);
+  const bool active_now = c_.roster.active_from(def, k0);
+  const bool retires = c_.roster.retires_after(def, k0);
+  if ((clean && (said_done || retires)) || !active_now) {
+    // Retired after a swap, or finished; or a shadow or standby ended (nothing depends on it).
+    c_.members.finished.push_back(m.child);
+    m.gone = true;
+    return;
+  }
+  const std::string cause = exit_cause(m.child);
+  if (restart(m, cause) || fall_back(m, cause)) return;
+  fail(m.name, c_.record.plant_step(), cause);
+}
+
+bool Faults::restart(Member& m, const std::string& cause) {
+  const auto& f = c_.sc.faults;
+  if (f.controller != ControllerFaultPolicy::Restart || m.joined || m.restarts >= f.max_restarts)
+    return false;
+  c_.members.finished.push_back(m.child);
+  ++m.restarts;
+  restarts_.push_back({{"component", m.name}, {"step", c_.record.plant_step()}, {"cause", cause}});
+  c_.launcher.start(m);
+  m.restart_pending = true;
+  m.restart_deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(f.restart_timeout_s));
+  return true;
+}
+
+bool Faults::fall_back(Member& m, const std::string& cause) {
+  const auto& sc = c_.sc;
+  const auto& dead = sc.controllers[static_cast<size_t>(m.inst.def)];
+  if (sc.faults.controller != ControllerFaultPolicy::Fallback || fallback_ ||
+      dead.name == sc.faults.fallback)
+    return false;
+  const int fb = controller_index(sc, sc.faults.fallback);
+  if (sc.controllers[static_cast<size_t>(fb)].actuators != dead.actuators) return false;
+  c_.members.finished.push_back(m.child);
+  m.gone = true;
+  fallback_ = Fallback{dead.name, Clock::now()};
+  restarts_.push_back({{"component", m.name}, {"step", c_.record.plant_step()}, {"cause", cause},
+                       {"fallback", sc.faults.fallback}});
+  return true;
+}
+
+// Sensors, controllers and actuators that are done with P report Waiting for P + 1; the
+// first of them in the data flow that does not is the one that stalled. The maneuver
+// process, ahead of the chain, reports Waiting for the first step not yet granted: past
+// P when it has written ManeuverCommand(P).
+std::string Faults::stalled_in_chain(long long P) const {
+  std::vector<std::string> chain{"sensors"};
+  for (const auto& m : c_.members.list)
+    if (!m.gone && m.controller && c_.roster.active(m.inst.def, P)) chain.push_back(m.name);
+  chain.push_back("maneuver");
+  chain.push_back("actuators");
+  for (const auto& c : chain) {
+    if (c == "maneuver") {
+      const auto* s = c_.status.find(c);
+      if (!s || s->state != lockstep::Waiting || s->step <= P) return c;
+    } else if (!c_.status.waiting(c, P + 1)) {
+      return c;
+    }
+  }
+  return "";
+}
+
+void Faults::check_stall() {
+  if (!failure_.is_null() || !maneuver_death_.empty() || holding() ||
+      Clock::now() - c_.record.last_progress() <= deadline_)
+    return;
+  // Stalled: the step in flight is P (P + 1 for the plant once ActuatorForce(P) is in).
+  // Take whatever is still in flight first, so the decision sees the last statuses.
+  for (int i = 0; i < 3; ++i) c_.record.drain(20ms);
+  c_.record.record_complete();
+  c_.status.read(0ns);
+  const long long steps = c_.sc.steps, P = c_.record.plant_step();
+  std::string who;
+  long long at = P;
+  if (c_.record.recorded() == steps) {
+    for (const auto& m : c_.members.list) {
+      const auto* s = c_.status.find(m.name);
+      if (Members::needed(m, c_.roster, steps - 1) &&
+          (!s || s->state < lockstep::Done || s->state == lockstep::Waiting)) {
+        who = m.name;
+        break;
+      }
+    }
+    at = steps;
+  } else if (c_.record.force_step() >= P || c_.status.waiting("sensors", P)) {
+    // The plant is on P + 1, or it stopped while sending PlantState(P): the recorder has
+    // it, the sensors still wait for it (a stopped writer cannot repair the delivery).
+    who = "plant";
+    at = P + 1;
+  } else {
+    who = stalled_in_chain(P);
+    if (who.empty()) who = "plant";
+  }
+  if (who.empty()) who = "orchestrator";
+  fail(who, at, "no step recorded in " + std::to_string(c_.step_deadline_s) + " s (stalled)");
+}
+
+}  // namespace scole::distributed

@@ -1,0 +1,78 @@
+// Fault policies of a distributed run and the attribution of a failure.
+//
+// The first failure is kept: {component, step, cause}. A component that reports Failed, dies
+// (waitpid) or stalls (no step recorded within the step deadline) fails the run, stated at the
+// step it could not deliver. A controller that ends is handled by the scenario's policy
+// (faults.controller): abort; restart (up to max_restarts, ready within restart_timeout_s);
+// or fallback (the standby takes over at the step the dead one did not command, once the
+// chain is held there). The maneuver process runs ahead of the chain: its death is reported
+// once the actuators wait for the step it did not deliver.
+#pragma once
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "grants.hpp"
+#include "launch.hpp"
+#include "members.hpp"
+#include "roster.hpp"
+
+namespace scole::distributed {
+
+// What the fault policies need of the run.
+struct FaultContext {
+  const Scenario& sc;
+  Roster& roster;
+  Members& members;
+  StatusBoard& status;
+  const Launcher& launcher;
+  Processes& procs;
+  Grants& grants;
+  Record& record;
+  double step_deadline_s;  // no step recorded for this long: the run stalled
+};
+
+class Faults {
+ public:
+  explicit Faults(FaultContext ctx);
+  // Keeps the first failure only.
+  void fail(const std::string& component, long long step, const std::string& cause);
+  bool failed() const { return !failure_.is_null(); }
+  const nlohmann::json& failure() const { return failure_; }
+  const nlohmann::json& restarts() const { return restarts_; }  // summary controller_faults
+  bool fallback_pending() const { return fallback_.has_value(); }
+
+  // What the members reported: Failed; restarted controllers back (or not in time); the
+  // fallback taking over once the chain is held.
+  void check_reports();
+  // The maneuver process's death, once it is due (see above); true if it failed the run.
+  bool check_maneuver();
+  // Members that ended: a controller by the policy, any other fails the run.
+  void check_deaths();
+  // A stall: no step recorded within the deadline while nothing is held on purpose.
+  void check_stall();
+
+ private:
+  bool holding() const;  // a fallback or a restart pending: the chain waits on purpose
+  void controller_ended(Member& m);
+  bool restart(Member& m, const std::string& cause);
+  bool fall_back(Member& m, const std::string& cause);
+  void advance_fallback();
+  std::string stalled_in_chain(long long P) const;
+
+  struct Fallback {
+    std::string from;
+    std::chrono::steady_clock::time_point since;
+  };
+  FaultContext c_;
+  std::chrono::steady_clock::duration deadline_;
+  nlohmann::json failure_ = nullptr;
+  nlohmann::json restarts_ = nlohmann::json::array();
+  std::optional<Fallback> fallback_;
+  std::string maneuver_death_;  // how the maneuver process ended, while the chain runs on
+  std::chrono::steady_clock::time_point maneuver_dead_at_{};
+};
+
+}  // namespace scole::distributed

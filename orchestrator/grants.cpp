@@ -1,0 +1,155 @@
+#include "grants.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "lockstep/lockstep.hpp"
+#include "processes.hpp"
+#include "record.hpp"
+
+namespace scole::distributed {
+
+using namespace std::chrono_literals;
+
+Grants::Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer,
+               const std::string& run_id, long long dt_ns, long long last, long long window)
+    : w_(std::move(writer)), last_(last), window_(window) {
+  grant_.run_id = run_id;
+  grant_.dt_ns = dt_ns;
+  grant_.step_max = std::min(last, window - 1);
+}
+
+void Grants::set_swaps(const Roster& roster) {
+  grant_.swap_step.clear();
+  grant_.swap_from.clear();
+  grant_.swap_to.clear();
+  for (const auto& e : roster.swaps()) {
+    grant_.swap_step.push_back(e.step);
+    grant_.swap_from.push_back(e.from);
+    grant_.swap_to.push_back(e.to);
+  }
+}
+
+void Grants::follow(long long recorded) {
+  if (grant_.step_max < last_ && recorded + window_ / 2 >= grant_.step_max) {
+    grant_.step_max = std::min(last_, recorded + window_);
+    w_->write(grant_);
+  }
+}
+
+void Grants::finish() noexcept {
+  grant_.finish = true;
+  try {
+    w_->write(grant_);
+  } catch (const std::exception&) {
+  }
+}
+
+Record::Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
+               std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
+               std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
+               const RunSetup& setup, RecordComponent& recorder, std::string run_id,
+               std::string out_dir)
+    : r_state_(std::move(r_state)),
+      r_force_(std::move(r_force)),
+      r_shadow_(std::move(r_shadow)),
+      sc_(sc),
+      recorder_(recorder),
+      run_id_(std::move(run_id)),
+      out_dir_(std::move(out_dir)),
+      dof_(setup.fe.dof()),
+      p_(static_cast<int>(setup.actuators.size())) {
+  for (auto& inst : all_instances(sc)) instance_by_name_.emplace(inst.name, inst);
+}
+
+bool Record::wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout) {
+  return r_state_->wait_for_writers(1, timeout) && r_force_->wait_for_writers(1, timeout) &&
+         r_shadow_->wait_for_writers(controllers, timeout);
+}
+
+void Record::drain(std::chrono::nanoseconds timeout) {
+  const long long steps = sc_.steps, last = steps - 1;
+  sbuf_.clear();
+  fbuf_.clear();
+  shbuf_.clear();
+  r_state_->take(sbuf_, timeout);
+  r_force_->take(fbuf_, 0ns);
+  r_shadow_->take(shbuf_, 0ns);
+  for (auto& s : sbuf_)
+    if (s.run_id == run_id_ && s.step > recorded_ && s.step <= steps &&
+        check_plant_state(s, dof_).empty()) {
+      P_ = std::max<long long>(P_, s.step);
+      states_.emplace(s.step, std::move(s));
+    }
+  for (auto& f : fbuf_)
+    if (f.run_id == run_id_ && f.step >= recorded_ && f.step <= last &&
+        check_actuator_force(f, p_).empty()) {
+      A_ = std::max<long long>(A_, f.step);
+      forces_.emplace(f.step, std::move(f));
+    }
+  for (auto& c : shbuf_)
+    if (c.run_id == run_id_ && c.step >= recorded_ && c.step <= last &&
+        lockstep::all_finite(c.values))
+      shadow_[c.step].push_back(std::move(c));
+}
+
+void Record::record_complete() {
+  for (;;) {
+    const long long k = recorded_ + 1;
+    auto st = states_.find(k);
+    if (st == states_.end()) break;
+    if (k == 0) {
+      recorder_.add(0, from_sample(st->second), nullptr);
+    } else {
+      auto fo = forces_.find(k - 1);
+      if (fo == forces_.end()) break;
+      const ActuatorStep a = from_sample(fo->second);
+      recorder_.add(k, from_sample(st->second), &a);
+      write_shadow(k - 1, &a);
+      forces_.erase(fo);
+    }
+    states_.erase(st);
+    recorded_ = k;
+    touch();
+  }
+}
+
+namespace {
+std::string g17(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return std::string(b);
+}
+}  // namespace
+
+void Record::write_shadow(long long upto, const ActuatorStep* applied) {
+  while (!shadow_.empty() && shadow_.begin()->first <= upto) {
+    for (const auto& c : shadow_.begin()->second) {
+      auto found = instance_by_name_.find(c.controller);
+      if (found == instance_by_name_.end()) continue;  // not a controller of this scenario
+      const ControllerInstance& inst = found->second;
+      if (c.values.size() != inst.actuators.size() || out_dir_.empty()) continue;
+      if (!shadow_csv_) {
+        make_dirs(out_dir_);
+        shadow_csv_ = std::make_unique<std::ofstream>(out_dir_ + "/shadow.csv");
+        *shadow_csv_ << "step,t_s,controller,actuator,shadow_command_lbf_or_ftlb,"
+                        "applied_feedback_lbf_or_ftlb\n";
+      }
+      for (size_t i = 0; i < inst.actuators.size(); ++i) {
+        const int a = inst.actuators[i];
+        const double fb_applied =
+            applied && applied->step == c.step ? applied->feedback(a) : std::nan("");
+        *shadow_csv_ << c.step << ',' << g17(static_cast<double>(c.step) * sc_.dt_s()) << ','
+                     << c.controller << ',' << sc_.actuators[static_cast<size_t>(a)].name << ','
+                     << g17(c.values[i]) << ','
+                     << (std::isnan(fb_applied) ? "" : g17(fb_applied)) << '\n';
+        ++shadow_rows_;
+      }
+    }
+    shadow_.erase(shadow_.begin());
+  }
+  if (shadow_csv_) shadow_csv_->flush();
+}
+
+}  // namespace scole::distributed

@@ -1,0 +1,93 @@
+// Grants and the record of a distributed run.
+//
+// Grants keeps the grant window: steps up to step_max are granted, extended once the record
+// is half way into the window, with the roster's swaps, and the finish grant at the end.
+// Record takes PlantState, ActuatorForce and shadow commands of this run, keeps the valid ones
+// until their step is complete and feeds RecordComponent in step order: PlantState(k) with the
+// ActuatorForce(k-1) that led to it. Shadow commands go to shadow.csv beside the feedback
+// applied at the same step.
+//
+//   out  scole/grant           StepGrant       to every component
+//   in   scole/plant_state     PlantState      recorded
+//   in   scole/actuator_force  ActuatorForce   recorded
+//   in   scole/shadow_command  Command         shadow commands, recorded in shadow.csv
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "components.hpp"
+#include "dds/transport.hpp"
+#include "roster.hpp"
+
+namespace scole::distributed {
+
+class Grants {
+ public:
+  // Grants steps 0 .. min(last, window - 1) (not written yet).
+  Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer, const std::string& run_id,
+         long long dt_ns, long long last, long long window);
+  long long granted() const { return grant_.step_max; }  // the last step granted
+  bool wait_for_readers(size_t n, std::chrono::nanoseconds timeout) {
+    return w_->wait_for_readers(n, timeout);
+  }
+  void set_swaps(const Roster& roster);  // the roster's swaps go with every grant
+  void write() { w_->write(grant_); }
+  // Once the record is half way into the window: grants up to recorded + window, written.
+  void follow(long long recorded);
+  void finish() noexcept;  // the finish grant; a failed write is ignored
+
+ private:
+  std::unique_ptr<dds::Writer<dds::StepGrantSample>> w_;
+  dds::StepGrantSample grant_;
+  long long last_, window_;
+};
+
+class Record {
+ public:
+  Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
+         std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
+         std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
+         const RunSetup& setup, RecordComponent& recorder, std::string run_id,
+         std::string out_dir);
+  // The recorder's readers matched: one plant, one actuators, `controllers` shadow writers.
+  bool wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout);
+  void drain(std::chrono::nanoseconds timeout);  // takes what came, keeps the valid samples
+  void record_complete();                         // records every complete step, in order
+  void write_shadow(long long upto, const ActuatorStep* applied);
+  void touch() { last_progress_ = std::chrono::steady_clock::now(); }  // progress, not a step
+
+  long long plant_step() const { return P_; }      // the last PlantState taken (-1: none)
+  long long force_step() const { return A_; }      // the last ActuatorForce taken
+  long long recorded() const { return recorded_; } // the last step recorded
+  std::chrono::steady_clock::time_point last_progress() const { return last_progress_; }
+  long long shadow_rows() const { return shadow_rows_; }
+
+ private:
+  std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state_;
+  std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force_;
+  std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow_;
+  const Scenario& sc_;
+  RecordComponent& recorder_;
+  std::string run_id_, out_dir_;
+  int dof_;
+  int p_;
+  long long P_ = -1, A_ = -1, recorded_ = -1;
+  std::map<long long, dds::PlantStateSample> states_;
+  std::map<long long, dds::ActuatorForceSample> forces_;
+  std::vector<dds::PlantStateSample> sbuf_;
+  std::vector<dds::ActuatorForceSample> fbuf_;
+  std::vector<dds::CommandSample> shbuf_;
+  // Shadow commands, written beside the applied feedback of the same step once it is known.
+  std::map<long long, std::vector<dds::CommandSample>> shadow_;
+  std::unique_ptr<std::ofstream> shadow_csv_;
+  long long shadow_rows_ = 0;
+  std::map<std::string, ControllerInstance> instance_by_name_;
+  std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace scole::distributed

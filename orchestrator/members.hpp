@@ -1,0 +1,56 @@
+// The members of a distributed run and what they last said on scole/status.
+//
+//   in   scole/status   Status   membership, ready, waiting, done, failure, rejected
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dds/transport.hpp"
+#include "launch.hpp"
+#include "roster.hpp"
+
+namespace scole::distributed {
+
+// The last Status of each component of this run, and the law each controller said it runs.
+class StatusBoard {
+ public:
+  StatusBoard(std::unique_ptr<dds::Reader<dds::StatusSample>> reader, std::string run_id)
+      : reader_(std::move(reader)), run_id_(std::move(run_id)) {}
+  void read(std::chrono::nanoseconds timeout);
+  const dds::StatusSample* find(const std::string& component) const;
+  // Ready (or further) and sent by the process we started, not by its predecessor.
+  bool ready(const Member& m) const;
+  bool waiting(const std::string& component, long long k) const;
+  bool done(const std::string& component) const;
+  const std::map<std::string, dds::StatusSample>& all() const { return status_; }
+  const std::map<std::string, std::string>& law_names() const { return law_names_; }
+
+ private:
+  std::unique_ptr<dds::Reader<dds::StatusSample>> reader_;
+  std::string run_id_;
+  std::map<std::string, std::string> law_names_;  // instance -> its law (Ready text)
+  std::map<std::string, dds::StatusSample> status_;
+  std::vector<dds::StatusSample> buf_;
+};
+
+// The members (plant, sensors, maneuver, actuators, then controllers in the order started) and
+// the processes replaced or retired, for the summary.
+struct Members {
+  std::vector<Member> list;
+  std::vector<Child> finished;
+
+  // The member of that name still expected, or -1.
+  int index(const std::string& name) const;
+  // Ends a member: killed by PID if it still runs, no longer expected.
+  void end(Member& m, Processes& procs);
+  // Still needed by the last step (a standby or shadow controller is not).
+  static bool needed(const Member& m, const Roster& roster, long long last) {
+    return !m.gone && !(m.controller && !roster.active(m.inst.def, last));
+  }
+};
+
+}  // namespace scole::distributed
