@@ -1,12 +1,15 @@
 // The distributed run against the in-process one: equal digests over each vendor combination,
 // repeated, under load and two runs at once; kill -9 and a stall of each kind of component
-// (the maneuver process too); bad samples rejected. `scole run` is started as a process; every
+// (the maneuver process too); bad samples rejected; a run whose record cannot be written
+// ends every process it started and leaves no registry entry. `scole run` is started as a process; every
 // process a test starts is killed by its PID when the test ends. DDS domains used (one per
-// test): 200-230.
+// test): 200-227 and 230 (228-229: the netns tests).
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -29,13 +32,15 @@ using namespace std::chrono_literals;
 // A child process; killed (SIGKILL) and reaped by the destructor if still running.
 class Proc {
  public:
-  explicit Proc(const std::vector<std::string>& args) {
+  // before_exec runs in the child (limits, environment).
+  explicit Proc(const std::vector<std::string>& args, void (*before_exec)() = nullptr) {
     std::vector<std::string> a = args;
     std::vector<char*> argv;
     for (auto& s : a) argv.push_back(s.data());
     argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ == 0) {
+      if (before_exec) before_exec();
       const int null = ::open("/dev/null", O_WRONLY);
       ::dup2(null, STDOUT_FILENO);
       ::execv(argv[0], argv.data());
@@ -313,4 +318,45 @@ TEST(Distributed, BadOptionRefusedBeforeStart) {
   EXPECT_EQ(rc, 2);
   auto [rc2, j2] = run("no_such_scenario", out_dir("badopt2"), {"--domain", "222"});
   EXPECT_EQ(rc2, 2);
+}
+
+// The record cannot be written past 4 MB (RLIMIT_FSIZE, SIGXFSZ ignored: the write fails with
+// EFBIG), so the orchestrator throws in its stepping loop, some 4000 steps in. Every process
+// it started must be ended and reaped by it (this test is their subreaper: one left to die by
+// its parent-death signal would be our zombie, its PID still there), and the run's registry
+// entry removed.
+void limit_record_size() {
+  const rlimit lim{4 << 20, 4 << 20};
+  ::setrlimit(RLIMIT_FSIZE, &lim);
+  ::signal(SIGXFSZ, SIG_IGN);
+}
+
+TEST(Distributed, RecordWriteFailureEndsEveryProcess) {
+  const std::string dir = out_dir("write-fails");
+  const std::string registry = out_dir("write-fails-registry");
+  std::filesystem::create_directories(registry);
+  ::setenv("SCOLE_RUN_REGISTRY", registry.c_str(), 1);
+  ASSERT_EQ(::prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  const std::string run_id = "write-fails-" + std::to_string(::getpid());
+  const std::string entry = registry + "/" + run_id + ".json";
+  Proc orch(run_args("fig5_roll30_none", dir,
+                     {"--domain", "230", "--steps", "30000", "--run-id", run_id}),
+            limit_record_size);
+  const auto end = Clock::now() + 40s;
+  while ((record_rows(dir) < 300 || !std::filesystem::exists(entry)) && Clock::now() < end)
+    ::usleep(2000);  // polling the record's growth with a deadline
+  ASSERT_GE(record_rows(dir), 300) << "the run did not start";
+  ASSERT_TRUE(std::filesystem::exists(entry));
+  const auto kids = children_of(orch.pid());
+  ASSERT_EQ(kids.size(), 5u);
+  EXPECT_EQ(orch.wait(60s), 1) << "the orchestrator did not fail on the write";
+  EXPECT_LT(record_rows(dir), 30000);
+  for (const auto& [name, pid] : kids) {
+    EXPECT_FALSE(alive(pid)) << name << " left running";
+    errno = 0;
+    EXPECT_TRUE(::kill(pid, 0) != 0 && errno == ESRCH) << name << " not reaped by the orchestrator";
+    ::waitpid(pid, nullptr, WNOHANG);
+  }
+  EXPECT_FALSE(std::filesystem::exists(entry)) << "registry entry left behind";
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
 }
