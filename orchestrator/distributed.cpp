@@ -62,7 +62,6 @@ class ProgressBar {
   int last_ = -1;
 };
 
-
 // Throws std::invalid_argument naming what cannot run, before anything starts.
 void check_before_start(const Options& o, const Scenario& sc, const RunSetup& setup,
                         const std::string& bin) {
@@ -76,7 +75,8 @@ void check_before_start(const Options& o, const Scenario& sc, const RunSetup& se
   if (!o.run_id.empty())
     for (char ch : o.run_id)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
-        throw std::invalid_argument("--run-id " + o.run_id + ": only letters, digits, '-', '_', '.'");
+        throw std::invalid_argument("--run-id " + o.run_id +
+                                    ": only letters, digits, '-', '_', '.'");
   dds::apply_config(o.dds_profile);  // throws naming a missing profile, before anything starts
 }
 
@@ -231,7 +231,8 @@ nlohmann::json run_distributed(const Options& o) {
   const std::string run_id = make_run_id(o, sc);
   SignalGuard signals;
 
-  auto part = dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()));
+  auto part =
+      dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()));
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true});
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
@@ -293,10 +294,10 @@ nlohmann::json run_distributed(const Options& o) {
   signals.restore();
   registry.remove();
 
-  const nlohmann::json extra = summary_extra(
-      {sc, status, members, roster, vendors, o.dds, run_id, domain.domain(), lockstep_s,
-       record.recorded(), o.grant_window, swaps.refused(), faults.restarts(),
-       record.shadow_rows()});
+  const nlohmann::json extra =
+      summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
+                     lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
+                     faults.restarts(), record.shadow_rows()});
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra);
 }
@@ -326,8 +327,10 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
     if (found.size() != 1 || o.domain >= 0) {
       std::string ids;
       for (const auto& j : found) ids += " " + j["run_id"].get<std::string>();
-      throw std::invalid_argument(found.empty() ? "no run is going on here (give --run and --domain for a run on another host)"
-                                                : "several runs are going on; name one with --run:" + ids);
+      throw std::invalid_argument(
+          found.empty()
+              ? "no run is going on here (give --run and --domain for a run on another host)"
+              : "several runs are going on; name one with --run:" + ids);
     }
     reg = found[0];
     run_id = reg["run_id"];
@@ -339,7 +342,7 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
                                   "); for a run on another host give --domain");
   }
   const int domain = o.domain >= 0 ? o.domain : reg["domain"].get<int>();
-  const std::string profile = !o.dds_profile.empty() ? o.dds_profile
+  const std::string profile = !o.dds_profile.empty()        ? o.dds_profile
                               : reg.contains("dds_profile") ? reg["dds_profile"].get<std::string>()
                                                             : "loopback";
   if (o.to.empty()) throw std::invalid_argument("--to: the controller to swap in is required");
@@ -348,20 +351,22 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
   auto r_reply = part->make_reader<dds::SwapReplySample>(lockstep::kTopicSwapReply, {true});
   auto w_req = part->make_writer<dds::SwapRequestSample>(lockstep::kTopicSwapRequest);
   const auto t0 = Clock::now();
-  const auto limit = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
-  nlohmann::json out{{"run_id", run_id}, {"to", o.to}, {"state", "no reply"}, {"step", -1},
-                     {"from", ""}, {"reason", ""}};
+  const auto limit =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
+  nlohmann::json out{{"run_id", run_id}, {"to", o.to}, {"state", "no reply"},
+                     {"step", -1},       {"from", ""}, {"reason", ""}};
   if (!w_req->wait_for_readers(1, limit) || !r_reply->wait_for_writers(1, limit)) {
     out["reason"] = "the orchestrator of run '" + run_id + "' did not answer on DDS domain " +
                     std::to_string(domain);
     return out;
   }
-  dds::SwapRequestSample req{run_id,
-                             std::to_string(::getpid()) + "-" +
-                                 std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
-                                                    std::chrono::system_clock::now().time_since_epoch())
-                                                    .count()),
-                             o.to, o.at_step};
+  dds::SwapRequestSample req{
+      run_id,
+      std::to_string(::getpid()) + "-" +
+          std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count()),
+      o.to, o.at_step};
   const auto t_req = Clock::now();
   w_req->write(req);
   std::vector<dds::SwapReplySample> buf;

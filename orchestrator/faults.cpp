@@ -43,9 +43,9 @@ void Faults::check_reports() {
         m.restart_pending = false;
         c_.record.touch();
       } else if (Clock::now() > m.restart_deadline) {
-        fail(m.name, c_.record.plant_step(),
-             "restarted, but not ready in " + std::to_string(c_.sc.faults.restart_timeout_s) +
-                 " s");
+        fail(
+            m.name, c_.record.plant_step(),
+            "restarted, but not ready in " + std::to_string(c_.sc.faults.restart_timeout_s) + " s");
       }
     }
   advance_fallback();
@@ -62,8 +62,7 @@ void Faults::advance_fallback() {
     SwapEntry e{Q, fallback_->from, c_.sc.faults.fallback, "fallback"};
     const std::string why = c_.roster.check(e);
     if (!why.empty()) {
-      fail(fallback_->from, Q,
-           "fallback to '" + c_.sc.faults.fallback + "' impossible: " + why);
+      fail(fallback_->from, Q, "fallback to '" + c_.sc.faults.fallback + "' impossible: " + why);
     } else {
       c_.roster.add(e);
       c_.grants.set_swaps(c_.roster);
@@ -100,8 +99,8 @@ void Faults::check_deaths() {
       maneuver_dead_at_ = Clock::now();
       continue;
     }
-    if (m.controller && (c_.sc.faults.controller != ControllerFaultPolicy::Abort ||
-                         WIFEXITED(m.child.status))) {
+    if (m.controller &&
+        (c_.sc.faults.controller != ControllerFaultPolicy::Abort || WIFEXITED(m.child.status))) {
       controller_ended(m);
       if (!failure_.is_null()) break;
       continue;
@@ -163,7 +162,9 @@ bool Faults::fall_back(Member& m, const std::string& cause) {
   c_.members.finished.push_back(m.child);
   m.gone = true;
   fallback_ = Fallback{dead.name, Clock::now()};
-  restarts_.push_back({{"component", m.name}, {"step", c_.record.plant_step()}, {"cause", cause},
+  restarts_.push_back({{"component", m.name},
+                       {"step", c_.record.plant_step()},
+                       {"cause", cause},
                        {"fallback", sc.faults.fallback}});
   return true;
 }

@@ -12,8 +12,8 @@ namespace scole::distributed {
 
 using namespace std::chrono_literals;
 
-Grants::Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer,
-               const std::string& run_id, long long dt_ns, long long last, long long window)
+Grants::Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer, const std::string& run_id,
+               long long dt_ns, long long last, long long window)
     : w_(std::move(writer)), last_(last), window_(window) {
   grant_.run_id = run_id;
   grant_.dt_ns = dt_ns;
@@ -142,8 +142,8 @@ void Record::write_shadow(long long upto, const ActuatorStep* applied) {
             applied && applied->step == c.step ? applied->feedback(a) : std::nan("");
         *shadow_csv_ << c.step << ',' << g17(static_cast<double>(c.step) * sc_.dt_s()) << ','
                      << c.controller << ',' << sc_.actuators[static_cast<size_t>(a)].name << ','
-                     << g17(c.values[i]) << ','
-                     << (std::isnan(fb_applied) ? "" : g17(fb_applied)) << '\n';
+                     << g17(c.values[i]) << ',' << (std::isnan(fb_applied) ? "" : g17(fb_applied))
+                     << '\n';
         ++shadow_rows_;
       }
     }

@@ -52,18 +52,17 @@ class Record {
   Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
          std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
          std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
-         const RunSetup& setup, RecordComponent& recorder, std::string run_id,
-         std::string out_dir);
+         const RunSetup& setup, RecordComponent& recorder, std::string run_id, std::string out_dir);
   // The recorder's readers matched: one plant, one actuators, `controllers` shadow writers.
   bool wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout);
   void drain(std::chrono::nanoseconds timeout);  // takes what came, keeps the valid samples
-  void record_complete();                         // records every complete step, in order
+  void record_complete();                        // records every complete step, in order
   void write_shadow(long long upto, const ActuatorStep* applied);
   void touch() { last_progress_ = std::chrono::steady_clock::now(); }  // progress, not a step
 
-  long long plant_step() const { return P_; }      // the last PlantState taken (-1: none)
-  long long force_step() const { return A_; }      // the last ActuatorForce taken
-  long long recorded() const { return recorded_; } // the last step recorded
+  long long plant_step() const { return P_; }       // the last PlantState taken (-1: none)
+  long long force_step() const { return A_; }       // the last ActuatorForce taken
+  long long recorded() const { return recorded_; }  // the last step recorded
   std::chrono::steady_clock::time_point last_progress() const { return last_progress_; }
   long long shadow_rows() const { return shadow_rows_; }
 

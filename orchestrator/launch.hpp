@@ -7,12 +7,12 @@
 // orchestrator's SIGINT/SIGTERM handler for the run and restores the previous ones.
 #pragma once
 
+#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
 #include <map>
 #include <set>
-#include <signal.h>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +49,8 @@ class SignalGuard {
   void restore();         // the previous handlers back now (the destructor does it too)
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
   bool installed_ = true;
 };
 
@@ -77,9 +78,9 @@ struct Member {
   std::string component;  // executable: scole-<component>
   bool controller = false;
   ControllerInstance inst;
-  bool joined = false;    // started by someone else (no PID here)
+  bool joined = false;  // started by someone else (no PID here)
   Child child;
-  bool gone = false;      // retired or replaced: no longer expected
+  bool gone = false;  // retired or replaced: no longer expected
   int restarts = 0;
   bool restart_pending = false;
   std::chrono::steady_clock::time_point restart_deadline{};
@@ -91,7 +92,7 @@ Member controller_member(const ControllerInstance& inst);
 struct LaunchConfig {
   std::string scenario_path;  // absolute
   std::string run_id;
-  std::string bin_dir;        // where scole-<component> are
+  std::string bin_dir;  // where scole-<component> are
   std::string dds_profile;
   int domain = 0;
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()

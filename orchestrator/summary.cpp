@@ -28,7 +28,8 @@ nlohmann::json processes(const SummaryInputs& in) {
   rusage self{};
   ::getrusage(RUSAGE_SELF, &self);
   nlohmann::json procs = nlohmann::json::array();
-  procs.push_back({{"component", "orchestrator"}, {"pid", ::getpid()},
+  procs.push_back({{"component", "orchestrator"},
+                   {"pid", ::getpid()},
                    {"vendor", dds::to_string(in.vendors.at("orchestrator"))},
                    {"peak_rss_kb", self.ru_maxrss},
                    {"cpu_s", self.ru_utime.tv_sec + self.ru_stime.tv_sec +
@@ -37,8 +38,11 @@ nlohmann::json processes(const SummaryInputs& in) {
   for (const auto& m : in.members.list)
     if (!m.gone && !m.joined) all.push_back(m.child);
   for (const auto& c : all)
-    procs.push_back({{"component", c.name}, {"pid", c.pid}, {"vendor", dds::to_string(c.vendor)},
-                     {"peak_rss_kb", c.peak_rss_kb}, {"cpu_s", c.cpu_s},
+    procs.push_back({{"component", c.name},
+                     {"pid", c.pid},
+                     {"vendor", dds::to_string(c.vendor)},
+                     {"peak_rss_kb", c.peak_rss_kb},
+                     {"cpu_s", c.cpu_s},
                      {"exit", WIFEXITED(c.status) ? WEXITSTATUS(c.status) : -WTERMSIG(c.status)}});
   return procs;
 }
@@ -57,8 +61,7 @@ nlohmann::json summary_extra(const SummaryInputs& in) {
   extra["run_id"] = in.run_id;
   extra["dds_domain"] = in.domain;
   extra["lockstep_s"] = in.lockstep_s;
-  extra["steps_per_s"] =
-      in.lockstep_s > 0 && in.recorded > 0 ? in.recorded / in.lockstep_s : 0.0;
+  extra["steps_per_s"] = in.lockstep_s > 0 && in.recorded > 0 ? in.recorded / in.lockstep_s : 0.0;
   extra["grant_window"] = in.grant_window;
   extra["swaps"] = swaps_json(in.roster.swaps());
   extra["swaps_refused"] = in.swaps_refused;

@@ -69,7 +69,8 @@ std::string SwapDesk::why_not(const dds::SwapRequestSample& r, SwapEntry& e) con
     if (std::find(ever.begin(), ever.end(), def) != ever.end())
       for (const auto& inst : instances_of(c_.sc, def))
         if (c_.members.index(inst.name) >= 0)
-          why = "'" + r.to + "' is still retiring (its processes end at its swap step); ask "
+          why = "'" + r.to +
+                "' is still retiring (its processes end at its swap step); ask "
                 "again once they have";
   }
   return why;
@@ -83,8 +84,9 @@ void SwapDesk::begin(const dds::SwapRequestSample& r) {
   ls.e.how = "live";
   const long long granted = c_.grants.granted();
   if (r.at_step >= 0 && r.at_step <= granted) {
-    refuse(r, "", "step " + std::to_string(r.at_step) + " is already past (steps up to " +
-                      std::to_string(granted) + " are granted)");
+    refuse(r, "",
+           "step " + std::to_string(r.at_step) + " is already past (steps up to " +
+               std::to_string(granted) + " are granted)");
     return;
   }
   ls.e.step = std::max<long long>(r.at_step, granted + 1);

@@ -64,8 +64,8 @@ int main(int argc, char** argv) {
   const size_t ns = setup.sensors.size(), p = setup.actuators.size();
 
   dds::apply_config("loopback");
-  auto part = dds::make_participant(dds::Vendor::Cyclone,
-                                    static_cast<std::uint32_t>(std::atoi(argv[2])));
+  auto part =
+      dds::make_participant(dds::Vendor::Cyclone, static_cast<std::uint32_t>(std::atoi(argv[2])));
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto w_meas = part->make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement, {true});
