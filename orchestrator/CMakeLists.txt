@@ -11,11 +11,21 @@ target_link_libraries(scole_sim
          scole_controller_node scole_maneuver_node nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto)
 
-# scole_distributed: the orchestrator of a distributed run (distributed.hpp) and the
-# benchmark, over the DDS facade and the lock-stepped participant.
-add_library(scole_distributed STATIC distributed.cpp bench.cpp)
+# scole_distributed: the orchestrator of a distributed run (distributed.hpp) in its parts, and
+# the benchmark, over the DDS facade and the lock-stepped participant.
+add_library(scole_distributed STATIC
+  launch.cpp      # the run's child processes (spawn, reap, end) and the signal guard
+  registry.cpp    # the run registry entry and the DDS domain lock
+  members.cpp     # the members and their Status
+  grants.cpp      # the grant window and the record
+  swaps.cpp       # live swap requests
+  faults.cpp      # fault policies, death and stall attribution
+  summary.cpp     # the distributed run's summary.json keys
+  distributed.cpp
+  bench.cpp
+)
 target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep)
+target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep PRIVATE scole_paths)
 
 add_library(scole_cli STATIC commands.cpp)
 target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
