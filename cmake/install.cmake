@@ -57,7 +57,8 @@ install(FILES ${CMAKE_SOURCE_DIR}/idl/scole.idl DESTINATION ${CMAKE_INSTALL_DATA
 
 install(EXPORT scoleTargets NAMESPACE scole:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/scoleConfig.cmake.in
-  ${CMAKE_BINARY_DIR}/scoleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole)
+  ${CMAKE_BINARY_DIR}/scoleConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scole
+  PATH_VARS CMAKE_INSTALL_DATADIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/scoleConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/scoleConfig.cmake ${CMAKE_BINARY_DIR}/scoleConfigVersion.cmake

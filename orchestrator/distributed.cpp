@@ -17,6 +17,7 @@
 #include "launch.hpp"
 #include "lockstep/lockstep.hpp"
 #include "members.hpp"
+#include "paths/paths.hpp"
 #include "record.hpp"
 #include "registry.hpp"
 #include "roster.hpp"
@@ -69,6 +70,10 @@ void check_before_start(const Options& o, const Scenario& sc, const RunSetup& se
     if (::access(exe.c_str(), X_OK) != 0)
       throw std::invalid_argument("component executable " + exe + " not found");
   }
+  for (size_t i = 0; i < sc.launch.size(); ++i)
+    if (!sc.launch[i].exe.empty() && ::access(sc.launch[i].exe.c_str(), X_OK) != 0)
+      throw std::invalid_argument(sc.source_path + ": 'launch[" + std::to_string(i) + "].exe' = \"" +
+                                  sc.launch[i].exe + "\": not an executable file");
   // Every controller that starts with the run must be buildable from the design model.
   // (An external law is its own process's: nothing here can build it.)
   for (const auto& inst : startup_instances(sc))
@@ -80,6 +85,9 @@ void check_before_start(const Options& o, const Scenario& sc, const RunSetup& se
         throw std::invalid_argument("--run-id " + o.run_id +
                                     ": only letters, digits, '-', '_', '.'");
   dds::apply_config(o.dds_profile);  // throws naming a missing profile, before anything starts
+  // The processes started here read the same data (a component built outside the project
+  // has no data directory of its own).
+  ::setenv("SCOLE_DATA_DIR", data_dir().c_str(), 0);
 }
 
 std::string make_run_id(const Options& o, const Scenario& sc) {
@@ -277,7 +285,9 @@ nlohmann::json run_distributed(const Options& o) {
                   {"dds_profile", o.dds_profile},
                   {"pid", ::getpid()},
                   {"scenario", scenario_path},
-                  {"steps", sc.steps}});
+                  {"steps", sc.steps},
+                  {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
+                  {"data_dir", data_dir()}});
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
                  run_id.c_str(), domain.domain(), run_id.c_str());

@@ -161,8 +161,8 @@ void Launcher::start(Member& m) const {
   m.child = Child{};
   m.child.name = m.name;
   m.child.vendor = po.vendor;
-  const std::string exe = cfg_.bin_dir + "/scole-" + m.component;
   const LaunchEntry* l = launch_of(m);
+  const std::string exe = l && !l->exe.empty() ? l->exe : cfg_.bin_dir + "/scole-" + m.component;
   if (l && l->join) {
     m.joined = true;
     return;

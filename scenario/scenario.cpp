@@ -257,11 +257,14 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     }
   }
   each_table(r, root, "launch", [&](const toml::table& t, const std::string& tn) {
-    r.only(t, tn, {"components", "command", "join"});
+    r.only(t, tn, {"components", "command", "join", "exe"});
     LaunchEntry e;
     e.components = r.strings(t, tn, "components");
     e.command = r.string_or(t, tn, "command", "");
     e.join = r.boolean_or(t, tn, "join", false);
+    e.exe = r.string_or(t, tn, "exe", "");
+    if (!e.exe.empty() && e.join) r.fail("'" + tn + ".exe': a joined component is started by someone else");
+    if (!e.exe.empty() && e.command.empty()) e.command = "{exe} {args}";
     if (e.join == !e.command.empty())
       r.fail("'" + tn + "': give either 'command' (a template) or 'join = true'");
     if (!e.command.empty() && e.command.find("{exe}") == std::string::npos)

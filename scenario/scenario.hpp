@@ -89,6 +89,8 @@ struct LaunchEntry {
                                         // name, or "controllers" (every controller)
   std::string command;                  // template: {exe} {args} {component} {run_id} {domain}
   bool join = false;
+  std::string exe;                      // the program to start instead of scole-<component>
+                                        // (a component built outside the project); "": ours
 };
 
 struct Scenario {

@@ -38,8 +38,10 @@ std::string config_dir() {
   return data_dir() + "/config";
 }
 
-AppliedConfig apply_config(const std::string& profile) {
-  const std::filesystem::path dir = config_dir();
+AppliedConfig apply_config(const std::string& profile) { return apply_config(profile, config_dir()); }
+
+AppliedConfig apply_config(const std::string& profile, const std::string& config) {
+  const std::filesystem::path dir = config;
   AppliedConfig applied;
   applied.cyclone_file = existing_file(dir / ("cyclonedds-" + profile + ".xml"), profile);
   applied.fastdds_file = existing_file(dir / ("fastdds-" + profile + ".xml"), profile);

@@ -30,5 +30,7 @@ struct AppliedConfig {
 // same profile is harmless. Throws std::invalid_argument naming the file if one is missing,
 // and std::runtime_error if Fast DDS rejects its file.
 AppliedConfig apply_config(const std::string& profile = "loopback");
+// The same from the XML files in `dir` (a run's own configuration, named in its registry entry).
+AppliedConfig apply_config(const std::string& profile, const std::string& dir);
 
 }  // namespace scole::dds

@@ -38,6 +38,8 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.dds_profile = j.value("dds_profile", o.dds_profile);
     o.scenario_path = j.at("scenario").get<std::string>();
     o.steps = j.value("steps", o.steps);
+    o.config_dir = j.value("config_dir", std::string());
+    o.data_dir = j.value("data_dir", std::string());
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }

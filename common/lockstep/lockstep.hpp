@@ -75,6 +75,9 @@ struct ProcessOptions {
   long long steps = -1;       // override of the scenario's step count (-1: the scenario's)
   double give_up_s = 60;      // a wait with no input at all for this long ends the process
   std::string dds_profile = "loopback";  // config/cyclonedds-<p>.xml, config/fastdds-<p>.xml
+  std::string config_dir;     // where those are; empty: dds::config_dir() (--join: the run's)
+  std::string data_dir;       // --join: the run's data directory (models), unless
+                              // SCOLE_DATA_DIR is set
 };
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME]; or --join RUN_ID [--instance NAME] [...]: the run id,

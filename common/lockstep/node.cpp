@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
 
 #include "dds/config.hpp"
@@ -167,7 +168,10 @@ int node_main(const std::string& component, int argc, char** argv,
   ProcessOptions o;
   try {
     o = parse_process_options(component, argc, argv);
-    dds::apply_config(o.dds_profile);
+    // A node that joined a run by its id reads the run's model files, unless told otherwise.
+    if (!o.data_dir.empty()) ::setenv("SCOLE_DATA_DIR", o.data_dir.c_str(), 0);
+    if (o.config_dir.empty()) dds::apply_config(o.dds_profile);
+    else dds::apply_config(o.dds_profile, o.config_dir);
   } catch (const std::exception& e) {
     std::cerr << "scole-" << component << ": error: " << e.what() << "\n";
     return 2;
