@@ -5,15 +5,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/text/number.hpp"
+
 namespace scole {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 std::string who(const ActuatorSpec& s, std::size_t i) {
   return "actuator \"" + s.name + "\" (index " + std::to_string(i) + ")";

@@ -7,34 +7,41 @@
 
 namespace scole {
 
-using lockstep::vec;
+namespace {
+// The field list of ActuatorStep <-> ActuatorForce, for both directions: f(step's, sample's).
+template <class Step, class Sample, class F>
+void each_field(Step& a, Sample& s, F f) {
+  f(a.profile.dt_s, s.dt_s);
+  f(a.profile.F_start, s.F_start);
+  f(a.profile.Fc_applied, s.Fc);
+  f(a.profile.a_per_s, s.a);
+  f(a.profile.b, s.b);
+  f(a.command, s.command_total);
+  f(a.feedback, s.feedback);
+  f(a.force_end, s.force_end);
+}
+}  // namespace
+
+void to_sample(const std::string& run_id, const ActuatorStep& a, dds::ActuatorForceSample& s) {
+  s.run_id = run_id;
+  s.step = a.step;
+  each_field(a, s, [](const auto& from, auto& to) { lockstep::assign(from, to); });
+}
+
+void from_sample(const dds::ActuatorForceSample& s, ActuatorStep& a) {
+  a.step = s.step;
+  each_field(a, s, [](auto& to, const auto& from) { lockstep::assign(from, to); });
+}
 
 dds::ActuatorForceSample to_sample(const std::string& run_id, const ActuatorStep& a) {
   dds::ActuatorForceSample s;
-  s.run_id = run_id;
-  s.step = a.step;
-  s.dt_s = a.profile.dt_s;
-  s.F_start = vec(a.profile.F_start);
-  s.Fc = vec(a.profile.Fc_applied);
-  s.a = vec(a.profile.a_per_s);
-  s.b = vec(a.profile.b);
-  s.command_total = vec(a.command);
-  s.feedback = vec(a.feedback);
-  s.force_end = vec(a.force_end);
+  to_sample(run_id, a, s);
   return s;
 }
 
 ActuatorStep from_sample(const dds::ActuatorForceSample& s) {
   ActuatorStep a;
-  a.step = s.step;
-  a.profile.dt_s = s.dt_s;
-  a.profile.F_start = vec(s.F_start);
-  a.profile.Fc_applied = vec(s.Fc);
-  a.profile.a_per_s = vec(s.a);
-  a.profile.b = vec(s.b);
-  a.command = vec(s.command_total);
-  a.feedback = vec(s.feedback);
-  a.force_end = vec(s.force_end);
+  from_sample(s, a);
   return a;
 }
 

@@ -114,7 +114,8 @@ lockstep::Step ActuatorsNode::compute(long long k) {
     if (roster_.active(c.def, k)) scatter(c, cmds_->get(c.name, k).values.data(), fb_);
   cmds_->consume(k);
   const Eigen::VectorXd man = lockstep::vec(mans_->pop(k).values);
-  force_->write(to_sample(run_id(), actuators_.step(k, man, fb_)));
+  to_sample(run_id(), actuators_.step(k, man, fb_), out_);
+  force_->write(out_);
   return lockstep::Step::Next;
 }
 

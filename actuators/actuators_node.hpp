@@ -85,6 +85,7 @@ class ActuatorsNode : public lockstep::Node {
   lockstep::Inbox<dds::ManeuverCommandSample>* mans_;
   int version_ = 0;  // Participant::swaps_version() before any grant
   Eigen::VectorXd fb_;
+  dds::ActuatorForceSample out_;  // kept from step to step
 };
 
 }  // namespace scole

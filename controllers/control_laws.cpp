@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "common/text/number.hpp"
+
 // Derivation of the closed form of natural control (Eq. 37-42), checked here once.
 //
 // Write K = [[k1,k2,k3],[k2,k4,k5],[k3,k5,k6]] (Eq. 38), c = b^2 / R, and A, b~, Q of
@@ -39,13 +41,6 @@
 
 namespace scole {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 [[noreturn]] void bad(const char* fn, const std::string& name, const std::string& value,
                       const std::string& expected) {

@@ -5,15 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/text/number.hpp"
+
 namespace scole {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 std::string vec(const Eigen::Vector3d& v) {
   return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")";

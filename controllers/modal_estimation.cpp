@@ -6,15 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/text/number.hpp"
+
 namespace scole {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 std::string shape(const Eigen::MatrixXd& X) {
   return std::to_string(X.rows()) + "x" + std::to_string(X.cols());

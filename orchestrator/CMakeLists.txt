@@ -2,6 +2,7 @@
 # the orchestrator of a distributed run, and the `scole` front end.
 add_library(scole_sim STATIC
   inprocess.cpp
+  grants.cpp      # the grant window and the record (in process and distributed)
   report.cpp
   record.cpp
 )
@@ -17,7 +18,6 @@ add_library(scole_distributed STATIC
   launch.cpp      # the run's child processes (spawn, reap, end) and the signal guard
   registry.cpp    # the run registry entry and the DDS domain lock
   members.cpp     # the members and their Status
-  grants.cpp      # the grant window and the record
   swaps.cpp       # live swap requests
   faults.cpp      # fault policies, death and stall attribution
   summary.cpp     # the distributed run's summary.json keys

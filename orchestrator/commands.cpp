@@ -127,8 +127,8 @@ int run(const RunOptions& o, std::ostream& out) {
     throw std::invalid_argument("--dds " + o.dds + ": expected cyclone, fastdds or mixed");
   if (o.steps == 0 || o.steps < -1)
     throw std::invalid_argument("--steps " + std::to_string(o.steps) + ": expected >= 1");
-  if (o.domain < -1 || o.domain > 230)
-    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
+  if (o.d.domain < -1 || o.d.domain > 230)
+    throw std::invalid_argument("--domain " + std::to_string(o.d.domain) + ": expected 0..230");
   if (o.steps > 0) sc.steps = o.steps;
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
   nlohmann::json j;
@@ -139,19 +139,13 @@ int run(const RunOptions& o, std::ostream& out) {
     ro.record_dofs = !o.no_dofs;
     j = run_inprocess(setup, ro);
   } else {
-    distributed::Options d;
+    distributed::Options d = o.d;
     d.scenario_path = path;
     d.out_dir = dir;
     d.record_dofs = !o.no_dofs;
     d.steps = o.steps;
     d.dds = o.dds;
-    d.domain = o.domain;
-    d.grant_window = o.grant_window;
-    d.step_deadline_s = o.step_deadline_s;
-    d.record_batch_us = o.record_batch_us;
-    d.dds_profile = o.dds_profile;
     d.progress = true;
-    d.run_id = o.run_id;
     d.announce = true;
     j = distributed::run_distributed(d);
   }
@@ -195,23 +189,16 @@ int paper(const std::string& dir, std::ostream& out) {
 }
 
 int swap(const SwapOptions& o, std::ostream& out) {
-  distributed::SwapRequestOptions r;
-  r.run_id = o.run_id;
-  r.to = o.to;
-  r.at_step = o.at_step;
-  r.domain = o.domain;
-  r.dds = o.dds;
-  r.dds_profile = o.dds_profile;
-  r.timeout_s = o.timeout_s;
+  distributed::SwapRequestOptions r = o.request;
   r.wait_done = !o.no_wait;
   const nlohmann::json j = distributed::request_swap(r);
   const std::string state = j["state"];
   if (o.json) {
     out << j.dump(2) << "\n";
   } else if (state == "refused" || state == "no reply") {
-    out << "swap to " << o.to << " " << state << ": " << j["reason"].get<std::string>() << "\n";
+    out << "swap to " << r.to << " " << state << ": " << j["reason"].get<std::string>() << "\n";
   } else {
-    out << "swap " << j["from"].get<std::string>() << " -> " << o.to << " at step "
+    out << "swap " << j["from"].get<std::string>() << " -> " << r.to << " at step "
         << j["step"].get<long long>() << ": " << state;
     if (j.contains("done_after_s"))
       out << " (" << 1e3 * j["done_after_s"].get<double>() << " ms after the request)";

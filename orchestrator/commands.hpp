@@ -2,6 +2,7 @@
 // Each returns the process exit code; user errors are reported on stderr with what is wrong.
 #pragma once
 
+#include "distributed.hpp"
 #include <ostream>
 #include <string>
 
@@ -29,22 +30,15 @@ struct RunOptions {
   std::string dds = "cyclone";
   bool no_dofs = false;
   bool no_plots = false;
-  // Distributed runs only:
-  int domain = -1;                // DDS domain; -1: the first free of 100..149
   long long steps = -1;           // override of the scenario's step count
-  long long grant_window = 64;    // steps granted ahead
-  double step_deadline_s = 2.0;   // a step not recorded in this time: stalled
-  int record_batch_us = 300;      // the recorder's batching pause (0: none)
-  std::string dds_profile = "loopback";  // config/{cyclonedds,fastdds}-<profile>.xml
-  std::string run_id;               // empty: <scenario>-<pid>-<ms>
+  // Distributed runs only: domain, grant window, step deadline, record batching, DDS
+  // profile, run id (scenario_path, out_dir, record_dofs, steps and dds are set from the above).
+  distributed::Options d;
 };
 int run(const RunOptions& o, std::ostream& out);
 
 struct SwapOptions {
-  std::string run_id, to, dds = "cyclone", dds_profile;
-  long long at_step = -1;
-  int domain = -1;
-  double timeout_s = 60;
+  distributed::SwapRequestOptions request;  // wait_done is !no_wait
   bool no_wait = false;  // return once scheduled
   bool json = false;
 };

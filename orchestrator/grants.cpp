@@ -101,13 +101,15 @@ void Record::record_complete() {
     auto st = states_.find(k);
     if (st == states_.end()) break;
     if (k == 0) {
-      recorder_.add(0, from_sample(st->second), nullptr);
+      from_sample(st->second, x_);
+      recorder_.add(0, x_, nullptr);
     } else {
       auto fo = forces_.find(k - 1);
       if (fo == forces_.end()) break;
-      const ActuatorStep a = from_sample(fo->second);
-      recorder_.add(k, from_sample(st->second), &a);
-      write_shadow(k - 1, &a);
+      from_sample(fo->second, a_);
+      from_sample(st->second, x_);
+      recorder_.add(k, x_, &a_);
+      write_shadow(k - 1, &a_);
       forces_.erase(fo);
     }
     states_.erase(st);

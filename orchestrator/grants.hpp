@@ -86,6 +86,8 @@ class Record {
   std::unique_ptr<std::ofstream> shadow_csv_;
   long long shadow_rows_ = 0;
   std::map<std::string, ControllerInstance> instance_by_name_;
+  PlantOutput x_;   // the step being recorded, kept from step to step
+  ActuatorStep a_;
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
 

@@ -7,13 +7,12 @@
 #include <set>
 #include <vector>
 
-#include "actuators/actuator_samples.hpp"
 #include "actuators/actuators_node.hpp"
 #include "controllers/controller_node.hpp"
 #include "controllers/maneuver_node.hpp"
 #include "lockstep/node.hpp"
 #include "plant/plant_node.hpp"
-#include "plant/plant_samples.hpp"
+#include "grants.hpp"
 #include "record.hpp"
 #include "roster.hpp"
 #include "sensors/sensors_node.hpp"
@@ -29,115 +28,77 @@ std::uint32_t next_domain() {
   return next++;
 }
 
-// The orchestrator's part in process: grants, record, failure, finish.
+// The orchestrator's part in process, with the distributed orchestrator's own Grants and
+// Record: grants ahead of the record, the record in step order, failure, finish.
 class Conductor {
  public:
   Conductor(const RunSetup& s, const lockstep::ProcessOptions& o, const RunOptions& opt)
-      : s_(s), o_(o), window_(opt.grant_window),
+      : s_(s),
         part_(dds::make_participant(dds::Vendor::InProcess, o.domain)),
-        grant_(part_->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true})),
         status_(part_->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true})),
-        states_(part_->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState)),
-        forces_(part_->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce)),
-        shadow_(part_->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand)),
-        recorder_(s, opt.out_dir, opt.record_dofs) {
-    if (window_ < 1) throw std::invalid_argument("grant window: expected >= 1");
+        recorder_(s, opt.out_dir, opt.record_dofs),
+        grants_(part_->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), o.run_id,
+                s.sc.dt_ns, s.sc.steps - 1, checked_window(opt.grant_window)),
+        record_(part_->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState),
+                part_->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce),
+                part_->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand), s.sc, s,
+                recorder_, o.run_id, opt.out_dir) {
+    grants_.set_swaps(Roster(s.sc));
   }
-  void grant(long long step_max, bool finish) {
-    dds::StepGrantSample g;
-    g.run_id = o_.run_id;
-    g.step_max = step_max;
-    g.dt_ns = s_.sc.dt_ns;
-    g.finish = finish;
-    grant_->write(g);
-    granted_ = step_max;
-  }
-  void begin() { grant(std::min(window_ - 1, s_.sc.steps - 1), false); }
-  // Takes what the nodes wrote; records what is complete; grants further. Returns whether
-  // anything happened.
+  void begin() { grants_.write(); }
+  // Takes what the nodes wrote; records what is complete; grants further; finishes the run
+  // once every step is recorded and every member done, or one failed. Whether anything
+  // happened.
   bool pump(std::size_t members) {
-    bool any = take();
-    const long long steps = s_.sc.steps;
-    // PlantState(k) is recorded with the ActuatorStep(k - 1) that led to it.
-    while (states_in_.count(next_) && (next_ == 0 || forces_in_.count(next_ - 1))) {
-      const PlantOutput out = from_sample(states_in_.at(next_));
-      if (next_ == 0) {
-        recorder_.add(0, out, nullptr);
-      } else {
-        const ActuatorStep a = from_sample(forces_in_.at(next_ - 1));
-        recorder_.add(next_, out, &a);
-        forces_in_.erase(next_ - 1);
-      }
-      states_in_.erase(next_);
-      ++next_;
-      any = true;
-    }
+    const long long before = record_.recorded(), granted = grants_.granted();
+    record_.drain(std::chrono::nanoseconds(0));
+    record_.record_complete();
+    bool any = record_.recorded() != before || take_status();
     if (finished_) return any;
-    const long long want = std::min(next_ - 1 + window_, steps - 1);
-    if (failure_.is_null() && want > granted_) {
-      grant(want, false);
-      any = true;
-    }
-    const bool all_done = done_.size() == members;
-    if (!failure_.is_null() || (next_ > steps && all_done)) {
-      grant(granted_, true);
+    if (failure_.is_null()) grants_.follow(record_.recorded());
+    if (!failure_.is_null() || (record_.recorded() == s_.sc.steps && done_.size() == members)) {
+      grants_.finish();
       finished_ = true;
-      any = true;
     }
-    return any;
+    return any || finished_ || grants_.granted() != granted;
   }
-  nlohmann::json finish(double wall_s, const nlohmann::json& extra) {
+  nlohmann::json finish(double wall_s, nlohmann::json extra) {
+    record_.write_shadow(s_.sc.steps, nullptr);
+    extra["shadow_rows"] = record_.shadow_rows();
     return recorder_.finish(failure_, wall_s, extra);
   }
-  const nlohmann::json& failure() const { return failure_; }
   std::string stall_report(const std::vector<lockstep::Runner*>& runners) const {
-    std::string r = "in-process run stopped at step " + std::to_string(next_) + ":";
-    for (const auto* x : runners)
+    std::string r = "in-process run stopped at step " + std::to_string(record_.recorded() + 1) + ":";
+    for (auto* x : runners)
       if (x->phase() == lockstep::Runner::Phase::Stepping)
-        r += " " + const_cast<lockstep::Runner*>(x)->node().options().name + " waits at step " +
-             std::to_string(x->step()) + ";";
+        r += " " + x->node().options().name + " waits at step " + std::to_string(x->step()) + ";";
     return r;
   }
 
  private:
-  bool take() {
-    bool any = false;
-    buf_states_.clear();
-    if (states_->take(buf_states_, std::chrono::nanoseconds(0)) > 0) any = true;
-    for (auto& x : buf_states_) states_in_.emplace(x.step, std::move(x));
-    buf_forces_.clear();
-    if (forces_->take(buf_forces_, std::chrono::nanoseconds(0)) > 0) any = true;
-    for (auto& x : buf_forces_) forces_in_.emplace(x.step, std::move(x));
-    buf_shadow_.clear();
-    shadow_->take(buf_shadow_, std::chrono::nanoseconds(0));  // in process: not recorded
+  static long long checked_window(long long w) {
+    if (w < 1) throw std::invalid_argument("grant window: expected >= 1");
+    return w;
+  }
+  bool take_status() {
     buf_status_.clear();
-    if (status_->take(buf_status_, std::chrono::nanoseconds(0)) > 0) any = true;
+    if (status_->take(buf_status_, std::chrono::nanoseconds(0)) == 0) return false;
     for (const auto& st : buf_status_) {
       if (st.state == lockstep::Failed && failure_.is_null())
         failure_ = {{"component", st.component}, {"step", st.step}, {"cause", st.text}};
-      if (st.state == lockstep::Done || st.state == lockstep::Failed) done_[st.component] = true;
+      if (st.state == lockstep::Done || st.state == lockstep::Failed) done_.insert(st.component);
     }
-    return any;
+    return true;
   }
 
   const RunSetup& s_;
-  lockstep::ProcessOptions o_;
-  long long window_;
   std::unique_ptr<dds::Participant> part_;
-  std::unique_ptr<dds::Writer<dds::StepGrantSample>> grant_;
   std::unique_ptr<dds::Reader<dds::StatusSample>> status_;
-  std::unique_ptr<dds::Reader<dds::PlantStateSample>> states_;
-  std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> forces_;
-  std::unique_ptr<dds::Reader<dds::CommandSample>> shadow_;
   RecordComponent recorder_;
-  std::vector<dds::PlantStateSample> buf_states_;
-  std::vector<dds::ActuatorForceSample> buf_forces_;
-  std::vector<dds::CommandSample> buf_shadow_;
+  distributed::Grants grants_;
+  distributed::Record record_;
   std::vector<dds::StatusSample> buf_status_;
-  std::map<long long, dds::PlantStateSample> states_in_;
-  std::map<long long, dds::ActuatorForceSample> forces_in_;
-  std::map<std::string, bool> done_;
-  long long next_ = 0, granted_ = -1;
+  std::set<std::string> done_;
   bool finished_ = false;
   nlohmann::json failure_ = nullptr;
 };
@@ -248,7 +209,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   extra["controller"] = law_list;
   extra["transport"] = "inprocess";
   extra["swaps"] = swaps_json(roster.swaps());
-  return conductor.finish(wall, extra);
+  return conductor.finish(wall, std::move(extra));
 }
 
 }  // namespace scole

@@ -38,35 +38,35 @@ int main(int argc, char** argv) {
   std::string paper_dir = "out/paper";
   CLI::App* paper = app.add_subcommand("paper", "run every Sec. VII case; write paper.md");
   paper->add_option("--out", paper_dir, "output directory (default: out/paper)");
-  run->add_option("--domain", ro.domain, "DDS domain id (default: the first free of 100..149)");
+  run->add_option("--domain", ro.d.domain, "DDS domain id (default: the first free of 100..149)");
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
-  run->add_option("--grant-window", ro.grant_window, "steps granted ahead of the record")
+  run->add_option("--grant-window", ro.d.grant_window, "steps granted ahead of the record")
       ->check(CLI::Range(1LL, 1000000LL));
-  run->add_option("--step-deadline-s", ro.step_deadline_s,
+  run->add_option("--step-deadline-s", ro.d.step_deadline_s,
                   "a step not recorded within this time is a stall")
       ->check(CLI::Range(0.05, 3600.0));
-  run->add_option("--dds-profile", ro.dds_profile,
+  run->add_option("--dds-profile", ro.d.dds_profile,
                   "DDS configuration in config/ (SCOLE_CONFIG_DIR): loopback (default) or a "
                   "filled unicast-peers profile for several hosts");
-  run->add_option("--record-batch-us", ro.record_batch_us,
+  run->add_option("--record-batch-us", ro.d.record_batch_us,
                   "recorder pause between takes while the grants are well ahead (0: none)")
       ->check(CLI::Range(0, 100000));
 
-  run->add_option("--run-id", ro.run_id,
+  run->add_option("--run-id", ro.d.run_id,
                   "the run's id (default: <scenario>-<pid>-<ms>); scole swap and joining "
                   "components name the run by it");
 
   scole::cli::SwapOptions so;
   CLI::App* swap = app.add_subcommand("swap", "swap a controller into a run going on");
-  swap->add_option("--run", so.run_id, "run id (default: the only run going on here)");
-  swap->add_option("--to", so.to, "the scenario's controller to swap in")->required();
-  swap->add_option("--at-step", so.at_step, "earliest takeover step (default: the next possible)")
+  swap->add_option("--run", so.request.run_id, "run id (default: the only run going on here)");
+  swap->add_option("--to", so.request.to, "the scenario's controller to swap in")->required();
+  swap->add_option("--at-step", so.request.at_step, "earliest takeover step (default: the next possible)")
       ->check(CLI::Range(0LL, 100000000LL));
-  swap->add_option("--domain", so.domain, "DDS domain of the run (default: from the run registry)")
+  swap->add_option("--domain", so.request.domain, "DDS domain of the run (default: from the run registry)")
       ->check(CLI::Range(0, 230));
-  swap->add_option("--dds", so.dds, "DDS vendor of this request: cyclone or fastdds");
-  swap->add_option("--dds-profile", so.dds_profile, "DDS configuration (default: the run's)");
-  swap->add_option("--timeout-s", so.timeout_s, "give up waiting after this")
+  swap->add_option("--dds", so.request.dds, "DDS vendor of this request: cyclone or fastdds");
+  swap->add_option("--dds-profile", so.request.dds_profile, "DDS configuration (default: the run's)");
+  swap->add_option("--timeout-s", so.request.timeout_s, "give up waiting after this")
       ->check(CLI::Range(0.1, 3600.0));
   swap->add_flag("--no-wait", so.no_wait, "return once the swap is scheduled");
   swap->add_flag("--json", so.json, "print the outcome as JSON");

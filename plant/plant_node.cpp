@@ -66,12 +66,15 @@ lockstep::Step PlantNode::compute(long long k) {
   if (k < 0) {
     const std::string bad = check_state(*s_, plant_.output());
     if (!bad.empty()) return fail(0, bad);
-    state_->write(to_sample(run_id(), 0, plant_.output()));
+    to_sample(run_id(), 0, plant_.output(), out_);
+    state_->write(out_);
     return lockstep::Step::Next;
   }
-  const std::string bad = plant_.advance(from_sample(forces_->pop(k)));
+  from_sample(forces_->pop(k), in_);
+  const std::string bad = plant_.advance(in_);
   if (!bad.empty()) return fail(k + 1, bad);
-  state_->write(to_sample(run_id(), k + 1, plant_.output()));
+  to_sample(run_id(), k + 1, plant_.output(), out_);
+  state_->write(out_);
   return lockstep::Step::Next;
 }
 

@@ -55,6 +55,8 @@ class PlantNode : public lockstep::Node {
   lockstep::Output<dds::PlantStateSample>* state_;
   lockstep::Output<dds::DesignModelSampleData>* design_;
   lockstep::Inbox<dds::ActuatorForceSample>* forces_;
+  ActuatorStep in_;            // kept from step to step: no allocation once sized
+  dds::PlantStateSample out_;
 };
 
 }  // namespace scole

@@ -8,33 +8,40 @@ namespace scole {
 using lockstep::rows;
 using lockstep::vec;
 
-dds::PlantStateSample to_sample(const std::string& run_id, long long k, const PlantOutput& o) {
-  dds::PlantStateSample s;
+namespace {
+// PlantOutput and PlantState name their fields alike: one list serves both directions.
+template <class From, class To>
+void copy_state(const From& a, To& b) {
+  using lockstep::assign;
+  assign(a.t_s, b.t_s);
+  assign(a.x, b.x);
+  assign(a.x_dot, b.x_dot);
+  assign(a.x_ddot, b.x_ddot);
+  assign(a.u, b.u);
+  assign(a.u_dot, b.u_dot);
+  assign(a.energy_total, b.energy_total);
+  assign(a.energy_elastic, b.energy_elastic);
+  assign(a.energy_mode, b.energy_mode);
+}
+}  // namespace
+
+void to_sample(const std::string& run_id, long long k, const PlantOutput& o, dds::PlantStateSample& s) {
   s.run_id = run_id;
   s.step = k;
-  s.t_s = o.t_s;
-  s.x = vec(o.x);
-  s.x_dot = vec(o.x_dot);
-  s.x_ddot = vec(o.x_ddot);
-  s.u = vec(o.u);
-  s.u_dot = vec(o.u_dot);
-  s.energy_total = o.energy_total;
-  s.energy_elastic = o.energy_elastic;
-  s.energy_mode = vec(o.energy_mode);
+  copy_state(o, s);
+}
+
+void from_sample(const dds::PlantStateSample& s, PlantOutput& o) { copy_state(s, o); }
+
+dds::PlantStateSample to_sample(const std::string& run_id, long long k, const PlantOutput& o) {
+  dds::PlantStateSample s;
+  to_sample(run_id, k, o, s);
   return s;
 }
 
 PlantOutput from_sample(const dds::PlantStateSample& s) {
   PlantOutput o;
-  o.t_s = s.t_s;
-  o.x = vec(s.x);
-  o.x_dot = vec(s.x_dot);
-  o.x_ddot = vec(s.x_ddot);
-  o.u = vec(s.u);
-  o.u_dot = vec(s.u_dot);
-  o.energy_total = s.energy_total;
-  o.energy_elastic = s.energy_elastic;
-  o.energy_mode = vec(s.energy_mode);
+  from_sample(s, o);
   return o;
 }
 

@@ -13,6 +13,9 @@ namespace scole {
 
 dds::PlantStateSample to_sample(const std::string& run_id, long long k, const PlantOutput& o);
 PlantOutput from_sample(const dds::PlantStateSample& s);
+// The same into objects kept from step to step (no allocation once sized).
+void to_sample(const std::string& run_id, long long k, const PlantOutput& o, dds::PlantStateSample& s);
+void from_sample(const dds::PlantStateSample& s, PlantOutput& o);
 dds::DesignModelSampleData to_sample(const std::string& run_id, const DesignModel& d);
 // Throws std::invalid_argument naming an inconsistent count or matrix.
 DesignModel from_sample(const dds::DesignModelSampleData& s);

@@ -5,15 +5,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/text/number.hpp"
+
 namespace scole {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 [[noreturn]] void bad(const std::string& field, const std::string& value,
                       const std::string& expected) {

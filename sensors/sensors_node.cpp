@@ -52,7 +52,8 @@ SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetu
 }
 
 lockstep::Step SensorsNode::compute(long long k) {
-  const Eigen::VectorXd y = sensors_.measure(k, from_sample(states_->pop(k)));
+  from_sample(states_->pop(k), x_);
+  const Eigen::VectorXd y = sensors_.measure(k, x_);
   m_.step = mn_.step = k;
   if (full_) {
     m_.values = lockstep::vec(y);

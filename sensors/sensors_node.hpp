@@ -42,6 +42,7 @@ class SensorsNode : public lockstep::Node {
   lockstep::Output<dds::MeasurementSample>* full_ = nullptr;  // null: no centralized reader
   std::vector<NodeOut> nodes_;
   dds::MeasurementSample m_, mn_;
+  PlantOutput x_;  // kept from step to step: no allocation once sized
 };
 
 }  // namespace scole

@@ -146,20 +146,15 @@ class CycloneReader final : public Reader<T> {
   cyclone::WaitSet match_waitset_;
 };
 
-class CycloneParticipant final : public Participant {
+class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
  public:
   explicit CycloneParticipant(std::uint32_t domain_id)
-      : participant_(
-            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))),
-        domain_id_(domain_id) {}
-
-  Vendor vendor() const override { return Vendor::Cyclone; }
-  std::uint32_t domain_id() const override { return domain_id_; }
-
- protected:
-  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
+      : ParticipantOf(Vendor::Cyclone, domain_id),
+        participant_(
+            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))) {}
 
  private:
+  friend class ParticipantOf<CycloneParticipant>;
   template <class T>
   std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
     return std::make_unique<CycloneWriter<T>>(participant_, topic, qos);
@@ -170,7 +165,6 @@ class CycloneParticipant final : public Participant {
   }
 
   std::shared_ptr<cyclone::Participant> participant_;
-  std::uint32_t domain_id_;
 };
 
 }  // namespace

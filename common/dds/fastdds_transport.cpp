@@ -168,21 +168,16 @@ class FastDdsReader final : public Reader<T> {
   typename Tr::Wire wire_;
 };
 
-class FastDdsParticipant final : public Participant {
+class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
  public:
   explicit FastDdsParticipant(std::uint32_t domain_id)
-      : participant_(std::make_shared<fastdds::Participant>(domain_id)),
+      : ParticipantOf(Vendor::FastDds, domain_id),
+        participant_(std::make_shared<fastdds::Participant>(domain_id)),
         publisher_(std::make_shared<fastdds::Publisher>(participant_)),
-        subscriber_(std::make_shared<fastdds::Subscriber>(participant_)),
-        domain_id_(domain_id) {}
-
-  Vendor vendor() const override { return Vendor::FastDds; }
-  std::uint32_t domain_id() const override { return domain_id_; }
-
- protected:
-  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
+        subscriber_(std::make_shared<fastdds::Subscriber>(participant_)) {}
 
  private:
+  friend class ParticipantOf<FastDdsParticipant>;
   template <class T>
   std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
     return std::make_unique<FastDdsWriter<T>>(publisher_, typed_topic<T>(topic), qos);
@@ -202,7 +197,6 @@ class FastDdsParticipant final : public Participant {
   std::shared_ptr<fastdds::Participant> participant_;
   std::shared_ptr<fastdds::Publisher> publisher_;
   std::shared_ptr<fastdds::Subscriber> subscriber_;
-  std::uint32_t domain_id_;
 };
 
 }  // namespace

@@ -263,18 +263,13 @@ std::shared_ptr<Bus> bus_of_domain(std::uint32_t domain_id) {
   return bus;
 }
 
-class InProcessParticipant final : public Participant {
+class InProcessParticipant final : public ParticipantOf<InProcessParticipant> {
  public:
   explicit InProcessParticipant(std::uint32_t domain_id)
-      : bus_(bus_of_domain(domain_id)), domain_id_(domain_id) {}
-
-  Vendor vendor() const override { return Vendor::InProcess; }
-  std::uint32_t domain_id() const override { return domain_id_; }
-
- protected:
-  SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
+      : ParticipantOf(Vendor::InProcess, domain_id), bus_(bus_of_domain(domain_id)) {}
 
  private:
+  friend class ParticipantOf<InProcessParticipant>;
   template <class T>
   std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
     return std::make_unique<InProcessWriter<T>>(bus_, topic, qos);
@@ -285,7 +280,6 @@ class InProcessParticipant final : public Participant {
   }
 
   std::shared_ptr<Bus> bus_;
-  std::uint32_t domain_id_;
 };
 
 }  // namespace

@@ -16,6 +16,16 @@ inline Eigen::VectorXd vec(const std::vector<double>& v) {
   for (size_t i = 0; i < v.size(); ++i) e(static_cast<Eigen::Index>(i)) = v[i];
   return e;
 }
+// One field either way: assign(from, to) for the field lists of the sample conversions, into
+// the storage `to` already has (no allocation when the size is the same).
+inline void assign(const Eigen::VectorXd& from, std::vector<double>& to) {
+  to.assign(from.data(), from.data() + from.size());
+}
+inline void assign(const std::vector<double>& from, Eigen::VectorXd& to) {
+  to.resize(static_cast<Eigen::Index>(from.size()));
+  for (size_t i = 0; i < from.size(); ++i) to(static_cast<Eigen::Index>(i)) = from[i];
+}
+inline void assign(double from, double& to) { to = from; }
 inline std::vector<double> rows(const Eigen::MatrixXd& m) {
   std::vector<double> v;
   v.reserve(static_cast<size_t>(m.size()));
