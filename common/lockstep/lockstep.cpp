@@ -76,6 +76,10 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
   if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");
   if (o.run_id.empty()) throw std::invalid_argument("--run-id is required");
   if (!have_domain) throw std::invalid_argument("--domain is required");
+  if (o.vendor == dds::Vendor::InProcess)
+    throw std::invalid_argument(
+        "--dds inprocess: a process on the in-process bus reaches no other process; expected "
+        "cyclone or fastdds");
   if (o.name.empty()) o.name = component;
   return o;
 }
