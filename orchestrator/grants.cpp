@@ -110,8 +110,10 @@ void Record::record_complete() {
       from_sample(st->second, x_);
       recorder_.add(k, x_, &a_);
       write_shadow(k - 1, &a_);
+      r_force_->give_back(std::move(fo->second));
       forces_.erase(fo);
     }
+    r_state_->give_back(std::move(st->second));
     states_.erase(st);
     recorded_ = k;
     touch();

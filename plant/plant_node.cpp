@@ -70,7 +70,9 @@ lockstep::Step PlantNode::compute(long long k) {
     state_->write(out_);
     return lockstep::Step::Next;
   }
-  from_sample(forces_->pop(k), in_);
+  dds::ActuatorForceSample f = forces_->pop(k);
+  from_sample(f, in_);
+  forces_->recycle(std::move(f));
   const std::string bad = plant_.advance(in_);
   if (!bad.empty()) return fail(k + 1, bad);
   to_sample(run_id(), k + 1, plant_.output(), out_);

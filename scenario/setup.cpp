@@ -149,13 +149,18 @@ RunSetup make_setup(const Scenario& sc) {
 }
 
 Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o) {
+  return sensor_truth(s, o.x.data(), o.x_dot.data(), o.x_ddot.data());
+}
+
+Eigen::VectorXd sensor_truth(const RunSetup& s, const double* x, const double* x_dot,
+                             const double* x_ddot) {
   Eigen::VectorXd y(s.sensors.size());
   for (size_t i = 0; i < s.sensors.size(); ++i) {
     const int d = 6 * s.sensors[i].node + s.sensors[i].dir;
     switch (s.sensors[i].kind) {
-      case SensorSpec::Kind::Displacement: y(i) = o.x(d); break;
-      case SensorSpec::Kind::Velocity: y(i) = o.x_dot(d); break;
-      case SensorSpec::Kind::Acceleration: y(i) = o.x_ddot(d); break;
+      case SensorSpec::Kind::Displacement: y(i) = x[d]; break;
+      case SensorSpec::Kind::Velocity: y(i) = x_dot[d]; break;
+      case SensorSpec::Kind::Acceleration: y(i) = x_ddot[d]; break;
     }
   }
   return y;

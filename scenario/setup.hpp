@@ -47,6 +47,9 @@ RunSetup make_setup(const Scenario& sc);
 std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps);
 // The true value of each sensor channel from the plant's output.
 Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o);
+// The same from the displacements, velocities and accelerations of every DOF.
+Eigen::VectorXd sensor_truth(const RunSetup& s, const double* x, const double* x_dot,
+                             const double* x_ddot);
 // The maneuver's command per actuator at step k, output units (zero unless the maneuver is
 // switched at samples through the shuttle's moment actuators).
 Eigen::VectorXd maneuver_command(const RunSetup& s, long long k);

@@ -15,6 +15,10 @@ Eigen::VectorXd SensorComponent::measure(long long k, const PlantOutput& o) cons
   return bank_.measure(k, sensor_truth(s_, o));
 }
 
+Eigen::VectorXd SensorComponent::measure(long long k, const dds::PlantStateSample& x) const {
+  return bank_.measure(k, sensor_truth(s_, x.x.data(), x.x_dot.data(), x.x_ddot.data()));
+}
+
 SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
     : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)),
       sensors_(*s_) {
@@ -52,8 +56,9 @@ SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetu
 }
 
 lockstep::Step SensorsNode::compute(long long k) {
-  from_sample(states_->pop(k), x_);
-  const Eigen::VectorXd y = sensors_.measure(k, x_);
+  dds::PlantStateSample x = states_->pop(k);
+  const Eigen::VectorXd y = sensors_.measure(k, x);
+  states_->recycle(std::move(x));
   m_.step = mn_.step = k;
   if (full_) {
     m_.values = lockstep::vec(y);

@@ -20,6 +20,8 @@ class SensorComponent {
  public:
   explicit SensorComponent(const RunSetup& s);
   Eigen::VectorXd measure(long long k, const PlantOutput& o) const;
+  // From a PlantState as it came (checked already: every DOF there).
+  Eigen::VectorXd measure(long long k, const dds::PlantStateSample& x) const;
 
  private:
   const RunSetup& s_;
@@ -42,7 +44,6 @@ class SensorsNode : public lockstep::Node {
   lockstep::Output<dds::MeasurementSample>* full_ = nullptr;  // null: no centralized reader
   std::vector<NodeOut> nodes_;
   dds::MeasurementSample m_, mn_;
-  PlantOutput x_;  // kept from step to step: no allocation once sized
 };
 
 }  // namespace scole

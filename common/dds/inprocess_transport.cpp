@@ -45,10 +45,22 @@ class Queue {
   void push(const T& sample) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      items_.push_back(sample);
+      if (pool_.empty()) {
+        items_.push_back(sample);
+      } else {
+        // Into the storage of a sample handed back: no allocation when the sizes repeat.
+        items_.push_back(std::move(pool_.back()));
+        pool_.pop_back();
+        items_.back() = sample;
+      }
       size_.store(items_.size(), std::memory_order_release);
     }
     ready_.notify_one();
+  }
+
+  void give_back(T&& sample) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (pool_.size() < kPool) pool_.push_back(std::move(sample));
   }
 
   std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) {
@@ -72,9 +84,11 @@ class Queue {
     return n;
   }
 
+  static constexpr std::size_t kPool = 4;  // samples handed back, kept for reuse
   std::mutex mutex_;
   std::condition_variable ready_;
   std::vector<T> items_;
+  std::vector<T> pool_;
   std::atomic<std::size_t> size_{0};
 };
 
@@ -221,6 +235,8 @@ class InProcessReader final : public Reader<T> {
 
   std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
     return queue_->take(out, timeout);
+  }
+  void give_back(T&& sample) override { queue_->give_back(std::move(sample));
   }
 
   std::size_t matched_writers() override {

@@ -115,6 +115,9 @@ class Reader {
   // taking its last samples leaves a Fast DDS writer waiting for them until the reader's
   // participant lease (10 s with Cyclone) expires.
   virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+  // Hands a taken sample back when it is used up: a reader that can (the in-process bus)
+  // copies a later sample into its storage instead of allocating anew; the others drop it.
+  virtual void give_back(T&&) {}
 
  protected:
   Reader() = default;

@@ -86,11 +86,21 @@ struct ProcessOptions {
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
 
-// True when every value is finite.
+// True when every value is finite. x * 0 is a zero for a finite x and NaN for an infinite or
+// NaN one, so sums of those products tell, in any order; four independent sums without
+// branches keep this cheap (every input sample of every node is checked with it).
 inline bool all_finite(const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
+  const double* p = v.data();
+  const std::size_t n = v.size(), n4 = n - n % 4;
+  double z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+  for (std::size_t i = 0; i < n4; i += 4) {
+    z0 += p[i] * 0.0;
+    z1 += p[i + 1] * 0.0;
+    z2 += p[i + 2] * 0.0;
+    z3 += p[i + 3] * 0.0;
+  }
+  for (std::size_t i = n4; i < n; ++i) z0 += p[i] * 0.0;
+  return (z0 + z1) + (z2 + z3) == 0;
 }
 // "" when v holds n finite values, else what is wrong (naming `what`).
 inline std::string check_values(const std::vector<double>& v, std::size_t n, const char* what) {
@@ -159,6 +169,8 @@ class Inbox : public InputPort {
     return s;
   }
   long long rejected() const override { return rejected_; }
+  // A popped sample that is used up, handed back to the reader (dds::Reader::give_back).
+  void recycle(T&& s) { reader_->give_back(std::move(s)); }
 
  private:
   std::unique_ptr<dds::Reader<T>> reader_;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <vector>
 
 #include "lockstep/lockstep.hpp"
 
@@ -80,3 +82,20 @@ TEST_F(InboxTest, PopMakesEarlierStepsStale) {
 }
 
 }  // namespace
+
+// all_finite tells finite values (zeros of both signs, subnormals, the largest double) from
+// infinities and NaNs, wherever they stand in the vector.
+TEST(AllFinite, FiniteValuesPassInfinitiesAndNaNsFail) {
+  using scole::lockstep::all_finite;
+  const double big = std::numeric_limits<double>::max();
+  const double sub = std::numeric_limits<double>::denorm_min();
+  EXPECT_TRUE(all_finite({}));
+  EXPECT_TRUE(all_finite({0.0, -0.0, sub, -sub, big, -big, 1.5}));
+  for (double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()})
+    for (size_t at = 0; at < 5; ++at) {
+      std::vector<double> v(5, 1.0);
+      v[at] = bad;
+      EXPECT_FALSE(all_finite(v)) << bad << " at " << at;
+    }
+}
