@@ -68,6 +68,25 @@ TEST(InProcessTransport, DeliversToEveryReaderInWriteOrder) {
   }
 }
 
+// A sample handed back is storage only: what a later take returns is exactly what was
+// written then, whatever the sample handed back held (longer, shorter, another run id).
+TEST(InProcessTransport, SamplesHandedBackLeaveLaterSamplesExact) {
+  auto p = make_participant(Vendor::InProcess, 179);
+  auto w = p->make_writer<ProbeSample>("give_back");
+  auto r = p->make_reader<ProbeSample>("give_back");
+  std::vector<ProbeSample> got;
+  for (std::int64_t k = 0; k < 20; ++k) {
+    ProbeSample s{k % 2 ? "a-much-longer-run-id-than-the-first" : "r", k,
+                  std::vector<double>(static_cast<size_t>(k % 5), 0.5 * static_cast<double>(k))};
+    w->write(s);
+    got.clear();
+    ASSERT_EQ(r->take(got, 0s), 1u);
+    EXPECT_TRUE(got[0] == s) << k;
+    r->give_back(std::move(got[0]));
+    if (k % 3 == 0) r->give_back(probe("other", 1000 + k));  // more than one handed back
+  }
+}
+
 TEST(InProcessTransport, LateTransientLocalReaderGetsTheLastSamplePerKey) {
   auto p = make_participant(Vendor::InProcess, 174);
   const EndpointQos durable{true};
