@@ -1,8 +1,12 @@
 // Joins a run's DDS domain and writes 12 bad samples its components must reject: a
 // measurement, a command and a maneuver command each from another run, with a NaN, of the
-// wrong length, and for a step already done. It writes them once PlantState(5) of the run is
-// out, aimed at a step in flight, and exits 0 once the components' Status reports count 12
-// rejected samples (1 on timeout, 2 on bad arguments).
+// wrong length, and for a step already done. It makes no endpoint of the chain's topics
+// before every component of the run is Ready (so it never counts among the peers a component
+// waits for: an outside reader of PlantState could stand in for the sensors in the plant's
+// match count, and the first PlantState would be lost to them). Then it writes them, once its
+// writers are matched and the run has gone on for 50 more steps, aimed at a step in flight,
+// and exits 0 once the components' Status reports count 12 rejected samples (1 on timeout, 2
+// on bad arguments).
 //
 //   in   scole/plant_state       PlantState        when to write
 //   in   scole/status            Status            the rejected counts
@@ -67,44 +71,67 @@ int main(int argc, char** argv) {
   dds::apply_config("loopback");
   auto part =
       dds::make_participant(dds::Vendor::Cyclone, static_cast<std::uint32_t>(std::atoi(argv[2])));
-  auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
+
+  // Every component Ready (Status is durable: the latest of each is there for a late reader).
+  std::map<std::string, long long> rejected;
+  std::map<std::string, bool> ready;
+  std::vector<dds::StatusSample> buf;
+  auto read_status = [&] {
+    buf.clear();
+    r_status->take(buf, 100ms);
+    for (const auto& s : buf)
+      if (s.run_id == run_id) {
+        rejected[s.component] = s.rejected;
+        if (s.ready) ready[s.component] = true;
+      }
+  };
+  const char* const members[] = {"plant", "sensors", "maneuver", "actuators", "controller"};
+  auto all_ready = [&] {
+    for (const char* m : members)
+      if (!ready.count(m)) return false;
+    return true;
+  };
+  while (!all_ready() && Clock::now() < end) read_status();
+  if (!all_ready()) {
+    std::fprintf(stderr, "run %s: its components did not all become ready\n", run_id.c_str());
+    return 1;
+  }
+  auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto w_meas = part->make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement, {true});
   auto w_cmd = part->make_writer<dds::CommandSample>(lockstep::kTopicCommand, {true});
   auto w_man = part->make_writer<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand);
-
-  // PlantState(5) of the run: the chain is stepping, step 0 is done everywhere.
-  long long seen = -1;
-  std::vector<dds::PlantStateSample> sbuf;
-  while (seen < 5 && Clock::now() < end) {
-    sbuf.clear();
-    r_state->take(sbuf, 100ms);
-    for (const auto& s : sbuf)
-      if (s.run_id == run_id) seen = std::max<long long>(seen, s.step);
-  }
-  if (seen < 5) {
-    std::fprintf(stderr, "run %s did not step\n", run_id.c_str());
-    return 1;
-  }
-  const long long f = seen + 3;
   const auto left = end - Clock::now();
   if (!(w_meas->wait_for_readers(1, left) && w_cmd->wait_for_readers(1, left) &&
         w_man->wait_for_readers(1, left))) {
     std::fprintf(stderr, "no component reads the bad samples\n");
     return 1;
   }
+  // The writer side has matched; 50 steps later the readers' side has too.
+  long long first = -1, seen = -1;
+  std::vector<dds::PlantStateSample> sbuf;
+  while ((first < 0 || seen < first + 50) && Clock::now() < end) {
+    sbuf.clear();
+    r_state->take(sbuf, 100ms);
+    for (const auto& s : sbuf)
+      if (s.run_id == run_id) {
+        seen = std::max<long long>(seen, s.step);
+        if (first < 0) first = s.step;
+      }
+  }
+  r_state.reset();  // a reader that no longer takes must not hold the plant's writer back
+  if (first < 0 || seen < first + 50) {
+    std::fprintf(stderr, "run %s did not step on\n", run_id.c_str());
+    return 1;
+  }
+  const long long f = seen + 3;
   write_bad(*w_meas, dds::MeasurementSample{run_id, f, std::vector<double>(ns, 0.0)}, ns);
   write_bad(*w_cmd, dds::CommandSample{run_id, "intruder", f, std::vector<double>(p, 0.0)}, p);
   write_bad(*w_man, dds::ManeuverCommandSample{run_id, f, std::vector<double>(p, 0.0)}, p);
 
-  std::map<std::string, long long> rejected;
-  std::vector<dds::StatusSample> buf;
   long long total = 0;
   while (total < 12 && Clock::now() < end) {
-    buf.clear();
-    r_status->take(buf, 100ms);
-    for (const auto& s : buf)
-      if (s.run_id == run_id) rejected[s.component] = s.rejected;
+    read_status();
     total = 0;
     for (const auto& [c, n] : rejected) total += n;
   }

@@ -274,14 +274,17 @@ TEST(Distributed, TwoRunsAtOnce) {
 }
 
 TEST(Distributed, BadSamplesRejected) {
-  const std::string ref = inprocess_digest("fig5_roll30_none");
+  // 4000 steps: time for the writer of bad samples, which joins domain 215 only once every
+  // component is ready, to match and write while the run goes on.
+  const std::string steps = "4000";
+  auto [rc_ref, j_ref] = run("fig5_roll30_none", out_dir("bad-inproc"), {"--inprocess", "--steps", steps});
+  ASSERT_EQ(rc_ref, 0);
+  const std::string ref = j_ref["digest"];
   const std::string dir = out_dir("bad");
-  // The writer of bad samples joins domain 215 first, so it is matched by the time the run
-  // steps; it writes them once the run has recorded step 5.
   const std::string run_id = "bad-samples-" + std::to_string(::getpid());
   Proc bad({BAD_SAMPLES_EXE, std::string(SCOLE_SOURCE_DIR) + "/scenarios/fig5_roll30_none.toml",
             "215", run_id, "70"});
-  auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--run-id", run_id});
+  auto [rc, j] = run("fig5_roll30_none", dir, {"--domain", "215", "--run-id", run_id, "--steps", steps});
   ASSERT_EQ(rc, 0);
   EXPECT_EQ(bad.wait(10s), 0) << "the components did not report 12 rejected samples";
   // 4 bad measurements (another run, NaN, wrong length, a step already done), 4 commands and
