@@ -16,7 +16,6 @@ namespace scole {
 struct RunOptions {
   std::string out_dir;      // record.csv and summary.json are written there
   bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
-  bool quiet = true;
   long long grant_window = 64;  // steps granted ahead of the record
 };
 
