@@ -44,19 +44,21 @@ bool CommandInbox::poll(std::chrono::nanoseconds timeout) {
   for (auto& c : buf_) {
     auto it = sizes_.find(c.controller);
     if (c.run_id != run_id_ || it == sizes_.end() || c.step < next_ || c.step > last_ ||
-        (pending_.count(c.controller) && pending_[c.controller].count(c.step)) ||
+        (pending_.count(c.controller) && pending_[c.controller].has(c.step)) ||
         !lockstep::check_values(c.values, it->second, "command").empty()) {
       ++rejected_;
-      continue;
+    } else {
+      pending_[c.controller].put(c.step, c);
     }
-    pending_[c.controller].emplace(c.step, std::move(c));
+    r_->give_back(std::move(c));
   }
+  buf_.clear();
   return true;
 }
 
 bool CommandInbox::has(const std::string& instance, long long k) const {
   auto it = pending_.find(instance);
-  return it != pending_.end() && it->second.count(k);
+  return it != pending_.end() && it->second.has(k);
 }
 
 const dds::CommandSample& CommandInbox::get(const std::string& instance, long long k) const {
@@ -64,7 +66,7 @@ const dds::CommandSample& CommandInbox::get(const std::string& instance, long lo
 }
 
 void CommandInbox::consume(long long k) {
-  for (auto& [name, q] : pending_) q.erase(q.begin(), q.upper_bound(k));
+  for (auto& [name, q] : pending_) q.drop_before(k + 1);
   next_ = k + 1;
 }
 

@@ -58,7 +58,7 @@ class CommandInbox : public lockstep::InputPort {
   std::string run_id_;
   long long last_;
   std::map<std::string, size_t> sizes_;
-  std::map<std::string, std::map<long long, dds::CommandSample>> pending_;
+  std::map<std::string, lockstep::StepMap<dds::CommandSample>> pending_;
   std::vector<dds::CommandSample> buf_;
   long long next_ = 0;
   long long rejected_ = 0;

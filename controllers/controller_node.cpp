@@ -80,7 +80,7 @@ lockstep::Step ControllerNode::compute(long long k) {
   if (k > 0 && roster_.active(inst_.def, k - 1) && !roster_.active(inst_.def, k) &&
       last_done_ == k - 1)
     return retire(k - 1, "retired at step " + std::to_string(k));  // the new one drives from k
-  const dds::MeasurementSample m = meas_->pop(k);
+  const dds::MeasurementSample& m = meas_->pop(k);
   const Eigen::VectorXd fb = law_.law->command(k, lockstep::vec(m.values));
   if (static_cast<size_t>(fb.size()) != inst_.actuators.size())
     throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");

@@ -24,7 +24,8 @@ Eigen::Vector3d unit_axis(const Eigen::Vector3d& axis, const std::string& field)
   return axis / axis.norm();
 }
 
-void check_finite(const std::string& field, double v, const std::string& what) {
+// Strings are made only on failure: the time checks run in every right-hand side of the plant.
+void check_finite(const char* field, double v, const char* what) {
   if (!std::isfinite(v)) bad(field, num(v), what);
 }
 

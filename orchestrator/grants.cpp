@@ -77,18 +77,24 @@ void Record::drain(std::chrono::nanoseconds timeout) {
   r_state_->take(sbuf_, timeout);
   r_force_->take(fbuf_, 0ns);
   r_shadow_->take(shbuf_, 0ns);
-  for (auto& s : sbuf_)
-    if (s.run_id == run_id_ && s.step > recorded_ && s.step <= steps &&
+  // A duplicate step keeps the first sample (as the node runtime's inboxes do). The storage
+  // of every sample taken goes back to its reader.
+  for (auto& s : sbuf_) {
+    if (s.run_id == run_id_ && s.step > recorded_ && s.step <= steps && !states_.has(s.step) &&
         check_plant_state(s, dof_).empty()) {
       P_ = std::max<long long>(P_, s.step);
-      states_.emplace(s.step, std::move(s));
+      states_.put(s.step, s);
     }
-  for (auto& f : fbuf_)
-    if (f.run_id == run_id_ && f.step >= recorded_ && f.step <= last &&
+    r_state_->give_back(std::move(s));
+  }
+  for (auto& f : fbuf_) {
+    if (f.run_id == run_id_ && f.step >= recorded_ && f.step <= last && !forces_.has(f.step) &&
         check_actuator_force(f, p_).empty()) {
       A_ = std::max<long long>(A_, f.step);
-      forces_.emplace(f.step, std::move(f));
+      forces_.put(f.step, f);
     }
+    r_force_->give_back(std::move(f));
+  }
   for (auto& c : shbuf_)
     if (c.run_id == run_id_ && c.step >= recorded_ && c.step <= last &&
         lockstep::all_finite(c.values))
@@ -98,23 +104,21 @@ void Record::drain(std::chrono::nanoseconds timeout) {
 void Record::record_complete() {
   for (;;) {
     const long long k = recorded_ + 1;
-    auto st = states_.find(k);
-    if (st == states_.end()) break;
+    const dds::PlantStateSample* st = states_.find(k);
+    if (!st) break;
     if (k == 0) {
-      from_sample(st->second, x_);
+      from_sample(*st, x_);
       recorder_.add(0, x_, nullptr);
     } else {
-      auto fo = forces_.find(k - 1);
-      if (fo == forces_.end()) break;
-      from_sample(fo->second, a_);
-      from_sample(st->second, x_);
+      const dds::ActuatorForceSample* fo = forces_.find(k - 1);
+      if (!fo) break;
+      from_sample(*fo, a_);
+      from_sample(*st, x_);
       recorder_.add(k, x_, &a_);
       write_shadow(k - 1, &a_);
-      r_force_->give_back(std::move(fo->second));
-      forces_.erase(fo);
+      forces_.drop(k - 1);
     }
-    r_state_->give_back(std::move(st->second));
-    states_.erase(st);
+    states_.drop(k);
     recorded_ = k;
     touch();
   }

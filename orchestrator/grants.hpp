@@ -22,6 +22,7 @@
 
 #include "record.hpp"
 #include "dds/transport.hpp"
+#include "lockstep/step_map.hpp"
 #include "roster.hpp"
 
 namespace scole::distributed {
@@ -76,8 +77,8 @@ class Record {
   int dof_;
   int p_;
   long long P_ = -1, A_ = -1, recorded_ = -1;
-  std::map<long long, dds::PlantStateSample> states_;
-  std::map<long long, dds::ActuatorForceSample> forces_;
+  lockstep::StepMap<dds::PlantStateSample> states_;
+  lockstep::StepMap<dds::ActuatorForceSample> forces_;
   std::vector<dds::PlantStateSample> sbuf_;
   std::vector<dds::ActuatorForceSample> fbuf_;
   std::vector<dds::CommandSample> shbuf_;

@@ -390,17 +390,22 @@ void Plant::advance_exact(const ForceProfile& pr) {
 
 PlantOutput Plant::output() const {
   PlantOutput o;
+  output(o);
+  return o;
+}
+
+void Plant::output(PlantOutput& o) const {
   o.t_s = t_;
   const auto q = y_.head(nq_), qd = y_.tail(nq_);
-  Eigen::VectorXd qdd(nq_);
+  Eigen::VectorXd& qdd = out_qdd_;
+  qdd.resize(nq_);
   const double tau = t_ - t_interval_;
-  Eigen::VectorXd f_act;
-  actuator_force(tau, f_act);
-  accel(t_, q, qd, f_act, qdd);
+  actuator_force(tau, out_f_act_);
+  accel(t_, q, qd, out_f_act_, qdd);
   if (opt_.order == PlantOrder::QuasiModal) {
-    o.x = Xk_ * q;  // Eq. (24c)
-    o.x_dot = Xk_ * qd;
-    o.x_ddot = Xk_ * qdd;
+    o.x.noalias() = Xk_ * q;  // Eq. (24c)
+    o.x_dot.noalias() = Xk_ * qd;
+    o.x_ddot.noalias() = Xk_ * qdd;
     o.u = q;
     o.u_dot = qd;
   } else {
@@ -420,7 +425,6 @@ PlantOutput Plant::output() const {
     o.energy_total = 0.5 * o.x_dot.dot(M_full_ * o.x_dot) + 0.5 * o.x.dot(K_full_ * o.x);
     o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
   }
-  return o;
 }
 
 long Plant::rhs_evaluations() const { return total_rhs_; }

@@ -85,6 +85,8 @@ class Plant {
   // std::runtime_error with CVODE's message if the integrator fails.
   void advance(const ForceProfile& profile);
   PlantOutput output() const;
+  // The same into `o`, reusing its storage (no allocation once sized).
+  void output(PlantOutput& o) const;
 
   double time() const { return t_; }
   int state_size() const { return static_cast<int>(y_.size()); }
@@ -114,6 +116,7 @@ class Plant {
   PlantOptions opt_;
   Eigen::VectorXd lam_diag_;
   mutable Eigen::VectorXd scratch_f_, scratch_act_;
+  mutable Eigen::VectorXd out_qdd_, out_f_act_;  // output()'s
   int n_dof_ = 0, n_modes_ = 0, nq_ = 0;
   // System matrices in the integrated coordinates q (modal or DOF).
   Eigen::MatrixXd Minv_, K_, G1_, Kc1_, Kns1_, B_;

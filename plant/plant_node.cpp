@@ -32,10 +32,10 @@ std::string PlantComponent::advance(const ActuatorStep& a) {
   } catch (const std::exception& e) {
     return e.what();
   }
-  PlantOutput next = plant_->output();
-  const std::string bad = check_state(s_, next);
+  plant_->output(next_);
+  const std::string bad = check_state(s_, next_);
   if (!bad.empty()) return bad;
-  out_ = std::move(next);
+  std::swap(out_, next_);
   ++k_;
   return "";
 }
@@ -70,9 +70,7 @@ lockstep::Step PlantNode::compute(long long k) {
     state_->write(out_);
     return lockstep::Step::Next;
   }
-  dds::ActuatorForceSample f = forces_->pop(k);
-  from_sample(f, in_);
-  forces_->recycle(std::move(f));
+  from_sample(forces_->pop(k), in_);
   const std::string bad = plant_.advance(in_);
   if (!bad.empty()) return fail(k + 1, bad);
   to_sample(run_id(), k + 1, plant_.output(), out_);

@@ -33,7 +33,7 @@ class PlantComponent {
  private:
   const RunSetup& s_;
   std::unique_ptr<Plant> plant_;
-  PlantOutput out_;
+  PlantOutput out_, next_;  // next_: the state being checked (storage kept from step to step)
   long long k_ = 0;
 };
 

@@ -56,9 +56,7 @@ SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetu
 }
 
 lockstep::Step SensorsNode::compute(long long k) {
-  dds::PlantStateSample x = states_->pop(k);
-  const Eigen::VectorXd y = sensors_.measure(k, x);
-  states_->recycle(std::move(x));
+  const Eigen::VectorXd y = sensors_.measure(k, states_->pop(k));
   m_.step = mn_.step = k;
   if (full_) {
     m_.values = lockstep::vec(y);

@@ -122,12 +122,14 @@ void Participant::status(State state, long long step, long long rejected,
 void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   grant_buf_.clear();
   grants_->take(grant_buf_, timeout);
-  for (const auto& g : grant_buf_) {
-    if (g.run_id != o_.run_id) continue;
-    if (g.finish) finished_ = true;
-    if (g.step_max > granted_) granted_ = g.step_max;
-    if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
-    last_grant_ = g;
+  for (auto& g : grant_buf_) {
+    if (g.run_id == o_.run_id) {
+      if (g.finish) finished_ = true;
+      if (g.step_max > granted_) granted_ = g.step_max;
+      if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
+      last_grant_ = g;
+    }
+    grants_->give_back(std::move(g));
   }
   if (finished_) throw Finished{};
 }

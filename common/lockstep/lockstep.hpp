@@ -25,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
@@ -34,6 +35,7 @@
 #include <vector>
 
 #include "dds/transport.hpp"
+#include "lockstep/step_map.hpp"
 
 namespace scole::lockstep {
 
@@ -86,22 +88,21 @@ struct ProcessOptions {
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
 
-// True when every value is finite. x * 0 is a zero for a finite x and NaN for an infinite or
-// NaN one, so sums of those products tell, in any order; four independent sums without
-// branches keep this cheap (every input sample of every node is checked with it).
-inline bool all_finite(const std::vector<double>& v) {
-  const double* p = v.data();
-  const std::size_t n = v.size(), n4 = n - n % 4;
-  double z0 = 0, z1 = 0, z2 = 0, z3 = 0;
-  for (std::size_t i = 0; i < n4; i += 4) {
-    z0 += p[i] * 0.0;
-    z1 += p[i + 1] * 0.0;
-    z2 += p[i + 2] * 0.0;
-    z3 += p[i + 3] * 0.0;
+// True when every value is finite. A double is infinite or NaN exactly when its 11 exponent
+// bits are all ones; adding one to the exponent field then carries into the sign bit. An OR of
+// those sums over integers has no branch and no order, so it vectorizes (every input sample of
+// every node is checked with it).
+inline bool all_finite(const double* p, std::size_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ull, kOne = 1ull << 52;
+  std::uint64_t any = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, p + i, sizeof bits);
+    any |= (bits & kExponent) + kOne;
   }
-  for (std::size_t i = n4; i < n; ++i) z0 += p[i] * 0.0;
-  return (z0 + z1) + (z2 + z3) == 0;
+  return (any >> 63) == 0;
 }
+inline bool all_finite(const std::vector<double>& v) { return all_finite(v.data(), v.size()); }
 // "" when v holds n finite values, else what is wrong (naming `what`).
 inline std::string check_values(const std::vector<double>& v, std::size_t n, const char* what) {
   if (v.size() != n)
@@ -143,41 +144,40 @@ class Inbox : public InputPort {
     return reader_->wait_for_writers(n, t);
   }
   // Takes what arrived (waiting up to `timeout` for the first sample); returns whether any did.
+  // The storage of every sample taken goes back to the reader (dds::Reader::give_back).
   bool poll(std::chrono::nanoseconds timeout) override {
     buf_.clear();
     if (reader_->take(buf_, timeout) == 0) return false;
     for (T& s : buf_) {
-      if (s.run_id != run_id_ || s.step < next_ || s.step > last_ || pending_.count(s.step) ||
+      if (s.run_id != run_id_ || s.step < next_ || s.step > last_ || pending_.has(s.step) ||
           !validate_(s).empty()) {
         ++rejected_;
-        continue;
+      } else {
+        pending_.put(s.step, s);
       }
-      pending_.emplace(s.step, std::move(s));
+      reader_->give_back(std::move(s));
     }
+    buf_.clear();
     return true;
   }
-  bool has(long long k) const override { return pending_.count(k) != 0; }
+  bool has(long long k) const override { return pending_.has(k); }
   // The lowest pending step, or -1.
-  long long first() const { return pending_.empty() ? -1 : pending_.begin()->first; }
-  // Removes step k (which must be pending); every earlier step is now stale.
-  T pop(long long k) {
-    auto it = pending_.find(k);
-    if (it == pending_.end()) throw std::logic_error("Inbox::pop: step not pending");
-    T s = std::move(it->second);
-    pending_.erase(pending_.begin(), std::next(it));
+  long long first() const { return pending_.first(); }
+  // Removes step k (which must be pending); every earlier step is now stale. The sample stays
+  // valid until the next pop.
+  const T& pop(long long k) {
+    const T& s = pending_.pop(k);
     next_ = k + 1;
     return s;
   }
   long long rejected() const override { return rejected_; }
-  // A popped sample that is used up, handed back to the reader (dds::Reader::give_back).
-  void recycle(T&& s) { reader_->give_back(std::move(s)); }
 
  private:
   std::unique_ptr<dds::Reader<T>> reader_;
   std::string run_id_;
   long long last_;
   Validate validate_;
-  std::map<long long, T> pending_;
+  StepMap<T> pending_;
   std::vector<T> buf_;
   long long next_ = 0;
   long long rejected_ = 0;

@@ -92,9 +92,10 @@ TEST(AllFinite, FiniteValuesPassInfinitiesAndNaNsFail) {
   EXPECT_TRUE(all_finite({}));
   EXPECT_TRUE(all_finite({0.0, -0.0, sub, -sub, big, -big, 1.5}));
   for (double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()})
-    for (size_t at = 0; at < 5; ++at) {
-      std::vector<double> v(5, 1.0);
+                     std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::signaling_NaN()})
+    for (size_t at = 0; at < 11; ++at) {
+      std::vector<double> v(11, -big);
       v[at] = bad;
       EXPECT_FALSE(all_finite(v)) << bad << " at " << at;
     }
