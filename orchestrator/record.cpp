@@ -108,6 +108,8 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
   std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
                                    "energy_total_ftlbf", "energy_elastic_ftlbf",
                                    "effort_lbf_s", "effort_total_lbf_s",
+                                   "effort_force_lbf_s", "effort_moment_ftlbf_s",
+                                   "effort_total_force_lbf_s", "effort_total_moment_ftlbf_s",
                                    "antenna_rot_x0_rad", "antenna_rot_y0_rad",
                                    "antenna_rot_z0_rad", "shuttle_rot_x0_rad",
                                    "shuttle_rot_y0_rad", "shuttle_rot_z0_rad"};
@@ -132,8 +134,22 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
     // counts the vibration control's commands, `effort_total` the maneuver's too.
     // Both count the commands as applied (after saturation and failures).
     const Eigen::VectorXd applied = a->profile.Fc_applied.head(a->command.size());
-    effort_ += (applied - (a->command - a->feedback)).cwiseAbs().sum() * dt;
-    effort_total_ += applied.cwiseAbs().sum() * dt;
+    // `effort` and `effort_total` add lbf s and ft lbf s as numbers (the paper's Fig. 7b);
+    // the _force and _moment parts keep them apart.
+    const Eigen::VectorXd vib = (applied - (a->command - a->feedback)).cwiseAbs();
+    const Eigen::VectorXd all = applied.cwiseAbs();
+    double vf = 0, vm = 0, af = 0, am = 0;
+    for (int i = 0; i < vib.size(); ++i) {
+      const bool moment = s_.actuators[static_cast<size_t>(i)].dir >= 3;
+      (moment ? vm : vf) += vib(i);
+      (moment ? am : af) += all(i);
+    }
+    effort_f_ += vf * dt;
+    effort_m_ += vm * dt;
+    effort_total_f_ += af * dt;
+    effort_total_m_ += am * dt;
+    effort_ += vib.sum() * dt;
+    effort_total_ += all.sum() * dt;
     last_cmd_ = a->command;
     last_force_ = a->force_end;
   }
@@ -150,7 +166,8 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
   const double t = k * dt;
   const int sh = 6 * s_.shuttle;
   row_.assign({double(k), t, s_.reference.theta(t), s_.reference.theta_dot(t), o.energy_total,
-               o.energy_elastic, effort_, effort_total_, rot(0), rot(1), rot(2), o.x(sh + 3),
+               o.energy_elastic, effort_, effort_total_, effort_f_, effort_m_, effort_total_f_,
+               effort_total_m_, rot(0), rot(1), rot(2), o.x(sh + 3),
                o.x(sh + 4), o.x(sh + 5)});
   for (int i = 0; i < last_cmd_.size(); ++i) row_.push_back(last_cmd_(i));
   for (int i = 0; i < last_force_.size(); ++i) row_.push_back(last_force_(i));
@@ -176,6 +193,8 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["energy_integral"] = energy_integral_;
   j["effort"] = effort_;
   j["effort_total"] = effort_total_;
+  j["effort_force_lbf_s"] = effort_f_;
+  j["effort_moment_ftlbf_s"] = effort_m_;
   j["antenna_rotation_peak"] = {{"x0", rot_peak_(0)}, {"y0", rot_peak_(1)}, {"z0", rot_peak_(2)}};
   j["maneuver_s"] = sc.maneuver.enabled ? s_.command.duration() : 0.0;
   j["swaps"] = nlohmann::json::array();

@@ -66,6 +66,8 @@ class RecordComponent {
   std::unique_ptr<CsvWriter> csv_;
   Sha256 sha_;
   double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0;
+  // The same efforts split into forces (lbf s) and moments (ft lbf s).
+  double effort_f_ = 0, effort_m_ = 0, effort_total_f_ = 0, effort_total_m_ = 0;
   double energy_integral_ = 0;  // int E dt, ft lbf s
   Eigen::Vector3d rot_peak_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd last_cmd_, last_force_;
