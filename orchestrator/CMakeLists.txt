@@ -3,7 +3,9 @@
 add_library(scole_sim STATIC
   inprocess.cpp
   grants.cpp      # the grant window and the record (in process and distributed)
-  report.cpp
+  plot.cpp        # gnuplot figures without a shell
+  report.cpp      # a run's figures
+  paper.cpp       # the results page of Sec. VII
   record.cpp
 )
 target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})

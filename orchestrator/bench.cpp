@@ -140,8 +140,17 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
+  const int stages = 4 + c.per_node + c.swap + c.memory;
+  int stage = 0;
+  auto say = [&](const std::string& what) {
+    if (c.progress) *c.progress << "[" << ++stage << "/" << stages << "] " << what << std::endl;
+  };
+  auto done = [&](const std::string& what) {
+    if (c.progress) *c.progress << "      " << what << std::endl;
+  };
 
   // In-process.
+  say("in process, " + std::to_string(c.steps) + " steps of " + sc.name);
   {
     scole::RunOptions ro;
     const auto t0 = Clock::now();
@@ -149,6 +158,7 @@ nlohmann::json bench(const BenchConfig& c) {
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     j["inprocess"] = {{"steps_per_s", c.steps / s}, {"us_per_step", 1e6 * s / c.steps},
                       {"digest", r["digest"]}};
+    done(std::to_string(static_cast<long long>(c.steps / s)) + " steps/s");
   }
   const std::string digest = j["inprocess"]["digest"];
 
@@ -161,11 +171,13 @@ nlohmann::json bench(const BenchConfig& c) {
   };
   const Pair pairs[] = {{"cyclone", C, C}, {"fastdds", F, F}, {"mixed", C, F}};
   nlohmann::json rt;
+  say("round trips of PlantState: cyclone, fastdds, mixed");
   for (const auto& p : pairs) {
     const double us = roundtrip_us(p.a, p.b, static_cast<uint32_t>(c.domain), dof, c.roundtrips);
     rt[p.name] = {{"roundtrip_us", us}, {"one_way_us", us / 2},
                   {"bound_us_per_step", 2 * us}, {"sample", "PlantState"},
                   {"doubles", 3 * dof + 45}, {"qos", "RELIABLE KEEP_ALL VOLATILE"}};
+    done(std::string(p.name) + ": " + std::to_string(static_cast<int>(us)) + " us");
   }
   j["roundtrip"] = rt;
 
@@ -173,6 +185,7 @@ nlohmann::json bench(const BenchConfig& c) {
   nlohmann::json ls;
   int d = c.domain + 1;
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
+    say(std::string("lockstep over ") + v + ", " + std::to_string(c.steps) + " steps");
     const nlohmann::json r = lockstep_run(c.scenario_path, v, d++, c.steps, "");
     const double sps = r["steps_per_s"].get<double>();
     const double bound = rt[v]["bound_us_per_step"].get<double>();
@@ -185,6 +198,7 @@ nlohmann::json bench(const BenchConfig& c) {
              {"digest_equal_inprocess", r["digest"] == digest},
              {"failure", r["failure"]},
              {"peak_rss_kb", rss}};
+    done(std::to_string(static_cast<long long>(sps)) + " steps/s");
   }
   j["lockstep"] = ls;
   j["targets"] = {{"cyclone_steps_per_s", 5000}, {"ratio_to_bound", 2.0},
@@ -192,6 +206,7 @@ nlohmann::json bench(const BenchConfig& c) {
 
   // Twelve per-node controller processes (UDC Eq. 64, one process per actuator).
   if (c.per_node) {
+    say("12 per-node controller processes, " + std::to_string(c.steps) + " steps");
     const std::string path = resolve_scenario("fig12_roll180_udc12_pernode");
     const Scenario sc12 = load_for_run(path, c.steps);
     const nlohmann::json ref = run_inprocess(make_setup(sc12), scole::RunOptions{});
@@ -216,6 +231,7 @@ nlohmann::json bench(const BenchConfig& c) {
                      {"digest_equal_inprocess", r["digest"] == ref["digest"]},
                      {"failure", r["failure"]},
                      {"target_steps_per_s", 2000}};
+    done(std::to_string(static_cast<long long>(sps)) + " steps/s");
   }
 
   // Live swap latency: `scole run` of the swap scenario as a child, with one more standby
@@ -223,6 +239,7 @@ nlohmann::json bench(const BenchConfig& c) {
   // (started on request). Latency: from the request to the reply that the new controller's
   // command was applied at the takeover step.
   if (c.swap) {
+    say("live swap latency");
     std::error_code ec;
     const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     const std::string dir = "/tmp/scole-bench-swap-" + std::to_string(::getpid());
@@ -276,10 +293,13 @@ nlohmann::json bench(const BenchConfig& c) {
     }
     std::filesystem::remove_all(dir, ec);
     j["swap_latency"] = sw;
+    done("to a running standby " + std::to_string(ms(a, "done_after_s")) +
+         " ms, to one started on request " + std::to_string(ms(b, "done_after_s")) + " ms");
   }
 
   // Streaming: a 100,000-step run needs no more memory than a 1,000-step one (within 10 %).
   if (c.memory) {
+    say("memory: 1,000 and 100,000 steps, peak RSS");
     // Each run is a `scole run` process of its own, so the orchestrator's peak RSS is its own.
     const std::string dir = "/tmp/scole-bench-" + std::to_string(::getpid());
     std::error_code ec;
@@ -307,6 +327,7 @@ nlohmann::json bench(const BenchConfig& c) {
     m["within_10_percent"] = ok;
     m["steps_per_s_100000"] = big["steps_per_s"];
     j["memory"] = m;
+    done(ok ? "within 10 %" : "not within 10 %");
   }
   return j;
 }

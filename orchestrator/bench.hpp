@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 
 #include "dds/transport.hpp"
@@ -22,6 +23,7 @@ struct BenchConfig {
   int domain = 220;  // domains domain .. domain + 5 are used
   bool per_node = true;  // 12 per-node controller processes (fig12_roll180_udc12_pernode)
   bool swap = true;      // live swap latency (swap_roll30_natural_to_udc)
+  std::ostream* progress = nullptr;  // one line per stage and its result, when given
 };
 
 nlohmann::json bench(const BenchConfig& c);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <ctime>
 #include <iomanip>
+#include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -90,6 +92,9 @@ int calibrate(const CalibrateOptions& o, std::ostream& out) {
   CalibrationOptions opt;
   opt.max_iterations = o.max_iterations;
   if (!o.quiet)
+    out << "calibrating " << path << " to Table 1 (at most " << o.max_iterations
+        << " iterations)" << std::endl;
+  if (!o.quiet)
     opt.progress = [&out](int it, double cost, double max_err) {
       out << "iteration " << std::setw(4) << it << "  cost " << std::scientific
           << std::setprecision(4) << cost << "  max |rel err| " << std::defaultfloat
@@ -161,24 +166,28 @@ int run(const RunOptions& o, std::ostream& out) {
           << " -> " << w["to"].get<std::string>() << " (" << w["how"].get<std::string>() << ")\n";
   out << "digest " << j["digest"].get<std::string>() << "\nrecord: " << dir
       << "/record.csv, " << dir << "/summary.json\n";
+  int rc = 0;
   if (!o.no_plots) {
     try {
       report::plot_run(dir);
       out << "plots: " << dir << "/*.png\n";
     } catch (const std::exception& e) {
-      out << "plots not drawn: " << e.what() << "\n";  // the record is complete regardless
+      // The record is complete regardless; the run's outcome says the figures are missing.
+      std::cerr << "scole: failed: plots not drawn: " << e.what() << "\n";
+      rc = 1;
     }
   }
   if (!j["failure"].is_null()) {
     out << "FAILED: " << j["failure"].dump() << "\n";
     return 4;
   }
-  return 0;
+  return rc;
 }
 
 int plot(const std::string& dir, std::ostream& out) {
-  report::plot_run(dir);
-  out << "plots written to " << dir << "\n";
+  out << "plotting " << dir << std::endl;
+  const auto files = report::plot_run(dir, &out);
+  out << files.size() << " figures written to " << dir << std::endl;
   return 0;
 }
 
@@ -207,6 +216,49 @@ int swap(const SwapOptions& o, std::ostream& out) {
   return state == "done" || (o.no_wait && state == "scheduled") ? 0 : 3;
 }
 
+namespace {
+// Each measured figure beside its target, with pass or fail.
+void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
+  auto get = [](const nlohmann::json& x, std::initializer_list<const char*> path) {
+    const nlohmann::json* p = &x;
+    for (const char* k : path) {
+      if (!p->is_object() || !p->contains(k)) return std::numeric_limits<double>::quiet_NaN();
+      p = &(*p)[k];
+    }
+    return p->is_number() ? p->get<double>() : std::numeric_limits<double>::quiet_NaN();
+  };
+  auto row = [&](const std::string& what, double v, const std::string& target, bool ok) {
+    err << "  " << std::left << std::setw(44) << what << std::right << std::setw(12)
+        << std::setprecision(5) << v << "   target " << std::left << std::setw(12) << target
+        << std::right << (std::isnan(v) ? "n/a" : ok ? "pass" : "FAIL") << "\n";
+  };
+  err << "bench: measured against the targets\n";
+  const double cy = get(j, {"lockstep", "cyclone", "steps_per_s"});
+  row("lockstep steps/s, Cyclone", cy, ">= 5000", cy >= 5000);
+  for (const char* v : {"cyclone", "fastdds", "mixed"}) {
+    const double r = get(j, {"lockstep", v, "ratio_to_bound"});
+    row(std::string("step time / 4 one-way latencies, ") + v, r, "<= 2", r <= 2.0);
+    const bool eq = j["lockstep"][v].value("digest_equal_inprocess", false);
+    row(std::string("digest equal to in process, ") + v, eq ? 1 : 0, "1 (equal)", eq);
+  }
+  if (j.contains("per_node")) {
+    const double p = get(j, {"per_node", "steps_per_s"});
+    row("steps/s with 12 per-node controllers", p, ">= 2000", p >= 2000);
+  }
+  if (j.contains("swap_latency")) {
+    const double a = get(j, {"swap_latency", "to_running_standby", "takeover_ms"});
+    const double b = get(j, {"swap_latency", "to_standby_started_on_request", "takeover_ms"});
+    row("swap to a running standby (ms)", a, "<= 100", a >= 0 && a <= 100);
+    row("swap to a standby started on request (ms)", b, "<= 100", b >= 0 && b <= 100);
+  }
+  if (j.contains("memory")) {
+    const bool ok = j["memory"].value("within_10_percent", false);
+    row("peak RSS 100,000 vs 1,000 steps within 10 %", ok ? 1 : 0, "1 (within)", ok);
+  }
+  err << std::flush;
+}
+}  // namespace
+
 int bench(const BenchOptions& o, std::ostream& out) {
   std::string name = o.scenario;
   if (name.empty()) {
@@ -227,7 +279,11 @@ int bench(const BenchOptions& o, std::ostream& out) {
   c.domain = o.domain;
   c.per_node = o.per_node;
   c.swap = o.swap;
-  out << distributed::bench(c).dump(2) << "\n";
+  // Progress and the verdicts go to stderr; stdout carries the JSON alone, for machines.
+  c.progress = &std::cerr;
+  const nlohmann::json j = distributed::bench(c);
+  print_bench_verdicts(j, std::cerr);
+  out << j.dump(2) << "\n";
   return 0;
 }
 

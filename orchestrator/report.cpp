@@ -1,62 +1,26 @@
 #include "report.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iomanip>
-#include <map>
 #include <sstream>
 #include <stdexcept>
-#include <vector>
 
-#include "record.hpp"
 #include "scenario.hpp"
-#include "inprocess.hpp"
-#include "setup.hpp"
 
 namespace scole::report {
 
+using plot::Figure;
+using plot::Line;
+using plot::Panel;
+using plot::quoted;
+using plot::quoted_file;
+
+// ---- A run's record ------------------------------------------------------------------------
+
 namespace {
-
-struct Csv {
-  std::vector<std::string> cols;
-  std::map<std::string, int> index;
-  std::vector<std::vector<double>> rows;
-  bool has(const std::string& c) const { return index.count(c) > 0; }
-  int col(const std::string& c, const std::string& file) const {
-    auto it = index.find(c);
-    if (it == index.end()) throw std::invalid_argument(file + ": no column '" + c + "'");
-    return it->second;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the record");
-  Csv c;
-  std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument(path + ": empty record");
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) {
-    c.index[f] = static_cast<int>(c.cols.size());
-    c.cols.push_back(f);
-  }
-  size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    std::vector<double> r;
-    r.reserve(c.cols.size());
-    const char* p = line.c_str();
-    char* end = nullptr;
-    for (size_t i = 0; i < c.cols.size(); ++i) {
-      r.push_back(std::strtod(p, &end));
-      if (end == p) throw std::invalid_argument(path + ": line " + std::to_string(n) + " is malformed");
-      p = (*end == ',') ? end + 1 : end;
-    }
-    c.rows.push_back(std::move(r));
-  }
-  return c;
-}
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -68,368 +32,571 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
-// Runs a gnuplot script; throws when gnuplot is missing or fails.
-void gnuplot(const std::string& script, const std::string& script_path) {
-  {
-    std::ofstream out(script_path);
-    out << script;
-  }
-  const std::string cmd = "gnuplot " + script_path + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot start gnuplot");
-  std::string msg;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, p)) msg += buf;
-  const int rc = pclose(p);
-  if (rc != 0)
-    throw std::runtime_error("gnuplot failed on " + script_path + " (install gnuplot-nox): " + msg);
-}
-
-std::string header(const std::string& png, const std::string& title, const std::string& xl,
-                   const std::string& yl) {
-  return "set terminal pngcairo size 900,560 noenhanced font ',10'\nset output '" + png +
-         "'\nset datafile separator comma\nset key autotitle columnhead\nset grid\n"
-         "set title '" + title + "'\nset xlabel '" + xl + "'\nset ylabel '" + yl + "'\n";
-}
-
-struct Series {
-  std::string file, label, ycol;
-  double scale = 1.0;
-};
-
-void line_plot(const std::string& png, const std::string& title, const std::string& yl,
-               const std::vector<Series>& ss, bool logy = false) {
-  std::string s = header(png, title, "t (s)", yl);
-  if (logy) s += "set logscale y\nset format y '%.0e'\n";
-  s += "plot ";
-  for (size_t i = 0; i < ss.size(); ++i) {
-    std::ostringstream sc;
-    sc << std::setprecision(17) << ss[i].scale;
-    s += (i ? ", \\\n  '" : "'") + ss[i].file + "' using (column(\"t_s\")):(" + sc.str() +
-         "*column(\"" + ss[i].ycol + "\")) with lines lw 2 title '" + ss[i].label + "'";
-  }
-  gnuplot(s + "\n", png + ".gp");
-}
-
-// The structure in the y0z0 plane at several instants: rigid outline dashed, deformed solid.
-void timelapse(const std::string& dir, const RunSetup& s, const Csv& csv) {
-  const Structure& st = s.fe.structure;
-  const int n = static_cast<int>(st.nodes.size());
-  std::vector<int> cy(n), cz(n);
-  for (int i = 0; i < n; ++i) {
-    cy[i] = csv.col("x_" + st.nodes[i].name + "_y_ft", dir);
-    cz[i] = csv.col("x_" + st.nodes[i].name + "_z_ft", dir);
-  }
-  const double dt = s.sc.dt_s();
-  const long long steps = static_cast<long long>(csv.rows.size());
-  const int frames = 9;
-  const Eigen::Vector3d c = s.ma.mass.cm_ft, axis = s.sc.maneuver.axis;
-  // Exaggeration (a power of ten) so the largest displacement shows as 0.2 to 2 ft.
-  double worst = 1e-12;
-  for (const auto& r : csv.rows)
-    for (int i = 0; i < n; ++i) worst = std::max(worst, std::hypot(r[cy[i]], r[cz[i]]));
-  const double gain = std::max(1.0, std::pow(10.0, std::floor(std::log10(2.0 / worst))));
-  const double spacing = 16.0;
-  std::ofstream rig(dir + "/timelapse_rigid.dat"), def(dir + "/timelapse_deformed.dat");
-  for (int f = 0; f < frames; ++f) {
-    const long long k = std::min(steps - 1, static_cast<long long>(f * (steps - 1) / (frames - 1)));
-    const double t = k * dt;
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(s.reference.theta(t), axis).toRotationMatrix();
-    auto pos = [&](int i, bool deformed) {
-      Eigen::Vector3d p = st.nodes[i].p_ft - c;
-      if (deformed) p += gain * Eigen::Vector3d(0, csv.rows[k][cy[i]], csv.rows[k][cz[i]]);
-      return Eigen::Vector3d(c + R * p);
-    };
-    for (const auto& e : st.elements)
-      for (bool d : {false, true}) {
-        std::ofstream& o = d ? def : rig;
-        const Eigen::Vector3d a = pos(e.n1, d), b = pos(e.n2, d);
-        o << a.y() + f * spacing << " " << a.z() << "\n" << b.y() + f * spacing << " " << b.z()
-          << "\n\n";
-      }
-    // The shuttle plate seen edge-on.
-    const double w = 6.0;  // drawn width of the shuttle plate, ft
-    for (bool d : {false, true}) {
-      std::ofstream& o = d ? def : rig;
-      const Eigen::Vector3d a = c + R * (Eigen::Vector3d(0, -w / 2, 0) - c);
-      const Eigen::Vector3d b = c + R * (Eigen::Vector3d(0, w / 2, 0) - c);
-      o << a.y() + f * spacing << " " << a.z() << "\n" << b.y() + f * spacing << " " << b.z()
-        << "\n\n";
-    }
-    def << "# t = " << t << "\n";
-  }
-  std::ostringstream gs;
-  gs << "set terminal pngcairo size 1400,520 noenhanced font ',10'\nset output '" << dir
-     << "/timelapse.png'\nset size ratio -1\nunset key\nset title 'time-lapse in the y0z0 plane"
-        " (x0 into the page), "
-     << s.sc.name << ": rigid dashed, deformed solid, deformation x" << gain << ", frames every "
-     << std::setprecision(3) << (steps - 1) * dt / (frames - 1) << " s'\nset xlabel 'y0 (ft), frames"
-        " side by side'\nset ylabel 'z0 (ft)'\nplot '" << dir
-     << "/timelapse_rigid.dat' with lines dt 2 lc rgb 'gray50', '" << dir
-     << "/timelapse_deformed.dat' with lines lw 2 lc rgb 'blue'\n";
-  gnuplot(gs.str(), dir + "/timelapse.gp");
-}
-
-}  // namespace
-
-void plot_run(const std::string& dir) {
-  const nlohmann::json sum = read_json(dir + "/summary.json");
-  const std::string rec = dir + "/record.csv";
-  const Csv csv = read_csv(rec);
-  if (csv.rows.empty()) throw std::invalid_argument(rec + ": no rows");
-  const std::string name = sum.value("scenario", std::string("run"));
-  line_plot(dir + "/energy.png", name + ": energy (Fig. 7a)", "ft lbf",
-            {{rec, "total", "energy_total_ftlbf"}, {rec, "elastic", "energy_elastic_ftlbf"}});
-  line_plot(dir + "/effort.png", name + ": command effort (Fig. 7b)", "lbf s",
-            {{rec, "vibration control", "effort_lbf_s"}, {rec, "with the maneuver", "effort_total_lbf_s"}});
-  line_plot(dir + "/antenna_rotation.png", name + ": antenna rotation relative to the shuttle (Fig. 8)",
-            "rad", {{rec, "about x0", "antenna_rot_x0_rad"}, {rec, "about y0", "antenna_rot_y0_rad"},
-                    {rec, "about z0", "antenna_rot_z0_rad"}});
-  line_plot(dir + "/maneuver.png", name + ": roll angle (Fig. 3)", "deg",
-            {{rec, "reference", "theta_ref_rad", 180 / M_PI},
-             {rec, "shuttle perturbation about x0 (x100)", "shuttle_rot_x0_rad", 100 * 180 / M_PI}});
-  if (csv.has("cmd_shuttle_rx_ftlbf"))
-    line_plot(dir + "/shuttle_torque.png", name + ": torque on the shuttle about x0 (Fig. 9)", "ft lbf",
-              {{rec, "command", "cmd_shuttle_rx_ftlbf"}, {rec, "actuator output", "force_shuttle_rx_ftlbf"}});
-  if (csv.has("x_hub_y_ft") && sum.contains("scenario_file")) {
-    const RunSetup s = make_setup(load_scenario(sum["scenario_file"].get<std::string>()));
-    timelapse(dir, s, csv);
-  }
-}
-
-// ---- The results page -----------------------------------------------------------------------
-
-namespace {
-
-struct Case {
-  std::string name;
-  nlohmann::json summary;
-  std::string dir;
-};
-
-Case run_case(const std::string& name, const std::string& out, std::ostream& log,
-              Scenario* override_sc = nullptr, const std::string& label = "") {
-  Case c;
-  c.name = label.empty() ? name : label;
-  c.dir = out + "/" + c.name;
-  const Scenario sc = override_sc ? *override_sc : load_scenario(resolve_scenario(name));
-  RunOptions o;
-  o.out_dir = c.dir;
-  o.record_dofs = true;
-  c.summary = run_inprocess(make_setup(sc), o);
-  log << "  " << std::left << std::setw(40) << c.name << " final energy " << std::setprecision(4)
-      << c.summary["final_energy"].get<double>() << " ft lbf, effort "
-      << c.summary["effort"].get<double>() << " lbf s\n";
-  return c;
-}
-
-double num(const Case& c, const char* k) { return c.summary[k].get<double>(); }
-
-std::string fmt(double v) {
+std::string fmt(double v, int prec = 3) {
   std::ostringstream o;
-  o << std::setprecision(4) << v;
+  o << std::setprecision(prec) << v;
   return o.str();
 }
 
 }  // namespace
 
-int paper(const std::string& out, std::ostream& log) {
-  make_dirs(out);
-  int disagreements = 0;
-  std::ostringstream md;
-  md << "# SCOLE: the numerical results of Sec. VII, measured\n\n"
-     << "Every case below was run in process by `scole paper` from the scenario files in "
-        "`scenarios/` on the calibrated model `models/scole.toml`. Energies are of the "
-        "first-order motion (ft lbf), effort is the integral of the summed absolute commands of "
-        "the vibration control (lbf s; ft lbf s for moments), `energy_integral` the integral of "
-        "the energy over the run. Each claim of the paper stands beside what was measured.\n\n";
-  auto verdict = [&](bool ok) {
-    if (!ok) ++disagreements;
-    return ok ? "**reproduced**" : "**not reproduced** (measured numbers above)";
-  };
-  auto table = [&](const std::vector<Case>& cs) {
-    md << "| case | final energy | peak energy | energy integral | effort | antenna rotation peak x0 (rad) |\n"
-          "|---|---|---|---|---|---|\n";
-    for (const auto& c : cs)
-      md << "| " << c.name << " | " << fmt(num(c, "final_energy")) << " | " << fmt(num(c, "peak_energy"))
-         << " | " << fmt(num(c, "energy_integral")) << " | " << fmt(num(c, "effort")) << " | "
-         << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
-    md << "\n";
-  };
-  auto img = [&](const std::string& file, const std::string& alt) {
-    md << "![" << alt << "](" << file << ")\n\n";
-  };
-
-  log << "Fig. 3: maneuvers\n";
-  std::vector<Case> f3 = {run_case("fig3a_roll30_m20", out, log), run_case("fig3b_roll180_m20", out, log),
-                          run_case("fig3c_roll180_m60", out, log)};
-  for (auto& c : f3) plot_run(c.dir);
-  line_plot(out + "/fig3.png", "Fig. 3: roll angle of the reference maneuvers", "deg",
-            {{f3[0].dir + "/record.csv", "30 deg, 20 ft-lb, switched at samples", "theta_ref_rad", 180 / M_PI},
-             {f3[1].dir + "/record.csv", "180 deg, 20 ft-lb", "theta_ref_rad", 180 / M_PI},
-             {f3[2].dir + "/record.csv", "180 deg, 60 ft-lb", "theta_ref_rad", 180 / M_PI}});
-  md << "## Fig. 3: minimum-time maneuvers\n\nPaper: discrete-time switching makes the 30 deg roll "
-        "overshoot; a 180 deg roll at 60 ft-lb takes less than 4 s.\n\nMeasured: maneuver "
-        "durations " << fmt(num(f3[0], "maneuver_s")) << " s (30 deg, switched at 10 ms samples), "
-     << fmt(num(f3[1], "maneuver_s")) << " s and " << fmt(num(f3[2], "maneuver_s"))
-     << " s (180 deg at 20 and 60 ft-lb). ";
-  const RunSetup s3 = make_setup(load_scenario(resolve_scenario("fig3a_roll30_m20")));
-  md << "Switched at samples, the 30 deg command ends at " << fmt(s3.command.theta_end_rad() * 180 / M_PI)
-     << " deg. " << verdict(s3.command.theta_end_rad() > M_PI / 6 && num(f3[2], "maneuver_s") < 4) << "\n\n";
-  img("fig3.png", "Fig. 3");
-  md << "The uncontrolled 180 deg roll at 60 ft-lb: the paper reports deformations exceeding the "
-        "small-motion assumption. Measured: antenna rotation relative to the shuttle up to "
-     << fmt(f3[2].summary["antenna_rotation_peak"]["x0"].get<double>())
-     << " rad, peak energy " << fmt(num(f3[2], "peak_energy"))
-     << " ft lbf; the run stays within the configured small-motion limits (0.35 rad), so on the "
-        "calibrated model the linear theory does not break down here.\n\n";
-
-  log << "Fig. 4: impulse, natural control, sweep of a\n";
-  md << "## Fig. 4: actuator dynamics in the law\n\nPaper: including actuator dynamics in the "
-        "natural-control law improves the performance in all cases; the difference vanishes as "
-        "a -> -inf and grows as R decreases.\n\n| R | a (1/s) | energy integral, with / without | effort, with / without |\n|---|---|---|---|\n";
-  bool f4ok = true;
-  for (const char* base : {"fig4a_impulse_r05", "fig4b_impulse_r01"}) {
-    std::ofstream dat(out + "/" + base + "_sweep.csv");
-    dat << "a_per_s,energy_with,effort_with,energy_without,effort_without\n";
-    for (double a : {-2.0, -5.0, -10.0, -20.0, -50.0}) {
-      Scenario sc = load_scenario(resolve_scenario(base));
-      sc.act_a_per_s = a;
-      sc.act_b = -a;
-      sc.controller.numbers["actuator_dynamics"] = 1;
-      std::ostringstream lab;
-      lab << base << "_a" << -a;
-      const Case w = run_case(base, out, log, &sc, lab.str() + "_with");
-      sc.controller.numbers["actuator_dynamics"] = 0;
-      const Case wo = run_case(base, out, log, &sc, lab.str() + "_classical");
-      dat << a << "," << num(w, "energy_integral") << "," << num(w, "effort") << ","
-          << num(wo, "energy_integral") << "," << num(wo, "effort") << "\n";
-      md << "| " << sc.controller.numbers["R"] << " | " << a << " | " << fmt(num(w, "energy_integral"))
-         << " / " << fmt(num(wo, "energy_integral")) << " | " << fmt(num(w, "effort")) << " / "
-         << fmt(num(wo, "effort")) << " |\n";
-      f4ok = f4ok && num(w, "energy_integral") < num(wo, "energy_integral");
-    }
-    dat.close();
-    const std::string f = out + "/" + base + "_sweep.csv";
-    gnuplot(header(out + "/" + base + ".png", std::string("Fig. 4: energy integral vs effort, ") + base,
-                   "effort (lbf s)", "energy integral (ft lbf s)") +
-                "plot '" + f + "' using \"effort_with\":\"energy_with\" with linespoints pt 7 title "
-                "'with actuator dynamics', '" + f + "' using \"effort_without\":\"energy_without\" "
-                "with points pt 1 ps 2 title 'classical (+)'\n",
-            out + "/" + base + ".gp");
+Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
+  summary_ = read_json(dir + "/summary.json");
+  name_ = summary_.value("scenario", std::string("run"));
+  std::ifstream in(record_, std::ios::binary);
+  if (!in) throw std::invalid_argument(record_ + ": cannot open the record");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const char* p = text.data();
+  const char* end = p + text.size();
+  const char* eol = std::find(p, end, '\n');
+  if (p == end) throw std::invalid_argument(record_ + ": empty record");
+  for (const char* q = p; q <= eol && q < end;) {
+    const char* c = std::find(q, eol, ',');
+    names_.emplace_back(q, c);
+    q = c + 1;
+    if (c == eol) break;
   }
-  md << "\n" << verdict(f4ok) << "\n\n";
-  img("fig4a_impulse_r05.png", "Fig. 4a");
-  img("fig4b_impulse_r01.png", "Fig. 4b");
+  if (!names_.empty() && !names_.back().empty() && names_.back().back() == '\r')
+    names_.back().pop_back();
+  cols_.assign(names_.size(), {});
+  p = eol == end ? end : eol + 1;
+  std::size_t line = 1;
+  while (p < end) {
+    ++line;
+    eol = std::find(p, end, '\n');
+    if (eol == p) {
+      p = eol + 1;
+      continue;
+    }
+    for (std::size_t i = 0; i < names_.size(); ++i) {
+      double v = 0;
+      const auto r = std::from_chars(p, eol, v);
+      if (r.ec != std::errc())
+        throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+                                    " is malformed (column " + names_[i] + ")");
+      cols_[i].push_back(v);
+      p = r.ptr;
+      if (i + 1 < names_.size()) {
+        if (p >= eol || *p != ',')
+          throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+                                      " has fewer columns than the header");
+        ++p;
+      }
+    }
+    p = eol == end ? end : eol + 1;
+    ++rows_;
+  }
+  if (rows_ == 0) throw std::invalid_argument(record_ + ": no rows");
+  if (summary_.contains("scenario_file") && summary_["scenario_file"].is_string()) {
+    const std::string f = summary_["scenario_file"].get<std::string>();
+    if (std::ifstream(f).good())
+      setup_ = std::make_shared<const RunSetup>(make_setup(load_scenario(f)));
+  }
+}
 
-  log << "Fig. 5-12: 30 deg and 180 deg rolls\n";
-  const Case none = run_case("fig5_roll30_none", out, log);
-  const Case udc = run_case("fig6_roll30_udc10", out, log);
-  const Case nat = run_case("fig7_roll30_natural_distributed", out, log);
-  const Case pad = run_case("fig7_roll30_projact_distsense", out, log);
-  const Case pco = run_case("fig7_roll30_projected_collocated", out, log);
-  const Case sat = run_case("fig10_roll30_udc10_saturated", out, log);
-  for (const Case* c : {&none, &udc, &nat, &pad, &pco, &sat}) plot_run(c->dir);
-  md << "## Fig. 5 and 6: time-lapse of the 30 deg roll\n\nPaper: without vibration control the "
-        "appendage lags, bounces forward and keeps vibrating after the maneuver; uniform damping "
-        "control gives excellent performance.\n\n";
-  table({none, udc});
-  md << verdict(num(udc, "final_energy") < 1e-3 * num(none, "final_energy")) << "\n\n";
-  img("fig5_roll30_none/timelapse.png", "Fig. 5");
-  img("fig6_roll30_udc10/timelapse.png", "Fig. 6");
+bool Run::has(const std::string& c) const {
+  return std::find(names_.begin(), names_.end(), c) != names_.end();
+}
 
-  auto rec = [&](const Case& c) { return c.dir + "/record.csv"; };
-  line_plot(out + "/fig7a.png", "Fig. 7a: energy, 30 deg roll", "ft lbf",
-            {{rec(nat), "natural, distributed", "energy_total_ftlbf"},
-             {rec(pad), "projected actuating, distributed sensing", "energy_total_ftlbf"},
-             {rec(pco), "projected sensing and actuating", "energy_total_ftlbf"},
-             {rec(udc), "UDC, 10 collocated", "energy_total_ftlbf"},
-             {rec(none), "no control", "energy_total_ftlbf"}}, true);
-  line_plot(out + "/fig7b.png", "Fig. 7b: command effort, 30 deg roll", "lbf s",
-            {{rec(nat), "natural, distributed", "effort_lbf_s"},
-             {rec(pad), "projected actuating, distributed sensing", "effort_lbf_s"},
-             {rec(pco), "projected sensing and actuating", "effort_lbf_s"},
-             {rec(udc), "UDC, 10 collocated", "effort_lbf_s"}});
-  for (const char* ax : {"x0", "y0", "z0"})
-    line_plot(out + "/fig8_" + ax + ".png", std::string("Fig. 8: antenna rotation about ") + ax, "rad",
-              {{rec(nat), "natural, distributed", std::string("antenna_rot_") + ax + "_rad"},
-               {rec(pad), "projected actuating, distributed sensing", std::string("antenna_rot_") + ax + "_rad"},
-               {rec(pco), "projected sensing and actuating", std::string("antenna_rot_") + ax + "_rad"},
-               {rec(udc), "UDC, 10 collocated", std::string("antenna_rot_") + ax + "_rad"}});
-  md << "## Fig. 7 and 8: four implementations, 30 deg roll\n\nPaper: energy is lower than "
-        "without control in all four; distributed sensors and actuators are best by far; UDC "
-        "performs almost as well as projected actuating with distributed sensing; projected "
-        "sensing and actuating with the same collocated sensors is clearly inferior to UDC.\n\n";
-  table({nat, pad, udc, pco, none});
-  const bool f7a = num(nat, "energy_integral") < std::min({num(pad, "energy_integral"), num(udc, "energy_integral"), num(pco, "energy_integral")});
-  const bool f7b = num(udc, "energy_integral") < num(pco, "energy_integral") && num(udc, "final_energy") < num(pco, "final_energy");
-  const bool f7c = std::max({num(nat, "final_energy"), num(pad, "final_energy"), num(udc, "final_energy"), num(pco, "final_energy")}) < num(none, "final_energy");
-  md << "- all controlled cases below the uncontrolled one: " << verdict(f7c) << "\n"
-     << "- distributed natural control best: " << verdict(f7a) << "\n"
-     << "- UDC better than projected sensing and actuating: " << verdict(f7b) << "\n"
-     << "- UDC compared with projected actuating and distributed sensing: energy integral "
-     << fmt(num(udc, "energy_integral")) << " vs " << fmt(num(pad, "energy_integral"))
-     << ", final energy " << fmt(num(udc, "final_energy")) << " vs " << fmt(num(pad, "final_energy"))
-     << " (the paper: almost as good).\n\n";
-  img("fig7a.png", "Fig. 7a");
-  img("fig7b.png", "Fig. 7b");
-  img("fig8_x0.png", "Fig. 8a");
-  img("fig8_y0.png", "Fig. 8b");
-  img("fig8_z0.png", "Fig. 8c");
+const std::vector<double>& Run::col(const std::string& c) const {
+  const auto it = std::find(names_.begin(), names_.end(), c);
+  if (it == names_.end()) throw std::invalid_argument(record_ + ": no column '" + c + "'");
+  return cols_[static_cast<std::size_t>(it - names_.begin())];
+}
 
-  md << "## Fig. 9: torque on the shuttle about x0 (UDC, 30 deg)\n\n";
-  img("fig6_roll30_udc10/shuttle_torque.png", "Fig. 9");
+Eigen::Vector3d Run::axis() const {
+  if (setup_ && setup_->sc.maneuver.enabled) return setup_->sc.maneuver.axis.normalized();
+  return Eigen::Vector3d::UnitX();
+}
 
-  line_plot(out + "/fig10.png", "Fig. 10: command of the y0 thruster at the antenna hub", "lbf",
-            {{rec(udc), "unlimited", "cmd_hub_y_lbf"}, {rec(sat), "saturated (0.15 lb)", "cmd_hub_y_lbf"}});
-  line_plot(out + "/fig11a.png", "Fig. 11a: energy with and without saturation", "ft lbf",
-            {{rec(udc), "unlimited", "energy_total_ftlbf"}, {rec(sat), "saturated", "energy_total_ftlbf"}}, true);
-  line_plot(out + "/fig11b.png", "Fig. 11b: effort with and without saturation", "lbf s",
-            {{rec(udc), "unlimited", "effort_lbf_s"}, {rec(sat), "saturated", "effort_lbf_s"}});
-  md << "## Fig. 10 and 11: saturation\n\nPaper: truncating the commands (shuttle 2 lb and 20 "
-        "ft-lb, thrusters 0.15 lb) increases the vibrational energy and the overall effort, "
-        "though the control remains effective.\n\n";
-  table({udc, sat});
-  md << verdict(num(sat, "energy_integral") > num(udc, "energy_integral") && num(sat, "effort") > num(udc, "effort"))
-     << "\n\n";
-  img("fig10.png", "Fig. 10");
-  img("fig11a.png", "Fig. 11a");
-  img("fig11b.png", "Fig. 11b");
+std::string Run::axis_name() const {
+  const Eigen::Vector3d n = axis();
+  static const char* names[] = {"x0 (roll)", "y0 (pitch)", "z0 (yaw)"};
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(std::abs(n(i)) - 1.0) < 1e-12) return std::string(n(i) < 0 ? "-" : "") + names[i];
+  return "(" + fmt(n.x()) + ", " + fmt(n.y()) + ", " + fmt(n.z()) + ")";
+}
 
-  const Case n12 = run_case("fig12_roll180_natural_distributed", out, log);
-  const Case u10 = run_case("fig12_roll180_udc10", out, log);
-  const Case u12 = run_case("fig12_roll180_udc12", out, log);
-  line_plot(out + "/fig12a.png", "Fig. 12a: energy, 180 deg roll at 60 ft-lb", "ft lbf",
-            {{rec(n12), "natural, distributed", "energy_total_ftlbf"}, {rec(u10), "UDC, 10", "energy_total_ftlbf"},
-             {rec(u12), "UDC, 12", "energy_total_ftlbf"}}, true);
-  line_plot(out + "/fig12b.png", "Fig. 12b: effort, 180 deg roll", "lbf s",
-            {{rec(n12), "natural, distributed", "effort_lbf_s"}, {rec(u10), "UDC, 10", "effort_lbf_s"},
-             {rec(u12), "UDC, 12", "effort_lbf_s"}});
-  line_plot(out + "/fig12c.png", "Fig. 12c: antenna hub rotation about x0, 180 deg roll", "rad",
-            {{rec(n12), "natural, distributed", "antenna_rot_x0_rad"}, {rec(u10), "UDC, 10", "antenna_rot_x0_rad"},
-             {rec(u12), "UDC, 12", "antenna_rot_x0_rad"}});
-  md << "## Fig. 12: 180 deg roll at 60 ft-lb\n\nPaper: no discernible deformation with any of the "
-        "three; the two more thrusters give much better performance and about 50 % less effort.\n\n";
-  table({n12, u10, u12});
-  const double ratio = num(u12, "effort") / num(u10, "effort");
-  md << "- better performance with 12 actuators (energy integral " << fmt(num(u12, "energy_integral"))
-     << " vs " << fmt(num(u10, "energy_integral")) << ", final " << fmt(num(u12, "final_energy")) << " vs "
-     << fmt(num(u10, "final_energy")) << "): " << verdict(num(u12, "final_energy") < num(u10, "final_energy"))
-     << "\n- effort with 12 / with 10: " << fmt(ratio) << " (the paper: about 0.5): "
-     << verdict(ratio < 0.75)
-     << ". On the calibrated model the vibration-control effort is spent almost entirely by the "
-        "shuttle's actuators correcting the rigid-body error of the sampled maneuver, which the "
-        "two thrusters do not change.\n\n";
-  img("fig12a.png", "Fig. 12a");
-  img("fig12b.png", "Fig. 12b");
-  img("fig12c.png", "Fig. 12c");
+std::vector<double> Run::about_axis(const std::string& cx, const std::string& cy,
+                                    const std::string& cz) const {
+  const Eigen::Vector3d n = axis();
+  std::vector<double> out(rows_, 0.0);
+  const std::string c[3] = {cx, cy, cz};
+  for (int d = 0; d < 3; ++d)
+    if (n(d) != 0) {
+      const std::vector<double>& v = col(c[d]);
+      for (std::size_t i = 0; i < rows_; ++i) out[i] += n(d) * v[i];
+    }
+  return out;
+}
 
-  md << "## Reproduce\n\n    build/bin/scole paper --out " << out << "\n\nClaims not reproduced: "
-     << disagreements << ".\n";
-  std::ofstream page(out + "/paper.md");
-  page << md.str();
-  log << "written: " << out << "/paper.md (" << disagreements << " claims not reproduced)\n";
-  return disagreements;
+// ---- The time-lapse ------------------------------------------------------------------------
+
+namespace {
+
+// The view along the maneuver axis: `into` points into the page, `right` and `up` span it.
+struct View {
+  Eigen::Vector3d into, right, up;
+  std::string text;  // how the axes lie
+  std::string right_name, up_name;
+  int right_sign = 1;
+};
+
+View view_along(const Eigen::Vector3d& n) {
+  int i = 0;
+  n.cwiseAbs().maxCoeff(&i);
+  View v;
+  if (i == 0) {  // from behind (the paper's Figs. 5, 6)
+    v = {Eigen::Vector3d::UnitX(),
+         -Eigen::Vector3d::UnitY(),
+         Eigen::Vector3d::UnitZ(),
+         "view from behind: x0 into the page, y0 to the left, z0 up",
+         "y0",
+         "z0",
+         -1};
+  } else if (i == 1) {
+    v = {Eigen::Vector3d::UnitY(),
+         Eigen::Vector3d::UnitX(),
+         Eigen::Vector3d::UnitZ(),
+         "view along y0: y0 into the page, x0 to the right, z0 up",
+         "x0",
+         "z0",
+         1};
+  } else {
+    v = {Eigen::Vector3d::UnitZ(),
+         Eigen::Vector3d::UnitY(),
+         Eigen::Vector3d::UnitX(),
+         "view along z0: z0 into the page, y0 to the right, x0 up",
+         "y0",
+         "x0",
+         1};
+  }
+  return v;
+}
+
+// Largest lag (during the acceleration) and largest forward bounce (during the deceleration):
+// the extremes of the antenna's rotation relative to the shuttle about the maneuver axis.
+std::pair<double, double> motion_extremes(const Run& r) {
+  const RunSetup* s = r.setup();
+  if (!s || !s->sc.maneuver.enabled || !r.has("antenna_rot_x0_rad")) return {-1, -1};
+  const double T = s->command.duration(), half = s->command.switch_time();
+  const std::vector<double> rel =
+      r.about_axis("antenna_rot_x0_rad", "antenna_rot_y0_rad", "antenna_rot_z0_rad");
+  const std::vector<double>& t = r.t();
+  double lag = -1, bounce = -1, best_lag = 0, best_bounce = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double a = std::abs(rel[i]);
+    if (t[i] <= half && a > best_lag) best_lag = a, lag = t[i];
+    if (t[i] > half && t[i] <= T + 0.5 && a > best_bounce) best_bounce = a, bounce = t[i];
+  }
+  return {lag, bounce};
+}
+
+}  // namespace
+
+std::vector<double> timelapse_times(const Run& r, int frames) {
+  const std::vector<double>& t = r.t();
+  const double t_end = t.back();
+  const RunSetup* s = r.setup();
+  const double T = s && s->sc.maneuver.enabled ? s->command.duration() : 0.0;
+  const double span = std::min(t_end, T > 0 ? T + std::max(1.0, 0.4 * T) : 3.0);
+  const auto [lag, bounce] = motion_extremes(r);
+  std::vector<double> times;
+  for (int f = 0; f < frames; ++f) times.push_back(span * f / std::max(1, frames - 1));
+  // The largest lag and forward bounce take the place of the nearest other frame after t = 0.
+  for (double x : {lag, bounce}) {
+    if (x < 0 || times.size() < 3) continue;
+    std::size_t best = 1;
+    for (std::size_t i = 1; i < times.size(); ++i)
+      if (std::abs(times[i] - x) < std::abs(times[best] - x) && times[i] != lag) best = i;
+    times[best] = x;
+  }
+  std::sort(times.begin(), times.end());
+  // Round to the record's samples and drop repeats.
+  const double dt = t.size() > 1 ? t[1] - t[0] : 1.0;
+  for (double& x : times) x = std::round(x / dt) * dt;
+  times.erase(std::unique(times.begin(), times.end(),
+                          [dt](double a, double b) { return std::abs(a - b) < dt / 2; }),
+              times.end());
+  return times;
+}
+
+double timelapse(const Run& r, const TimelapseOptions& o) {
+  const RunSetup* s = r.setup();
+  if (!s) throw std::invalid_argument(r.dir() + "/summary.json: the scenario file is needed");
+  const Structure& st = s->fe.structure;
+  const int n = static_cast<int>(st.nodes.size());
+  std::vector<std::array<const std::vector<double>*, 6>> u(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 6; ++d)
+      u[i][d] = &r.col("x_" + st.nodes[i].name + "_" + dir_name(d) + (d < 3 ? "_ft" : "_rad"));
+  const std::vector<double> times = o.times_s.empty() ? timelapse_times(r) : o.times_s;
+  const double dt = s->sc.dt_s();
+  std::vector<std::size_t> rows;
+  for (double t : times)
+    rows.push_back(std::min(r.rows() - 1, static_cast<std::size_t>(std::llround(t / dt))));
+  const Eigen::Vector3d c = s->ma.mass.cm_ft, axis = r.axis();
+  const View v = view_along(axis);
+
+  // Exaggeration: the largest of 1, 2, 5, 10, 20, ... that draws the largest displacement of
+  // the frames at most 3 ft long.
+  double worst = 1e-12;
+  for (std::size_t k : rows)
+    for (int i = 0; i < n; ++i)
+      worst = std::max(worst, std::hypot((*u[i][0])[k], (*u[i][1])[k], (*u[i][2])[k]));
+  double gain = o.gain;
+  if (!(gain > 0)) {
+    gain = 1;
+    for (double g = 1; g * worst <= 3.0 && g < 1e9; g *= 10)
+      for (double m : {1.0, 2.0, 5.0})
+        if (m * g * worst <= 3.0) gain = m * g;
+  }
+
+  // The shuttle plate: its planform from its inertia (Ixx = m b^2 / 12, Iyy = m a^2 / 12).
+  double pa = 6, pb = 6;
+  for (const auto& rb : st.rigid_bodies)
+    if (rb.node == s->shuttle) {
+      pb = std::sqrt(12 * rb.inertia_cm_slugft2(0, 0) / rb.mass_slug);
+      pa = std::sqrt(12 * rb.inertia_cm_slugft2(1, 1) / rb.mass_slug);
+    }
+  const Eigen::Vector3d sp = st.nodes[s->shuttle].p_ft;
+  const std::vector<Eigen::Vector3d> corners = {
+      sp + Eigen::Vector3d(-pa / 2, -pb / 2, 0), sp + Eigen::Vector3d(pa / 2, -pb / 2, 0),
+      sp + Eigen::Vector3d(pa / 2, pb / 2, 0), sp + Eigen::Vector3d(-pa / 2, pb / 2, 0)};
+
+  // Frame f: every element and the plate outline, in view coordinates about the centre of mass.
+  struct Seg {
+    Eigen::Vector2d a, b;
+  };
+  auto frame = [&](std::size_t k, double t, bool deformed) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(s->reference.theta(t), axis).toRotationMatrix();
+    auto place = [&](const Eigen::Vector3d& body) -> Eigen::Vector2d {
+      const Eigen::Vector3d w = R * (body - c);
+      return Eigen::Vector2d(w.dot(v.right), w.dot(v.up));
+    };
+    auto node = [&](int i) -> Eigen::Vector2d {
+      Eigen::Vector3d p = st.nodes[i].p_ft;
+      if (deformed) p += gain * Eigen::Vector3d((*u[i][0])[k], (*u[i][1])[k], (*u[i][2])[k]);
+      return place(p);
+    };
+    std::vector<Seg> segs, plate;
+    for (const auto& e : st.elements) segs.push_back({node(e.n1), node(e.n2)});
+    const int sh = s->shuttle;
+    const Eigen::Vector3d tr((*u[sh][0])[k], (*u[sh][1])[k], (*u[sh][2])[k]);
+    const Eigen::Vector3d rot((*u[sh][3])[k], (*u[sh][4])[k], (*u[sh][5])[k]);
+    for (std::size_t j = 0; j < corners.size(); ++j) {
+      auto corner = [&](const Eigen::Vector3d& q) -> Eigen::Vector2d {
+        return place(deformed ? Eigen::Vector3d(q + gain * (tr + rot.cross(q - sp))) : q);
+      };
+      plate.push_back({corner(corners[j]), corner(corners[(j + 1) % corners.size()])});
+    }
+    return std::make_pair(segs, plate);
+  };
+
+  // The cell every frame fits in.
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  std::vector<std::array<std::pair<std::vector<Seg>, std::vector<Seg>>, 2>> frames;
+  for (std::size_t f = 0; f < rows.size(); ++f) {
+    frames.push_back({frame(rows[f], times[f], false), frame(rows[f], times[f], true)});
+    for (const auto& fr : frames.back())
+      for (const auto* group : {&fr.first, &fr.second})
+        for (const Seg& sg : *group) {
+          for (int d = 0; d < 2; ++d) {
+            lo(d) = std::min({lo(d), sg.a(d), sg.b(d)});
+            hi(d) = std::max({hi(d), sg.a(d), sg.b(d)});
+          }
+        }
+  }
+  const Eigen::Vector2d mid((lo(0) + hi(0)) / 2, (lo(1) + hi(1)) / 2);
+  const Eigen::Vector2d ext(std::max(1.0, hi(0) - lo(0)), std::max(1.0, hi(1) - lo(1)));
+  const double W = ext.x() * 1.2 + 1.0, H = ext.y() * 1.3 + 1.0;
+  const int F = static_cast<int>(frames.size());
+  int cols = 1;
+  double best = 1e300;
+  for (int c2 = 1; c2 <= F; ++c2) {
+    const int r2 = (F + c2 - 1) / c2;
+    const double d = std::abs(std::log((c2 * W) / (r2 * H) / 1.9));
+    if (d < best - 1e-9) best = d, cols = c2;
+  }
+  const int nrows = (F + cols - 1) / cols;
+  auto origin = [&](int f) -> Eigen::Vector2d {
+    return Eigen::Vector2d((f % cols) * W, -(f / cols) * H) - mid;
+  };
+
+  const auto [lag, bounce] = motion_extremes(r);
+  const std::string stem = o.png.substr(0, o.png.size() - 4);
+  const std::string dat = stem + ".dat", gp = stem + ".gp";
+  std::ostringstream labels;
+  {
+    std::ofstream out(dat);
+    out << std::setprecision(9);
+    for (int d = 0; d < 2; ++d) {
+      out << "# " << (d ? "deformed" : "rigid") << "\n";
+      for (int f = 0; f < F; ++f) {
+        const Eigen::Vector2d o0 = origin(f);  // the cell's offset
+        out << "# frame " << f << " t = " << times[f] << " s: structure\n";
+        for (const Seg& sg : frames[f][d].first)
+          out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
+              << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
+        out << "# frame " << f << " t = " << times[f] << " s: shuttle plate\n";
+        for (const Seg& sg : frames[f][d].second)
+          out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
+              << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
+      }
+      out << "\n";
+    }
+    out.close();
+    if (!out) throw plot::PlotError("cannot write " + dat);
+  }
+  for (int f = 0; f < F; ++f) {
+    const Eigen::Vector2d o0(origin(f)(0) + mid(0), origin(f)(1) + mid(1));
+    std::string text = "t = " + fmt(times[f], 3) + " s";
+    if (std::abs(times[f] - lag) < dt / 2) text += " (largest lag)";
+    if (std::abs(times[f] - bounce) < dt / 2) text += " (largest forward bounce)";
+    labels << "set label " << f + 1 << " " << quoted(text) << " at " << o0.x() << ","
+           << o0.y() + ext.y() / 2 + 0.12 * H << " center font ',11'\n";
+  }
+  // Axis triad and a scale bar in the first cell's lower left corner.
+  const Eigen::Vector2d base(origin(0)(0) + mid(0) - ext(0) / 2 - 0.05 * W,
+                             origin(0)(1) + mid(1) - ext(1) / 2 - 0.08 * H);
+  const double L = std::max(1.0, std::round(ext.y() / 6));
+  const double sx = v.right_sign;  // the right_name axis points to the right (1) or left (-1)
+  labels << "set arrow 1 from " << base.x() + (sx < 0 ? L : 0) << "," << base.y() << " to "
+         << base.x() + (sx < 0 ? 0 : L) << "," << base.y() << " lw 1.5\n"
+         << "set arrow 2 from " << base.x() + (sx < 0 ? L : 0) << "," << base.y() << " to "
+         << base.x() + (sx < 0 ? L : 0) << "," << base.y() + L << " lw 1.5\n"
+         << "set label 90 " << quoted(v.right_name) << " at "
+         << base.x() + (sx < 0 ? -0.3 : L + 0.3) << "," << base.y() << (sx < 0 ? " right" : " left")
+         << "\n"
+         << "set label 91 " << quoted(v.up_name + " (arrows " + fmt(L) + " ft)") << " at "
+         << base.x() + (sx < 0 ? L : 0) << "," << base.y() + L + 0.4 << " center\n";
+  const int px_w = 1800;
+  const int px_h = std::clamp(static_cast<int>(px_w * nrows * H / (cols * W)) + 110, 420, 1600);
+  std::ostringstream g;
+  g << "set terminal pngcairo size " << px_w << "," << px_h << " noenhanced font ',10'\n"
+    << "set output " << quoted_file(o.png) << "\nset size ratio -1\nunset key\nunset border\n"
+    << "unset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset bmargin 1\n"
+    << "set title "
+    << quoted(o.title + "\n" + v.text +
+              "; nominal rigid dashed, deformed solid, "
+              "deformation x" +
+              fmt(gain, 6))
+    << " font ',12'\n"
+    << labels.str() << "set xrange [" << origin(0).x() + lo.x() - 0.1 * W << ":"
+    << origin(cols - 1).x() + hi.x() + 0.1 * W << "]\nset yrange ["
+    << origin((nrows - 1) * cols).y() + lo.y() - 0.15 * H << ":" << origin(0).y() + hi.y() + 0.2 * H
+    << "]\nplot " << quoted_file(dat) << " index 0 with lines dt 2 lw 1 lc rgb 'gray50', "
+    << quoted_file(dat) << " index 1 with lines lw 2 lc rgb 'blue'\n";
+  plot::run_script(g.str(), gp);
+  return gain;
+}
+
+// ---- The figures of one run ----------------------------------------------------------------
+
+namespace {
+
+Line line(const Run& r, const std::string& title, const std::vector<double>& y, double scale = 1,
+          const std::string& style = "lw 2") {
+  Line l;
+  l.title = title;
+  l.x = r.t();
+  l.y = y;
+  if (scale != 1)
+    for (double& v : l.y) v *= scale;
+  l.style = style;
+  return l;
+}
+Line line(const Run& r, const std::string& title, const std::string& col, double scale = 1,
+          const std::string& style = "lw 2") {
+  return line(r, title, r.col(col), scale, style);
+}
+
+const char* unit(int dir) { return dir < 3 ? "lbf" : "ftlbf"; }
+
+// The maneuver's commanded profile (switched at samples or continuous) and its moment.
+struct Profile {
+  std::vector<double> theta, moment;
+};
+Profile command_profile(const Run& r) {
+  const RunSetup& s = *r.setup();
+  Profile p;
+  const std::vector<double>& t = r.t();
+  const bool discrete = s.sc.maneuver.discrete_switching;
+  const double dt = s.sc.dt_s();
+  for (double x : t) {
+    p.theta.push_back(s.command.theta(x));
+    const long long k = std::llround(x / dt);
+    p.moment.push_back(discrete ? s.command.moment_at_step(k) : s.command.moment(x));
+  }
+  return p;
+}
+
+}  // namespace
+
+std::vector<std::string> plot_run(const std::string& dir, std::ostream* log) {
+  const Run r(dir);
+  std::vector<std::string> written;
+  auto draw = [&](const Figure& f, const std::string& what) {
+    plot::draw(f);
+    written.push_back(f.png);
+    if (log) *log << "  " << f.png << ": " << what << std::endl;
+  };
+  const std::string& name = r.name();
+  const RunSetup* s = r.setup();
+  const std::string ax = r.axis_name();
+  const std::string axis_short = ax.substr(0, ax.find(' '));
+
+  {
+    Figure f{dir + "/energy.png", name + ": energy of the perturbed motion", {}};
+    f.panels.push_back(
+        {"energy (ft lbf, log scale)",
+         {line(r, "total (rigid-body perturbation and elastic modes)", "energy_total_ftlbf"),
+          line(r, "vibrational (elastic modes)", "energy_elastic_ftlbf")},
+         true});
+    draw(f, "energy, total and vibrational");
+  }
+  {
+    Figure f{dir + "/effort.png", name + ": command effort, integral of |command| dt", {}};
+    if (r.has("effort_force_lbf_s")) {
+      f.panels.push_back(
+          {"effort of the forces (lbf s)",
+           {line(r, "vibration control", "effort_force_lbf_s"),
+            line(r, "with the maneuver", "effort_total_force_lbf_s", 1, "lw 2 dt 2")}});
+      f.panels.push_back(
+          {"effort of the moments (ft lbf s)",
+           {line(r, "vibration control", "effort_moment_ftlbf_s"),
+            line(r, "with the maneuver", "effort_total_moment_ftlbf_s", 1, "lw 2 dt 2")}});
+    } else {
+      f.panels.push_back({"effort (lbf s and ft lbf s added)",
+                          {line(r, "vibration control", "effort_lbf_s"),
+                           line(r, "with the maneuver", "effort_total_lbf_s", 1, "lw 2 dt 2")}});
+    }
+    draw(f, "effort, forces and moments");
+  }
+  {
+    Figure f{dir + "/antenna_rotation.png",
+             name + ": antenna (hub) rotation relative to the shuttle",
+             {}};
+    f.panels.push_back(
+        {"antenna rotation (rad)",
+         {line(r, "about x0", "antenna_rot_x0_rad"), line(r, "about y0", "antenna_rot_y0_rad"),
+          line(r, "about z0", "antenna_rot_z0_rad")}});
+    draw(f, "antenna rotation about x0, y0, z0");
+  }
+  if (s && s->sc.maneuver.enabled) {
+    const Profile p = command_profile(r);
+    const double deg = 180 / M_PI;
+    const std::vector<double> pert =
+        r.about_axis("shuttle_rot_x0_rad", "shuttle_rot_y0_rad", "shuttle_rot_z0_rad");
+    const std::vector<double>& ref = r.col("theta_ref_rad");
+    std::vector<double> actual(ref.size()), cmd_err(ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      actual[i] = ref[i] + pert[i];
+      cmd_err[i] = p.theta[i] - ref[i];
+    }
+    const std::string how =
+        s->sc.maneuver.discrete_switching ? "switched at samples" : "continuous switching";
+    Figure f{dir + "/maneuver.png",
+             name + ": rotation about " + ax + ", " + fmt(s->sc.maneuver.angle_rad * deg) +
+                 " deg at M_max " + fmt(s->sc.maneuver.M_max_ftlb) + " ft lbf, " + how,
+             {}};
+    f.panels.push_back({"angle about " + axis_short + " (deg)",
+                        {line(r, "reference (continuous)", ref, deg, "lw 2 dt 2"),
+                         line(r, "commanded profile", p.theta, deg),
+                         line(r, "shuttle (reference + perturbation)", actual, deg, "lw 1")}});
+    f.panels.push_back(
+        {"angle less the reference (deg)",
+         {line(r, "commanded profile", cmd_err, deg), line(r, "shuttle perturbation", pert, deg)}});
+    Panel m{"moment about " + axis_short + " (ft lbf)", {}};
+    Line lm = line(r, "maneuver moment commanded", p.moment);
+    lm.with = "steps";
+    m.lines.push_back(lm);
+    if (r.has("force_shuttle_rx_ftlbf"))
+      m.lines.push_back(line(r, "shuttle actuators' output",
+                             r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf",
+                                          "force_shuttle_rz_ftlbf"),
+                             1, "lw 1"));
+    f.panels.push_back(m);
+    draw(f, "maneuver about " + ax);
+  }
+  if (r.has("cmd_shuttle_rx_ftlbf") && r.has("cmd_shuttle_ry_ftlbf") &&
+      r.has("cmd_shuttle_rz_ftlbf")) {
+    Figure f{dir + "/shuttle_torque.png", name + ": torque on the shuttle about " + ax, {}};
+    Line c =
+        line(r, "command",
+             r.about_axis("cmd_shuttle_rx_ftlbf", "cmd_shuttle_ry_ftlbf", "cmd_shuttle_rz_ftlbf"));
+    c.with = "steps";
+    f.panels.push_back({"torque about " + axis_short + " (ft lbf)",
+                        {c, line(r, "actuator output",
+                                 r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf",
+                                              "force_shuttle_rz_ftlbf"),
+                                 1, "lw 1")}});
+    draw(f, "torque on the shuttle about " + ax);
+  }
+  if (s && !s->actuators.empty()) {
+    // Every actuator's output (the largest twelve of each kind when there are more).
+    Figure f{dir + "/actuators.png", name + ": actuator outputs", {}};
+    for (int moment = 0; moment < 2; ++moment) {
+      std::vector<std::pair<double, std::size_t>> peak;
+      for (std::size_t i = 0; i < s->actuators.size(); ++i) {
+        const ActuatorSpec& a = s->actuators[i];
+        if ((a.dir >= 3) != (moment == 1)) continue;
+        const std::string c = "force_" + a.name + "_" + unit(a.dir);
+        if (!r.has(c)) continue;
+        double m = 0;
+        for (double v : r.col(c)) m = std::max(m, std::abs(v));
+        peak.push_back({-m, i});
+      }
+      if (peak.empty()) continue;
+      std::stable_sort(peak.begin(), peak.end());
+      const bool some = peak.size() > 12;
+      if (some) peak.resize(12);
+      Panel pa{std::string(moment ? "moment (ft lbf)" : "force (lbf)") +
+                   (some ? ", the 12 largest" : ""),
+               {}};
+      for (const auto& [m, i] : peak) {
+        const ActuatorSpec& a = s->actuators[i];
+        std::string t = a.name;
+        if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
+          t += a.failure == ActuatorSpec::Failure::Dead ? " (dead" : " (stuck";
+        if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
+          t += " from t = " + fmt(a.fail_step * s->sc.dt_s()) + " s)";
+        pa.lines.push_back(line(r, t, "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5"));
+      }
+      f.panels.push_back(pa);
+    }
+    if (!f.panels.empty()) draw(f, "actuator outputs, forces and moments");
+    // Each failed actuator: its command against its output.
+    Figure ff{dir + "/failed_actuators.png", name + ": failed actuators, command and output", {}};
+    for (const ActuatorSpec& a : s->actuators) {
+      if (a.failure == ActuatorSpec::Failure::None || a.fail_step < 0) continue;
+      const std::string u = a.dir < 3 ? "lbf" : "ft lbf";
+      const double tf = a.fail_step * s->sc.dt_s();
+      Line c = line(r, "command", "cmd_" + a.name + "_" + unit(a.dir));
+      c.with = "steps";
+      ff.panels.push_back(
+          {a.name + " (" + u + ")",
+           {c, line(r, "output", "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5")},
+           false,
+           "time t (s)",
+           "set arrow 1 from " + fmt(tf, 9) + ", graph 0 to " + fmt(tf, 9) +
+               ", graph 1 nohead dt 3 lc rgb 'red'\nset label 1 " +
+               quoted(a.failure == ActuatorSpec::Failure::Dead ? " dead" : " stuck") + " at " +
+               fmt(tf, 9) + ", graph 0.92 tc rgb 'red'"});
+    }
+    if (!ff.panels.empty()) draw(ff, "failed actuators");
+  }
+  if (s && r.has("x_" + s->fe.structure.nodes[0].name + "_x_ft")) {
+    TimelapseOptions o;
+    o.png = dir + "/timelapse.png";
+    o.title = name + ": time-lapse";
+    const double g = timelapse(r, o);
+    written.push_back(o.png);
+    if (log) *log << "  " << o.png << ": time-lapse, deformation x" << g << std::endl;
+  }
+  return written;
 }
 
 }  // namespace scole::report

@@ -1,21 +1,74 @@
-// Figures and the results page: `scole plot DIR` draws a run's record like the paper's
-// figures (gnuplot, PNG); `scole paper` runs every Sec. VII case in process and writes one
-// Markdown page that puts each figure beside the paper's claim and the measured numbers.
+// Figures and the results page: `scole plot DIR` draws a run's record (gnuplot, PNG), for any
+// scenario: the maneuver's axis, its actuators, their failures; `scole paper` runs every
+// Sec. VII case in process and writes one Markdown page that puts each of the paper's figures,
+// drawn as the paper draws it, beside the paper's claim and the measured numbers.
 #pragma once
 
+#include <Eigen/Dense>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
+
+#include "plot.hpp"
+#include "setup.hpp"
 
 namespace scole::report {
 
-// Writes DIR/energy.png, effort.png, antenna_rotation.png, shuttle_torque.png (Fig. 9),
-// maneuver.png (Fig. 3) and, when the record has the node displacements, timelapse.png
-// (Fig. 5-6: the structure in the y0z0 plane, rigid outline dashed, deformed solid).
-// Throws std::invalid_argument naming the file when the record is missing or malformed.
-void plot_run(const std::string& dir);
+// A finished run's directory: summary.json, record.csv (by column) and, when its scenario
+// file is still there, the run's setup. Throws std::invalid_argument naming the file when the
+// record is missing or malformed.
+class Run {
+ public:
+  explicit Run(const std::string& dir);
+  const std::string& dir() const { return dir_; }
+  const std::string& name() const { return name_; }
+  const nlohmann::json& summary() const { return summary_; }
+  bool has(const std::string& column) const;
+  // Throws std::invalid_argument naming the record and the column.
+  const std::vector<double>& col(const std::string& column) const;
+  const std::vector<double>& t() const { return col("t_s"); }
+  std::size_t rows() const { return rows_; }
+  // Null when the record names no scenario file or it cannot be loaded.
+  const RunSetup* setup() const { return setup_.get(); }
+  // The maneuver's axis (unit, x0y0z0; x0 without a maneuver) and a name for it: "x0 (roll)".
+  Eigen::Vector3d axis() const;
+  std::string axis_name() const;
+  // a . (cx, cy, cz) for three columns PREFIX{x0,y0,z0}SUFFIX (or PREFIX{rx,ry,rz}SUFFIX).
+  std::vector<double> about_axis(const std::string& cx, const std::string& cy,
+                                 const std::string& cz) const;
+
+ private:
+  std::string dir_, name_, record_;
+  nlohmann::json summary_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<double>> cols_;
+  std::size_t rows_ = 0;
+  std::shared_ptr<const RunSetup> setup_;
+};
+
+struct TimelapseOptions {
+  std::string png;              // output file
+  std::string title;            // the figure's title (the time-lapse's view is added)
+  double gain = 0;              // deformation exaggeration; 0: chosen from this run
+  std::vector<double> times_s;  // frames; empty: chosen where the motion is
+};
+// The structure at several instants, viewed along the maneuver axis (from behind for a roll:
+// x0 into the page, y0 to the left, z0 up): the nominal rigid outline dashed, the deformed
+// structure solid, each frame labelled with its time. Returns the exaggeration used.
+double timelapse(const Run& r, const TimelapseOptions& o);
+
+// The frames where the motion is: evenly over the maneuver and a while after it, with the
+// largest lag (acceleration) and the largest forward bounce (deceleration) among them.
+std::vector<double> timelapse_times(const Run& r, int frames = 10);
+
+// Writes DIR's figures (see plot_run in report.cpp for the list); returns the files written.
+// One line per figure goes to `log` when it is given.
+std::vector<std::string> plot_run(const std::string& dir, std::ostream* log = nullptr);
 
 // Runs the cases and writes OUT/paper.md with its figures. Returns the number of claims the
-// measurements disagree with (0 when every finding is reproduced).
+// measurements disagree with (0 when every finding is reproduced). One line per stage to log.
 int paper(const std::string& out_dir, std::ostream& log);
 
 }  // namespace scole::report

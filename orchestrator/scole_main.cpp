@@ -1,5 +1,6 @@
 // `scole`: the front end. Parses the command line and calls scole::cli.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // The long commands print one line per stage: line-buffered, so that each shows at once
+  // when stdout is a file or a pipe.
+  if (*plot || *paper || *bench || *cal) std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
     if (*modes) return scole::cli::modes(mo, std::cout);
     if (*cal) return scole::cli::calibrate(co, std::cout);

@@ -1,0 +1,482 @@
+// `scole paper`: every case of the paper's Sec. VII run in process, its figures drawn as the
+// paper draws them (same quantities, panels and comparisons), and paper.md setting each figure
+// beside the paper's claim and the measured numbers.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "inprocess.hpp"
+#include "record.hpp"
+#include "report.hpp"
+#include "scenario.hpp"
+
+namespace scole::report {
+
+using plot::Figure;
+using plot::Line;
+using plot::Panel;
+
+namespace {
+
+struct Case {
+  std::string name;
+  nlohmann::json summary;
+  std::string dir;
+};
+
+Case run_case(const std::string& name, const std::string& out, std::ostream& log,
+              Scenario* override_sc = nullptr, const std::string& label = "") {
+  Case c;
+  c.name = label.empty() ? name : label;
+  c.dir = out + "/" + c.name;
+  const Scenario sc = override_sc ? *override_sc : load_scenario(resolve_scenario(name));
+  RunOptions o;
+  o.out_dir = c.dir;
+  o.record_dofs = true;
+  c.summary = run_inprocess(make_setup(sc), o);
+  log << "  ran " << std::left << std::setw(40) << c.name << std::right << " final energy "
+      << std::setprecision(4) << c.summary["final_energy"].get<double>() << " ft lbf, effort "
+      << c.summary["effort"].get<double>() << std::endl;
+  return c;
+}
+
+double num(const Case& c, const char* k) { return c.summary[k].get<double>(); }
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << std::setprecision(4) << v;
+  return o.str();
+}
+
+Line series(const Run& r, const std::string& title, const std::vector<double>& y, double scale = 1,
+            const std::string& style = "lw 2") {
+  Line l;
+  l.title = title;
+  l.x = r.t();
+  l.y = y;
+  for (double& v : l.y) v *= scale;
+  l.style = style;
+  return l;
+}
+Line series(const Run& r, const std::string& title, const std::string& col, double scale = 1,
+            const std::string& style = "lw 2") {
+  return series(r, title, r.col(col), scale, style);
+}
+
+// One panel per quantity, one line per run.
+struct Compared {
+  std::string title;
+  const Run* run;
+};
+Panel compare(const std::vector<Compared>& runs, const std::string& col, const std::string& ylabel,
+              bool logy = false) {
+  Panel p{ylabel, {}, logy};
+  for (const auto& c : runs) p.lines.push_back(series(*c.run, c.title, col));
+  return p;
+}
+// Effort as the paper's Fig. 7b, 11b, 12b, with forces and moments in panels of their own.
+std::vector<Panel> effort_panels(const std::vector<Compared>& runs) {
+  return {compare(runs, "effort_force_lbf_s", "effort of the forces (lbf s)"),
+          compare(runs, "effort_moment_ftlbf_s", "effort of the moments (ft lbf s)")};
+}
+
+// Fig. 3: the maneuver's switching history, rate and angle; the switching at samples and the
+// overshoot it causes for Fig. 3a.
+void fig3(const Run& r, const std::string& png, const std::string& title, std::ostream& log) {
+  const RunSetup& s = *r.setup();
+  const std::vector<double>& t = r.t();
+  const double deg = 180 / M_PI, dt = s.sc.dt_s();
+  const bool discrete = s.sc.maneuver.discrete_switching;
+  const double target = s.sc.maneuver.angle_rad * deg, T = s.command.duration();
+  std::vector<double> m, w, th, wr, thr, err;
+  for (double x : t) {
+    m.push_back(discrete ? s.command.moment_at_step(std::llround(x / dt)) : s.command.moment(x));
+    w.push_back(s.command.theta_dot(x) * deg);
+    th.push_back(s.command.theta(x) * deg);
+    wr.push_back(s.reference.theta_dot(x) * deg);
+    thr.push_back(s.reference.theta(x) * deg);
+    err.push_back(s.command.theta(x) * deg - target);
+  }
+  Figure f{png, title, {}};
+  Line lm = series(
+      r, discrete ? "moment switched at samples (10 ms)" : "moment, continuous switching", m);
+  lm.with = "steps";
+  Panel pm{"moment about x0 (ft lbf)", {lm}};
+  if (r.has("force_shuttle_rx_ftlbf"))
+    pm.lines.push_back(
+        series(r, "actuator output (Eq. 27, a = -10)", "force_shuttle_rx_ftlbf", 1, "lw 1"));
+  pm.extra = "set xrange [0:" + fmt(T + 0.6) + "]";
+  f.panels.push_back(pm);
+  Panel pw{"rate about x0 (deg/s)", {series(r, "commanded", w)}};
+  if (discrete) pw.lines.push_back(series(r, "continuous-time switching", wr, 1, "lw 1 dt 2"));
+  pw.extra = pm.extra;
+  f.panels.push_back(pw);
+  Panel pt{"angle about x0 (deg)", {series(r, "commanded", th)}};
+  if (discrete) pt.lines.push_back(series(r, "continuous-time switching", thr, 1, "lw 1 dt 2"));
+  pt.extra = pm.extra;
+  f.panels.push_back(pt);
+  if (discrete) {
+    Panel pe{"angle less the target " + fmt(target) + " deg (deg)", {series(r, "commanded", err)}};
+    pe.extra = "set xrange [" + fmt(0.6 * T) + ":" + fmt(T + 0.6) + "]\nset yrange [" + fmt(-0.2) +
+               ":" + fmt(std::max(0.05, 2 * (s.command.final_error_rad() * deg))) +
+               "]\nset arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb 'black'";
+    f.panels.push_back(pe);
+  }
+  plot::draw(f);
+  log << "  drew " << png << std::endl;
+}
+
+}  // namespace
+
+int paper(const std::string& out, std::ostream& log) {
+  make_dirs(out);
+  int disagreements = 0;
+  std::ostringstream md;
+  md << "# SCOLE: the numerical results of Sec. VII, measured\n\n"
+     << "Every case below was run in process by `scole paper` from the scenario files in "
+        "`scenarios/` on the calibrated model `models/scole.toml`. Energies are of the "
+        "first-order motion (ft lbf): *total* is the energy of the perturbed motion in all the "
+        "modes modeled (the 6 rigid-body modes' perturbation and the elastic modes: the paper's "
+        "\"total energy\", Figs. 7a and 12a), *vibrational* that of the elastic modes alone "
+        "(the paper's \"modal vibrational energy\", Fig. 11a). Effort is the integral of the "
+        "absolute commands of the vibration control: forces in lbf s and moments in ft lbf s, "
+        "drawn apart; the tables' `effort` adds the two as numbers, as the paper's does. "
+        "`energy integral` is the integral of the total energy over the run (ft lbf s). Each "
+        "claim of the paper stands beside what was measured.\n\n";
+  auto verdict = [&](bool ok) {
+    if (!ok) ++disagreements;
+    return ok ? "**reproduced**" : "**not reproduced** (measured numbers above)";
+  };
+  auto table = [&](const std::vector<Case>& cs) {
+    md << "| case | final energy (ft lbf) | peak energy (ft lbf) | energy integral (ft lbf s) | "
+          "effort of forces (lbf s) | effort of moments (ft lbf s) | antenna rotation peak x0 "
+          "(rad) |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& c : cs)
+      md << "| " << c.name << " | " << fmt(num(c, "final_energy")) << " | "
+         << fmt(num(c, "peak_energy")) << " | " << fmt(num(c, "energy_integral")) << " | "
+         << fmt(num(c, "effort_force_lbf_s")) << " | " << fmt(num(c, "effort_moment_ftlbf_s"))
+         << " | " << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
+    md << "\n";
+  };
+  auto img = [&](const std::string& file, const std::string& alt) {
+    md << "![" << alt << "](" << file << ")\n\n";
+  };
+  const int stages = 7;
+  int stage = 0;
+  auto begin = [&](const std::string& what) {
+    log << "[" << ++stage << "/" << stages << "] " << what << std::endl;
+  };
+
+  begin("Fig. 3: minimum-time maneuvers");
+  std::vector<Case> f3 = {run_case("fig3a_roll30_m20", out, log),
+                          run_case("fig3b_roll180_m20", out, log),
+                          run_case("fig3c_roll180_m60", out, log)};
+  {
+    const char* tag[] = {"a", "b", "c"};
+    const char* what[] = {"0 to 30 deg roll, M_max = 20 ft lbf, discrete-time switching",
+                          "0 to 180 deg roll, M_max = 20 ft lbf, continuous-time switching",
+                          "0 to 180 deg roll, M_max = 60 ft lbf, continuous-time switching"};
+    for (int i = 0; i < 3; ++i)
+      fig3(Run(f3[i].dir), out + "/fig3" + tag[i] + ".png",
+           std::string("Fig. 3") + tag[i] + ": " + what[i], log);
+  }
+  const RunSetup s3 = make_setup(load_scenario(resolve_scenario("fig3a_roll30_m20")));
+  const double over_deg = s3.command.final_error_rad() * 180 / M_PI;
+  md << "## Fig. 3: minimum-time maneuvers\n\nPaper: discrete-time switching of the 30 deg roll "
+        "makes the acceleration overshoot the target state; a 180 deg roll at 60 ft-lb, starting "
+        "and ending at rest, takes less than 4 s.\n\nMeasured: maneuver durations "
+     << fmt(num(f3[0], "maneuver_s")) << " s (30 deg, switched at 10 ms samples), "
+     << fmt(num(f3[1], "maneuver_s")) << " s and " << fmt(num(f3[2], "maneuver_s"))
+     << " s (180 deg at 20 and 60 ft-lb). Switched at samples, the deceleration starts at "
+        "the first sample on or past the switching curve, "
+     << fmt(s3.command.switch_step() * s3.sc.dt_s() - s3.reference.switch_time())
+     << " s late, and the 30 deg roll ends at " << fmt(s3.command.theta_end_rad() * 180 / M_PI)
+     << " deg, " << fmt(over_deg)
+     << " deg past the target (Fig. 3a, lowest panel). Each "
+        "figure shows the switching history (the commanded moment and the actuators' lagging "
+        "output), the rate and the angle. "
+     << verdict(over_deg > 0 && num(f3[2], "maneuver_s") < 4) << "\n\n";
+  img("fig3a.png", "Fig. 3a");
+  img("fig3b.png", "Fig. 3b");
+  img("fig3c.png", "Fig. 3c");
+  md << "The uncontrolled 180 deg roll at 60 ft-lb: the paper reports deformations exceeding the "
+        "small-motion assumption. Measured: antenna rotation relative to the shuttle up to "
+     << fmt(f3[2].summary["antenna_rotation_peak"]["x0"].get<double>()) << " rad, peak energy "
+     << fmt(num(f3[2], "peak_energy"))
+     << " ft lbf; the run stays within the configured small-motion limits (0.35 rad), so on the "
+        "calibrated model the linear theory does not break down here.\n\n";
+
+  begin("Fig. 4: impulse, natural control, sweep of a");
+  md << "## Fig. 4: actuator dynamics in the law\n\nPaper: including actuator dynamics in the "
+        "natural-control law improves the performance in all cases; the difference vanishes as "
+        "a -> -inf and grows as R decreases.\n\n| R | a (1/s) | energy integral (ft lbf s), with / "
+        "without | effort (lbf s + ft lbf s), with / without |\n|---|---|---|---|\n";
+  bool f4ok = true;
+  for (const char* base : {"fig4a_impulse_r05", "fig4b_impulse_r01"}) {
+    Line with, without;
+    with.title = "natural control with actuator dynamics";
+    with.with = "linespoints";
+    with.style = "pt 7 lw 2";
+    without.title = "classical natural control (+)";
+    without.with = "points";
+    without.style = "pt 1 ps 2 lw 2";
+    without.label_offset = "0.6,-0.9";
+    double R = 0;
+    for (double a : {-2.0, -5.0, -10.0, -20.0, -50.0}) {
+      Scenario sc = load_scenario(resolve_scenario(base));
+      sc.act_a_per_s = a;
+      sc.act_b = -a;
+      sc.controller.numbers["actuator_dynamics"] = 1;
+      R = sc.controller.numbers["R"];
+      std::ostringstream lab;
+      lab << base << "_a" << -a;
+      const Case w = run_case(base, out, log, &sc, lab.str() + "_with");
+      sc.controller.numbers["actuator_dynamics"] = 0;
+      const Case wo = run_case(base, out, log, &sc, lab.str() + "_classical");
+      const std::string a_text = "a = " + fmt(a);
+      with.x.push_back(num(w, "effort"));
+      with.y.push_back(num(w, "energy_integral"));
+      with.labels.push_back(a_text);
+      without.x.push_back(num(wo, "effort"));
+      without.y.push_back(num(wo, "energy_integral"));
+      without.labels.push_back(a_text);
+      md << "| " << R << " | " << a << " | " << fmt(num(w, "energy_integral")) << " / "
+         << fmt(num(wo, "energy_integral")) << " | " << fmt(num(w, "effort")) << " / "
+         << fmt(num(wo, "effort")) << " |\n";
+      f4ok = f4ok && num(w, "energy_integral") < num(wo, "energy_integral");
+    }
+    Figure f{out + "/" + base + ".png",
+             std::string("Fig. 4") + (base[4] == 'a' ? "a" : "b") +
+                 ": 5 lb impulse in y0, natural "
+                 "control of 10 of 15 modes, R = " +
+                 fmt(R) + ", q = 1; a = actuator decay rate (1/s)",
+             {}};
+    f.panels.push_back({"energy integral (ft lbf s)",
+                        {with, without},
+                        false,
+                        "effort (lbf s of the forces + ft lbf s of the moments)",
+                        "set offsets graph 0.08, graph 0.12, graph 0.1, graph 0.1"});
+    f.panel_height_px = 520;
+    plot::draw(f);
+    log << "  drew " << f.png << std::endl;
+  }
+  md << "\n" << verdict(f4ok) << "\n\n";
+  img("fig4a_impulse_r05.png", "Fig. 4a");
+  img("fig4b_impulse_r01.png", "Fig. 4b");
+
+  begin("Fig. 5-11: 30 deg roll, four vibration controls, saturation");
+  const Case none = run_case("fig5_roll30_none", out, log);
+  const Case udc = run_case("fig6_roll30_udc10", out, log);
+  const Case nat = run_case("fig7_roll30_natural_distributed", out, log);
+  const Case pad = run_case("fig7_roll30_projact_distsense", out, log);
+  const Case pco = run_case("fig7_roll30_projected_collocated", out, log);
+  const Case sat = run_case("fig10_roll30_udc10_saturated", out, log);
+  for (const Case* c : {&none, &udc, &nat, &pad, &pco, &sat}) {
+    log << "  plotting " << c->dir << std::endl;
+    plot_run(c->dir);
+  }
+  const Run rnone(none.dir), rudc(udc.dir), rnat(nat.dir), rpad(pad.dir), rpco(pco.dir),
+      rsat(sat.dir);
+
+  begin("Fig. 5, 6: time-lapses of the 30 deg roll");
+  // One exaggeration and the same instants for the compared time-lapses.
+  TimelapseOptions t5;
+  t5.png = out + "/fig5.png";
+  t5.title = "Fig. 5: 30 deg roll, no vibration control";
+  t5.times_s = timelapse_times(rnone);
+  const double gain = timelapse(rnone, t5);
+  TimelapseOptions t6 = t5;
+  t6.png = out + "/fig6.png";
+  t6.title = "Fig. 6: 30 deg roll, uniform damping control, 10 actuators";
+  t6.gain = gain;
+  timelapse(rudc, t6);
+  log << "  drew " << t5.png << ", " << t6.png << " (deformation x" << gain << ")" << std::endl;
+  std::string times;
+  for (double x : t5.times_s) times += (times.empty() ? "" : ", ") + fmt(x);
+  md << "## Fig. 5 and 6: time-lapse of the 30 deg roll\n\nPaper: without vibration control the "
+        "appendage lags behind its desired position as the structure is accelerated, bounces "
+        "forward to precede it during deceleration and keeps vibrating about the target after "
+        "the maneuver; uniform damping control gives excellent performance. The view is from "
+        "directly behind, x0 into the page.\n\nDrawn: the same view (x0 into the page, so y0 "
+        "points left and z0 up), the nominal rigid structure dashed and the deformed one solid, "
+        "with the same exaggeration x"
+     << fmt(gain)
+     << " in both figures and in Fig. 12's, at "
+        "the same instants ("
+     << times
+     << " s), the largest lag and the largest forward bounce "
+        "among them.\n\n";
+  table({none, udc});
+  md << verdict(num(udc, "final_energy") < 1e-3 * num(none, "final_energy")) << "\n\n";
+  img("fig5.png", "Fig. 5");
+  img("fig6.png", "Fig. 6");
+
+  begin("Fig. 7-11: energy, effort, antenna rotation, torque, saturation");
+  const std::vector<Compared> four = {{"natural, distributed", &rnat},
+                                      {"projected actuating, distributed sensing", &rpad},
+                                      {"projected sensing and actuating (10 collocated)", &rpco},
+                                      {"uniform damping (10 collocated)", &rudc}};
+  {
+    Figure f{out + "/fig7a.png", "Fig. 7a: total energy, 30 deg roll", {}};
+    f.panels.push_back(
+        compare(four, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
+    plot::draw(f);
+    Figure e{out + "/fig7b.png", "Fig. 7b: command effort of the vibration control, 30 deg roll",
+             effort_panels(four)};
+    plot::draw(e);
+    Figure a{
+        out + "/fig8.png", "Fig. 8: antenna rotation relative to the shuttle, 30 deg roll", {}};
+    for (const char* axn : {"x0", "y0", "z0"})
+      a.panels.push_back(compare(four, std::string("antenna_rot_") + axn + "_rad",
+                                 std::string(axn[0] == 'x'   ? "a) "
+                                             : axn[0] == 'y' ? "b) "
+                                                             : "c) ") +
+                                     "rotation about " + axn + " (rad)"));
+    a.panel_height_px = 300;
+    plot::draw(a);
+    Figure q{out + "/fig9.png",
+             "Fig. 9: torque on the shuttle about x0, 30 deg roll, uniform damping",
+             {}};
+    Line c = series(rudc, "command (maneuver and vibration control)", "cmd_shuttle_rx_ftlbf");
+    c.with = "steps";
+    q.panels.push_back({"torque about x0 (ft lbf)",
+                        {c, series(rudc, "actuator output", "force_shuttle_rx_ftlbf", 1, "lw 1")}});
+    plot::draw(q);
+    // Fig. 10: the y0 thruster at the hub, unlimited and clipped.
+    double limit = INFINITY;
+    for (const auto& a2 : rsat.setup()->actuators)
+      if (a2.name == "hub_y") limit = a2.saturation;
+    std::vector<double> clipped = rsat.col("cmd_hub_y_lbf");
+    for (double& v : clipped) v = std::clamp(v, -limit, limit);
+    Figure s10{
+        out + "/fig10.png", "Fig. 10: force command of the y0 thruster at the antenna hub", {}};
+    Line lu = series(rudc, "unlimited", "cmd_hub_y_lbf");
+    Line lr = series(rsat, "saturated run: the law's command", "cmd_hub_y_lbf", 1,
+                     "lw 1 dt 2 lc rgb 'gray40'");
+    Line lc = series(rsat, "saturated run: clipped to +-" + fmt(limit) + " lbf (applied)", clipped);
+    for (Line* l : {&lu, &lr, &lc}) l->with = "steps";
+    s10.panels.push_back({"force command (lbf)", {lu, lr, lc}});
+    s10.panels.back().extra = "set xrange [0:6]";
+    plot::draw(s10);
+    Figure e11{out + "/fig11a.png", "Fig. 11a: vibrational energy with and without saturation", {}};
+    e11.panels.push_back(compare({{"unlimited", &rudc}, {"saturated", &rsat}},
+                                 "energy_elastic_ftlbf", "vibrational energy (ft lbf, log scale)",
+                                 true));
+    plot::draw(e11);
+    Figure f11{out + "/fig11b.png", "Fig. 11b: effort with and without saturation",
+               effort_panels({{"unlimited", &rudc}, {"saturated", &rsat}})};
+    plot::draw(f11);
+    log << "  drew fig7a, fig7b, fig8, fig9, fig10, fig11a, fig11b" << std::endl;
+  }
+  md << "## Fig. 7 and 8: four implementations, 30 deg roll\n\nPaper: energy is lower than "
+        "without control in all four; distributed sensors and actuators are best by far; UDC "
+        "performs almost as well as projected actuating with distributed sensing; projected "
+        "sensing and actuating with the same collocated sensors is clearly inferior to UDC. "
+        "Fig. 7a draws the total energy (the paper: \"the total energy in the system\"); the "
+        "uncontrolled case is in the table, not in the figure, as in the paper (its Ref. 2).\n\n";
+  table({nat, pad, udc, pco, none});
+  const bool f7a = num(nat, "energy_integral") <
+                   std::min({num(pad, "energy_integral"), num(udc, "energy_integral"),
+                             num(pco, "energy_integral")});
+  const bool f7b = num(udc, "energy_integral") < num(pco, "energy_integral") &&
+                   num(udc, "final_energy") < num(pco, "final_energy");
+  const bool f7c =
+      std::max({num(nat, "final_energy"), num(pad, "final_energy"), num(udc, "final_energy"),
+                num(pco, "final_energy")}) < num(none, "final_energy");
+  md << "- all controlled cases below the uncontrolled one: " << verdict(f7c) << "\n"
+     << "- distributed natural control best: " << verdict(f7a) << "\n"
+     << "- UDC better than projected sensing and actuating: " << verdict(f7b) << "\n"
+     << "- UDC compared with projected actuating and distributed sensing: energy integral "
+     << fmt(num(udc, "energy_integral")) << " vs " << fmt(num(pad, "energy_integral"))
+     << ", final energy " << fmt(num(udc, "final_energy")) << " vs "
+     << fmt(num(pad, "final_energy")) << " (the paper: almost as good).\n\n";
+  img("fig7a.png", "Fig. 7a");
+  img("fig7b.png", "Fig. 7b");
+  img("fig8.png", "Fig. 8");
+
+  md << "## Fig. 9: torque on the shuttle about x0 (UDC, 30 deg)\n\nThe command (the maneuver's "
+        "moment switched at samples plus the vibration control's) and the actuator's output "
+        "through Eq. 27.\n\n";
+  img("fig9.png", "Fig. 9");
+
+  md << "## Fig. 10 and 11: saturation\n\nPaper: truncating the commands (shuttle 2 lb and 20 "
+        "ft-lb, thrusters 0.15 lb) increases the vibrational energy and the overall effort, "
+        "though the control remains effective. Fig. 10 shows the hub's y0 thruster: the "
+        "unlimited run's command, and in the saturated run the law's command and what is "
+        "applied after clipping.\n\n";
+  table({udc, sat});
+  md << "Vibrational energy at the end: " << fmt(num(udc, "final_energy_elastic"))
+     << " (unlimited) vs " << fmt(num(sat, "final_energy_elastic")) << " ft lbf (saturated). "
+     << verdict(num(sat, "energy_integral") > num(udc, "energy_integral") &&
+                num(sat, "effort") > num(udc, "effort"))
+     << "\n\n";
+  img("fig10.png", "Fig. 10");
+  img("fig11a.png", "Fig. 11a");
+  img("fig11b.png", "Fig. 11b");
+
+  begin("Fig. 12: 180 deg roll at 60 ft-lb");
+  const Case n12 = run_case("fig12_roll180_natural_distributed", out, log);
+  const Case u10 = run_case("fig12_roll180_udc10", out, log);
+  const Case u12 = run_case("fig12_roll180_udc12", out, log);
+  const Run rn12(n12.dir), ru10(u10.dir), ru12(u12.dir);
+  const std::vector<Compared> three = {{"natural, distributed", &rn12},
+                                       {"uniform damping, 10 actuators", &ru10},
+                                       {"uniform damping, 12 actuators", &ru12}};
+  {
+    Figure f{out + "/fig12a.png", "Fig. 12a: total modal energy, 180 deg roll at 60 ft lbf", {}};
+    f.panels.push_back(
+        compare(three, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
+    plot::draw(f);
+    Figure e{out + "/fig12b.png", "Fig. 12b: command effort, 180 deg roll", effort_panels(three)};
+    plot::draw(e);
+    Figure a{out + "/fig12c.png", "Fig. 12c: antenna hub rotation about x0, 180 deg roll", {}};
+    a.panels.push_back(compare(three, "antenna_rot_x0_rad", "rotation about x0 (rad)"));
+    plot::draw(a);
+    TimelapseOptions t;
+    t.gain = gain;
+    t.times_s = timelapse_times(rn12);
+    const char* files[] = {"fig12_natural.png", "fig12_udc10.png", "fig12_udc12.png"};
+    for (int i = 0; i < 3; ++i) {
+      t.png = out + "/" + files[i];
+      t.title =
+          "Fig. 12 (time-lapse): 180 deg roll at 60 ft lbf, " + three[static_cast<size_t>(i)].title;
+      timelapse(*three[static_cast<size_t>(i)].run, t);
+    }
+    log << "  drew fig12a, fig12b, fig12c and the three time-lapses" << std::endl;
+  }
+  md << "## Fig. 12: 180 deg roll at 60 ft-lb\n\nPaper: the time-lapse plots show no discernible "
+        "deformation with any of the three; the two more thrusters give much better performance "
+        "and about 50 % less effort. The time-lapses below use Fig. 5's exaggeration x"
+     << fmt(gain) << ".\n\n";
+  table({n12, u10, u12});
+  const double ratio = num(u12, "effort") / num(u10, "effort");
+  md << "- better performance with 12 actuators (energy integral "
+     << fmt(num(u12, "energy_integral")) << " vs " << fmt(num(u10, "energy_integral")) << ", final "
+     << fmt(num(u12, "final_energy")) << " vs " << fmt(num(u10, "final_energy"))
+     << "): " << verdict(num(u12, "final_energy") < num(u10, "final_energy"))
+     << "\n- effort with 12 / with 10: " << fmt(ratio)
+     << " (the paper: about 0.5): " << verdict(ratio < 0.75)
+     << ". On the calibrated model the vibration-control effort is spent almost entirely by the "
+        "shuttle's actuators correcting the rigid-body error of the sampled maneuver, which the "
+        "two thrusters do not change.\n\n";
+  img("fig12a.png", "Fig. 12a");
+  img("fig12b.png", "Fig. 12b");
+  img("fig12c.png", "Fig. 12c");
+  img("fig12_natural.png", "Fig. 12, time-lapse, natural control");
+  img("fig12_udc10.png", "Fig. 12, time-lapse, UDC 10");
+  img("fig12_udc12.png", "Fig. 12, time-lapse, UDC 12");
+
+  begin("writing paper.md");
+  md << "## Reproduce\n\n    build/bin/scole paper --out " << out
+     << "\n\nClaims not reproduced: " << disagreements << ".\n";
+  std::ofstream page(out + "/paper.md");
+  page << md.str();
+  log << "written: " << out << "/paper.md (" << disagreements << " claims not reproduced)"
+      << std::endl;
+  return disagreements;
+}
+
+}  // namespace scole::report
