@@ -432,28 +432,42 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     try {
       st.node_index(node);
     } catch (const std::invalid_argument&) {
-      r.fail("'" + key + "' = \"" + node + "\": unknown node");
+      std::string valid;
+      for (const auto& n : st.nodes) valid += (valid.empty() ? "" : ", ") + n.name;
+      for (const auto& [alias, i] : st.aliases) valid += ", " + alias;
+      r.fail("'" + key + "' = \"" + node + "\": unknown node (the model's nodes: " + valid + ")");
     }
   };
   each_table(r, root, "actuator", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "dir", "limit", "failure", "fail_step"});
-    ActuatorEntry e;
-    e.node = r.string(t, tn, "node");
-    check_node(tn + ".node", e.node);
-    e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
+    // An entry naming an actuator of the set modifies it (node and dir may then be left out:
+    // the set's are kept); another adds one (node and dir required).
+    ActuatorEntry* existing = nullptr;
+    if (t.contains("name"))
+      for (auto& a : sc.actuators)
+        if (a.name == r.string(t, tn, "name")) existing = &a;
+    ActuatorEntry e = existing ? *existing : ActuatorEntry{};
+    if (!existing || t.contains("node")) {
+      e.node = r.string(t, tn, "node");
+      check_node(tn + ".node", e.node);
+    }
+    if (!existing || t.contains("dir")) e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
     e.name = r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir));
-    e.limit = r.number_or(t, tn, "limit", std::numeric_limits<double>::infinity());
+    e.limit = r.number_or(t, tn, "limit", existing ? e.limit : std::numeric_limits<double>::infinity());
     if (!(e.limit > 0)) r.fail("'" + tn + ".limit' must be positive");
     e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
     e.fail_step = r.integer_or(t, tn, "fail_step", -1);
-    // An entry naming an actuator of the set modifies it; another adds one.
-    bool merged = false;
-    for (auto& a : sc.actuators)
-      if (a.name == e.name) {
-        a = e;
-        merged = true;
-      }
-    if (!merged) sc.actuators.push_back(e);
+    if (existing) {
+      *existing = e;
+    } else {
+      bool merged = false;  // an unnamed entry at a DOF of the set (its default name) modifies it
+      for (auto& a : sc.actuators)
+        if (a.name == e.name) {
+          a = e;
+          merged = true;
+        }
+      if (!merged) sc.actuators.push_back(e);
+    }
   });
   for (const auto& a : sc.actuators) check_node("actuator '" + a.name + "'.node", a.node);
 

@@ -120,6 +120,34 @@ TEST(ScenarioInput, UnknownNodeIsNamed) {
                    "\n[[actuator]]\nnode = \"tail_fin\"\ndir = \"y\"\n",
                "tail_fin");
 }
+TEST(ScenarioInput, UnknownNodeErrorListsTheModelsNodes) {
+  expect_error(scenario_text("fig5_roll30_none") +
+                   "\n[[actuator]]\nnode = \"tail_fin\"\ndir = \"y\"\n",
+               "the model's nodes: shuttle,");
+}
+
+TEST(ScenarioInput, ActuatorModifiedByNameNeedsOnlyTheName) {
+  // hub_y of scole10 with the limits of Sec. VII (0.15 lb): a failure given by name keeps
+  // its node, direction and limit.
+  const scole::Scenario sc = parse(scenario_text("fig10_roll30_udc10_saturated") +
+                                   "\n[[actuator]]\nname = \"hub_y\"\nfailure = \"dead\"\n"
+                                   "fail_step = 150\n");
+  int found = 0;
+  for (const auto& a : sc.actuators)
+    if (a.name == "hub_y") {
+      ++found;
+      EXPECT_EQ(a.node, "hub");
+      EXPECT_EQ(a.dir, 1);
+      EXPECT_EQ(a.limit, 0.15);
+      EXPECT_EQ(a.failure, scole::ActuatorSpec::Failure::Dead);
+      EXPECT_EQ(a.fail_step, 150);
+    }
+  EXPECT_EQ(found, 1);
+  EXPECT_EQ(sc.actuators.size(), 10u);
+  // A new actuator still needs its node.
+  expect_error(scenario_text("fig5_roll30_none") + "\n[[actuator]]\nname = \"extra\"\ndir = \"y\"\n",
+               "node");
+}
 TEST(ScenarioInput, UnknownActuatorSetIsNamed) {
   expect_error(replace(scenario_text("fig5_roll30_none"), "set = \"shuttle6\"", "set = \"shuttle7\""),
                "shuttle7");
