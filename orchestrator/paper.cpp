@@ -83,6 +83,18 @@ std::vector<Panel> effort_panels(const std::vector<Compared>& runs) {
           compare(runs, "effort_moment_ftlbf_s", "effort of the moments (ft lbf s)")};
 }
 
+// Log axes over the points of two lines, with room for their labels.
+std::string range_xy(const Line& a, const Line& b) {
+  double x0 = INFINITY, x1 = 0, y0 = INFINITY, y1 = 0;
+  for (const Line* l : {&a, &b})
+    for (size_t i = 0; i < l->x.size(); ++i) {
+      x0 = std::min(x0, l->x[i]), x1 = std::max(x1, l->x[i]);
+      y0 = std::min(y0, l->y[i]), y1 = std::max(y1, l->y[i]);
+    }
+  return "set logscale xy\nset xrange [" + fmt(x0 / 1.3) + ":" + fmt(x1 * 1.3) + "]\nset yrange [" +
+         fmt(y0 / 1.15) + ":" + fmt(y1 * 1.15) + "]";
+}
+
 // Fig. 3: the maneuver's switching history, rate and angle; the switching at samples and the
 // overshoot it causes for Fig. 3a.
 void fig3(const Run& r, const std::string& png, const std::string& title, std::ostream& log) {
@@ -223,7 +235,8 @@ int paper(const std::string& out, std::ostream& log) {
     without.title = "classical natural control (+)";
     without.with = "points";
     without.style = "pt 1 ps 2 lw 2";
-    without.label_offset = "0.6,-0.9";
+    without.label_offset = "0.8,-0.8";
+    with.label_offset = "-3.5,0.9";
     double R = 0;
     for (double a : {-2.0, -5.0, -10.0, -20.0, -50.0}) {
       Scenario sc = load_scenario(resolve_scenario(base));
@@ -236,7 +249,7 @@ int paper(const std::string& out, std::ostream& log) {
       const Case w = run_case(base, out, log, &sc, lab.str() + "_with");
       sc.controller.numbers["actuator_dynamics"] = 0;
       const Case wo = run_case(base, out, log, &sc, lab.str() + "_classical");
-      const std::string a_text = "a = " + fmt(a);
+      const std::string a_text = fmt(a);
       with.x.push_back(num(w, "effort"));
       with.y.push_back(num(w, "energy_integral"));
       with.labels.push_back(a_text);
@@ -252,13 +265,13 @@ int paper(const std::string& out, std::ostream& log) {
              std::string("Fig. 4") + (base[4] == 'a' ? "a" : "b") +
                  ": 5 lb impulse in y0, natural "
                  "control of 10 of 15 modes, R = " +
-                 fmt(R) + ", q = 1; a = actuator decay rate (1/s)",
+                 fmt(R) + ", q = 1; points labelled with a (1/s)",
              {}};
     f.panels.push_back({"energy integral (ft lbf s)",
                         {with, without},
                         false,
                         "effort (lbf s of the forces + ft lbf s of the moments)",
-                        "set offsets graph 0.08, graph 0.12, graph 0.1, graph 0.1"});
+                        range_xy(with, without)});
     f.panel_height_px = 520;
     plot::draw(f);
     log << "  drew " << f.png << std::endl;

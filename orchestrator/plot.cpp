@@ -201,7 +201,7 @@ void draw(const Figure& f) {
     << std::max(300, n * f.panel_height_px + 40) << " noenhanced font ',10'\n"
     << "set output " << quoted_file(f.png) << "\n"
     << "set multiplot layout " << n << ",1 title " << quoted(f.title) << " font ',12'\n"
-    << "set grid\nset key outside right top Left reverse samplen 2 width 1\n"
+    << "set grid\nset key at screen 0.715, graph 1 left top Left reverse samplen 2 width 1\n"
     << "set lmargin at screen 0.09\nset rmargin at screen 0.70\n";
   for (int p = 0; p < n; ++p) {
     const Panel& pa = f.panels[static_cast<size_t>(p)];

@@ -379,7 +379,7 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
     << "set output " << quoted_file(o.png) << "\nset size ratio -1\nunset key\nunset border\n"
     << "unset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset bmargin 1\n"
     << "set title "
-    << quoted(o.title + "\n" + v.text +
+    << quoted(o.title + "; " + v.text +
               "; nominal rigid dashed, deformed solid, "
               "deformation x" +
               fmt(gain, 6))
