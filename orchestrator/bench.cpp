@@ -140,7 +140,7 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
-  const int stages = 4 + c.per_node + c.swap + c.memory;
+  const int stages = 5 + c.per_node + c.swap + c.memory;  // in process, round trips, 3 vendors
   int stage = 0;
   auto say = [&](const std::string& what) {
     if (c.progress) *c.progress << "[" << ++stage << "/" << stages << "] " << what << std::endl;
