@@ -1,12 +1,14 @@
 #include "laws.hpp"
 
 #include <array>
+#include <map>
 #include <cmath>
 #include <set>
 #include <stdexcept>
 #include <vector>
 
 #include "control_laws.hpp"
+#include "common/text/number.hpp"
 #include "modal_estimation.hpp"
 
 namespace scole {
@@ -17,8 +19,25 @@ double num(const ControllerParams& p, const std::string& key, double def) {
   auto it = p.numbers.find(key);
   if (it == p.numbers.end()) return def;
   if (!std::isfinite(it->second))
-    throw std::invalid_argument("'controller." + key + "' is not finite");
+    throw std::invalid_argument("'" + p.key + "." + key + "' = " + scole::num(it->second) +
+                                ": must be finite");
   return it->second;
+}
+// The text of the parameters (and the actuator lag they are combined with) for a message.
+std::string given(const ControllerParams& p, std::initializer_list<const char*> keys,
+                  const DesignModel& d) {
+  std::string s;
+  for (const char* k : keys) {
+    auto it = p.numbers.find(k);
+    if (it != p.numbers.end())
+      s += (s.empty() ? "" : ", ") + ("'" + p.key + "." + k + "' = " + scole::num(it->second));
+  }
+  s += (s.empty() ? "" : ", ") + ("'actuators.a_per_s' = " + scole::num(d.act_a_per_s) +
+                                  ", 'actuators.b' = " + scole::num(d.act_b));
+  return s;
+}
+bool finite_gains(const ModalGains& g) {
+  return std::isfinite(g.g1) && std::isfinite(g.g2) && std::isfinite(g.g3);
 }
 std::string word(const ControllerParams& p, const std::string& key, const std::string& def) {
   auto it = p.words.find(key);
@@ -27,9 +46,9 @@ std::string word(const ControllerParams& p, const std::string& key, const std::s
 void only(const ControllerParams& p, std::initializer_list<const char*> keys) {
   std::set<std::string> ok(keys.begin(), keys.end());
   for (const auto& [k, v] : p.numbers)
-    if (!ok.count(k)) throw std::invalid_argument("unknown key 'controller." + k + "' for " + p.type);
+    if (!ok.count(k)) throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
   for (const auto& [k, v] : p.words)
-    if (!ok.count(k)) throw std::invalid_argument("unknown key 'controller." + k + "' for " + p.type);
+    if (!ok.count(k)) throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
 }
 
 // The sensor channels of one kind (0 displacement, 1 velocity, 2 acceleration).
@@ -50,7 +69,7 @@ class ModalController : public Controller {
     const int n = static_cast<int>(d.omega_rad_s.size());
     const int c = static_cast<int>(num(p, "modes_controlled", n));
     if (c < 1 || c > n)
-      throw std::invalid_argument("'controller.modes_controlled' = " + std::to_string(c) +
+      throw std::invalid_argument("'" + p.key + ".modes_controlled' = " + std::to_string(c) +
                                   ": expected 1 to the " + std::to_string(n) + " modes modeled");
     if (d.actuators.empty()) throw std::invalid_argument(p.type + " needs actuators");
     const double a = d.act_a_per_s, b = d.act_b;
@@ -60,21 +79,42 @@ class ModalController : public Controller {
       const double w = d.omega_rad_s(r);
       if (p.type == "natural") {
         const double R = num(p, "R", 0.01), q = num(p, "q", 1.0), qr = num(p, "q_rigid", 1.0);
-        if (!(R > 0)) throw std::invalid_argument("'controller.R' must be positive");
-        if (!(q > 0) || !(qr > 0)) throw std::invalid_argument("'controller.q' and 'controller.q_rigid' must be positive");
+        if (!(R > 0)) throw std::invalid_argument("'" + p.key + ".R' must be positive");
+        if (!(q > 0) || !(qr > 0))
+          throw std::invalid_argument("'" + p.key + ".q' and '" + p.key +
+                                      ".q_rigid' must be positive");
         // Eq. 36: q_r = omega_r^2 for elastic modes (times the scenario's q), q_rigid for the
         // rigid-body modes.
         const double q_r = w > 0 ? q * w * w : qr;
-        if (with_dynamics_) {
-          gains_[r] = natural_gains_closed_form(w, a, b, q_r, R);
-        } else {
-          const ClassicalGains g = classical_natural_gains(w, q_r, R);
-          gains_[r] = {g.g1, g.g2, 0.0};
+        try {
+          if (with_dynamics_) {
+            gains_[r] = natural_gains_closed_form(w, a, b, q_r, R);
+          } else {
+            const ClassicalGains g = classical_natural_gains(w, q_r, R);
+            gains_[r] = {g.g1, g.g2, 0.0};
+          }
+        } catch (const std::exception& e) {
+          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": mode " +
+                                      std::to_string(r + 1) + ": " + e.what());
         }
+        if (!finite_gains(gains_[r]))
+          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) +
+                                      ": the gains of mode " + std::to_string(r + 1) +
+                                      " are not finite");
       } else {  // pole_allocation
         const double alpha = num(p, "alpha_per_s", -1.0), gamma = num(p, "gamma_per_s", a);
         const double beta = w > 0 ? w : num(p, "beta_rigid_per_s", 1.0);
-        gains_[r] = pole_allocation_gains(w, a, b, alpha, beta, gamma);
+        try {
+          gains_[r] = pole_allocation_gains(w, a, b, alpha, beta, gamma);
+        } catch (const std::exception& e) {
+          throw std::invalid_argument(
+              given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) + ": mode " +
+              std::to_string(r + 1) + ": " + e.what());
+        }
+        if (!finite_gains(gains_[r]))
+          throw std::invalid_argument(
+              given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) +
+              ": the gains of mode " + std::to_string(r + 1) + " are not finite");
       }
     }
     // Estimation.
@@ -82,9 +122,14 @@ class ModalController : public Controller {
     vel_ = channels_of_kind(d, 1);
     acc_ = channels_of_kind(d, 2);
     if (disp_.empty() || vel_.empty())
-      throw std::invalid_argument(p.type + " needs displacement and velocity sensors");
+      throw std::invalid_argument("'" + p.key + ".type' = \"" + p.type +
+                                  "\" needs displacement and velocity sensors ('sensors.set', "
+                                  "[[sensor]])");
     if (with_dynamics_ && acc_.empty())
-      throw std::invalid_argument(p.type + " with actuator dynamics needs acceleration sensors");
+      throw std::invalid_argument("'" + p.key + ".type' = \"" + p.type +
+                                  "\" with actuator dynamics needs acceleration sensors "
+                                  "('sensors.set', [[sensor]]; or '" + p.key +
+                                  ".actuator_dynamics' = 0)");
     const std::string est = word(p, "estimation", "modal_filter");
     auto rows = [](const Eigen::MatrixXd& A, const std::vector<int>& idx, int cols) {
       Eigen::MatrixXd B(idx.size(), cols);
@@ -104,7 +149,7 @@ class ModalController : public Controller {
         // Eq. 54: u = B_s^+ x_s from the rows of X at the sensors.
         est_.push_back(PseudoInverseEstimator(rows(d.X_sensor, *set, c)).pseudo_inverse());
       } else {
-        throw std::invalid_argument("'controller.estimation' = \"" + est +
+        throw std::invalid_argument("'" + p.key + ".estimation' = \"" + est +
                                     "\": expected \"modal_filter\" or \"pseudo_inverse\"");
       }
     }
@@ -119,7 +164,7 @@ class ModalController : public Controller {
       for (int r = 0; r < c; ++r) modes[r] = r;
       T_ = InversionActuation(d.X_actuator, dofs, modes).matrix();
     } else {
-      throw std::invalid_argument("'controller.actuation' = \"" + act +
+      throw std::invalid_argument("'" + p.key + ".actuation' = \"" + act +
                                   "\": expected \"projection\" or \"inversion\"");
     }
     name_ = p.type + (with_dynamics_ ? "" : "_classical") + "(" + est + "," + act + "," +
@@ -156,7 +201,14 @@ class UdcController : public Controller {
   UdcController(const DesignModel& d, const ControllerParams& p, bool decentralized)
       : decentralized_(decentralized) {
     const double alpha = udc_alpha(d, p);
-    g_ = udc_uniform_gains(alpha, d.act_a_per_s, d.act_b);  // Eq. 62 (gamma = a)
+    try {
+      g_ = udc_uniform_gains(alpha, d.act_a_per_s, d.act_b);  // Eq. 62 (gamma = a)
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(given(p, {"alpha_per_s", "R"}, d) + ": " + e.what());
+    }
+    if (!finite_gains(g_))
+      throw std::invalid_argument(given(p, {"alpha_per_s", "R"}, d) +
+                                  ": the gains are not finite");
     ch_ = collocated(d);
     M_ = decentralized ? Eigen::MatrixXd(d.m_actuator.asDiagonal()) : d.M_actuator;
     name_ = std::string(decentralized ? "udc_decentralized" : "udc") + "(alpha=" +
@@ -188,6 +240,40 @@ class UdcController : public Controller {
 };
 
 }  // namespace
+
+std::string LawParam::range() const {
+  return std::string(lo_open ? "(" : "[") + scole::num(lo) + ", " + scole::num(hi) +
+         (hi_open ? ")" : "]");
+}
+
+const std::vector<std::string>& law_types() {
+  static const std::vector<std::string> t = {"none", "natural", "pole_allocation", "udc",
+                                             "udc_decentralized"};
+  return t;
+}
+
+const std::vector<LawParam>* law_params(const std::string& type) {
+  using K = LawParamKind;
+  // Ranges wide enough for any design, narrow enough that the gains stay finite.
+  const LawParam R{"R", K::Real, 0, 1e12, true, false, {}};
+  const LawParam q{"q", K::Real, 0, 1e12, true, false, {}};
+  const LawParam q_rigid{"q_rigid", K::Real, 0, 1e12, true, false, {}};
+  const LawParam modes{"modes_controlled", K::Integer, 1, 100000, false, false, {}};
+  const LawParam dyn{"actuator_dynamics", K::Flag, 0, 1, false, false, {}};
+  const LawParam est{"estimation", K::Word, 0, 0, false, false, {"modal_filter", "pseudo_inverse"}};
+  const LawParam act{"actuation", K::Word, 0, 0, false, false, {"projection", "inversion"}};
+  const LawParam alpha{"alpha_per_s", K::Real, -1e6, 0, false, true, {}};
+  const LawParam beta{"beta_rigid_per_s", K::Real, 0, 1e6, true, false, {}};
+  const LawParam gamma{"gamma_per_s", K::Real, -1e6, 0, false, true, {}};
+  static const std::map<std::string, std::vector<LawParam>> all = {
+      {"none", {}},
+      {"natural", {R, q, q_rigid, modes, dyn, est, act}},
+      {"pole_allocation", {alpha, beta, gamma, modes, est, act}},
+      {"udc", {alpha, R}},
+      {"udc_decentralized", {alpha, R}}};
+  auto it = all.find(type);
+  return it == all.end() ? nullptr : &it->second;
+}
 
 // For each actuator, the sensor channel of each kind at the same DOF (collocation).
 std::vector<std::array<int, 3>> collocated_channels(const DesignModel& d) {
@@ -250,11 +336,12 @@ DesignModel sub_design(const DesignModel& d, const std::vector<int>& sensors,
 double udc_alpha(const DesignModel& d, const ControllerParams& p) {
   if (p.numbers.count("alpha_per_s")) {
     const double alpha = num(p, "alpha_per_s", -1);
-    if (!(alpha < 0)) throw std::invalid_argument("'controller.alpha_per_s' must be negative (decay)");
+    if (!(alpha < 0))
+      throw std::invalid_argument("'" + p.key + ".alpha_per_s' must be negative (decay)");
     return alpha;
   }
   const double R = num(p, "R", 0.01);
-  if (!(R > 0)) throw std::invalid_argument("'controller.R' must be positive");
+  if (!(R > 0)) throw std::invalid_argument("'" + p.key + ".R' must be positive");
   // Eq. 63: R = b^2 / (2 a^2 alpha^2).
   return -std::abs(d.act_b) / (std::abs(d.act_a_per_s) * std::sqrt(2 * R));
 }
@@ -273,7 +360,7 @@ std::unique_ptr<Controller> make_law(const DesignModel& d, const ControllerParam
     only(p, {"alpha_per_s", "R"});
     return std::make_unique<UdcController>(d, p, p.type == "udc_decentralized");
   }
-  throw std::invalid_argument("'controller.type' = \"" + p.type +
+  throw std::invalid_argument("'" + p.key + ".type' = \"" + p.type +
                               "\": expected none, natural, pole_allocation, udc or "
                               "udc_decentralized");
 }

@@ -29,7 +29,27 @@ struct ControllerParams {
   std::string type = "none";
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> words;
+  std::string key = "controller";  // the scenario table it came from, for messages
 };
+
+// The parameters a law type takes, with their kind and range: what a scenario is checked
+// against before any law is built.
+enum class LawParamKind { Real, Integer, Flag, Word };
+struct LawParam {
+  std::string key;
+  LawParamKind kind = LawParamKind::Real;
+  double lo = 0, hi = 0;            // Real, Integer: the range
+  bool lo_open = false, hi_open = false;
+  std::vector<std::string> words;   // Word: the values allowed
+  bool admits(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  std::string range() const;        // "(0, 1e+12]"
+};
+// The law types the project builds ("none" included, with no parameter), in order.
+const std::vector<std::string>& law_types();
+// The parameters of `type`, or null for a type the project does not build.
+const std::vector<LawParam>* law_params(const std::string& type);
 
 // Throws std::invalid_argument naming the parameter when it is missing, out of range, or when
 // the sensor and actuator sets cannot serve the law.

@@ -74,11 +74,9 @@ void check_before_start(const Options& o, const Scenario& sc, const RunSetup& se
     if (!sc.launch[i].exe.empty() && ::access(sc.launch[i].exe.c_str(), X_OK) != 0)
       throw std::invalid_argument(sc.source_path + ": 'launch[" + std::to_string(i) + "].exe' = \"" +
                                   sc.launch[i].exe + "\": not an executable file");
-  // Every controller that starts with the run must be buildable from the design model.
+  // Every controller, standbys included, must be buildable from the design model.
   // (An external law is its own process's: nothing here can build it.)
-  for (const auto& inst : startup_instances(sc))
-    if (!is_external(sc.controllers[static_cast<size_t>(inst.def)]))
-      make_instance_law(setup.design, sc, inst);
+  check_controllers(sc, setup.design);
   if (!o.run_id.empty())
     for (char ch : o.run_id)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))

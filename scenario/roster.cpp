@@ -32,6 +32,7 @@ std::unique_ptr<Controller> make_controller(const DesignModel& d, const Controll
   p.type = c.type;
   p.numbers = c.numbers;
   p.words = c.words;
+  p.key = c.key;
   return make_law(d, p);
 }
 
@@ -100,14 +101,17 @@ Roster::Roster(const Scenario& sc) : sc_(&sc) {
 std::string Roster::check(SwapEntry& e) const {
   const Scenario& sc = *sc_;
   const int to = controller_index(sc, e.to);
-  if (to < 0) {
-    std::string names;
-    for (const auto& d : sc.controllers) names += (names.empty() ? "" : ", ") + d.name;
-    return "unknown controller '" + e.to + "' (the scenario has: " + names + ")";
+  std::string names, keys;  // and the keys the names come from
+  for (const auto& d : sc.controllers) {
+    names += (names.empty() ? "" : ", ") + d.name;
+    keys += (keys.empty() ? "" : ", ") + d.law.key + ".name";
   }
+  names += "; from " + keys;
+  if (to < 0) return "'to': unknown controller '" + e.to + "' (the scenario has: " + names + ")";
   if (e.step < 1 || e.step >= sc.steps)
     return "step " + std::to_string(e.step) + " is outside the run (1 to " +
-           std::to_string(sc.steps - 1) + ")";
+           std::to_string(sc.steps - 1) + ") (its steps: --steps or 'scenario.duration_s' / "
+           "'scenario.dt_s')";
   if (!swaps_.empty() && e.step < swaps_.back().step)
     return "step " + std::to_string(e.step) + " is before the last swap (step " +
            std::to_string(swaps_.back().step) + ")";
@@ -121,7 +125,8 @@ std::string Roster::check(SwapEntry& e) const {
     return "";
   }
   const int from = controller_index(sc, e.from);
-  if (from < 0) return "unknown controller '" + e.from + "'";
+  if (from < 0)
+    return "'from': unknown controller '" + e.from + "' (the scenario has: " + names + ")";
   if (!active(from, e.step)) return "'" + e.from + "' is not active at step " + std::to_string(e.step);
   if (sc.controllers[static_cast<size_t>(from)].actuators != want)
     return "'" + e.to + "' does not drive the same actuators as '" + e.from + "'";
@@ -216,6 +221,19 @@ InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
     throw std::invalid_argument("controller '" + inst.name + "': " + e.what());
   }
   return out;
+}
+
+void check_controllers(const Scenario& sc, const DesignModel& d) {
+  for (size_t i = 0; i < sc.controllers.size(); ++i) {
+    if (is_external(sc.controllers[i])) continue;
+    for (const auto& inst : instances_of(sc, static_cast<int>(i))) {
+      try {
+        make_instance_law(d, sc, inst);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(sc.source_path + ": " + e.what());
+      }
+    }
+  }
 }
 
 void scatter(const ControllerInstance& inst, const double* values, Eigen::VectorXd& fb) {

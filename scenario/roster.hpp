@@ -89,6 +89,10 @@ using LawFactory =
 // Throws std::invalid_argument when the law cannot serve these channels.
 InstanceLaw make_instance_law(const DesignModel& d, const Scenario& sc,
                               const ControllerInstance& inst, const LawFactory& make = nullptr);
+// Builds the law of every controller of the scenario the project can build, standbys
+// included, so that one that cannot be built is an error before the run starts. Throws
+// std::invalid_argument "<scenario file>: controller '<name>': <what, naming the keys>".
+void check_controllers(const Scenario& sc, const DesignModel& d);
 // A controller of type "external": its law is computed by a process built outside the project
 // (examples/outside_controller), which the run starts through [[launch]] or which joins it;
 // the orchestrator cannot build it to check it, and an in-process run cannot run it.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "paths/paths.hpp"
+#include "controllers/laws.hpp"
 #include "roster.hpp"
 #include "scole_model.hpp"
 #include "toml/toml_reader.hpp"
@@ -34,6 +35,14 @@ SensorSpec::Kind parse_kind(const Reader& r, const std::string& key, const std::
   if (v == "velocity") return SensorSpec::Kind::Velocity;
   if (v == "acceleration") return SensorSpec::Kind::Acceleration;
   r.fail("'" + key + "' = \"" + v + "\": expected displacement, velocity or acceleration");
+}
+// A direction as a unit vector: scaled by its largest component first, so that no component
+// of a finite vector overflows on the way.
+Eigen::Vector3d unit_vector(const Reader& r, const std::string& key, const std::vector<double>& v) {
+  const Eigen::Vector3d a(v[0], v[1], v[2]);
+  const double m = a.cwiseAbs().maxCoeff();
+  if (!(m > 0)) r.fail("'" + key + "' = [0, 0, 0]: must not be zero");
+  return (a / m).normalized();
 }
 int parse_dir_key(const Reader& r, const std::string& key, const std::string& v) {
   try {
@@ -114,17 +123,79 @@ void each_table(const Reader& r, const toml::table& root, const char* key, F&& f
     fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
 }
 
+// A law's table: its type, and each parameter checked against the law's own list (kind and
+// range) so that a wrong type, an unknown key or a value out of range names the key. An
+// external law's keys are its own process's: numbers and strings, passed on as they are.
 ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::string& tn,
                              std::initializer_list<const char*> structural) {
   ControllerSettings law;
+  law.key = tn;
   law.type = r.string(c, tn, "type");
   std::set<std::string> skip(structural.begin(), structural.end());
   skip.insert("type");
+  const std::vector<LawParam>* params = law_params(law.type);
+  if (!params && law.type != "external") {
+    std::string types;
+    for (const auto& t : law_types()) types += t + ", ";
+    r.fail("'" + tn + ".type' = " + Reader::quote(law.type) + ": expected " + types +
+           "or external");
+  }
   for (const auto& [k, v] : c) {
     const std::string key(k.str());
     if (skip.count(key)) continue;
-    if (v.is_string()) law.words[key] = v.as_string()->get();
-    else law.numbers[key] = r.number(c, tn, key);
+    const std::string full = tn + "." + Reader::quote_key(key);
+    if (!params) {  // external
+      if (v.is_string()) law.words[key] = v.as_string()->get();
+      else law.numbers[key] = r.number(c, tn, key);
+      continue;
+    }
+    const LawParam* lp = nullptr;
+    for (const auto& q : *params)
+      if (q.key == key) lp = &q;
+    if (!lp) {
+      std::string keys;
+      for (const auto& q : *params) keys += (keys.empty() ? "" : ", ") + q.key;
+      r.fail("unknown key '" + full + "' for type \"" + law.type + "\" (its keys: " +
+             (keys.empty() ? std::string("none") : keys) + ")");
+    }
+    switch (lp->kind) {
+      case LawParamKind::Real: {
+        const double x = r.number(c, tn, key);
+        if (!lp->admits(x))
+          r.fail("'" + full + "' = " + num(x) + ": expected a number in " + lp->range());
+        law.numbers[key] = x;
+        break;
+      }
+      case LawParamKind::Integer: {
+        const long long x = r.integer(c, tn, key);
+        if (!lp->admits(static_cast<double>(x)))
+          r.fail("'" + full + "' = " + std::to_string(x) + ": expected an integer in " +
+                 lp->range());
+        law.numbers[key] = static_cast<double>(x);
+        break;
+      }
+      case LawParamKind::Flag: {
+        double x = 0;
+        if (auto b = v.as_boolean()) x = b->get() ? 1 : 0;
+        else if (auto i = v.as_integer(); i && (i->get() == 0 || i->get() == 1))
+          x = static_cast<double>(i->get());
+        else r.fail("'" + full + "' = " + Reader::show(v) + ": expected true, false, 0 or 1");
+        law.numbers[key] = x;
+        break;
+      }
+      case LawParamKind::Word: {
+        const std::string x = r.string(c, tn, key);
+        std::string words;
+        bool ok = false;
+        for (const auto& w : lp->words) {
+          ok = ok || w == x;
+          words += (words.empty() ? "\"" : ", \"") + w + "\"";
+        }
+        if (!ok) r.fail("'" + full + "' = " + Reader::quote(x) + ": expected " + words);
+        law.words[key] = x;
+        break;
+      }
+    }
   }
   return law;
 }
@@ -182,6 +253,13 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     main.per_node = r.boolean_or(*c, "controller", "per_node", false);
     if (c->get("actuators")) main.actuators = actuator_indices(r, *c, "controller", sc);
   }
+  auto needs_actuators = [&](const ControllerSettings& law) {
+    if (p == 0 && law.type != "none")
+      r.fail("'" + law.key + ".type' = \"" + law.type + "\" needs actuators: 'actuators.set' = \"" +
+             sc.actuator_set + "\" with no [[actuator]] gives none");
+  };
+  needs_actuators(main.law);
+  for (const auto& d : extra) needs_actuators(d.law);
   if (main.actuators.empty()) {
     // Every actuator no other active controller drives.
     std::vector<bool> taken(p, false);
@@ -232,7 +310,8 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     e.how = "scheduled";
     if (e.step < 1 || e.step >= sc.steps)
       r.fail("'" + tn + ".step' = " + std::to_string(e.step) + ": expected 1 to " +
-             std::to_string(sc.steps - 1));
+             std::to_string(sc.steps - 1) + " (the run's " + std::to_string(sc.steps) +
+             " steps: 'scenario.duration_s' / 'scenario.dt_s')");
     if (!sc.swaps.empty() && e.step < sc.swaps.back().step)
       r.fail("'" + tn + ".step': swaps must be listed in step order");
     sc.swaps.push_back(e);
@@ -245,9 +324,9 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     else if (pol == "fallback") sc.faults.controller = ControllerFaultPolicy::Fallback;
     else r.fail("'faults.controller' = \"" + pol + "\": expected abort, restart or fallback");
     sc.faults.fallback = r.string_or(*f, "faults", "fallback", "");
-    sc.faults.max_restarts = r.integer_or(*f, "faults", "max_restarts", 3);
-    sc.faults.restart_timeout_s = r.number_or(*f, "faults", "restart_timeout_s", 30);
-    if (sc.faults.max_restarts < 0) r.fail("'faults.max_restarts' must be >= 0");
+    sc.faults.max_restarts =
+        static_cast<int>(r.integer_in_or(*f, "faults", "max_restarts", 0, 1000, 3));
+    sc.faults.restart_timeout_s = r.number_in_or(*f, "faults", "restart_timeout_s", 0, 86400, 30);
     if (!(sc.faults.restart_timeout_s > 0)) r.fail("'faults.restart_timeout_s' must be positive");
     if (sc.faults.controller == ControllerFaultPolicy::Fallback) {
       if (sc.faults.fallback.empty()) r.fail("'faults.fallback': policy fallback needs the standby's name");
@@ -301,48 +380,60 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
                                             "disturbance", "controller", "controllers",
                                             "swap", "faults", "launch"};
   for (const auto& [k, v] : root)
-    if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
+    if (!top.count(std::string(k.str())))
+      r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
 
   Scenario sc;
   sc.source_path = source_path;
   const toml::table& s = r.table("scenario");
   r.only(s, "scenario", {"name", "description", "model", "dt_s", "duration_s",
                          "command_delay_steps", "seed"});
-  sc.name = r.string(s, "scenario", "name");
+  sc.name = r.safe_name("scenario.name", r.string(s, "scenario", "name"));
   sc.description = r.string_or(s, "scenario", "description", "");
   const std::string model = r.string_or(s, "scenario", "model", "");
+  for (char ch : model)
+    if (static_cast<unsigned char>(ch) < 0x20)
+      r.fail("'scenario.model' = " + Reader::quote(model) + ": a path has no control character");
   sc.model_path = model.empty() ? default_model_path()
                   : model[0] == '/' ? model : dir_of(source_path) + "/" + model;
   const double dt = r.number(s, "scenario", "dt_s");
-  if (!(dt > 0) || dt > 10) r.fail("'scenario.dt_s' = " + std::to_string(dt) + ": expected 0 < dt_s <= 10");
+  if (!(dt >= 1e-6) || dt > 10) r.fail("'scenario.dt_s' = " + num(dt) + ": expected 1e-6 <= dt_s <= 10");
   sc.dt_ns = std::llround(dt * 1e9);
   if (std::abs(sc.dt_ns * 1e-9 - dt) > 1e-15 * dt + 1e-18 || sc.dt_ns <= 0)
     r.fail("'scenario.dt_s' must be a whole number of nanoseconds");
   const double dur = r.number(s, "scenario", "duration_s");
-  if (!(dur > 0)) r.fail("'scenario.duration_s' must be positive");
+  if (!(dur > 0)) r.fail("'scenario.duration_s' = " + num(dur) + ": must be positive");
+  if (!(dur / dt <= static_cast<double>(kMaxScenarioSteps)))
+    r.fail("'scenario.duration_s' = " + num(dur) + ": " + num(std::round(dur / dt)) +
+           " steps of 'scenario.dt_s' = " + num(dt) + "; at most " +
+           std::to_string(kMaxScenarioSteps));
   sc.steps = std::llround(dur / dt);
-  if (sc.steps < 1 || sc.steps > 100'000'000) r.fail("'scenario.duration_s': step count out of range");
-  sc.command_delay_steps = r.integer_or(s, "scenario", "command_delay_steps", 0);
-  if (sc.command_delay_steps < 0 || sc.command_delay_steps > 1000)
-    r.fail("'scenario.command_delay_steps' must be in [0, 1000]");
-  const int seed = r.integer_or(s, "scenario", "seed", 1);
-  if (seed < 0) r.fail("'scenario.seed' must be >= 0");
-  sc.seed = static_cast<std::uint64_t>(seed);
+  if (sc.steps < 1)
+    r.fail("'scenario.duration_s' = " + num(dur) + ": shorter than one step of 'scenario.dt_s'");
+  sc.command_delay_steps =
+      static_cast<int>(r.integer_in_or(s, "scenario", "command_delay_steps", 0, 1000, 0));
+  sc.seed = static_cast<std::uint64_t>(
+      r.integer_in_or(s, "scenario", "seed", 0, std::numeric_limits<long long>::max(), 1));
 
   if (const toml::table* p = r.table_opt("plant")) {
     r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient",
                          "orbit_radius_ft", "local_vertical"});
-    if (r.boolean_or(*p, "plant", "gravity_gradient", false)) {
-      // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
-      const double R = r.number_or(*p, "plant", "orbit_radius_ft", 6678e3 / 0.3048);
-      if (!(R > 2.09e7)) r.fail("'plant.orbit_radius_ft' must exceed the Earth's radius (2.09e7 ft)");
+    // The orbit keys are checked whether or not gravity_gradient uses them.
+    const bool gg = r.boolean_or(*p, "plant", "gravity_gradient", false);
+    // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
+    const double R = r.number_or(*p, "plant", "orbit_radius_ft", 6678e3 / 0.3048);
+    if (!(R > 2.09e7) || R > 1e12)
+      r.fail("'plant.orbit_radius_ft' = " + num(R) +
+             ": expected more than the Earth's radius (2.09e7 ft) and at most 1e12");
+    Eigen::Vector3d lv = sc.plant.local_vertical;
+    if (p->get("local_vertical")) {
+      const auto v = r.numbers(*p, "plant", "local_vertical");
+      if (v.size() != 3) r.fail("'plant.local_vertical' must have 3 components");
+      lv = unit_vector(r, "plant.local_vertical", v);
+    }
+    if (gg) {
       sc.plant.orbit_rate2_per_s2 = 1.407645e16 / (R * R * R);
-      if (p->get("local_vertical")) {
-        const auto v = r.numbers(*p, "plant", "local_vertical");
-        if (v.size() != 3 || !(std::hypot(v[0], v[1], v[2]) > 0))
-          r.fail("'plant.local_vertical' must be a nonzero 3-vector");
-        sc.plant.local_vertical = Eigen::Vector3d(v[0], v[1], v[2]).normalized();
-      }
+      sc.plant.local_vertical = lv;
     }
     const std::string integ = r.string_or(*p, "plant", "integrator", "cvode");
     if (integ == "cvode") sc.plant.exact_when_constant = false;
@@ -352,12 +443,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     if (order == "quasi_modal") sc.plant.order = PlantOrder::QuasiModal;
     else if (order == "full") sc.plant.order = PlantOrder::Full;
     else r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
-    sc.plant.modes = r.integer_or(*p, "plant", "modes", 15);
-    if (sc.plant.modes < 6) r.fail("'plant.modes' must be at least 6 (the rigid-body modes)");
+    // At least the 6 rigid-body modes; at most the model's DOF (checked below).
+    sc.plant.modes = static_cast<int>(r.integer_in_or(*p, "plant", "modes", 6, 100000, 15));
     sc.plant.rtol = r.number_or(*p, "plant", "rtol", sc.plant.rtol);
     sc.plant.atol = r.number_or(*p, "plant", "atol", sc.plant.atol);
-    if (!(sc.plant.rtol > 0) || sc.plant.rtol > 0.1) r.fail("'plant.rtol' must be in (0, 0.1]");
-    if (!(sc.plant.atol > 0)) r.fail("'plant.atol' must be positive");
+    if (!(sc.plant.rtol >= 1e-14) || sc.plant.rtol > 0.1)
+      r.fail("'plant.rtol' = " + num(sc.plant.rtol) + ": expected a number in [1e-14, 0.1]");
+    if (!(sc.plant.atol >= 1e-300) || sc.plant.atol > 1)
+      r.fail("'plant.atol' = " + num(sc.plant.atol) + ": expected a number in [1e-300, 1]");
   }
   if (const toml::table* l = r.table_opt("limits")) {
     r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
@@ -365,8 +458,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
                                                sc.max_relative_rotation_rad);
     sc.max_displacement_ft = r.number_or(*l, "limits", "max_displacement_ft",
                                          sc.max_displacement_ft);
-    if (!(sc.max_relative_rotation_rad > 0)) r.fail("'limits.max_relative_rotation_rad' must be positive");
-    if (!(sc.max_displacement_ft > 0)) r.fail("'limits.max_displacement_ft' must be positive");
+    if (!(sc.max_relative_rotation_rad > 0) || sc.max_relative_rotation_rad > 1e6)
+      r.fail("'limits.max_relative_rotation_rad' = " + num(sc.max_relative_rotation_rad) +
+             ": expected a number in (0, 1e6]");
+    if (!(sc.max_displacement_ft > 0) || sc.max_displacement_ft > 1e6)
+      r.fail("'limits.max_displacement_ft' = " + num(sc.max_displacement_ft) +
+             ": expected a number in (0, 1e6]");
   }
   if (const toml::table* m = r.table_opt("maneuver")) {
     r.only(*m, "maneuver", {"axis", "angle_deg", "M_max_ftlb", "switching", "realization"});
@@ -375,13 +472,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     if (m->get("axis")) {
       const auto a = r.numbers(*m, "maneuver", "axis");
       if (a.size() != 3) r.fail("'maneuver.axis' must have 3 components");
-      ms.axis = Eigen::Vector3d(a[0], a[1], a[2]);
-      if (!(ms.axis.norm() > 0)) r.fail("'maneuver.axis' must not be zero");
-      ms.axis.normalize();
+      ms.axis = unit_vector(r, "maneuver.axis", a);
     }
-    ms.angle_rad = r.number(*m, "maneuver", "angle_deg") * kPi / 180;
+    // Up to 100 turns, up to 1e6 ft-lbf: every derived time and moment stays finite.
+    ms.angle_rad = r.number_in(*m, "maneuver", "angle_deg", -36000, 36000) * kPi / 180;
     ms.M_max_ftlb = r.number(*m, "maneuver", "M_max_ftlb");
-    if (!(ms.M_max_ftlb > 0)) r.fail("'maneuver.M_max_ftlb' must be positive");
+    if (!(ms.M_max_ftlb > 0) || ms.M_max_ftlb > 1e6)
+      r.fail("'maneuver.M_max_ftlb' = " + num(ms.M_max_ftlb) + ": expected a number in (0, 1e6]");
     const std::string sw = r.string_or(*m, "maneuver", "switching", "discrete");
     if (sw == "discrete") ms.discrete_switching = true;
     else if (sw == "continuous") ms.discrete_switching = false;
@@ -395,8 +492,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   if (const toml::table* a = r.table_opt("actuators")) {
     r.only(*a, "actuators", {"set", "a_per_s", "b", "dynamics", "saturation"});
     sc.actuator_set = r.string_or(*a, "actuators", "set", "none");
-    sc.act_a_per_s = r.number_or(*a, "actuators", "a_per_s", -10);
-    sc.act_b = r.number_or(*a, "actuators", "b", -sc.act_a_per_s);
+    sc.act_a_per_s = r.number_in_or(*a, "actuators", "a_per_s", -1e6, 0, -10);
+    sc.act_b = r.number_in_or(*a, "actuators", "b", -1e6, 1e6, -sc.act_a_per_s);
     sc.act_dynamics = r.boolean_or(*a, "actuators", "dynamics", true);
     limits = r.boolean_or(*a, "actuators", "saturation", false);
     if (!(sc.act_a_per_s < 0)) r.fail("'actuators.a_per_s' must be negative (a stable lag)");
@@ -407,11 +504,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   if (const toml::table* sn = r.table_opt("sensors")) {
     r.only(*sn, "sensors", {"set", "noise_std", "quantum", "bias"});
     sc.sensor_set = r.string_or(*sn, "sensors", "set", "none");
-    sc.sensor_noise_std = r.number_or(*sn, "sensors", "noise_std", 0);
-    sc.sensor_quantum = r.number_or(*sn, "sensors", "quantum", 0);
-    sc.sensor_bias = r.number_or(*sn, "sensors", "bias", 0);
-    if (sc.sensor_noise_std < 0) r.fail("'sensors.noise_std' must be >= 0");
-    if (sc.sensor_quantum < 0) r.fail("'sensors.quantum' must be >= 0");
+    // Bounded so that a measurement stays far from overflow.
+    sc.sensor_noise_std = r.number_in_or(*sn, "sensors", "noise_std", 0, 1e6, 0);
+    sc.sensor_quantum = r.number_in_or(*sn, "sensors", "quantum", 0, 1e6, 0);
+    sc.sensor_bias = r.number_in_or(*sn, "sensors", "bias", -1e6, 1e6, 0);
     if (sc.sensor_set != "none" && sc.sensor_set != "collocated" &&
         sc.sensor_set != "distributed" && sc.sensor_set != "custom")
       r.fail("'sensors.set' = \"" + sc.sensor_set +
@@ -441,11 +537,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     e.node = r.string(t, tn, "node");
     check_node(tn + ".node", e.node);
     e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
-    e.name = r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir));
+    e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir)));
     e.limit = r.number_or(t, tn, "limit", std::numeric_limits<double>::infinity());
-    if (!(e.limit > 0)) r.fail("'" + tn + ".limit' must be positive");
+    if (!(e.limit > 0) || (t.get("limit") && e.limit > 1e9))
+      r.fail("'" + tn + ".limit' = " + num(e.limit) + ": expected a number in (0, 1e9]");
     e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
-    e.fail_step = r.integer_or(t, tn, "fail_step", -1);
+    e.fail_step =
+        r.integer_in_or(t, tn, "fail_step", -1, std::numeric_limits<long long>::max(), -1);
     // An entry naming an actuator of the set modifies it; another adds one.
     bool merged = false;
     for (auto& a : sc.actuators)
@@ -478,8 +576,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     check_node(tn + ".node", e.node);
     e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
     e.kind = parse_kind(r, tn + ".kind", r.string(t, tn, "kind"));
-    e.name = r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir) + "_" +
-                                            kind_names[static_cast<int>(e.kind)]);
+    e.name = r.safe_name(tn + ".name",
+                         r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir) + "_" +
+                                                        kind_names[static_cast<int>(e.kind)]));
     sc.sensors.push_back(e);
   });
 
@@ -490,11 +589,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     ds.node = r.string(*d, "disturbance", "node");
     check_node("disturbance.node", ds.node);
     ds.dir = parse_dir_key(r, "disturbance.dir", r.string(*d, "disturbance", "dir"));
-    ds.force_lbf = r.number(*d, "disturbance", "force_lbf");
-    ds.start_step = r.integer_or(*d, "disturbance", "start_step", 0);
-    ds.duration_steps = r.integer_or(*d, "disturbance", "duration_steps", 1);
-    if (ds.start_step < 0 || ds.duration_steps < 1)
-      r.fail("'disturbance.start_step' must be >= 0 and 'disturbance.duration_steps' >= 1");
+    ds.force_lbf = r.number_in(*d, "disturbance", "force_lbf", -1e6, 1e6);
+    ds.start_step = r.integer_in_or(*d, "disturbance", "start_step", 0, kMaxScenarioSteps, 0);
+    ds.duration_steps =
+        r.integer_in_or(*d, "disturbance", "duration_steps", 1, kMaxScenarioSteps, 1);
   }
   parse_controllers(r, root, sc);
   if (sc.plant.modes > st.dof())
@@ -520,11 +618,7 @@ Scenario load_for_run(const std::string& path, long long steps) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scenario(ss.str(), path);
+  return parse_scenario(read_input_file(path, "scenario file"), path);
 }
 
 }  // namespace scole

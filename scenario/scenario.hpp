@@ -52,6 +52,7 @@ struct ControllerSettings {
   std::string type = "none";               // none | udc | udc_decentralized | natural | ...
   std::map<std::string, double> numbers;   // law parameters (alpha_per_s, R, q, ...)
   std::map<std::string, std::string> words;
+  std::string key = "controller";          // its table: "controller" or "controllers[i]"
 };
 
 // One controller of a scenario: a law driving a set of actuators, as one process or (per_node)
@@ -121,6 +122,9 @@ struct Scenario {
 
   double dt_s() const { return dt_ns * 1e-9; }
 };
+
+// The most steps a scenario can ask for (duration_s / dt_s).
+constexpr long long kMaxScenarioSteps = 100'000'000;
 
 // The index of the controller named `name` in sc.controllers, or -1.
 int controller_index(const Scenario& sc, const std::string& name);
