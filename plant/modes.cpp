@@ -10,6 +10,25 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586476925;
 }
 
+ModalAnalysis model_modal_analysis(const FEModel& fe, const std::string& model_path) {
+  const std::string keys =
+      " (from the masses and stiffnesses of the model: 'materials.*.E_lbf_per_ft2', "
+      "'materials.*.G_lbf_per_ft2', 'materials.*.rho_slug_per_ft3', 'shuttle.mass_slug', "
+      "'shuttle.plate_length_x_ft', 'shuttle.plate_width_y_ft', 'mast.length_ft', "
+      "'mast.outer_diameter_ft', 'mast.wall_ft', 'mast.elements', 'antenna.tube_length_ft', "
+      "'antenna.outer_diameter_ft', 'antenna.wall_ft', 'antenna.elements_per_tube', "
+      "'joints.mast_tip_mass_slug', 'joints.hub_mass_slug', 'extra_mass', 'extra_tube')";
+  ModalAnalysis r;
+  try {
+    r = modal_analysis(fe);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(model_path + ": " + e.what() + keys);
+  }
+  if (!r.lambda.allFinite() || !r.freq_hz.allFinite() || !r.X.allFinite())
+    throw std::invalid_argument(model_path + ": the eigen-analysis gives non-finite modes" + keys);
+  return r;
+}
+
 ModalAnalysis modal_analysis(const FEModel& fe, int n_modes) {
   const int n = fe.dof();
   if (n_modes < 0 || n_modes > n) n_modes = n;

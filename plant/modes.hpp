@@ -25,5 +25,8 @@ struct ModalAnalysis {
 // n_modes < 0: all. Throws std::runtime_error if the model does not have exactly six rigid-body
 // modes (a mechanism, or a structure that is not free-free).
 ModalAnalysis modal_analysis(const FEModel& fe, int n_modes = -1);
+// modal_analysis of the model read from `model_path`, every result finite; a failure is bad
+// input: std::invalid_argument naming the file and the keys whose proportions decide it.
+ModalAnalysis model_modal_analysis(const FEModel& fe, const std::string& model_path);
 
 }  // namespace scole

@@ -22,11 +22,12 @@ void require(bool ok, const std::string& key, double value, const std::string& e
   os << std::setprecision(17) << "'" << key << "' = " << value << ": expected " << expected;
   throw std::invalid_argument(os.str());
 }
-void require_positive(const std::string& key, double v) {
-  require(std::isfinite(v) && v > 0, key, v, "a positive finite number");
-}
-void require_nonneg(const std::string& key, double v) {
-  require(std::isfinite(v) && v >= 0, key, v, "a finite number >= 0");
+// A physical value in [lo, hi]: wide enough for any spacecraft model, narrow enough that the
+// mass and stiffness matrices stay far from overflow and their eigen-analysis meaningful.
+void require_in(const std::string& key, double v, double lo, double hi) {
+  std::ostringstream os;
+  os << std::setprecision(6) << "a number in [" << lo << ", " << hi << "]";
+  require(v >= lo && v <= hi, key, v, os.str());
 }
 }  // namespace
 
@@ -48,40 +49,45 @@ std::map<std::string, Material> default_materials() {
 void validate(const ScoleParams& p) {
   if (p.materials.empty()) throw std::invalid_argument("'materials': no material defined");
   for (const auto& [name, mat] : p.materials) {
-    require_positive("materials." + name + ".E_lbf_per_ft2", mat.E_lbf_per_ft2);
-    require_positive("materials." + name + ".G_lbf_per_ft2", mat.G_lbf_per_ft2);
-    require_positive("materials." + name + ".rho_slug_per_ft3", mat.rho_slug_per_ft3);
+    // Steel: E = 4.2e9 lbf/ft^2, rho = 15 slug/ft^3.
+    require_in("materials." + name + ".E_lbf_per_ft2", mat.E_lbf_per_ft2, 1e5, 1e12);
+    require_in("materials." + name + ".G_lbf_per_ft2", mat.G_lbf_per_ft2, 1e5, 1e12);
+    require_in("materials." + name + ".rho_slug_per_ft3", mat.rho_slug_per_ft3, 1e-3, 1e3);
   }
   auto known = [&](const std::string& key, const std::string& mat) {
     if (!p.materials.count(mat))
-      throw std::invalid_argument("'" + key + "' = \"" + mat + "\": unknown material");
+      throw std::invalid_argument("'" + key + "' = \"" + mat + "\": unknown material (no [materials." +
+                                  mat + "])");
   };
   known("shuttle.material", p.shuttle_material);
   known("mast.material", p.mast_material);
   known("antenna.material", p.antenna_material);
-  require_positive("shuttle.mass_slug", p.shuttle_mass_slug);
-  require_positive("shuttle.plate_length_x_ft", p.plate_length_x_ft);
-  require_positive("shuttle.plate_width_y_ft", p.plate_width_y_ft);
-  require_positive("mast.length_ft", p.mast_length_ft);
-  require_positive("mast.outer_diameter_ft", p.mast_section.outer_diameter_ft);
-  require_positive("mast.wall_ft", p.mast_section.wall_ft);
+  require_in("shuttle.mass_slug", p.shuttle_mass_slug, 1e-3, 1e6);
+  require_in("shuttle.plate_length_x_ft", p.plate_length_x_ft, 1e-2, 1e3);
+  require_in("shuttle.plate_width_y_ft", p.plate_width_y_ft, 1e-2, 1e3);
+  require_in("mast.length_ft", p.mast_length_ft, 1e-2, 1e4);
+  require_in("mast.outer_diameter_ft", p.mast_section.outer_diameter_ft, 1e-4, 1e2);
+  require_in("mast.wall_ft", p.mast_section.wall_ft, 1e-6, 1e2);
   require(p.mast_section.wall_ft <= p.mast_section.outer_diameter_ft / 2, "mast.wall_ft",
           p.mast_section.wall_ft, "at most half of mast.outer_diameter_ft");
-  require(p.mast_elements >= 1 && p.mast_elements <= 200, "mast.elements", p.mast_elements,
-          "an integer in [1, 200]");
-  require_positive("antenna.tube_length_ft", p.antenna_tube_length_ft);
-  require_positive("antenna.outer_diameter_ft", p.antenna_section.outer_diameter_ft);
-  require_positive("antenna.wall_ft", p.antenna_section.wall_ft);
+  require(p.mast_elements >= 1 && p.mast_elements <= kMaxTubeElements, "mast.elements",
+          static_cast<double>(p.mast_elements),
+          "an integer in [1, " + std::to_string(kMaxTubeElements) + "]");
+  require_in("antenna.tube_length_ft", p.antenna_tube_length_ft, 1e-2, 1e4);
+  require_in("antenna.outer_diameter_ft", p.antenna_section.outer_diameter_ft, 1e-4, 1e2);
+  require_in("antenna.wall_ft", p.antenna_section.wall_ft, 1e-6, 1e2);
   require(p.antenna_section.wall_ft <= p.antenna_section.outer_diameter_ft / 2, "antenna.wall_ft",
           p.antenna_section.wall_ft, "at most half of antenna.outer_diameter_ft");
-  require(p.antenna_elements_per_tube >= 1 && p.antenna_elements_per_tube <= 50,
-          "antenna.elements_per_tube", p.antenna_elements_per_tube, "an integer in [1, 50]");
-  require(std::isfinite(p.orientation_deg), "antenna.orientation_deg", p.orientation_deg,
-          "a finite angle");
-  require_nonneg("joints.mast_tip_mass_slug", p.joint_mass_mast_tip_slug);
-  require_nonneg("joints.hub_mass_slug", p.joint_mass_hub_slug);
+  require(p.antenna_elements_per_tube >= 1 && p.antenna_elements_per_tube <= kMaxAntennaElements,
+          "antenna.elements_per_tube", static_cast<double>(p.antenna_elements_per_tube),
+          "an integer in [1, " + std::to_string(kMaxAntennaElements) + "]");
+  require_in("antenna.orientation_deg", p.orientation_deg, -3600, 3600);
+  require_in("joints.mast_tip_mass_slug", p.joint_mass_mast_tip_slug, 0, 1e6);
+  require_in("joints.hub_mass_slug", p.joint_mass_hub_slug, 0, 1e6);
+  if (p.target_elastic_hz.empty() || p.target_elastic_hz.size() > 1000)
+    throw std::invalid_argument("'targets.elastic_hz': expected 1 to 1000 frequencies");
   for (size_t i = 0; i < p.target_elastic_hz.size(); ++i)
-    require_positive("targets.elastic_hz[" + std::to_string(i) + "]", p.target_elastic_hz[i]);
+    require_in("targets.elastic_hz[" + std::to_string(i) + "]", p.target_elastic_hz[i], 1e-6, 1e6);
 }
 
 Structure build_structure(const ScoleParams& p) {
@@ -187,10 +193,11 @@ Structure build_structure(const ScoleParams& p) {
     const int a = lookup(t.from, "from"), b = lookup(t.to, "to");
     if (!s.materials.count(t.material))
       throw std::invalid_argument(what + ": unknown material '" + t.material + "'");
-    require_positive(what + ".outer_diameter_ft", t.section.outer_diameter_ft);
-    require_positive(what + ".wall_ft", t.section.wall_ft);
-    require(t.elements >= 1 && t.elements <= 200, what + ".elements", t.elements,
-            "an integer in [1, 200]");
+    require_in(what + ".outer_diameter_ft", t.section.outer_diameter_ft, 1e-4, 1e2);
+    require_in(what + ".wall_ft", t.section.wall_ft, 1e-6, t.section.outer_diameter_ft / 2);
+    require(t.elements >= 1 && t.elements <= kMaxTubeElements, what + ".elements",
+            static_cast<double>(t.elements),
+            "an integer in [1, " + std::to_string(kMaxTubeElements) + "]");
     if (a == b) throw std::invalid_argument(what + ": from and to are the same node");
     add_tube(t.name, a, b, t.elements, t.section, t.material);
   }
@@ -202,7 +209,7 @@ Structure build_structure(const ScoleParams& p) {
       throw std::invalid_argument("extra_mass '" + m.name + "': node = \"" + m.node +
                                   "\" is not a node");
     }
-    require_positive("extra_mass '" + m.name + "'.mass_slug", m.mass_slug);
+    require_in("extra_mass '" + m.name + "'.mass_slug", m.mass_slug, 1e-9, 1e6);
     s.point_masses.push_back({m.name, node, m.mass_slug});
   }
   s.validate();
@@ -228,7 +235,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     static const std::set<std::string> top = {
         "model",   "materials", "shuttle",     "mast",       "antenna",    "joints",
         "targets", "calibration", "extra_node", "extra_tube", "extra_mass"};
-    if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
+    if (!top.count(std::string(k.str())))
+      r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
   }
   ModelFile mf;
   mf.path = source_name;
@@ -241,6 +249,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   const toml::table& mats = r.table("materials");
   for (const auto& [k, v] : mats) {
     const std::string name(k.str());
+    r.safe_name("materials." + Reader::quote_key(name) + " (the material's name)", name);
     if (!v.is_table()) r.fail("'materials." + name + "' must be a table");
     const toml::table& mt = *v.as_table();
     const std::string tn = "materials." + name;
@@ -262,7 +271,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   p.mast_length_ft = r.number(ma, "mast", "length_ft");
   p.mast_section.outer_diameter_ft = r.number(ma, "mast", "outer_diameter_ft");
   p.mast_section.wall_ft = r.number(ma, "mast", "wall_ft");
-  p.mast_elements = r.integer(ma, "mast", "elements");
+  p.mast_elements = static_cast<int>(r.integer_in(ma, "mast", "elements", 1, kMaxTubeElements));
 
   const toml::table& an = r.table("antenna");
   r.only(an, "antenna", {"material", "tube_length_ft", "outer_diameter_ft", "wall_ft",
@@ -271,7 +280,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   p.antenna_tube_length_ft = r.number(an, "antenna", "tube_length_ft");
   p.antenna_section.outer_diameter_ft = r.number(an, "antenna", "outer_diameter_ft");
   p.antenna_section.wall_ft = r.number(an, "antenna", "wall_ft");
-  p.antenna_elements_per_tube = r.integer(an, "antenna", "elements_per_tube");
+  p.antenna_elements_per_tube = static_cast<int>(
+      r.integer_in(an, "antenna", "elements_per_tube", 1, kMaxAntennaElements));
   const std::string joint = r.string(an, "antenna", "mast_joint");
   if (joint == "rim") p.mast_joint = MastJoint::Rim;
   else if (joint == "hub") p.mast_joint = MastJoint::Hub;
@@ -303,9 +313,10 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   };
   each("extra_node", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "x_ft", "y_ft", "z_ft"});
-    p.extra_nodes.push_back({r.string(t, tn, "name"),
-                             Eigen::Vector3d(r.number(t, tn, "x_ft"), r.number(t, tn, "y_ft"),
-                                             r.number(t, tn, "z_ft"))});
+    p.extra_nodes.push_back({r.safe_name(tn + ".name", r.string(t, tn, "name")),
+                             Eigen::Vector3d(r.number_in(t, tn, "x_ft", -1e4, 1e4),
+                                             r.number_in(t, tn, "y_ft", -1e4, 1e4),
+                                             r.number_in(t, tn, "z_ft", -1e4, 1e4))});
   });
   each("extra_tube", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "from", "to", "material", "outer_diameter_ft", "wall_ft", "elements"});
@@ -316,7 +327,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     e.material = r.string(t, tn, "material");
     e.section.outer_diameter_ft = r.number(t, tn, "outer_diameter_ft");
     e.section.wall_ft = r.number(t, tn, "wall_ft");
-    e.elements = r.integer(t, tn, "elements");
+    e.elements = static_cast<int>(r.integer_in(t, tn, "elements", 1, kMaxTubeElements));
     p.extra_tubes.push_back(e);
   });
   each("extra_mass", [&](const toml::table& t, const std::string& tn) {
@@ -331,14 +342,12 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
                                "roll_180deg_time_s", "roll_time_bound_s", "iterations", "date"});
     Calibration c;
     c.method = r.string(ca, "calibration", "method");
-    if (auto arr = ca.get("fitted") ? ca.get("fitted")->as_array() : nullptr)
-      for (size_t i = 0; i < arr->size(); ++i)
-        if (auto s = arr->get(i)->as_string()) c.fitted.push_back(s->get());
+    if (ca.get("fitted")) c.fitted = r.strings(ca, "calibration", "fitted");
     c.residual_rel = r.numbers(ca, "calibration", "residual_rel");
     c.max_abs_rel_err = r.number(ca, "calibration", "max_abs_rel_err");
     c.roll_180deg_time_s = r.number(ca, "calibration", "roll_180deg_time_s");
     c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
-    c.iterations = r.integer(ca, "calibration", "iterations");
+    c.iterations = static_cast<int>(r.integer_in(ca, "calibration", "iterations", 0, 1'000'000'000));
     if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
     mf.calibration = c;
   }
@@ -351,11 +360,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
 }
 
 ModelFile load_model_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open model file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  ModelFile m = parse_model_text(ss.str(), path);
+  ModelFile m = parse_model_text(read_input_file(path, "model file"), path);
   try {
     build_structure(m.params);
   } catch (const std::invalid_argument& e) {

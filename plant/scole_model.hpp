@@ -97,6 +97,10 @@ Structure build_structure(const ScoleParams& p);
 
 // Checks every parameter; throws std::invalid_argument naming the key, value and expectation.
 void validate(const ScoleParams& p);
+// The most beam elements of a tube (the mast, an extra tube) and of an antenna tube: the
+// eigen-analysis of the largest model stays within seconds.
+constexpr int kMaxTubeElements = 50;
+constexpr int kMaxAntennaElements = 10;
 
 // Reads a TOML model file; any missing, non-numeric, NaN, non-positive or unknown value throws
 // std::invalid_argument whose message starts with the file path and names the key.

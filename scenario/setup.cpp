@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,7 +20,7 @@ RunSetup make_setup(const Scenario& sc) {
   s.sc = sc;
   const ModelFile mf = load_model_file(sc.model_path);
   s.fe = assemble(build_structure(mf.params));
-  s.ma = modal_analysis(s.fe);
+  s.ma = model_modal_analysis(s.fe, sc.model_path);
   const Structure& st = s.fe.structure;
   const int dof = s.fe.dof();
   s.shuttle = st.node_index("shuttle");
@@ -35,12 +36,23 @@ RunSetup make_setup(const Scenario& sc) {
     ms.I_axis_slugft2 = s.I_axis;
     ms.M_max_ftlb = sc.maneuver.M_max_ftlb;
     ms.switching = Switching::Continuous;
-    s.reference = Maneuver(ms);
-    if (sc.maneuver.discrete_switching) {
-      ms.switching = Switching::Discrete;
-      ms.dt_s = sc.dt_s();
+    try {
+      s.reference = Maneuver(ms);
+      if (sc.maneuver.discrete_switching) {
+        ms.switching = Switching::Discrete;
+        ms.dt_s = sc.dt_s();
+      }
+      s.command = Maneuver(ms);
+      if (!std::isfinite(s.command.duration()) || !std::isfinite(s.reference.duration()))
+        throw std::invalid_argument("the maneuver's duration is not finite");
+    } catch (const std::invalid_argument& e) {
+      std::ostringstream os;
+      os << std::setprecision(17) << sc.source_path << ": 'maneuver.angle_deg' = "
+         << sc.maneuver.angle_rad * 180 / 3.14159265358979323846
+         << ", 'maneuver.M_max_ftlb' = " << sc.maneuver.M_max_ftlb
+         << " (about an axis of inertia " << s.I_axis << " slug ft^2): " << e.what();
+      throw std::invalid_argument(os.str());
     }
-    s.command = Maneuver(ms);
   }
 
   s.maneuver_actuators.assign(3, -1);
@@ -94,7 +106,8 @@ RunSetup make_setup(const Scenario& sc) {
     for (int d = 0; d < dof; ++d)
       if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
         throw std::invalid_argument(
-            "'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
+            sc.source_path +
+            ": 'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
             "at every DOF (actuators.set = \"distributed\")");
   } else if (sc.maneuver.enabled && !sc.maneuver.discrete_switching) {
     const Eigen::MatrixXd R = rigid_body_modes(st);  // about the origin
