@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <iomanip>
@@ -13,10 +14,12 @@
 #include "bench.hpp"
 #include "distributed.hpp"
 #include "report.hpp"
+#include "record.hpp"
 #include "inprocess.hpp"
 #include "roster.hpp"
 #include "paths/paths.hpp"
 #include "setup.hpp"
+#include "common/text/number.hpp"
 
 namespace scole::cli {
 
@@ -30,7 +33,7 @@ int modes(const ModesOptions& o, std::ostream& out) {
   const std::string path = o.model_path.empty() ? default_model_path() : o.model_path;
   const ModelFile mf = load_model_file(path);
   const FEModel fe = assemble(build_structure(mf.params));
-  const ModalAnalysis ma = modal_analysis(fe);
+  const ModalAnalysis ma = model_modal_analysis(fe, path);
   const std::vector<double>& t1 = table1_hz();
   const int n_el = std::min<int>(o.count, static_cast<int>(ma.freq_hz.size()) - 6);
   std::vector<double> rigid(6), elastic(n_el), rel;
@@ -119,24 +122,64 @@ int calibrate(const CalibrateOptions& o, std::ostream& out) {
   return res.max_abs_rel_err < 0.005 && res.roll_time_s < opt.roll_time_bound_s ? 0 : 3;
 }
 
-int run(const RunOptions& o, std::ostream& out) {
-  const std::string path = resolve_scenario(o.scenario.empty() ? default_scenario_name()
-                                                               : o.scenario);
-  Scenario sc = load_scenario(path);
+namespace {
+bool given(const RunOptions& o, const std::string& opt) {
+  return std::find(o.given.begin(), o.given.end(), opt) != o.given.end();
+}
+
+// Throws std::invalid_argument naming an option out of range, or one an in-process run cannot
+// honour (it has no DDS, no run id of its own, no deadline: its steps are called in turn).
+void check_run_options(const RunOptions& o) {
   if (o.dds != "cyclone" && o.dds != "fastdds" && o.dds != "mixed")
     throw std::invalid_argument("--dds " + o.dds + ": expected cyclone, fastdds or mixed");
   if (o.steps == 0 || o.steps < -1)
     throw std::invalid_argument("--steps " + std::to_string(o.steps) + ": expected >= 1");
   if (o.d.domain < -1 || o.d.domain > 230)
     throw std::invalid_argument("--domain " + std::to_string(o.d.domain) + ": expected 0..230");
+  if (!(o.d.step_deadline_s >= 0.05 && o.d.step_deadline_s <= 3600))
+    throw std::invalid_argument("--step-deadline-s " + num(o.d.step_deadline_s) +
+                                ": expected a number in [0.05, 3600]");
+  if (o.inprocess)
+    for (const char* opt :
+         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us"})
+      if (given(o, opt))
+        throw std::invalid_argument(std::string(opt) +
+                                    ": a distributed run's option; an in-process run has no "
+                                    "DDS, run id or step deadline (leave out --inprocess)");
+}
+
+// Throws std::invalid_argument when the run is longer than kLongRunSteps and --allow-long is
+// not given, with what it would take.
+void check_run_length(const RunOptions& o, const Scenario& sc) {
+  if (sc.steps <= kLongRunSteps || o.allow_long) return;
+  // record.csv: about 20 bytes a value; the node displacements come on top (--no-dofs).
+  const double cols = 14.0 + 2.0 * static_cast<double>(sc.actuators.size()) + 2.0 * sc.plant.modes;
+  std::ostringstream os;
+  os << std::setprecision(3) << sc.source_path << ": " << sc.steps << " steps ("
+     << static_cast<double>(sc.steps) * sc.dt_s() << " s simulated"
+     << (o.steps > 0 ? ", from --steps" : ", from 'scenario.duration_s'")
+     << "); record.csv would take at least " << static_cast<double>(sc.steps) * cols * 20 / 1e9
+     << " GB; more than " << kLongRunSteps << " steps need --allow-long";
+  throw std::invalid_argument(os.str());
+}
+}  // namespace
+
+int run(const RunOptions& o, std::ostream& out) {
+  const std::string path = resolve_scenario(o.scenario.empty() ? default_scenario_name()
+                                                               : o.scenario);
+  check_run_options(o);
+  Scenario sc = load_scenario(path);
   if (o.steps > 0) sc.steps = o.steps;
+  check_run_length(o, sc);
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
   nlohmann::json j;
   if (o.inprocess) {
     const RunSetup setup = make_setup(sc);
+    check_controllers(sc, setup.design);
     scole::RunOptions ro;
     ro.out_dir = dir;
     ro.record_dofs = !o.no_dofs;
+    ro.grant_window = o.d.grant_window;
     j = run_inprocess(setup, ro);
   } else {
     distributed::Options d = o.d;
@@ -165,6 +208,9 @@ int run(const RunOptions& o, std::ostream& out) {
     try {
       report::plot_run(dir);
       out << "plots: " << dir << "/*.png\n";
+    } catch (const OutputError& e) {
+      out << "plots not written: " << e.what() << "\n";
+      return 4;
     } catch (const std::exception& e) {
       out << "plots not drawn: " << e.what() << "\n";  // the record is complete regardless
     }
@@ -189,6 +235,9 @@ int paper(const std::string& dir, std::ostream& out) {
 }
 
 int swap(const SwapOptions& o, std::ostream& out) {
+  if (!(o.request.timeout_s >= 0.1 && o.request.timeout_s <= 3600))
+    throw std::invalid_argument("--timeout-s " + num(o.request.timeout_s) +
+                                ": expected a number in [0.1, 3600]");
   distributed::SwapRequestOptions r = o.request;
   r.wait_done = !o.no_wait;
   const nlohmann::json j = distributed::request_swap(r);
@@ -204,7 +253,8 @@ int swap(const SwapOptions& o, std::ostream& out) {
       out << " (" << 1e3 * j["done_after_s"].get<double>() << " ms after the request)";
     out << "\n";
   }
-  return state == "done" || (o.no_wait && state == "scheduled") ? 0 : 3;
+  if (state == "done" || (o.no_wait && state == "scheduled")) return 0;
+  return state == "refused" ? 2 : 1;
 }
 
 int bench(const BenchOptions& o, std::ostream& out) {

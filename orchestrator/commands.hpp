@@ -5,6 +5,7 @@
 #include "distributed.hpp"
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace scole::cli {
 
@@ -31,10 +32,15 @@ struct RunOptions {
   bool no_dofs = false;
   bool no_plots = false;
   long long steps = -1;           // override of the scenario's step count
+  bool allow_long = false;        // run more than kLongRunSteps steps
+  std::vector<std::string> given; // the options given on the command line ("--run-id", ...)
   // Distributed runs only: domain, grant window, step deadline, record batching, DDS
   // profile, run id (scenario_path, out_dir, record_dofs, steps and dds are set from the above).
   distributed::Options d;
 };
+// A run of more steps than this needs allow_long (--allow-long): an error otherwise, with the
+// estimate of its record's size.
+constexpr long long kLongRunSteps = 10'000'000;
 int run(const RunOptions& o, std::ostream& out);
 
 struct SwapOptions {
@@ -42,7 +48,8 @@ struct SwapOptions {
   bool no_wait = false;  // return once scheduled
   bool json = false;
 };
-// 0: taken over (or scheduled with no_wait); 3: refused or no reply; 2: bad options.
+// 0: taken over (or scheduled with no_wait); 2: bad options or refused by the run; 1: no
+// reply.
 int swap(const SwapOptions& o, std::ostream& out);
 
 // PNG figures of a run's record (gnuplot); the results page of every Sec. VII case.

@@ -154,7 +154,8 @@ void Record::write_shadow(long long upto, const ActuatorStep* applied) {
     }
     shadow_.erase(shadow_.begin());
   }
-  if (shadow_csv_) shadow_csv_->flush();
+  if (shadow_csv_ && !shadow_csv_->flush())
+    throw OutputError("write failed: " + out_dir_ + "/shadow.csv; summary.json is not written");
 }
 
 }  // namespace scole::distributed

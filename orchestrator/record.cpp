@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <unistd.h>
 #include <stdexcept>
 
 namespace scole {
@@ -45,7 +46,7 @@ void make_dirs(const std::string& dir) {
   for (size_t i = 0; i <= dir.size(); ++i) {
     if (i == dir.size() || dir[i] == '/') {
       if (!cur.empty() && ::mkdir(cur.c_str(), 0755) != 0 && errno != EEXIST)
-        throw std::runtime_error("cannot create directory " + cur + ": " + std::strerror(errno));
+        throw OutputError("cannot create directory " + cur + ": " + std::strerror(errno));
     }
     if (i < dir.size()) cur += dir[i];
   }
@@ -56,20 +57,36 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& co
   const auto slash = path.find_last_of('/');
   if (slash != std::string::npos) make_dirs(path.substr(0, slash));
   f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  if (!f_) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
   std::string h;
   for (size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
   h += "\n";
-  std::fputs(h.c_str(), f_);
-  std::fflush(f_);
+  if (std::fwrite(h.data(), 1, h.size(), f_) != h.size() || std::fflush(f_) != 0)
+    failed("its header");
+  good_bytes_ = static_cast<long>(h.size());
 }
 
 CsvWriter::~CsvWriter() {
   if (f_) std::fclose(f_);
 }
 
+void CsvWriter::failed(const std::string& what) {
+  const std::string why = std::strerror(errno);
+  // Whatever part of the row reached the file is cut off again.
+  std::clearerr(f_);
+  const bool cut = ::ftruncate(::fileno(f_), good_bytes_) == 0;
+  std::fclose(f_);
+  f_ = nullptr;
+  throw OutputError("write failed: " + path_ + " (" + what + "): " + why + "; " +
+                    (cut ? "it holds the header and the " + std::to_string(rows_) +
+                               " complete rows before"
+                         : std::string("it may end with a partial row")) +
+                    "; summary.json is not written");
+}
+
 void CsvWriter::row(const std::vector<double>& v) {
   if (v.size() != n_) throw std::logic_error("record row has the wrong number of columns");
+  if (!f_) throw OutputError("write failed: " + path_ + " was closed after an error");
   buf_.clear();
   char tmp[32];
   for (size_t i = 0; i < v.size(); ++i) {
@@ -80,19 +97,40 @@ void CsvWriter::row(const std::vector<double>& v) {
   }
   buf_ += '\n';
   if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size() || std::fflush(f_) != 0)
-    throw std::runtime_error("write failed: " + path_);
+    failed("row " + std::to_string(rows_ + 1));
+  good_bytes_ += static_cast<long>(buf_.size());
+  ++rows_;
+}
+
+void CsvWriter::close() {
+  if (!f_) return;
+  std::FILE* f = f_;
+  f_ = nullptr;
+  if (std::fflush(f) != 0 || std::fclose(f) != 0)
+    throw OutputError("write failed: " + path_ + " (closing it): " + std::strerror(errno) +
+                      "; summary.json is not written");
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + path);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("write failed: " + path);
+  const std::string text = j.dump(2) + "\n";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw OutputError("cannot write " + tmp + ": " + std::strerror(errno) + "; " + path +
+                            " is not written");
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() &&
+                  std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  const int err = errno;
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    throw OutputError("write failed: " + tmp + ": " + std::strerror(ok ? errno : err) + "; " +
+                      path + " is not written");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw OutputError("cannot rename " + tmp + " to " + path + ": " + why + "; " + path +
+                      " is not written");
+  }
 }
 
 namespace {
@@ -105,6 +143,11 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
   const int p = static_cast<int>(s.actuators.size());
   last_cmd_ = last_force_ = Eigen::VectorXd::Zero(p);
   if (dir_.empty()) return;
+  // A summary.json of an earlier run in the directory would pass for this run's.
+  make_dirs(dir_);
+  if (std::remove((dir_ + "/summary.json").c_str()) != 0 && errno != ENOENT)
+    throw OutputError("cannot remove the earlier " + dir_ + "/summary.json: " +
+                      std::strerror(errno));
   std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
                                    "energy_total_ftlbf", "energy_elastic_ftlbf",
                                    "effort_lbf_s", "effort_total_lbf_s",
@@ -182,6 +225,7 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["failure"] = failure;
   j["digest"] = sha_.hex();
   for (const auto& [k, v] : extra.items()) j[k] = v;
+  if (csv_) csv_->close();
   if (!dir_.empty()) write_json(dir_ + "/summary.json", j);
   return j;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -27,24 +28,40 @@ class Sha256 {
   std::unique_ptr<Impl> impl_;
 };
 
+// An output of a run that could not be written (a full disk, a directory that cannot be made):
+// the run ends with exit code 4. The message says what is left of the outputs.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class CsvWriter {
  public:
-  // Creates the directory if needed; throws std::runtime_error naming the path on failure.
+  // Creates the directory if needed; throws OutputError naming the path on failure.
   CsvWriter(const std::string& path, const std::vector<std::string>& columns);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
-  void row(const std::vector<double>& values);  // same length as columns; flushed
+  // Same length as columns; flushed. A row that cannot be written whole is cut off again, so
+  // the file ends with its last complete row, and OutputError is thrown.
+  void row(const std::vector<double>& values);
+  // Closes the file; throws OutputError if what was written did not reach it.
+  void close();
   size_t columns() const { return n_; }
+  long long rows() const { return rows_; }
 
  private:
+  [[noreturn]] void failed(const std::string& what);
   std::FILE* f_ = nullptr;
   size_t n_ = 0;
   std::string path_;
   std::string buf_;
+  long good_bytes_ = 0;  // the header and every complete row
+  long long rows_ = 0;
 };
 
+// Throw OutputError naming the path on failure.
 void make_dirs(const std::string& dir);
+// Written whole to <path>.tmp, then renamed: `path` is either the complete JSON or absent.
 void write_json(const std::string& path, const nlohmann::json& j);
 
 // The recorder of a run (in process and distributed alike): PlantState(k) with the

@@ -50,8 +50,11 @@ Csv read_csv(const std::string& path) {
     char* end = nullptr;
     for (size_t i = 0; i < c.cols.size(); ++i) {
       r.push_back(std::strtod(p, &end));
-      if (end == p) throw std::invalid_argument(path + ": line " + std::to_string(n) + " is malformed");
-      p = (*end == ',') ? end + 1 : end;
+      // Every field a finite number, as many as the header's, the last one ending the line.
+      const char want = i + 1 < c.cols.size() ? ',' : '\0';
+      if (end == p || *end != want || !std::isfinite(r.back()))
+        throw std::invalid_argument(path + ": line " + std::to_string(n) + " is malformed");
+      p = end + 1;
     }
     c.rows.push_back(std::move(r));
   }
@@ -73,6 +76,8 @@ void gnuplot(const std::string& script, const std::string& script_path) {
   {
     std::ofstream out(script_path);
     out << script;
+    out.close();
+    if (!out) throw OutputError("write failed: " + script_path);
   }
   const std::string cmd = "gnuplot " + script_path + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
@@ -83,6 +88,22 @@ void gnuplot(const std::string& script, const std::string& script_path) {
   const int rc = pclose(p);
   if (rc != 0)
     throw std::runtime_error("gnuplot failed on " + script_path + " (install gnuplot-nox): " + msg);
+  // gnuplot may exit 0 with its PNG cut short (a full disk): a complete PNG ends with IEND.
+  const auto at = script.find("set output '");
+  if (at != std::string::npos) {
+    const auto from = at + 12, to = script.find('\'', from);
+    const std::string png = script.substr(from, to - from);
+    std::ifstream in(png, std::ios::binary | std::ios::ate);
+    const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : 0;
+    char tail[8] = {};
+    if (size >= 8) {
+      in.seekg(size - 8);
+      in.read(tail, 8);
+    }
+    if (size < 8 || std::string(tail, 4) != "IEND")
+      throw OutputError("write failed: " + png + " is incomplete" +
+                        (msg.empty() ? std::string() : " (gnuplot: " + msg + ")"));
+  }
 }
 
 std::string header(const std::string& png, const std::string& title, const std::string& xl,
@@ -158,6 +179,9 @@ void timelapse(const std::string& dir, const RunSetup& s, const Csv& csv) {
     }
     def << "# t = " << t << "\n";
   }
+  rig.close();
+  def.close();
+  if (!rig || !def) throw OutputError("write failed: " + dir + "/timelapse_*.dat");
   std::ostringstream gs;
   gs << "set terminal pngcairo size 1400,520 noenhanced font ',10'\nset output '" << dir
      << "/timelapse.png'\nset size ratio -1\nunset key\nset title 'time-lapse in the y0z0 plane"

@@ -5,6 +5,7 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "record.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"scole: co-simulation of the SCOLE flexible spacecraft (Meirovitch & Quinn)"};
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   run->add_option("--dds", ro.dds, "DDS vendor: cyclone, fastdds or mixed");
   run->add_flag("--no-dofs", ro.no_dofs, "leave the node displacements out of record.csv");
   run->add_flag("--no-plots", ro.no_plots, "do not draw the PNG figures");
+  run->add_flag("--allow-long", ro.allow_long,
+                "run more than 10,000,000 steps (without it such a run is refused)");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "draw a run's record as PNG figures (gnuplot)");
@@ -91,11 +94,21 @@ int main(int argc, char** argv) {
   pong->add_option("--dds", pong_dds, "vendor");
   pong->add_option("--domain", pong_domain, "DDS domain")->check(CLI::Range(0, 230));
 
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({}))
+    known = known || (argc > 1 && sub->check_name(argv[1]));
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    std::cerr << "scole: error: unknown subcommand '" << argv[1] << "' (see scole --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints and exits 0; every usage error is bad input: 2.
+    return app.exit(e) == 0 ? 0 : 2;
   }
+  for (const CLI::Option* opt : run->get_options())
+    if (opt->count() > 0) ro.given.push_back(opt->get_name());
   try {
     if (*modes) return scole::cli::modes(mo, std::cout);
     if (*cal) return scole::cli::calibrate(co, std::cout);
@@ -110,6 +123,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "scole: error: " << e.what() << "\n";
     return 2;
+  } catch (const scole::OutputError& e) {
+    std::cerr << "scole: run failed: " << e.what() << "\n";
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "scole: failed: " << e.what() << "\n";
     return 1;
