@@ -207,7 +207,9 @@ std::vector<int> actuator_indices(const Reader& r, const toml::table& c, const s
     int found = -1;
     for (size_t i = 0; i < sc.actuators.size(); ++i)
       if (sc.actuators[i].name == n) found = static_cast<int>(i);
-    if (found < 0) r.fail("'" + tn + ".actuators': unknown actuator \"" + n + "\"");
+    if (found < 0)
+      r.fail("'" + tn + ".actuators': unknown actuator " + Reader::quote(n) +
+             " (not among those of 'actuators.set' = \"" + sc.actuator_set + "\" and [[actuator]])");
     if (std::find(idx.begin(), idx.end(), found) != idx.end())
       r.fail("'" + tn + ".actuators': \"" + n + "\" named twice");
     idx.push_back(found);
@@ -294,9 +296,14 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
         owner[a] = d.name;
       }
     }
+    std::string keys;  // where the actuators are given out
+    for (const auto& d : sc.controllers)
+      if (d.active) keys += (keys.empty() ? "'" : ", '") + d.law.key + ".actuators'";
     for (int a = 0; a < p; ++a)
       if (owner[a].empty())
-        r.fail("actuator '" + sc.actuators[a].name + "' is driven by no active controller");
+        r.fail("actuator '" + sc.actuators[a].name +
+               "' is driven by no active controller (the actuators of 'controller' and of the "
+               "active [[controllers]]: " + (keys.empty() ? std::string("none") : keys) + ")");
   }
 
   each_table(r, root, "swap", [&](const toml::table& t, const std::string& tn) {
