@@ -143,11 +143,12 @@ def mutant_values(rng, v):
     return cands
 
 
-def mutate(rng, doc):
-    """A deep copy of doc with one change; returns (doc, key name, description)."""
+def mutate(rng, doc, pick=None):
+    """A deep copy of doc with one change (to its value number `pick`, else one drawn);
+    returns (doc, key name, description)."""
     d = json.loads(json.dumps(doc, allow_nan=True))
     lv = leaves(d)
-    path, name, cont, key = rng.choice(lv)
+    path, name, cont, key = lv[pick % len(lv)] if pick is not None else rng.choice(lv)
     kind = rng.random()
     if kind < 0.08:
         del cont[key]
@@ -256,11 +257,14 @@ def run_steps(doc):
 
 def scenario_cases(rng, scenarios, model_path, n):
     out = []
+    # Every value of every scenario once, then values drawn at random.
+    every = [(name, i) for name in sorted(scenarios) for i in range(len(leaves(scenarios[name])))]
+    rng.shuffle(every)
     names = sorted(scenarios)
     for i in range(n):
-        name = names[i % len(names)]
+        name, pick = every[i] if i < len(every) else (names[i % len(names)], None)
         doc = scenarios[name]
-        d, key, what = mutate(rng, doc)
+        d, key, what = mutate(rng, doc, pick)
         # The shipped model, wherever the mutant is written.
         sc = d.get("scenario")
         if isinstance(sc, dict) and sc.get("model") == doc["scenario"].get("model") and "model" in doc["scenario"]:
@@ -278,8 +282,9 @@ def scenario_cases(rng, scenarios, model_path, n):
 
 def model_cases(rng, model, n):
     out = []
-    for _ in range(n):
-        d, key, what = mutate(rng, model)
+    n_values = len(leaves(model))
+    for i in range(n):
+        d, key, what = mutate(rng, model, i if i < n_values else None)
         text = dump_toml(d)
         out.append({"what": "model: %s %s" % (key, what), "key": key, "files": {"m.toml": text},
                     "args": ["modes", "--model", "{work}/m.toml", "--json"]})
@@ -353,7 +358,9 @@ def main():
         for case, bad in zip(cases, ex.map(lambda c: run_case(c, scole, a.timeout, env), cases)):
             if bad:
                 failures.append((case["what"], bad))
-    print("fuzz: %d cases, seed %d, %d failures" % (len(cases), a.seed, len(failures)))
+    n_values = sum(len(leaves(d)) for d in scenarios.values()) + len(leaves(model))
+    print("fuzz: %d cases (%d values of %d scenarios and the model, each changed at least once), "
+          "seed %d, %d failures" % (len(cases), n_values, len(scenarios), a.seed, len(failures)))
     for what, bad in failures[:50]:
         print("FAIL %s\n     %s" % (what.encode("unicode_escape").decode()[:200], bad.strip()[:600]))
     return 1 if failures else 0

@@ -41,6 +41,13 @@ std::string head_of(const std::string& name) {
   return text.substr(0, at + 1);
 }
 
+// `text` with its first `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the text");
+  return text.replace(at, from.size(), to);
+}
+
 Scenario parse(const std::string& text) { return scole::parse_scenario(text, "roster_test.toml"); }
 
 // Natural control active, per-node UDC and a UDC over the two hub thrusters as standbys.
@@ -416,6 +423,30 @@ components = ["nosuch"]
 join = true
 )",
        {"'launch[0].components': unknown component \"nosuch\""}},
+      {"a law parameter of the wrong type",
+       fig6 + "\n[controller]\ntype = \"udc_decentralized\"\nR = \"5\"\n",
+       {"'controller.R' = \"5\": must be a number"}},
+      {"a float for an integer law parameter",
+       fig6 + "\n[controller]\ntype = \"natural\"\nmodes_controlled = 1.5\n",
+       {"'controller.modes_controlled' = 1.5: must be an integer"}},
+      {"an unknown key beside type = none",
+       fig6 + "\n[controller]\ntype = \"none\"\nR = 0.01\n",
+       {"unknown key 'controller.R' for type \"none\""}},
+      {"a standby's parameter out of range",
+       fig6 + "\n[controller]\ntype = \"udc_decentralized\"\nR = 0.01\n\n[[controllers]]\n"
+              "name = \"b\"\ntype = \"udc_decentralized\"\nR = 0\n",
+       {"'controllers[0].R' = 0: expected a number in (0, 1000000000000]"}},
+      {"a standby's unknown key",
+       fig6 + "\n[controller]\ntype = \"udc_decentralized\"\nR = 0.01\n\n[[controllers]]\n"
+              "name = \"b\"\ntype = \"udc_decentralized\"\nR2 = 1\n",
+       {"unknown key 'controllers[0].R2'"}},
+      {"a 64-bit integer above its bound",
+       replaced(fig6, "modes = 15", "modes = 4294967311") + "\n[controller]\ntype = \"none\"\n",
+       {"'plant.modes' = 4294967311: expected an integer in [6, 100000]"}},
+      {"an orbit radius with the gravity gradient off",
+       replaced(fig6, "modes = 15", "modes = 15\norbit_radius_ft = \"far\"") +
+           "\n[controller]\ntype = \"none\"\n",
+       {"'plant.orbit_radius_ft' = \"far\": must be a number"}},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.what);
