@@ -568,7 +568,7 @@ actuators = ["hub_x", "hub_y"]
   for (const auto& a : asks) {
     SCOPED_TRACE(a.to);
     auto [rc, reply] = swap(id, a.to, a.extra);
-    EXPECT_EQ(rc, 3) << reply.dump();
+    EXPECT_EQ(rc, 2) << reply.dump();  // refused: exit 2
     ASSERT_TRUE(reply.is_object());
     EXPECT_EQ(reply["state"], "refused") << reply.dump();
     const std::string why = reply.value("reason", "");
@@ -619,7 +619,7 @@ join = true
   auto [rc, reply] = swap(id, "remote");
   const double took_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("refused after %.1f s: %s\n", took_s, reply.dump().c_str());
-  EXPECT_EQ(rc, 3) << reply.dump();
+  EXPECT_EQ(rc, 2) << reply.dump();  // refused: exit 2
   ASSERT_TRUE(reply.is_object());
   EXPECT_EQ(reply["state"], "refused");
   const std::string why = reply.value("reason", "");
