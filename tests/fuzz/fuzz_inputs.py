@@ -311,6 +311,18 @@ def cli_cases(rng, n):
         (["run", "no_such_scenario", "--inprocess"], "no_such_scenario"), (["bogus"], "bogus"),
         (["plot", "{work}"], "{work}"), ([], None), (["run", "--help"], None),
         (["swap", "--to", "x", "--timeout-s", "nan"], "--timeout-s"),
+        (["swap", "--to", "x", "--at-step", "-5"], "--at-step"),
+        (["swap", "--to", "x", "--domain", "999"], "--domain"), (["swap"], "--to"),
+        (["calibrate", "--out", "{work}/c.toml", "--max-iter", "0"], "--max-iter"),
+        (["calibrate", "--model", "/dev/zero", "--out", "{work}/c.toml"], "/dev/zero"),
+        (["calibrate"], "--out"), (["bench", "--steps", "1"], "--steps"),
+        (["bench", "--domain", "999"], "--domain"), (["plot", "{work}/nonexistent"], "{work}/nonexistent"),
+        (["modes", "--count", "100001"], "--count"), (["modes", "--json", "--count", "3"], None),
+        (["run", "fig5_roll30_none", "--inprocess", "--steps", "5", "--out", "/dev/null/x"], None),
+        (["run", "fig5_roll30_none", "--inprocess", "--steps", "5", "--no-dofs", "--no-plots",
+          "--out", "{work}/out"], None),
+        (["run", "fig5_roll30_none", "--inprocess", "--steps", "20000000"], "--allow-long"),
+        (["paper", "--out", "/dev/null/x", "--bogus"], "--bogus"),
     ]
     out = []
     for args, key in fixed:
@@ -359,8 +371,10 @@ def main():
             if bad:
                 failures.append((case["what"], bad))
     n_values = sum(len(leaves(d)) for d in scenarios.values()) + len(leaves(model))
-    print("fuzz: %d cases (%d values of %d scenarios and the model, each changed at least once), "
-          "seed %d, %d failures" % (len(cases), n_values, len(scenarios), a.seed, len(failures)))
+    each = n - n_model - n_cli >= n_values - len(leaves(model)) and n_model >= len(leaves(model))
+    print("fuzz: %d cases (%d values of %d scenarios and the model%s), seed %d, %d failures" %
+          (len(cases), n_values, len(scenarios), ", each changed at least once" if each else "",
+           a.seed, len(failures)))
     for what, bad in failures[:50]:
         print("FAIL %s\n     %s" % (what.encode("unicode_escape").decode()[:200], bad.strip()[:600]))
     return 1 if failures else 0
