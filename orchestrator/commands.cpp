@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ctime>
 #include <iomanip>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -171,6 +172,10 @@ int run(const RunOptions& o, std::ostream& out) {
   Scenario sc = load_scenario(path);
   if (o.steps > 0) sc.steps = o.steps;
   check_run_length(o, sc);
+  if (sc.plant.order == PlantOrder::Full && sc.steps > 100)
+    std::cerr << "scole: note: 'plant.order' = \"full\" integrates every DOF of the model, about "
+                 "a second a step on 2 cores: " << sc.steps << " steps may take "
+              << std::setprecision(2) << static_cast<double>(sc.steps) / 3600 << " h or more\n";
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
   nlohmann::json j;
   if (o.inprocess) {
