@@ -1,5 +1,7 @@
 #include "plot.hpp"
 
+#include "record.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -101,12 +103,24 @@ void run_gnuplot(const std::string& script_path) {
                     std::to_string(WEXITSTATUS(status)) + "): " + msg);
 }
 
+void check_png(const std::string& png) {
+  // gnuplot may exit 0 with its PNG cut short (a full disk): a complete PNG ends with IEND.
+  std::ifstream in(png, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : 0;
+  char tail[8] = {};
+  if (size >= 8) {
+    in.seekg(size - 8);
+    in.read(tail, 8);
+  }
+  if (size < 8 || std::string(tail, 4) != "IEND") throw OutputError("write failed: " + png + " is incomplete");
+}
+
 void run_script(const std::string& script, const std::string& script_path) {
   {
     std::ofstream out(script_path);
     out << script;
     out.close();
-    if (!out) throw PlotError("cannot write " + script_path);
+    if (!out) throw OutputError("write failed: " + script_path);
   }
   run_gnuplot(script_path);
 }
@@ -193,7 +207,7 @@ void draw(const Figure& f) {
     std::ofstream out(dat);
     out << body;
     out.close();
-    if (!out) throw PlotError("cannot write " + dat);
+    if (!out) throw OutputError("write failed: " + dat);
   }
   const int n = static_cast<int>(f.panels.size());
   std::ostringstream s;
@@ -235,6 +249,7 @@ void draw(const Figure& f) {
   }
   s << "unset multiplot\n";
   run_script(s.str(), gp);
+  check_png(f.png);
 }
 
 }  // namespace scole::plot

@@ -24,7 +24,9 @@ std::string quoted_file(const std::string& path);
 
 // Runs `gnuplot SCRIPT`; throws PlotError naming the real cause.
 void run_gnuplot(const std::string& script_path);
-// Writes `script` to script_path (throws PlotError when it cannot) and runs it.
+// Throws OutputError unless `png` is a complete PNG file (gnuplot can exit 0 on a full disk).
+void check_png(const std::string& png);
+// Writes `script` to script_path (throws OutputError when it cannot) and runs it.
 void run_script(const std::string& script, const std::string& script_path);
 
 struct Line {

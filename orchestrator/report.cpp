@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "record.hpp"
 #include "scenario.hpp"
 
 namespace scole::report {
@@ -70,10 +71,14 @@ Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
       p = eol + 1;
       continue;
     }
+    // A row is complete only with its newline (a record cut mid-row is refused, not drawn).
+    if (eol == end)
+      throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+                                  " is incomplete (no newline)");
     for (std::size_t i = 0; i < names_.size(); ++i) {
       double v = 0;
       const auto r = std::from_chars(p, eol, v);
-      if (r.ec != std::errc())
+      if (r.ec != std::errc() || !std::isfinite(v))
         throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
                                     " is malformed (column " + names_[i] + ")");
       cols_[i].push_back(v);
@@ -85,7 +90,10 @@ Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
         ++p;
       }
     }
-    p = eol == end ? end : eol + 1;
+    if (p != eol && !(p + 1 == eol && *p == '\r'))
+      throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+                                  " has more columns than the header");
+    p = eol + 1;
     ++rows_;
   }
   if (rows_ == 0) throw std::invalid_argument(record_ + ": no rows");
@@ -348,7 +356,7 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
       out << "\n";
     }
     out.close();
-    if (!out) throw plot::PlotError("cannot write " + dat);
+    if (!out) throw OutputError("write failed: " + dat);
   }
   for (int f = 0; f < F; ++f) {
     const Eigen::Vector2d o0(origin(f)(0) + mid(0), origin(f)(1) + mid(1));
