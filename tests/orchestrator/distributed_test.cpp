@@ -327,7 +327,7 @@ TEST(Distributed, BadOptionRefusedBeforeStart) {
 // EFBIG), so the orchestrator throws in its stepping loop, some 4000 steps in. Every process
 // it started must be ended and reaped by it (this test is their subreaper: one left to die by
 // its parent-death signal would be our zombie, its PID still there), and the run's registry
-// entry removed.
+// entry removed. A failed write of an output is a failed run: exit 4.
 void limit_record_size() {
   const rlimit lim{4 << 20, 4 << 20};
   ::setrlimit(RLIMIT_FSIZE, &lim);
@@ -352,7 +352,7 @@ TEST(Distributed, RecordWriteFailureEndsEveryProcess) {
   ASSERT_TRUE(std::filesystem::exists(entry));
   const auto kids = children_of(orch.pid());
   ASSERT_EQ(kids.size(), 5u);
-  EXPECT_EQ(orch.wait(60s), 1) << "the orchestrator did not fail on the write";
+  EXPECT_EQ(orch.wait(60s), 4) << "the orchestrator did not fail on the write (exit 4)";
   EXPECT_LT(record_rows(dir), 30000);
   for (const auto& [name, pid] : kids) {
     EXPECT_FALSE(alive(pid)) << name << " left running";
