@@ -34,6 +34,11 @@ find_package(CLI11 2 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 of the record (digest)
+# HDF5 records (scole run --record hdf5|both) when Debian's libhdf5-dev is there.
+option(SCOLE_HDF5 "HDF5 records (libhdf5-dev)" ON)
+if(SCOLE_HDF5)
+  find_package(HDF5 COMPONENTS C)
+endif()
 
 set(SCOLE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 

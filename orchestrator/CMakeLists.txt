@@ -7,12 +7,20 @@ add_library(scole_sim STATIC
   report.cpp      # a run's figures
   paper.cpp       # the results page of Sec. VII
   record.cpp
+  measurements.cpp # the measurements the controllers saw, for the record
+  pacing.cpp      # real-time pacing of the grants, lateness
+  hdf5_record.cpp # record.h5: one dataset per quantity, chunked, flushed per block
 )
 target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_sim
   PUBLIC scole_scenario scole_plant_node scole_sensors_node scole_actuators_node
          scole_controller_node scole_maneuver_node nlohmann_json::nlohmann_json
   PRIVATE OpenSSL::Crypto)
+target_compile_definitions(scole_sim PRIVATE SCOLE_VERSION="${PROJECT_VERSION}")
+if(HDF5_FOUND)
+  target_compile_definitions(scole_sim PRIVATE SCOLE_HAVE_HDF5)
+  target_link_libraries(scole_sim PRIVATE hdf5::hdf5)
+endif()
 
 # scole_distributed: the orchestrator of a distributed run (distributed.hpp) in its parts, and
 # the benchmark, over the DDS facade and the lock-stepped participant.

@@ -135,6 +135,10 @@ int run(const RunOptions& o, std::ostream& out) {
   if (o.d.domain < -1 || o.d.domain > 230)
     throw std::invalid_argument("--domain " + std::to_string(o.d.domain) + ": expected 0..230");
   if (o.steps > 0) sc.steps = o.steps;
+  if (!(o.realtime >= 0) || o.realtime > 1e6)
+    throw std::invalid_argument("--realtime " + std::to_string(o.realtime) +
+                                ": expected a factor > 0 (simulated seconds per wall second)");
+  const RecordFormat record = record_format_from_string(o.record);
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
   nlohmann::json j;
   if (o.inprocess) {
@@ -142,12 +146,16 @@ int run(const RunOptions& o, std::ostream& out) {
     scole::RunOptions ro;
     ro.out_dir = dir;
     ro.record_dofs = !o.no_dofs;
+    ro.record = record;
+    ro.realtime = o.realtime;
     j = run_inprocess(setup, ro);
   } else {
     distributed::Options d = o.d;
     d.scenario_path = path;
     d.out_dir = dir;
     d.record_dofs = !o.no_dofs;
+    d.record = record;
+    d.realtime = o.realtime;
     d.steps = o.steps;
     d.dds = o.dds;
     d.progress = true;
@@ -160,14 +168,27 @@ int run(const RunOptions& o, std::ostream& out) {
       << "final energy " << j["final_energy"].get<double>() << " ft lbf, peak "
       << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
       << " lbf s\n";
+  if (j.contains("realtime")) {
+    const auto& r = j["realtime"];
+    out << "real time x" << r["factor"].get<double>() << ": " << r["misses"].get<long long>()
+        << " deadline misses in " << r["steps"].get<long long>() << " steps";
+    if (r.contains("late_max_s"))
+      out << ", lateness max " << 1e3 * r["late_max_s"].get<double>() << " ms, p99 "
+          << 1e3 * r["late_p99_s"].get<double>() << " ms";
+    out << "\n";
+  }
   if (j.contains("swaps"))
     for (const auto& w : j["swaps"])
       out << "swap at step " << w["step"].get<long long>() << ": " << w["from"].get<std::string>()
           << " -> " << w["to"].get<std::string>() << " (" << w["how"].get<std::string>() << ")\n";
-  out << "digest " << j["digest"].get<std::string>() << "\nrecord: " << dir
-      << "/record.csv, " << dir << "/summary.json\n";
+  out << "digest " << j["digest"].get<std::string>() << "\nrecord: ";
+  if (has_csv(record)) out << dir << "/record.csv, ";
+  if (has_hdf5(record)) out << dir << "/record.h5, ";
+  out << dir << "/summary.json\n";
   int rc = 0;
-  if (!o.no_plots) {
+  if (!o.no_plots && !has_csv(record))
+    out << "plots: not drawn (they are drawn from record.csv: --record both draws them)\n";
+  if (!o.no_plots && has_csv(record)) {
     try {
       report::plot_run(dir);
       out << "plots: " << dir << "/*.png\n";

@@ -31,6 +31,8 @@ struct RunOptions {
   bool no_dofs = false;
   bool no_plots = false;
   long long steps = -1;           // override of the scenario's step count
+  std::string record = "csv";     // csv, hdf5 or both (record.csv, record.h5)
+  double realtime = 0;            // > 0: paced to wall time x this (--realtime [FACTOR])
   // Distributed runs only: domain, grant window, step deadline, record batching, DDS
   // profile, run id (scenario_path, out_dir, record_dofs, steps and dds are set from the above).
   distributed::Options d;

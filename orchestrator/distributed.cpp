@@ -1,4 +1,6 @@
 #include "distributed.hpp"
+#include "measurements.hpp"
+#include "pacing.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -153,6 +155,8 @@ struct Parts {
   Record& record;
   SwapDesk& swaps;
   Faults& faults;
+  MeasurementTap& measurements;
+  Pacer& pacer;
 };
 
 // Every step recorded and every member that the last step needs says so (a standby or
@@ -175,10 +179,20 @@ void run_steps(const Options& o, Parts& p) {
     // on two cores is the chain's). Pacing only: no sample or decision depends on it.
     if (o.record_batch_us > 0 && p.grants.granted() - p.record.recorded() > o.grant_window / 4)
       ::usleep(static_cast<useconds_t>(o.record_batch_us));
-    p.record.drain(20ms);
+    auto wait = std::chrono::nanoseconds(20ms);
+    if (p.pacer.enabled() && p.grants.granted() < p.grants.last())
+      wait = std::clamp<std::chrono::nanoseconds>(
+          p.pacer.slot_start(p.grants.granted() + 1) - Clock::now(), 0ns, 20ms);
+    const long long before = p.record.recorded();
+    p.record.drain(wait);
     p.record.record_complete();
+    p.measurements.drain(p.record.recorder());
+    if (p.pacer.enabled() && p.record.recorded() != before)
+      p.pacer.completed(p.record.recorded() - 1, Clock::now());
     bar.show(std::max<long long>(p.record.recorded(), 0));
-    p.grants.follow(p.record.recorded());
+    if (!p.pacer.enabled()) p.grants.follow(p.record.recorded());
+    else if (p.grants.follow_paced(p.record.recorded(), p.pacer.grantable(Clock::now())))
+      p.record.touch();  // a step granted now is due only from now on
     p.swaps.poll(p.faults.fallback_pending(), p.record.recorded());
     p.faults.check_reports();
     if (run_done(p) || p.faults.failed()) break;
@@ -250,7 +264,8 @@ nlohmann::json run_distributed(const Options& o) {
   auto r_shadow = part->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand);
   auto r_swap = part->make_reader<dds::SwapRequestSample>(lockstep::kTopicSwapRequest);
   auto w_reply = part->make_writer<dds::SwapReplySample>(lockstep::kTopicSwapReply, {true});
-  RecordComponent recorder(setup, o.out_dir, o.record_dofs);
+  RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
+  MeasurementTap measurements(*part, setup, run_id);
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
@@ -270,12 +285,18 @@ nlohmann::json run_distributed(const Options& o) {
   if (!faults.failed()) {
     const auto left = startup_deadline - Clock::now();
     if (!(grants.wait_for_readers(members.list.size(), left) &&
-          record.wait_for_writers(n_controllers_start, left)))
+          record.wait_for_writers(n_controllers_start, left) &&
+          measurements.wait_for_writers(left)))
       faults.fail("orchestrator", -1, "own endpoints not matched at startup");
   }
 
   const auto t_run0 = Clock::now();
   grants.set_swaps(roster);
+  Pacer pacer(o.realtime, sc.dt_ns);
+  if (pacer.enabled()) {
+    pacer.start(Clock::now());
+    grants.limit(0);
+  }
   if (!faults.failed()) grants.write();
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   RegistryEntry registry(run_id);
@@ -295,10 +316,11 @@ nlohmann::json run_distributed(const Options& o) {
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
                  std::move(r_swap), std::move(w_reply));
-  Parts parts{sc, roster, members, status, grants, record, swaps, faults};
+  Parts parts{sc, roster, members, status, grants, record, swaps, faults, measurements, pacer};
   run_steps(o, parts);
   const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
   record.write_shadow(sc.steps, nullptr);
+  measurements.drain(recorder);
   swaps.end_of_run();  // requests still open when the run ends
 
   // End every process: the finish grant, then by PID whatever is still running.
@@ -311,8 +333,11 @@ nlohmann::json run_distributed(const Options& o) {
       summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
                      lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
                      faults.restarts(), record.shadow_rows()});
+  nlohmann::json extra_m = extra;
+  extra_m["measurement_rows"] = measurements.recorded() + 1;
+  if (pacer.enabled()) extra_m["realtime"] = pacer.summary();
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-  return recorder.finish(faults.failure(), wall, extra);
+  return recorder.finish(faults.failure(), wall, extra_m);
 }
 
 nlohmann::json request_swap(const SwapRequestOptions& o) {

@@ -35,6 +35,8 @@ struct Options {
   std::string scenario_path;
   std::string out_dir;                  // empty: no files
   bool record_dofs = true;
+  RecordFormat record = RecordFormat::Csv;  // record.csv, record.h5 or both
+  double realtime = 0;                  // > 0: grants no faster than wall time x this
   long long steps = -1;                 // override of the scenario's steps (-1: its own)
   std::string dds = "cyclone";          // cyclone, fastdds or mixed
   std::string dds_profile = "loopback"; // DDS XML profile in config/ (dds/config.hpp)

@@ -39,6 +39,14 @@ void Grants::follow(long long recorded) {
   }
 }
 
+bool Grants::follow_paced(long long recorded, long long allowed) {
+  const long long next = std::min<long long>({last_, recorded + window_, allowed});
+  if (next <= grant_.step_max) return false;
+  grant_.step_max = next;
+  w_->write(grant_);
+  return true;
+}
+
 void Grants::finish() noexcept {
   grant_.finish = true;
   try {

@@ -13,6 +13,7 @@
 //   in   scole/shadow_command  Command         shadow commands, recorded in shadow.csv
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -41,6 +42,12 @@ class Grants {
   // Once the record is half way into the window: grants up to recorded + window, written.
   void follow(long long recorded);
   void finish() noexcept;  // the finish grant; a failed write is ignored
+  // Real-time pacing: grants no further than `allowed` (the last step whose wall-clock slot
+  // has begun). limit() before the first write; follow_paced() as the record advances, written
+  // whenever a further step may go. Whether it granted.
+  void limit(long long allowed) { grant_.step_max = std::min<long long>(grant_.step_max, allowed); }
+  bool follow_paced(long long recorded, long long allowed);
+  long long last() const { return last_; }
 
  private:
   std::unique_ptr<dds::Writer<dds::StepGrantSample>> w_;
@@ -66,6 +73,7 @@ class Record {
   long long recorded() const { return recorded_; }  // the last step recorded
   std::chrono::steady_clock::time_point last_progress() const { return last_progress_; }
   long long shadow_rows() const { return shadow_rows_; }
+  RecordComponent& recorder() { return recorder_; }
 
  private:
   std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state_;

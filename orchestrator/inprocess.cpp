@@ -4,6 +4,7 @@
 #include <chrono>
 #include <memory>
 #include <set>
+#include <thread>
 #include <vector>
 
 #include "actuators/actuators_node.hpp"
@@ -12,6 +13,8 @@
 #include "lockstep/node.hpp"
 #include "plant/plant_node.hpp"
 #include "grants.hpp"
+#include "measurements.hpp"
+#include "pacing.hpp"
 #include "record.hpp"
 #include "roster.hpp"
 #include "sensors/sensors_node.hpp"
@@ -34,8 +37,9 @@ class Conductor {
   Conductor(const RunSetup& s, const lockstep::ProcessOptions& o, const RunOptions& opt)
       : s_(s),
         part_(dds::make_participant(dds::Vendor::InProcess, o.domain)),
+        pacer_(opt.realtime, s.sc.dt_ns),
         status_(part_->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true})),
-        recorder_(s, opt.out_dir, opt.record_dofs),
+        recorder_(s, opt.out_dir, opt.record_dofs, opt.record),
         grants_(part_->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), o.run_id,
                 s.sc.dt_ns, s.sc.steps - 1, checked_window(opt.grant_window)),
         record_(part_->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState),
@@ -43,8 +47,24 @@ class Conductor {
                 part_->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand), s.sc, s,
                 recorder_, o.run_id, opt.out_dir) {
     grants_.set_swaps(Roster(s.sc));
+    if (opt.measurements)
+      measurements_ = std::make_unique<MeasurementTap>(*part_, s, o.run_id);
+    if (opt.on_recorder) opt.on_recorder(recorder_);
   }
-  void begin() { grants_.write(); }
+  void begin() {
+    if (pacer_.enabled()) {
+      pacer_.start(Pacer::Clock::now());
+      grants_.limit(0);
+    }
+    grants_.write();
+  }
+  // Paced and waiting for the next step's slot: sleeps until it begins (pacing, not a
+  // synchronization: the grant that follows is what the nodes wait for). Whether it waited.
+  bool wait_for_slot() {
+    if (!pacer_.enabled() || finished_ || grants_.granted() >= grants_.last()) return false;
+    std::this_thread::sleep_until(pacer_.slot_start(grants_.granted() + 1));
+    return true;
+  }
   // Takes what the nodes wrote; records what is complete; grants further; finishes the run
   // once every step is recorded and every member done, or one failed. Whether anything
   // happened.
@@ -53,18 +73,35 @@ class Conductor {
     record_.drain(std::chrono::nanoseconds(0));
     record_.record_complete();
     bool any = record_.recorded() != before || take_status();
+    if (measurements_) any = measurements_->drain(recorder_) || any;
     if (finished_) return any;
-    if (failure_.is_null()) grants_.follow(record_.recorded());
+    if (pacer_.enabled()) {
+      const auto now = Pacer::Clock::now();
+      // Step k is complete once PlantState(k + 1) is recorded.
+      if (record_.recorded() != before) pacer_.completed(record_.recorded() - 1, now);
+      if (failure_.is_null())
+        any = grants_.follow_paced(record_.recorded(), pacer_.grantable(now)) || any;
+    } else if (failure_.is_null()) {
+      grants_.follow(record_.recorded());
+    }
     if (!failure_.is_null() || (record_.recorded() == s_.sc.steps && done_.size() == members)) {
       grants_.finish();
       finished_ = true;
     }
     return any || finished_ || grants_.granted() != granted;
   }
-  nlohmann::json finish(double wall_s, nlohmann::json extra) {
+  nlohmann::json finish(double wall_s, nlohmann::json extra,
+                        const std::function<void(const RecordComponent&)>& on_finish) {
     record_.write_shadow(s_.sc.steps, nullptr);
     extra["shadow_rows"] = record_.shadow_rows();
-    return recorder_.finish(failure_, wall_s, extra);
+    if (pacer_.enabled()) extra["realtime"] = pacer_.summary();
+    if (measurements_) {
+      measurements_->drain(recorder_);
+      extra["measurement_rows"] = measurements_->recorded() + 1;
+    }
+    nlohmann::json j = recorder_.finish(failure_, wall_s, extra);
+    if (on_finish) on_finish(recorder_);
+    return j;
   }
   std::string stall_report(const std::vector<lockstep::Runner*>& runners) const {
     std::string r = "in-process run stopped at step " + std::to_string(record_.recorded() + 1) + ":";
@@ -92,10 +129,12 @@ class Conductor {
 
   const RunSetup& s_;
   std::unique_ptr<dds::Participant> part_;
+  Pacer pacer_;
   std::unique_ptr<dds::Reader<dds::StatusSample>> status_;
   RecordComponent recorder_;
   distributed::Grants grants_;
   distributed::Record record_;
+  std::unique_ptr<MeasurementTap> measurements_;
   std::vector<dds::StatusSample> buf_status_;
   std::set<std::string> done_;
   bool finished_ = false;
@@ -186,7 +225,8 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
     bool all = true;
     for (auto* r : order) all = all && r->phase() == lockstep::Runner::Phase::Finished;
     if (all) break;
-    if (!progress) throw std::runtime_error(conductor.stall_report(order));
+    if (!progress && !conductor.wait_for_slot())
+      throw std::runtime_error(conductor.stall_report(order));
   }
 
   const double wall =
@@ -208,7 +248,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   extra["controller"] = law_list;
   extra["transport"] = "inprocess";
   extra["swaps"] = swaps_json(roster.swaps());
-  return conductor.finish(wall, std::move(extra));
+  return conductor.finish(wall, std::move(extra), opt.on_finish);
 }
 
 }  // namespace scole

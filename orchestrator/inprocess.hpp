@@ -6,9 +6,11 @@
 // the statuses for a failure, and finishes the run. Nothing reads the clock but wall_s.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "record.hpp"
 #include "setup.hpp"
 
 namespace scole {
@@ -17,6 +19,13 @@ struct RunOptions {
   std::string out_dir;      // record.csv and summary.json are written there
   bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
   long long grant_window = 64;  // steps granted ahead of the record
+  RecordFormat record = RecordFormat::Csv;  // record.csv, record.h5 or both
+  bool measurements = true;
+  double realtime = 0;  // > 0: steps granted no faster than wall time x realtime (pacing.hpp)  // record the measurements the controllers saw
+  // Called with the run's recorder once the run is finished (before its summary is
+  // returned): the Python bindings take the rows kept in memory from it.
+  std::function<void(RecordComponent&)> on_recorder;  // called at the start (keep_rows)
+  std::function<void(const RecordComponent&)> on_finish;
 };
 
 // Runs the scenario in one process. Returns summary.json's content; throws

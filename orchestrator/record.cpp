@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace scole {
@@ -98,13 +99,53 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 namespace {
 const char* unit_of_dir(int dir) { return dir < 3 ? "ft" : "rad"; }
 const char* force_unit(int dir) { return dir < 3 ? "lbf" : "ftlbf"; }
+// The same units as record.h5 spells them.
+const char* force_unit_h5(int dir) { return dir < 3 ? "lbf" : "ft lbf"; }
+const char* sensor_unit(const SensorSpec& s) {
+  static const char* u[3][2] = {{"ft", "rad"}, {"ft/s", "rad/s"}, {"ft/s^2", "rad/s^2"}};
+  return u[static_cast<int>(s.kind)][s.dir < 3 ? 0 : 1];
+}
+const char* sensor_unit_csv(const SensorSpec& s) {
+  static const char* u[3][2] = {{"ft", "rad"}, {"ft_per_s", "rad_per_s"},
+                                {"ft_per_s2", "rad_per_s2"}};
+  return u[static_cast<int>(s.kind)][s.dir < 3 ? 0 : 1];
+}
+Quantity scalar(const std::string& name, const std::string& unit, const std::string& what) {
+  return {name, what, {name}, {unit}};
+}
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 }  // namespace
 
-RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, bool dofs)
-    : s_(s), dir_(out_dir), dofs_(dofs) {
+RecordFormat record_format_from_string(const std::string& s) {
+  RecordFormat f;
+  if (s == "csv") f = RecordFormat::Csv;
+  else if (s == "hdf5") f = RecordFormat::Hdf5;
+  else if (s == "both") f = RecordFormat::Both;
+  else throw std::invalid_argument("--record " + s + ": expected csv, hdf5 or both");
+  if (has_hdf5(f) && !hdf5_available())
+    throw std::invalid_argument("--record " + s +
+                                ": this build of scole has no HDF5 (install libhdf5-dev and "
+                                "rebuild)");
+  return f;
+}
+
+const char* to_string(RecordFormat f) {
+  return f == RecordFormat::Csv ? "csv" : f == RecordFormat::Hdf5 ? "hdf5" : "both";
+}
+
+const char* project_version() { return SCOLE_VERSION; }
+
+RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, bool dofs,
+                                 RecordFormat format)
+    : s_(s), dir_(out_dir), dofs_(dofs), format_(format) {
   const int p = static_cast<int>(s.actuators.size());
   last_cmd_ = last_force_ = Eigen::VectorXd::Zero(p);
-  if (dir_.empty()) return;
   std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
                                    "energy_total_ftlbf", "energy_elastic_ftlbf",
                                    "effort_lbf_s", "effort_total_lbf_s",
@@ -113,18 +154,104 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
                                    "antenna_rot_x0_rad", "antenna_rot_y0_rad",
                                    "antenna_rot_z0_rad", "shuttle_rot_x0_rad",
                                    "shuttle_rot_y0_rad", "shuttle_rot_z0_rad"};
+  const std::string mixed = "lbf s (forces) + ft lbf s (moments)";
+  auto& q = quantities_;
+  q = {scalar("step", "-", "step k"),
+       scalar("t", "s", "t_k = k dt"),
+       scalar("theta_ref", "rad", "the maneuver's reference angle"),
+       scalar("theta_dot_ref", "rad/s", "its rate"),
+       scalar("energy_total", "ft lbf", "1/2 x'^T M x' + 1/2 x^T K x"),
+       scalar("energy_elastic", "ft lbf", "less the rigid-body modes' kinetic energy"),
+       scalar("effort", mixed, "integral of the vibration control's summed absolute commands"),
+       scalar("effort_total", mixed, "the same with the maneuver's commands"),
+       scalar("effort_force", "lbf s", "effort of the force actuators"),
+       scalar("effort_moment", "ft lbf s", "effort of the moment actuators"),
+       scalar("effort_total_force", "lbf s", "effort_total of the force actuators"),
+       scalar("effort_total_moment", "ft lbf s", "effort_total of the moment actuators"),
+       {"antenna_rot", "antenna (hub) rotation relative to the shuttle",
+        {"x0", "y0", "z0"}, {"rad", "rad", "rad"}},
+       {"shuttle_rot", "shuttle rotation", {"x0", "y0", "z0"}, {"rad", "rad", "rad"}}};
   // cmd_*: the command in force over [t_{k-1}, t_k]; force_*: the actuator output at t_k.
-  for (const auto& a : s.actuators) cols.push_back("cmd_" + a.name + "_" + force_unit(a.dir));
+  Quantity cmd{"cmd", "the command in force over [t_{k-1}, t_k], output units", {}, {}};
+  Quantity force{"force", "the actuator output at t_k", {}, {}};
+  for (const auto& a : s.actuators) {
+    cols.push_back("cmd_" + a.name + "_" + force_unit(a.dir));
+    cmd.columns.push_back(a.name);
+    cmd.units.push_back(force_unit_h5(a.dir));
+  }
   for (const auto& a : s.actuators) cols.push_back("force_" + a.name + "_" + force_unit(a.dir));
+  force.columns = cmd.columns;
+  force.units = cmd.units;
+  if (p > 0) {
+    q.push_back(cmd);
+    q.push_back(force);
+  }
   const int nm = s.sc.plant.order == PlantOrder::Full ? std::min<int>(s.sc.plant.modes, s.fe.dof())
                                                       : s.sc.plant.modes;
-  for (int r = 0; r < nm; ++r) cols.push_back("u" + std::to_string(r + 1));
-  for (int r = 0; r < nm; ++r) cols.push_back("E_mode" + std::to_string(r + 1) + "_ftlbf");
-  if (dofs_)
+  Quantity u{"u", "premaneuver modal coordinates (mass normalized)", {}, {}};
+  Quantity em{"E_mode", "1/2 (u_dot_r^2 + w_r^2 u_r^2) per mode", {}, {}};
+  for (int r = 0; r < nm; ++r) {
+    cols.push_back("u" + std::to_string(r + 1));
+    u.columns.push_back("u" + std::to_string(r + 1));
+    u.units.push_back("-");
+  }
+  for (int r = 0; r < nm; ++r) {
+    cols.push_back("E_mode" + std::to_string(r + 1) + "_ftlbf");
+    em.columns.push_back("mode" + std::to_string(r + 1));
+    em.units.push_back("ft lbf");
+  }
+  if (nm > 0) {
+    q.push_back(u);
+    q.push_back(em);
+  }
+  if (dofs_) {
+    Quantity x{"x", "every node DOF displacement", {}, {}};
     for (const auto& nd : s.fe.structure.nodes)
-      for (int d = 0; d < 6; ++d)
+      for (int d = 0; d < 6; ++d) {
         cols.push_back("x_" + nd.name + "_" + dir_name(d) + "_" + unit_of_dir(d));
-  csv_ = std::make_unique<CsvWriter>(dir_ + "/record.csv", cols);
+        x.columns.push_back(nd.name + "_" + dir_name(d));
+        x.units.push_back(unit_of_dir(d));
+      }
+    q.push_back(x);
+  }
+  Quantity y{"y", "the noisy measurement of every sensor channel at step k (NaN: read by no "
+                  "controller)", {}, {}};
+  std::vector<std::string> mcols = {"step", "t_s"};
+  for (const auto& sp : s.sensors) {
+    y.columns.push_back(sp.name);
+    y.units.push_back(sensor_unit(sp));
+    mcols.push_back(sp.name + "_" + sensor_unit_csv(sp));
+  }
+  meas_quantities_ = {scalar("step", "-", "step k"), scalar("t", "s", "t_k = k dt")};
+  if (!s.sensors.empty()) meas_quantities_.push_back(y);
+  if (dir_.empty()) return;
+  if (has_csv(format_)) {
+    csv_ = std::make_unique<CsvWriter>(dir_ + "/record.csv", cols);
+    meas_csv_ = std::make_unique<CsvWriter>(dir_ + "/measurements.csv", mcols);
+  }
+  if (has_hdf5(format_)) {
+    make_dirs(dir_);
+    const std::string text = s.sc.text.empty() ? read_text(s.sc.source_path) : s.sc.text;
+    h5_ = std::make_unique<Hdf5File>(
+        dir_ + "/record.h5",
+        std::map<std::string, std::string>{{"scenario", s.sc.name},
+                                           {"scenario_file", s.sc.source_path},
+                                           {"scenario_text", text},
+                                           {"scole_version", project_version()},
+                                           {"dt_s", std::to_string(s.sc.dt_s())}});
+    // 100 rows a block: a killed run keeps all but its last second at dt = 0.01 s.
+    h5_record_ = std::make_unique<Hdf5Table>(*h5_, "/", quantities_, 100);
+    h5_meas_ = std::make_unique<Hdf5Table>(*h5_, "/measurement", meas_quantities_, 100);
+  }
+}
+
+void RecordComponent::add_measurement(long long k, const Eigen::VectorXd& y) {
+  if (!meas_csv_ && !h5_meas_ && !keep_) return;
+  meas_row_.assign({double(k), k * s_.sc.dt_s()});
+  for (int i = 0; i < y.size(); ++i) meas_row_.push_back(y(i));
+  if (meas_csv_) meas_csv_->row(meas_row_);
+  if (h5_meas_) h5_meas_->row(meas_row_.data());
+  if (keep_) kept_meas_.insert(kept_meas_.end(), meas_row_.begin(), meas_row_.end());
 }
 
 void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep* a) {
@@ -162,7 +289,7 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
   const Eigen::Vector3d rot = antenna_rotation(s_, o.x);
   rot_peak_ = rot_peak_.cwiseMax(rot.cwiseAbs());
   ++rows_;
-  if (!csv_) return;
+  if (!csv_ && !h5_record_ && !keep_) return;
   const double t = k * dt;
   const int sh = 6 * s_.shuttle;
   row_.assign({double(k), t, s_.reference.theta(t), s_.reference.theta_dot(t), o.energy_total,
@@ -175,7 +302,9 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
   for (int r = 0; r < o.energy_mode.size(); ++r) row_.push_back(o.energy_mode(r));
   if (dofs_)
     for (int i = 0; i < o.x.size(); ++i) row_.push_back(o.x(i));
-  csv_->row(row_);
+  if (csv_) csv_->row(row_);
+  if (h5_record_) h5_record_->row(row_.data());
+  if (keep_) kept_.insert(kept_.end(), row_.begin(), row_.end());
 }
 
 nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wall_s,
@@ -201,6 +330,9 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["failure"] = failure;
   j["digest"] = sha_.hex();
   for (const auto& [k, v] : extra.items()) j[k] = v;
+  if (h5_meas_) h5_meas_->flush();
+  if (h5_record_) h5_record_->flush();
+  if (h5_) j["record_format"] = to_string(format_);
   if (!dir_.empty()) write_json(dir_ + "/summary.json", j);
   return j;
 }

@@ -1,7 +1,10 @@
 // The record of a run: record.csv (one row per sample, units in the column names, flushed
 // every row so a run that dies leaves a valid file up to its last complete step), the digest
 // (SHA-256 over the recorded plant state doubles, x then x_dot of every DOF, in step order)
-// and summary.json.
+// and summary.json. With --record hdf5 (or both) the same quantities go to record.h5 as well
+// (hdf5_record.hpp): one dataset per quantity with its units, the scenario text and the
+// project's version as attributes, and the noisy measurements the controllers saw (the group
+// /measurement; measurements.csv beside record.csv).
 #pragma once
 
 #include <Eigen/Dense>
@@ -11,9 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "hdf5_record.hpp"
 #include "setup.hpp"
 
 namespace scole {
+
+// Where a run's record goes: record.csv (the default), record.h5, or both.
+enum class RecordFormat { Csv, Hdf5, Both };
+// "csv", "hdf5" or "both"; throws std::invalid_argument naming the value otherwise, or hdf5 in
+// a build without HDF5.
+RecordFormat record_format_from_string(const std::string& s);
+const char* to_string(RecordFormat f);
+inline bool has_csv(RecordFormat f) { return f != RecordFormat::Hdf5; }
+inline bool has_hdf5(RecordFormat f) { return f != RecordFormat::Csv; }
+// The project's version (CMake's PROJECT_VERSION).
+const char* project_version();
 
 class Sha256 {
  public:
@@ -52,18 +67,39 @@ void write_json(const std::string& path, const nlohmann::json& j);
 class RecordComponent {
  public:
   // out_dir empty: digest and summary only, no files.
-  RecordComponent(const RunSetup& s, const std::string& out_dir, bool record_dofs);
+  RecordComponent(const RunSetup& s, const std::string& out_dir, bool record_dofs,
+                  RecordFormat format = RecordFormat::Csv);
   // Step k's plant output; `a` is the actuator step k-1 that led to it (null for k = 0).
   void add(long long k, const PlantOutput& o, const ActuatorStep* a);
   // Writes summary.json (when there is an out_dir) and returns it.
   nlohmann::json finish(const nlohmann::json& failure, double wall_s, const nlohmann::json& extra);
   long long steps_recorded() const { return rows_; }
+  // The measurement every sensor channel gave at step k (the channels no controller reads are
+  // NaN), in step order; recorded in measurements.csv and record.h5 /measurement.
+  void add_measurement(long long k, const Eigen::VectorXd& y);
+  // The record's quantities as record.h5 holds them (and, flattened, record.csv's columns).
+  const std::vector<Quantity>& quantities() const { return quantities_; }
+  // Every row kept in memory (keep_rows) for the Python bindings: rows x width, row major.
+  void keep_rows(bool on) { keep_ = on; }
+  const std::vector<double>& kept_rows() const { return kept_; }
+  const std::vector<double>& kept_measurements() const { return kept_meas_; }
+  const std::vector<Quantity>& measurement_quantities() const { return meas_quantities_; }
 
  private:
+  void open_measurements();
+
   const RunSetup& s_;
   std::string dir_;
   bool dofs_;
+  RecordFormat format_;
   std::unique_ptr<CsvWriter> csv_;
+  std::vector<Quantity> quantities_, meas_quantities_;
+  std::unique_ptr<Hdf5File> h5_;
+  std::unique_ptr<Hdf5Table> h5_record_, h5_meas_;
+  std::unique_ptr<CsvWriter> meas_csv_;
+  std::vector<double> meas_row_;
+  bool keep_ = false;
+  std::vector<double> kept_, kept_meas_;
   Sha256 sha_;
   double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0;
   // The same efforts split into forces (lbf s) and moments (ft lbf s).

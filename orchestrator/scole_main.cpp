@@ -32,6 +32,14 @@ int main(int argc, char** argv) {
   run->add_option("--dds", ro.dds, "DDS vendor: cyclone, fastdds or mixed");
   run->add_flag("--no-dofs", ro.no_dofs, "leave the node displacements out of record.csv");
   run->add_flag("--no-plots", ro.no_plots, "do not draw the PNG figures");
+  run->add_option("--realtime", ro.realtime,
+                  "pace the grants to the wall clock: FACTOR simulated seconds per wall second "
+                  "(1 when given alone)")
+      ->expected(0, 1)
+      ->default_str("1")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--record", ro.record,
+                  "record format: csv (record.csv, the default), hdf5 (record.h5) or both");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "draw a run's record as PNG figures (gnuplot)");

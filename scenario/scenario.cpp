@@ -305,6 +305,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
 
   Scenario sc;
   sc.source_path = source_path;
+  sc.text = text;
   const toml::table& s = r.table("scenario");
   r.only(s, "scenario", {"name", "description", "model", "dt_s", "duration_s",
                          "command_delay_steps", "seed"});

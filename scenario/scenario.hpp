@@ -95,6 +95,7 @@ struct LaunchEntry {
 
 struct Scenario {
   std::string name, description, source_path, model_path;
+  std::string text;  // the scenario file's text as parsed (recorded with the run)
   long long dt_ns = 10'000'000;
   long long steps = 1000;
   int command_delay_steps = 0;

@@ -1,0 +1,229 @@
+// record.h5 beside record.csv (the same numbers, units, scenario text, measurements; a killed
+// writer keeps its flushed blocks) and real-time pacing (the digest unchanged, lateness kept).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hdf5_record.hpp"
+#include "inprocess.hpp"
+#include "pacing.hpp"
+#include "record.hpp"
+#include "setup.hpp"
+
+#ifdef SCOLE_HAVE_HDF5
+#include <hdf5.h>
+#endif
+
+namespace fs = std::filesystem;
+using namespace scole;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("scole-records-" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+RunSetup default_setup(long long steps) {
+  Scenario sc = load_scenario(resolve_scenario(default_scenario_name()));
+  sc.steps = steps;
+  return make_setup(sc);
+}
+
+// record.csv as columns by name.
+std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    size_t i = 0;
+    for (std::string c; std::getline(ls, c, ','); ++i)
+      cols[names.at(i)].push_back(std::strtod(c.c_str(), nullptr));
+  }
+  return cols;
+}
+
+#ifdef SCOLE_HAVE_HDF5
+struct H5 {
+  hid_t f;
+  explicit H5(const std::string& path) : f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)) {}
+  ~H5() {
+    if (f >= 0) H5Fclose(f);
+  }
+  // The dataset's values (row major) and its shape.
+  std::vector<double> read(const std::string& name, std::vector<hsize_t>* shape = nullptr) const {
+    const hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+    if (d < 0) return {};
+    const hid_t s = H5Dget_space(d);
+    hsize_t dims[2] = {0, 1};
+    const int rank = H5Sget_simple_extent_dims(s, dims, nullptr);
+    std::vector<double> v(dims[0] * (rank == 2 ? dims[1] : 1));
+    if (!v.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    if (shape) shape->assign(dims, dims + rank);
+    H5Sclose(s);
+    H5Dclose(d);
+    return v;
+  }
+  std::string attr(const std::string& obj, const std::string& name) const {
+    const hid_t a = H5Aopen_by_name(f, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+    if (a < 0) return "<missing>";
+    const hid_t t = H5Aget_type(a);
+    char* p = nullptr;
+    H5Aread(a, t, &p);
+    std::string out = p ? p : "";
+    H5free_memory(p);
+    H5Tclose(t);
+    H5Aclose(a);
+    return out;
+  }
+};
+
+TEST(Hdf5Record, HoldsTheCsvNumbersWithUnitsScenarioAndMeasurements) {
+  const RunSetup s = default_setup(150);
+  const std::string dir = temp_dir("both");
+  RunOptions o;
+  o.out_dir = dir;
+  o.record = RecordFormat::Both;
+  const nlohmann::json j = run_inprocess(s, o);
+  const auto csv = read_csv(dir + "/record.csv");
+  const H5 h5(dir + "/record.h5");
+  ASSERT_GE(h5.f, 0);
+  // CSV holds each double in its shortest round-trip form: equal bit for bit.
+  EXPECT_EQ(h5.read("/energy_total"), csv.at("energy_total_ftlbf"));
+  EXPECT_EQ(h5.read("/t"), csv.at("t_s"));
+  std::vector<hsize_t> shape;
+  const std::vector<double> cmd = h5.read("/cmd", &shape);
+  ASSERT_EQ(shape, (std::vector<hsize_t>{151, s.actuators.size()}));
+  const std::string c0 =
+      "cmd_" + s.actuators[0].name + "_" + (s.actuators[0].dir < 3 ? "lbf" : "ftlbf");
+  for (size_t k = 0; k < 151; ++k) EXPECT_EQ(cmd[k * shape[1]], csv.at(c0)[k]) << k;
+  EXPECT_EQ(h5.attr("/energy_total", "units"), "ft lbf");
+  EXPECT_EQ(h5.attr("/t", "units"), "s");
+  EXPECT_EQ(h5.attr("/", "scenario_text"), s.sc.text);
+  EXPECT_EQ(h5.attr("/", "scole_version"), project_version());
+  EXPECT_EQ(j["record_format"], "both");
+  // The measurements: one row per step measured, every channel a per-node controller reads
+  // (all collocated channels of the default scenario), and the same in measurements.csv.
+  const std::vector<double> y = h5.read("/measurement/y", &shape);
+  ASSERT_EQ(shape, (std::vector<hsize_t>{150, s.sensors.size()}));
+  EXPECT_EQ(j["measurement_rows"], 150);
+  for (double v : y) EXPECT_TRUE(std::isfinite(v));
+  const auto mcsv = read_csv(dir + "/measurements.csv");
+  EXPECT_EQ(h5.read("/measurement/step"), mcsv.at("step"));
+  EXPECT_EQ(mcsv.size(), 2 + s.sensors.size());
+  // Noisy: the measurement is not the truth when the scenario adds noise; here (no noise) the
+  // first displacement channel at step 0 is the truth at rest, zero.
+  EXPECT_EQ(y[0], 0.0);
+}
+
+TEST(Hdf5Record, HdfOnlyWritesNoCsvAndTheSameDigest) {
+  const RunSetup s = default_setup(60);
+  RunOptions a, b;
+  a.out_dir = temp_dir("csv");
+  b.out_dir = temp_dir("hdf5");
+  b.record = RecordFormat::Hdf5;
+  EXPECT_EQ(run_inprocess(s, a)["digest"], run_inprocess(s, b)["digest"]);
+  EXPECT_FALSE(fs::exists(b.out_dir + "/record.csv"));
+  EXPECT_TRUE(fs::exists(b.out_dir + "/record.h5"));
+  EXPECT_FALSE(fs::exists(a.out_dir + "/record.h5"));
+}
+
+// A writer killed (SIGKILL: no destructor, no close) keeps every block it flushed: 250 rows
+// in blocks of 100 leave 200 readable rows with their values.
+TEST(Hdf5Record, KilledWriterKeepsItsFlushedBlocks) {
+  const std::string path = temp_dir("killed") + "/record.h5";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    Hdf5File f(path, {{"scenario", "killed"}});
+    Hdf5Table t(f, "/", {{"a", "", {"a"}, {"s"}}, {"b", "", {"b0", "b1"}, {"ft", "rad"}}}, 100);
+    for (int k = 0; k < 250; ++k) {
+      const double row[3] = {double(k), 2.0 * k, -1.0 * k};
+      t.row(row);
+    }
+    ::raise(SIGKILL);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const H5 h5(path);
+  ASSERT_GE(h5.f, 0) << "a killed writer's file must open";
+  std::vector<hsize_t> shape;
+  const std::vector<double> a = h5.read("/a"), b = h5.read("/b", &shape);
+  ASSERT_EQ(a.size(), 200u);
+  ASSERT_EQ(shape, (std::vector<hsize_t>{200, 2}));
+  for (int k = 0; k < 200; ++k) {
+    EXPECT_EQ(a[k], k);
+    EXPECT_EQ(b[2 * k + 1], -1.0 * k);
+  }
+}
+#endif
+
+TEST(RecordFormat, ParsesTheThreeNamesAndRejectsOthers) {
+  EXPECT_EQ(record_format_from_string("csv"), RecordFormat::Csv);
+  EXPECT_THROW(record_format_from_string("parquet"), std::invalid_argument);
+  if (hdf5_available())
+    EXPECT_EQ(record_format_from_string("both"), RecordFormat::Both);
+  else
+    EXPECT_THROW(record_format_from_string("hdf5"), std::invalid_argument);
+}
+
+// Paced at 20 x real time the run takes at least its simulated time / 20, every step gets a
+// lateness, and the digest is the one of the run as fast as it goes.
+TEST(Realtime, PacedRunHasTheSameDigestAndLateness) {
+  const RunSetup s = default_setup(100);
+  RunOptions fast, paced;
+  paced.realtime = 20;
+  const nlohmann::json a = run_inprocess(s, fast), b = run_inprocess(s, paced);
+  EXPECT_EQ(a["digest"], b["digest"]);
+  EXPECT_FALSE(a.contains("realtime"));
+  ASSERT_TRUE(b.contains("realtime"));
+  const auto& r = b["realtime"];
+  EXPECT_EQ(r["steps"], 100);
+  EXPECT_EQ(r["factor"], 20.0);
+  EXPECT_GE(b["wall_s"].get<double>(), 100 * s.sc.dt_s() / 20);
+  EXPECT_LE(r["late_p50_s"].get<double>(), r["late_max_s"].get<double>());
+  EXPECT_LE(r["early_min_s"].get<double>(), r["late_p50_s"].get<double>());
+  EXPECT_GE(r["misses"].get<long long>(), 0);
+}
+
+// The slots: step k may go at t0 + k dt / F; lateness is completion minus the slot's end.
+TEST(Realtime, PacerSlotsAndLateness) {
+  using namespace std::chrono;
+  Pacer p(2.0, 10'000'000);  // dt 10 ms, twice real time: 5 ms slots
+  const auto t0 = Pacer::Clock::time_point{} + seconds(100);
+  p.start(t0);
+  EXPECT_EQ(p.grantable(t0 - nanoseconds(1)), -1);
+  EXPECT_EQ(p.grantable(t0), 0);
+  EXPECT_EQ(p.grantable(t0 + microseconds(4999)), 0);
+  EXPECT_EQ(p.grantable(t0 + milliseconds(5)), 1);
+  EXPECT_EQ(p.slot_start(3), t0 + milliseconds(15));
+  p.completed(0, t0 + milliseconds(4));   // due at 5 ms: 1 ms early
+  p.completed(2, t0 + milliseconds(17));  // steps 1, 2 due at 10, 15 ms: 7 and 2 ms late
+  const nlohmann::json j = p.summary();
+  EXPECT_EQ(j["steps"], 3);
+  EXPECT_EQ(j["misses"], 2);
+  EXPECT_NEAR(j["late_max_s"].get<double>(), 0.007, 1e-12);
+  EXPECT_NEAR(j["early_min_s"].get<double>(), -0.001, 1e-12);
+  EXPECT_NEAR(j["late_p50_s"].get<double>(), 0.002, 1e-12);
+  EXPECT_THROW(Pacer(-1, 1), std::invalid_argument);
+}
+
+}  // namespace
