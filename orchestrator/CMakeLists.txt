@@ -8,6 +8,7 @@ add_library(scole_sim STATIC
   paper.cpp       # the results page of Sec. VII
   record.cpp
   measurements.cpp # the measurements the controllers saw, for the record
+  sweep.cpp       # sweeps and Monte Carlo: in parallel here, or a Slurm job array
   pacing.cpp      # real-time pacing of the grants, lateness
   hdf5_record.cpp # record.h5: one dataset per quantity, chunked, flushed per block
 )
@@ -42,5 +43,5 @@ target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE scole_distributed scole_paths nlohmann_json::nlohmann_json)
 
 add_executable(scole scole_main.cpp)
-target_link_libraries(scole PRIVATE scole_cli scole_distributed CLI11::CLI11)
+target_link_libraries(scole PRIVATE scole_cli scole_distributed scole_paths CLI11::CLI11)
 add_dependencies(scole scole-plant scole-sensors scole-controller scole-maneuver scole-actuators)

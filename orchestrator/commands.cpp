@@ -19,6 +19,8 @@
 #include "roster.hpp"
 #include "paths/paths.hpp"
 #include "setup.hpp"
+#include "sweep.hpp"
+#include <filesystem>
 
 namespace scole::cli {
 
@@ -203,6 +205,28 @@ int run(const RunOptions& o, std::ostream& out) {
     return 4;
   }
   return rc;
+}
+
+int sweep(const SweepOptions& o, std::ostream& out) {
+  const sweep::Sweep s = sweep::load(o.file);
+  const std::string dir =
+      o.out_dir.empty() ? "out/sweep_" + std::filesystem::path(o.file).stem().string() : o.out_dir;
+  make_dirs(dir);
+  if (o.case_index >= 0) {
+    const nlohmann::json j = sweep::run_case(s, o.case_index, dir);
+    out << "case " << o.case_index << ": " << (j["failure"].is_null() ? "ok" : "FAILED") << ", digest "
+        << j.value("digest", "") << "\n";
+    return j["failure"].is_null() ? 0 : 4;
+  }
+  if (o.collect) return sweep::collect(s, dir, &out) == 0 ? 0 : 4;
+  if (o.slurm) {
+    sweep::SlurmOptions so;
+    so.scole_exe = o.scole_exe;
+    so.partition = o.partition;
+    so.wait = o.wait;
+    return sweep::run_slurm(s, dir, so, out);
+  }
+  return sweep::run_local(s, dir, o.jobs, &out) == 0 ? 0 : 4;
 }
 
 int plot(const std::string& dir, std::ostream& out) {

@@ -51,6 +51,20 @@ int swap(const SwapOptions& o, std::ostream& out);
 int plot(const std::string& dir, std::ostream& out);
 int paper(const std::string& dir, std::ostream& out);
 
+struct SweepOptions {
+  std::string file;          // SWEEP.toml
+  std::string out_dir;       // empty: out/sweep_<file stem>
+  int jobs = 0;              // parallel cases here (0: the sweep's, else the cores)
+  int case_index = -1;       // >= 0: run that case alone (a Slurm array task)
+  bool collect = false;      // only the table from the cases' summaries
+  bool slurm = false;        // submit as a Slurm job array
+  std::string partition;     // Slurm partition (empty: the default)
+  bool wait = false;         // --slurm: wait for the table
+  std::string scole_exe;     // this executable (for the Slurm tasks)
+};
+// 0: every case done; 4: some case failed; 2: bad sweep file.
+int sweep(const SweepOptions& o, std::ostream& out);
+
 struct BenchOptions {
   std::string scenario;           // empty: the default scenario if its controller exists, else fig5
   long long steps = 2000;         // lockstep steps per vendor combination

@@ -92,6 +92,22 @@ void Hdf5File::flush() {
   if (H5Fflush(id_, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("write failed: " + path_);
 }
 
+void hdf5_strings(Hdf5File& file, const std::string& name, const std::vector<std::string>& values) {
+  const std::string where = file.path() + ":" + name;
+  Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(H5Tset_size(type, H5T_VARIABLE), where);
+  check(H5Tset_cset(type, H5T_CSET_UTF8), where);
+  const hsize_t n = values.size();
+  Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  Id d(H5Dcreate2(file.id(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+       H5Dclose);
+  if (!d.ok()) throw std::runtime_error("cannot create dataset " + where);
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  if (n > 0) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "write failed: " + where);
+  file.flush();
+}
+
 Hdf5Table::Hdf5Table(Hdf5File& file, const std::string& group, std::vector<Quantity> quantities,
                      long long block_rows)
     : file_(file), q_(std::move(quantities)), block_(block_rows) {
@@ -195,6 +211,7 @@ namespace {
 Hdf5File::Hdf5File(const std::string&, const std::map<std::string, std::string>&) { none(); }
 Hdf5File::~Hdf5File() = default;
 void Hdf5File::flush() {}
+void hdf5_strings(Hdf5File&, const std::string&, const std::vector<std::string>&) { none(); }
 Hdf5Table::Hdf5Table(Hdf5File& file, const std::string&, std::vector<Quantity>, long long)
     : file_(file) {
   none();

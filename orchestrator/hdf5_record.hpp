@@ -40,6 +40,9 @@ class Hdf5File {
   std::string path_;
 };
 
+// A 1-D dataset of variable-length strings (the digests of a sweep's table).
+void hdf5_strings(Hdf5File& file, const std::string& name, const std::vector<std::string>& values);
+
 class Hdf5Table {
  public:
   // A group `group` ("/" for the root) of one dataset per quantity; rows appended in blocks

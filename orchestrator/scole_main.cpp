@@ -6,6 +6,7 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "paths/paths.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"scole: co-simulation of the SCOLE flexible spacecraft (Meirovitch & Quinn)"};
@@ -40,6 +41,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_option("--record", ro.record,
                   "record format: csv (record.csv, the default), hdf5 (record.h5) or both");
+
+  scole::cli::SweepOptions wo;
+  CLI::App* sweep = app.add_subcommand("sweep", "run a sweep or Monte Carlo of a scenario");
+  sweep->add_option("file", wo.file, "the sweep file (SWEEP.toml)")->required();
+  sweep->add_option("--out", wo.out_dir, "output directory (default: out/sweep_<file stem>)");
+  sweep->add_option("--jobs", wo.jobs, "cases in parallel (default: the sweep's, else the cores)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_option("--case", wo.case_index, "run this case alone (a Slurm array task)")
+      ->check(CLI::Range(0, 100000000));
+  sweep->add_flag("--collect", wo.collect, "only write the table from the cases' summaries");
+  sweep->add_flag("--slurm", wo.slurm, "submit the cases as a Slurm job array (sbatch)");
+  sweep->add_option("--partition", wo.partition, "Slurm partition (default: the cluster's)");
+  sweep->add_flag("--wait", wo.wait, "with --slurm: wait until the table is written");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "draw a run's record as PNG figures (gnuplot)");
@@ -107,12 +121,16 @@ int main(int argc, char** argv) {
   }
   // The long commands print one line per stage: line-buffered, so that each shows at once
   // when stdout is a file or a pipe.
-  if (*plot || *paper || *bench || *cal) std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  if (*plot || *paper || *bench || *cal || *sweep) std::setvbuf(stdout, nullptr, _IOLBF, 0);
   try {
     if (*modes) return scole::cli::modes(mo, std::cout);
     if (*cal) return scole::cli::calibrate(co, std::cout);
     if (*run) return scole::cli::run(ro, std::cout);
     if (*bench) return scole::cli::bench(bo, std::cout);
+    if (*sweep) {
+      wo.scole_exe = scole::exe_dir() + "/scole";
+      return scole::cli::sweep(wo, std::cout);
+    }
     if (*swap) return scole::cli::swap(so, std::cout);
     if (*plot) return scole::cli::plot(plot_dir, std::cout);
     if (*paper) return scole::cli::paper(paper_dir, std::cout);

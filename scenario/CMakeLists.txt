@@ -5,6 +5,7 @@ add_library(scole_scenario STATIC
   scenario.cpp
   roster.cpp
   setup.cpp
+  scenario_edit.cpp  # a dotted key set in a scenario's text (sweeps, Python)
 )
 target_include_directories(scole_scenario PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_scenario

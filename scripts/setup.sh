@@ -8,7 +8,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox iproute2 procps
-  libhdf5-dev python3-h5py
+  libhdf5-dev python3-h5py slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

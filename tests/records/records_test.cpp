@@ -227,3 +227,104 @@ TEST(Realtime, PacerSlotsAndLateness) {
 }
 
 }  // namespace
+
+#include "scenario_edit.hpp"
+#include "sweep.hpp"
+
+namespace {
+
+std::string write_sweep(const std::string& name, const std::string& body) {
+  const std::string path = temp_dir(name) + "/sweep.toml";
+  std::ofstream(path) << body;
+  return path;
+}
+
+const char* kSweep = R"([sweep]
+scenario = "fig6_roll30_udc10"
+steps = 40
+[values]
+"controller.R" = [0.01, 0.05]
+[random]
+seed = 11
+cases = 2
+"scenario.seed" = { uniform_int = [0, 1000] }
+"sensors.noise_std" = { uniform = [0.0, 1e-4] }
+)";
+
+TEST(ScenarioEdit, SetsAndReadsDottedKeys) {
+  const std::string text = "[scenario]\nname = \"a\"\n[[actuator]]\nname = \"x\"\nlimit = 1.0\n";
+  std::string t = set_scenario_key(text, "controller.R", "0.5", "f");
+  t = set_scenario_key(t, "actuator.0.limit", "2.5", "f");
+  EXPECT_EQ(get_scenario_key(t, "controller.R", "f"), "0.5");
+  EXPECT_EQ(get_scenario_key(t, "actuator.0.limit", "f"), "2.5");
+  EXPECT_EQ(get_scenario_key(t, "scenario.name", "f"), "'a'");
+  EXPECT_THROW(set_scenario_key(text, "actuator.3.limit", "1.0", "f"), std::invalid_argument);
+  EXPECT_THROW(set_scenario_key(text, "scenario.name.x", "1.0", "f"), std::invalid_argument);
+  EXPECT_THROW(set_scenario_key(text, "controller.R", "[1,", "f"), std::invalid_argument);
+}
+
+// [values] x [random]: 2 x 2 cases; the same seed draws the same cases.
+TEST(Sweep, ExpandsCombinationsAndSeededDraws) {
+  const sweep::Sweep a = sweep::load(write_sweep("expand_a", kSweep));
+  const sweep::Sweep b = sweep::load(write_sweep("expand_b", kSweep));
+  ASSERT_EQ(a.cases.size(), 4u);
+  EXPECT_EQ(a.key_names,
+            (std::vector<std::string>{"controller.R", "scenario.seed", "sensors.noise_std"}));
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(a.cases[i].keys, b.cases[i].keys);
+    EXPECT_EQ(a.cases[i].keys[0].second, i < 2 ? "0.01" : "0.05");
+    const long long seed = std::stoll(a.cases[i].keys[1].second);
+    EXPECT_TRUE(seed >= 0 && seed <= 1000) << seed;
+    const double noise = std::stod(a.cases[i].keys[2].second);
+    EXPECT_TRUE(noise >= 0 && noise <= 1e-4) << noise;
+  }
+  EXPECT_NE(a.cases[0].keys[1], a.cases[1].keys[1]);  // two draws, not one repeated
+}
+
+TEST(Sweep, BadFileNamesTheKey) {
+  try {
+    sweep::load(write_sweep(
+        "bad", "[sweep]\nscenario = \"fig6_roll30_udc10\"\n[values]\n\"scenario.dt_s\" = [0.01, -1.0]\n"));
+    FAIL() << "a case with dt_s < 0 must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("case 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sweep.toml"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sweep::load(write_sweep("bad2",
+                                       "[sweep]\nscenario = \"fig6_roll30_udc10\"\n[random]\nseed "
+                                       "= 1\ncases = 2\nx = { cauchy = [0, 1] }\n")),
+               std::invalid_argument);
+}
+
+// The cases in parallel: the table's digest of each case is the one of its scenario run alone.
+TEST(Sweep, LocalRunTableHasEachCasesDigest) {
+  const std::string file = write_sweep("local", kSweep);
+  const sweep::Sweep s = sweep::load(file);
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  EXPECT_EQ(sweep::run_local(s, out, 2, nullptr), 0);
+  const auto table = [&] {
+    std::ifstream in(out + "/sweep.csv");
+    std::vector<std::string> digests;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const auto last = line.rfind(',');
+      const auto before = line.rfind(',', last - 1);
+      digests.push_back(line.substr(before + 1, last - before - 1));
+    }
+    return digests;
+  }();
+  ASSERT_EQ(table.size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    Scenario sc = parse_scenario(s.cases[i].scenario_text, s.base_path);
+    sc.steps = 40;
+    EXPECT_EQ(table[i], run_inprocess(make_setup(sc), RunOptions{})["digest"].get<std::string>())
+        << i;
+  }
+  EXPECT_NE(table[0], table[1]);  // the seeds differ, so do the noisy runs
+  if (hdf5_available()) {
+    EXPECT_TRUE(fs::exists(out + "/sweep.h5"));
+  }
+}
+
+}  // namespace
