@@ -22,6 +22,8 @@
 #include "paths/paths.hpp"
 #include "setup.hpp"
 #include "common/text/number.hpp"
+#include "sweep.hpp"
+#include <filesystem>
 
 namespace scole::cli {
 
@@ -180,6 +182,10 @@ int run(const RunOptions& o, std::ostream& out) {
     std::cerr << "scole: note: 'plant.order' = \"full\" integrates every DOF of the model, about "
                  "a second a step on 2 cores: " << sc.steps << " steps may take "
               << std::setprecision(2) << static_cast<double>(sc.steps) / 3600 << " h or more\n";
+  if (!(o.realtime >= 0) || o.realtime > 1e6)
+    throw std::invalid_argument("--realtime " + std::to_string(o.realtime) +
+                                ": expected a factor > 0 (simulated seconds per wall second)");
+  const RecordFormat record = record_format_from_string(o.record);
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
   nlohmann::json j;
   if (o.inprocess) {
@@ -189,12 +195,16 @@ int run(const RunOptions& o, std::ostream& out) {
     ro.out_dir = dir;
     ro.record_dofs = !o.no_dofs;
     ro.grant_window = o.d.grant_window;
+    ro.record = record;
+    ro.realtime = o.realtime;
     j = run_inprocess(setup, ro);
   } else {
     distributed::Options d = o.d;
     d.scenario_path = path;
     d.out_dir = dir;
     d.record_dofs = !o.no_dofs;
+    d.record = record;
+    d.realtime = o.realtime;
     d.steps = o.steps;
     d.dds = o.dds;
     d.progress = true;
@@ -207,14 +217,27 @@ int run(const RunOptions& o, std::ostream& out) {
       << "final energy " << j["final_energy"].get<double>() << " ft lbf, peak "
       << j["peak_energy"].get<double>() << ", effort " << j["effort"].get<double>()
       << " lbf s\n";
+  if (j.contains("realtime")) {
+    const auto& r = j["realtime"];
+    out << "real time x" << r["factor"].get<double>() << ": " << r["misses"].get<long long>()
+        << " deadline misses in " << r["steps"].get<long long>() << " steps";
+    if (r.contains("late_max_s"))
+      out << ", lateness max " << 1e3 * r["late_max_s"].get<double>() << " ms, p99 "
+          << 1e3 * r["late_p99_s"].get<double>() << " ms";
+    out << "\n";
+  }
   if (j.contains("swaps"))
     for (const auto& w : j["swaps"])
       out << "swap at step " << w["step"].get<long long>() << ": " << w["from"].get<std::string>()
           << " -> " << w["to"].get<std::string>() << " (" << w["how"].get<std::string>() << ")\n";
-  out << "digest " << j["digest"].get<std::string>() << "\nrecord: " << dir
-      << "/record.csv, " << dir << "/summary.json\n";
+  out << "digest " << j["digest"].get<std::string>() << "\nrecord: ";
+  if (has_csv(record)) out << dir << "/record.csv, ";
+  if (has_hdf5(record)) out << dir << "/record.h5, ";
+  out << dir << "/summary.json\n";
   int rc = 0;
-  if (!o.no_plots) {
+  if (!o.no_plots && !has_csv(record))
+    out << "plots: not drawn (they are drawn from record.csv: --record both draws them)\n";
+  if (!o.no_plots && has_csv(record)) {
     try {
       report::plot_run(dir);
       out << "plots: " << dir << "/*.png\n";
@@ -232,6 +255,28 @@ int run(const RunOptions& o, std::ostream& out) {
     return 4;
   }
   return rc;
+}
+
+int sweep(const SweepOptions& o, std::ostream& out) {
+  const sweep::Sweep s = sweep::load(o.file);
+  const std::string dir =
+      o.out_dir.empty() ? "out/sweep_" + std::filesystem::path(o.file).stem().string() : o.out_dir;
+  make_dirs(dir);
+  if (o.case_index >= 0) {
+    const nlohmann::json j = sweep::run_case(s, o.case_index, dir);
+    out << "case " << o.case_index << ": " << (j["failure"].is_null() ? "ok" : "FAILED") << ", digest "
+        << j.value("digest", "") << "\n";
+    return j["failure"].is_null() ? 0 : 4;
+  }
+  if (o.collect) return sweep::collect(s, dir, &out) == 0 ? 0 : 4;
+  if (o.slurm) {
+    sweep::SlurmOptions so;
+    so.scole_exe = o.scole_exe;
+    so.partition = o.partition;
+    so.wait = o.wait;
+    return sweep::run_slurm(s, dir, so, out);
+  }
+  return sweep::run_local(s, dir, o.jobs, &out) == 0 ? 0 : 4;
 }
 
 int plot(const std::string& dir, std::ostream& out) {

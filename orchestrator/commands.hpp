@@ -34,6 +34,8 @@ struct RunOptions {
   long long steps = -1;           // override of the scenario's step count
   bool allow_long = false;        // run more than kLongRunSteps steps
   std::vector<std::string> given; // the options given on the command line ("--run-id", ...)
+  std::string record = "csv";     // csv, hdf5 or both (record.csv, record.h5)
+  double realtime = 0;            // > 0: paced to wall time x this (--realtime [FACTOR])
   // Distributed runs only: domain, grant window, step deadline, record batching, DDS
   // profile, run id (scenario_path, out_dir, record_dofs, steps and dds are set from the above).
   distributed::Options d;
@@ -55,6 +57,20 @@ int swap(const SwapOptions& o, std::ostream& out);
 // PNG figures of a run's record (gnuplot); the results page of every Sec. VII case.
 int plot(const std::string& dir, std::ostream& out);
 int paper(const std::string& dir, std::ostream& out);
+
+struct SweepOptions {
+  std::string file;          // SWEEP.toml
+  std::string out_dir;       // empty: out/sweep_<file stem>
+  int jobs = 0;              // parallel cases here (0: the sweep's, else the cores)
+  int case_index = -1;       // >= 0: run that case alone (a Slurm array task)
+  bool collect = false;      // only the table from the cases' summaries
+  bool slurm = false;        // submit as a Slurm job array
+  std::string partition;     // Slurm partition (empty: the default)
+  bool wait = false;         // --slurm: wait for the table
+  std::string scole_exe;     // this executable (for the Slurm tasks)
+};
+// 0: every case done; 4: some case failed; 2: bad sweep file.
+int sweep(const SweepOptions& o, std::ostream& out);
 
 struct BenchOptions {
   std::string scenario;           // empty: the default scenario if its controller exists, else fig5
