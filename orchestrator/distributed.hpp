@@ -1,8 +1,8 @@
 // The orchestrator of a distributed run: launches one process per component on this machine
 // (fork/exec, PIDs kept), waits for discovery and the ready handshake, grants steps ahead,
 // records the run as an observer of PlantState and ActuatorForce (RecordComponent: the same
-// record.csv and summary.json as run_inprocess, flushed every step), detects a component that
-// dies (waitpid) or stalls (step deadline), and ends every process it started. The maneuver
+// record.csv and summary.json as run_inprocess; rows written in batches of at most 20 ms),
+// detects a component that dies (waitpid) or stalls (step deadline), and ends every process it started. The maneuver
 // process runs ahead of the chain up to the grant: its death is reported once the chain has
 // used what it wrote, at the step the actuators wait for.
 //

@@ -65,21 +65,45 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& co
   if (std::fwrite(h.data(), 1, h.size(), f_) != h.size() || std::fflush(f_) != 0)
     failed("its header");
   good_bytes_ = static_cast<long>(h.size());
+  last_write_ = std::chrono::steady_clock::now();
 }
 
 CsvWriter::~CsvWriter() {
-  if (f_) std::fclose(f_);
+  if (!f_) return;
+  // A run ending on an exception keeps its rows: the pending ones are written, or cut off
+  // whole.
+  if (!write_pending()) {
+    std::clearerr(f_);
+    if (::ftruncate(::fileno(f_), good_bytes_) != 0) {
+      // Nothing more can be done here: the next reader finds the partial row.
+    }
+  }
+  std::fclose(f_);
+}
+
+bool CsvWriter::write_pending() {
+  if (pending_.empty()) return true;
+  if (std::fwrite(pending_.data(), 1, pending_.size(), f_) != pending_.size() ||
+      std::fflush(f_) != 0)
+    return false;
+  good_bytes_ += static_cast<long>(pending_.size());
+  pending_.clear();
+  pending_rows_ = 0;
+  last_write_ = std::chrono::steady_clock::now();
+  return true;
 }
 
 void CsvWriter::failed(const std::string& what) {
   const std::string why = std::strerror(errno);
-  // Whatever part of the row reached the file is cut off again.
+  // Whatever part of the batch reached the file is cut off again.
   std::clearerr(f_);
   const bool cut = ::ftruncate(::fileno(f_), good_bytes_) == 0;
   std::fclose(f_);
   f_ = nullptr;
+  const long long whole = rows_ - pending_rows_;
+  pending_.clear();
   throw OutputError("write failed: " + path_ + " (" + what + "): " + why + "; " +
-                    (cut ? "it holds the header and the " + std::to_string(rows_) +
+                    (cut ? "it holds the header and the " + std::to_string(whole) +
                                " complete rows before"
                          : std::string("it may end with a partial row")) +
                     "; summary.json is not written");
@@ -88,23 +112,27 @@ void CsvWriter::failed(const std::string& what) {
 void CsvWriter::row(const std::vector<double>& v) {
   if (v.size() != n_) throw std::logic_error("record row has the wrong number of columns");
   if (!f_) throw OutputError("write failed: " + path_ + " was closed after an error");
-  buf_.clear();
   char tmp[32];
   for (size_t i = 0; i < v.size(); ++i) {
-    if (i) buf_ += ',';
+    if (i) pending_ += ',';
     // Shortest representation that reads back to the same double.
     auto res = std::to_chars(tmp, tmp + sizeof tmp, v[i]);
-    buf_.append(tmp, res.ptr);
+    pending_.append(tmp, res.ptr);
   }
-  buf_ += '\n';
-  if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size() || std::fflush(f_) != 0)
-    failed("row " + std::to_string(rows_ + 1));
-  good_bytes_ += static_cast<long>(buf_.size());
+  pending_ += '\n';
   ++rows_;
+  ++pending_rows_;
+  if (pending_.size() >= kFlushBytes ||
+      std::chrono::steady_clock::now() - last_write_ >= kFlushAge) {
+    if (!write_pending())
+      failed("rows " + std::to_string(rows_ - pending_rows_ + 1) + " to " + std::to_string(rows_));
+  }
 }
 
 void CsvWriter::close() {
   if (!f_) return;
+  if (!write_pending())
+    failed("rows " + std::to_string(rows_ - pending_rows_ + 1) + " to " + std::to_string(rows_));
   std::FILE* f = f_;
   f_ = nullptr;
   if (std::fflush(f) != 0 || std::fclose(f) != 0)

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -56,9 +57,14 @@ class CsvWriter {
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
-  // Same length as columns; flushed. A row that cannot be written whole is cut off again, so
-  // the file ends with its last complete row, and OutputError is thrown.
+  // Same length as columns. Rows reach the file (the kernel's page cache, which outlives the
+  // process) in batches: when kFlushBytes are pending or kFlushAge has passed since the last
+  // batch, and on close or destruction; a process killed outright loses at most that last
+  // batch. A batch that cannot be written whole is cut off again, so the file ends with its
+  // last complete row, and OutputError is thrown.
   void row(const std::vector<double>& values);
+  static constexpr std::size_t kFlushBytes = 64 * 1024;
+  static constexpr std::chrono::milliseconds kFlushAge{20};
   // Closes the file; throws OutputError if what was written did not reach it.
   void close();
   size_t columns() const { return n_; }
@@ -66,12 +72,16 @@ class CsvWriter {
 
  private:
   [[noreturn]] void failed(const std::string& what);
+  // Writes the pending rows; false (errno set) when they did not all reach the file.
+  bool write_pending();
   std::FILE* f_ = nullptr;
   size_t n_ = 0;
   std::string path_;
-  std::string buf_;
-  long good_bytes_ = 0;  // the header and every complete row
-  long long rows_ = 0;
+  std::string pending_;        // complete rows not written yet
+  long long pending_rows_ = 0;
+  std::chrono::steady_clock::time_point last_write_;
+  long good_bytes_ = 0;        // the header and every complete row written
+  long long rows_ = 0;         // rows given (written or pending)
 };
 
 // Throw OutputError naming the path on failure.
