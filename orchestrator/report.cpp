@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -441,6 +442,72 @@ Profile command_profile(const Run& r) {
   return p;
 }
 
+// The noisy measurements the controllers saw (measurements.csv: step, t_s, then one column
+// per sensor channel, NaN for a channel no controller reads): a panel per kind and unit with
+// every channel some controller reads.
+Figure sensors_figure(const std::string& dir, const std::string& name) {
+  const std::string path = dir + "/measurements.csv";
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) throw std::invalid_argument(path + ": empty");
+  std::vector<std::string> cols;
+  for (std::size_t a = 0;;) {
+    const std::size_t b = line.find(',', a);
+    cols.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  if (cols.size() < 3 || cols[1] != "t_s") throw std::invalid_argument(path + ": no t_s column");
+  std::vector<std::vector<double>> v(cols.size());
+  std::size_t n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (in.eof()) throw std::invalid_argument(path + ": line " + std::to_string(n) + " is incomplete");
+    const char* p = line.data();
+    const char* end = p + line.size();
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      double x = 0;
+      const auto r = std::from_chars(p, end, x);
+      // NaN marks a channel no controller reads; an infinity or a malformed field is refused.
+      if (r.ec != std::errc() || std::isinf(x) || (i + 1 < cols.size() ? r.ptr == end || *r.ptr != ','
+                                                                        : r.ptr != end))
+        throw std::invalid_argument(path + ": line " + std::to_string(n) + " is malformed (column " +
+                                    cols[i] + ")");
+      v[i].push_back(x);
+      p = r.ptr + 1;
+    }
+  }
+  Figure f{dir + "/sensors.png", name + ": sensor channels, as measured (noise included)", {}};
+  struct Kind {
+    const char *tag, *quantity, *unit, *unit_text;
+  };
+  const Kind kinds[] = {{"_disp_", "displacement", "ft", "ft"},
+                        {"_disp_", "rotation", "rad", "rad"},
+                        {"_vel_", "velocity", "ft_per_s", "ft/s"},
+                        {"_vel_", "angular rate", "rad_per_s", "rad/s"},
+                        {"_acc_", "acceleration", "ft_per_s2", "ft/s^2"},
+                        {"_acc_", "angular acceleration", "rad_per_s2", "rad/s^2"}};
+  for (const Kind& k : kinds) {
+    Panel panel{std::string("measured ") + k.quantity + " (" + k.unit_text + ")", {}};
+    for (std::size_t i = 2; i < cols.size(); ++i) {
+      const std::string& c = cols[i];
+      const std::size_t at = c.find(k.tag);
+      if (at == std::string::npos || c.substr(at + std::strlen(k.tag)) != k.unit) continue;
+      bool read = false;
+      for (double x : v[i]) read = read || !std::isnan(x);
+      if (!read) continue;
+      Line l;
+      l.title = c.substr(0, at);
+      l.x = v[1];
+      l.y = v[i];
+      l.style = "lw 1";
+      panel.lines.push_back(std::move(l));
+    }
+    if (!panel.lines.empty()) f.panels.push_back(std::move(panel));
+  }
+  return f;
+}
+
 }  // namespace
 
 std::vector<std::string> plot_run(const std::string& dir, std::ostream* log) {
@@ -595,6 +662,10 @@ std::vector<std::string> plot_run(const std::string& dir, std::ostream* log) {
                fmt(tf, 9) + ", graph 0.92 tc rgb 'red'"});
     }
     if (!ff.panels.empty()) draw(ff, "failed actuators");
+  }
+  if (std::ifstream(dir + "/measurements.csv").good()) {
+    const Figure f = sensors_figure(dir, name);
+    if (!f.panels.empty()) draw(f, "sensor channels as the controllers measured them");
   }
   if (s && r.has("x_" + s->fe.structure.nodes[0].name + "_x_ft")) {
     TimelapseOptions o;

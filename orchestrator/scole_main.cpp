@@ -106,9 +106,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(10LL, 10000000LL));
   bench->add_option("--domain", bo.domain, "first DDS domain used (6 consecutive)")
       ->check(CLI::Range(0, 224));
-  bench->add_flag("!--no-memory", bo.memory, "skip the 100,000-step memory check");
-  bench->add_flag("!--no-per-node", bo.per_node, "skip the 12 per-node controller processes run");
-  bench->add_flag("!--no-swap", bo.swap, "skip the live swap latency");
+  bench->add_flag_callback("--no-memory", [&bo] { bo.memory = false; },
+                           "skip the 100,000-step memory check");
+  bench->add_flag_callback("--no-per-node", [&bo] { bo.per_node = false; },
+                           "skip the 12 per-node controller processes run");
+  bench->add_flag_callback("--no-swap", [&bo] { bo.swap = false; }, "skip the live swap latency");
 
   std::string pong_dds = "cyclone";
   int pong_domain = 0;
