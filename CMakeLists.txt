@@ -25,6 +25,7 @@ endif()
 
 # Every dependency comes from a Debian package and is found by its CMake config.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Spectra 1.0 REQUIRED)  # sparse shift-invert eigen-solver (fine meshes)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint)
 find_package(CycloneDDS 0.10 REQUIRED)
 find_package(fastcdr REQUIRED)

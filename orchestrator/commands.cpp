@@ -28,11 +28,87 @@ std::string start_model_path() {
 }
 }  // namespace
 
+namespace {
+int modes_refine(const ModesOptions& o, const std::string& path, const ModelFile& mf,
+                 std::ostream& out) {
+  const std::vector<double>& t1 = table1_hz();
+  const int nt = static_cast<int>(t1.size());
+  nlohmann::json rows = nlohmann::json::array();
+  std::vector<double> prev;
+  if (!o.json)
+    out << "model: " << path << "\nmesh refinement: mast elements x elements per antenna "
+        << "tube; first " << nt << " elastic frequencies (Hz)\n\n";
+  for (int level = 0; level < o.refine_levels; ++level) {
+    ScoleParams p = mf.params;
+    const int f = 1 << level;
+    p.mast_elements *= f;
+    p.antenna_elements_per_tube *= f;
+    if (p.mast_elements > 200 || p.antenna_elements_per_tube > 50) break;  // the model's limits
+    const SparseFEModel fe = assemble_sparse(build_structure(p));
+    ModalOptions mo;
+    mo.solver = EigenSolver::Sparse;
+    const ModalAnalysis ma = modal_analysis(fe, 6 + nt, mo);
+    std::vector<double> hz(nt), err(nt), change;
+    double max_err = 0, max_change = 0;
+    for (int i = 0; i < nt; ++i) {
+      hz[i] = ma.freq_hz(6 + i);
+      err[i] = (hz[i] - t1[i]) / t1[i];
+      max_err = std::max(max_err, std::abs(err[i]));
+      if (!prev.empty()) {
+        change.push_back((hz[i] - prev[i]) / prev[i]);
+        max_change = std::max(max_change, std::abs(change.back()));
+      }
+    }
+    nlohmann::json row = {{"mast_elements", p.mast_elements},
+                          {"elements_per_tube", p.antenna_elements_per_tube},
+                          {"dof", fe.dof()},
+                          {"elastic_hz", hz},
+                          {"rel_err", err},
+                          {"max_abs_rel_err", max_err}};
+    if (!prev.empty()) {
+      row["rel_change"] = change;
+      row["max_abs_rel_change"] = max_change;
+    }
+    rows.push_back(row);
+    if (!o.json) {
+      out << "mast " << p.mast_elements << " x tube " << p.antenna_elements_per_tube << " ("
+          << fe.dof() << " DOF): max |error| against Table 1 " << std::fixed
+          << std::setprecision(4) << 100 * max_err << " %";
+      if (!prev.empty())
+        out << ", max |change| from the mesh before " << std::scientific << std::setprecision(2)
+            << max_change;
+      out << std::defaultfloat << "\n mode   model (Hz)   Table 1 (Hz)   rel. error"
+          << (prev.empty() ? "" : "     change") << "\n";
+      for (int i = 0; i < nt; ++i) {
+        out << std::setw(5) << i + 1 << "  " << std::fixed << std::setprecision(6)
+            << std::setw(11) << hz[i] << "  " << std::setw(13) << t1[i] << "   "
+            << std::showpos << std::setprecision(4) << std::setw(8) << 100 * err[i] << " %";
+        if (!prev.empty())
+          out << "  " << std::scientific << std::setprecision(2) << std::setw(9) << change[i];
+        out << std::noshowpos << std::defaultfloat << "\n";
+      }
+      out << "\n";
+    }
+    prev = hz;
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["model"] = path;
+    j["table1_hz"] = t1;
+    j["refine"] = rows;
+    out << j.dump(2) << "\n";
+  }
+  return 0;
+}
+}  // namespace
+
 int modes(const ModesOptions& o, std::ostream& out) {
   const std::string path = o.model_path.empty() ? default_model_path() : o.model_path;
   const ModelFile mf = load_model_file(path);
+  if (o.refine) return modes_refine(o, path, mf, out);
   const FEModel fe = assemble(build_structure(mf.params));
-  const ModalAnalysis ma = modal_analysis(fe);
+  // The modes listed and no more: a fine mesh goes to the sparse solver.
+  const ModalAnalysis ma = modal_analysis(fe, std::min(fe.dof() - 1, 6 + o.count));
   const std::vector<double>& t1 = table1_hz();
   const int n_el = std::min<int>(o.count, static_cast<int>(ma.freq_hz.size()) - 6);
   std::vector<double> rigid(6), elastic(n_el), rel;

@@ -12,6 +12,11 @@ struct ModesOptions {
   std::string model_path;  // empty: the shipped default model
   bool json = false;
   int count = 20;          // elastic modes listed
+  // Mesh refinement study: the model's mesh, then the mast and every antenna tube with 2x,
+  // 4x, ... as many elements (refine_levels meshes in all); the first ten elastic frequencies
+  // at each, their error against Table 1 and their change from the mesh before.
+  bool refine = false;
+  int refine_levels = 5;
 };
 int modes(const ModesOptions& o, std::ostream& out);
 

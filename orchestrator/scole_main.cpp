@@ -16,6 +16,11 @@ int main(int argc, char** argv) {
   modes->add_option("--model", mo.model_path, "model file (default: the shipped model)");
   modes->add_flag("--json", mo.json, "print JSON");
   modes->add_option("--count", mo.count, "elastic modes to list")->check(CLI::Range(1, 100000));
+  modes->add_flag("--refine", mo.refine,
+                  "mesh study: the first ten elastic frequencies as the mesh is refined (x2 "
+                  "per level), their error against Table 1 and change per level");
+  modes->add_option("--levels", mo.refine_levels, "meshes in the --refine study (default 5)")
+      ->check(CLI::Range(2, 8));
 
   scole::cli::CalibrateOptions co;
   CLI::App* cal = app.add_subcommand("calibrate", "fit the model's unknown parameters to Table 1");

@@ -10,7 +10,7 @@ add_library(scole_plant STATIC
   rotating.cpp
 )
 target_include_directories(scole_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
-target_link_libraries(scole_plant PUBLIC Eigen3::Eigen scole_actuators PRIVATE scole_toml scole_paths)
+target_link_libraries(scole_plant PUBLIC Eigen3::Eigen scole_actuators PRIVATE Spectra::Spectra scole_toml scole_paths)
 
 add_library(scole_dynamics STATIC dynamics.cpp)
 target_link_libraries(scole_dynamics

@@ -60,13 +60,13 @@ Eigen::Matrix3d element_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& 
   return R;
 }
 
-FEModel assemble(const Structure& s) {
-  s.validate();
-  FEModel fe;
-  fe.structure = s;
-  const int n = s.dof();
-  fe.M = Eigen::MatrixXd::Zero(n, n);
-  fe.K = Eigen::MatrixXd::Zero(n, n);
+namespace {
+
+// Visits every 6x6 block of the global stiffness and mass contributions in assembly order:
+// element blocks (node pairs), then point masses (diagonal entries), then rigid bodies.
+template <typename ElementBlock, typename MassEntry, typename BodyBlock>
+void for_each_contribution(const Structure& s, ElementBlock element_block, MassEntry mass_entry,
+                           BodyBlock body_block) {
   for (const auto& e : s.elements) {
     const Eigen::Vector3d& p1 = s.nodes[e.n1].p_ft;
     const Eigen::Vector3d& p2 = s.nodes[e.n2].p_ft;
@@ -79,13 +79,11 @@ FEModel assemble(const Structure& s) {
     const Mat12 mg = T.transpose() * beam_mass_local(mat, e.section, L) * T;
     const int idx[2] = {6 * e.n1, 6 * e.n2};
     for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        fe.K.block<6, 6>(idx[a], idx[b]) += kg.block<6, 6>(6 * a, 6 * b);
-        fe.M.block<6, 6>(idx[a], idx[b]) += mg.block<6, 6>(6 * a, 6 * b);
-      }
+      for (int b = 0; b < 2; ++b)
+        element_block(idx[a], idx[b], kg.block<6, 6>(6 * a, 6 * b), mg.block<6, 6>(6 * a, 6 * b));
   }
   for (const auto& pm : s.point_masses)
-    for (int d = 0; d < 3; ++d) fe.M(6 * pm.node + d, 6 * pm.node + d) += pm.mass_slug;
+    for (int d = 0; d < 3; ++d) mass_entry(6 * pm.node + d, pm.mass_slug);
   for (const auto& rb : s.rigid_bodies) {
     // Rigid body with CM at offset c from its node: M_node = [m I, -m c~; m c~, J + m c~^T c~].
     const Eigen::Vector3d& c = rb.cm_offset_ft;
@@ -96,11 +94,62 @@ FEModel assemble(const Structure& s) {
     mb.block<3, 3>(0, 3) = -rb.mass_slug * cx;
     mb.block<3, 3>(3, 0) = rb.mass_slug * cx;
     mb.block<3, 3>(3, 3) = rb.inertia_cm_slugft2 + rb.mass_slug * cx.transpose() * cx;
-    fe.M.block<6, 6>(6 * rb.node, 6 * rb.node) += mb;
+    body_block(6 * rb.node, mb);
   }
+}
+
+}  // namespace
+
+FEModel assemble(const Structure& s) {
+  s.validate();
+  FEModel fe;
+  fe.structure = s;
+  const int n = s.dof();
+  fe.M = Eigen::MatrixXd::Zero(n, n);
+  fe.K = Eigen::MatrixXd::Zero(n, n);
+  for_each_contribution(
+      s,
+      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k, const Eigen::Matrix<double, 6, 6>& m) {
+        fe.K.block<6, 6>(i, j) += k;
+        fe.M.block<6, 6>(i, j) += m;
+      },
+      [&](int i, double m) { fe.M(i, i) += m; },
+      [&](int i, const Eigen::Matrix<double, 6, 6>& m) { fe.M.block<6, 6>(i, i) += m; });
   // Symmetrize exactly (the transformations leave round-off asymmetry of order 1e-16).
   fe.M = 0.5 * (fe.M + fe.M.transpose()).eval();
   fe.K = 0.5 * (fe.K + fe.K.transpose()).eval();
+  return fe;
+}
+
+SparseFEModel assemble_sparse(const Structure& s) {
+  s.validate();
+  SparseFEModel fe;
+  fe.structure = s;
+  const int n = s.dof();
+  std::vector<Eigen::Triplet<double>> kt, mt;
+  kt.reserve(144 * s.elements.size());
+  mt.reserve(144 * s.elements.size() + 36 * s.rigid_bodies.size() + 3 * s.point_masses.size());
+  auto put = [](std::vector<Eigen::Triplet<double>>& t, int i, int j,
+                const Eigen::Matrix<double, 6, 6>& b) {
+    for (int c = 0; c < 6; ++c)
+      for (int r = 0; r < 6; ++r)
+        if (b(r, c) != 0) t.emplace_back(i + r, j + c, b(r, c));
+  };
+  for_each_contribution(
+      s,
+      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k, const Eigen::Matrix<double, 6, 6>& m) {
+        put(kt, i, j, k);
+        put(mt, i, j, m);
+      },
+      [&](int i, double m) { mt.emplace_back(i, i, m); },
+      [&](int i, const Eigen::Matrix<double, 6, 6>& m) { put(mt, i, i, m); });
+  fe.K.resize(n, n);
+  fe.M.resize(n, n);
+  fe.K.setFromTriplets(kt.begin(), kt.end());
+  fe.M.setFromTriplets(mt.begin(), mt.end());
+  const SparseFEModel::Matrix Kt = fe.K.transpose(), Mt = fe.M.transpose();
+  fe.K = 0.5 * (fe.K + Kt);
+  fe.M = 0.5 * (fe.M + Mt);
   return fe;
 }
 
@@ -120,9 +169,8 @@ Eigen::MatrixXd rigid_body_modes(const Structure& s) {
   return R;
 }
 
-MassProperties mass_properties(const FEModel& m) {
-  const Eigen::MatrixXd R = rigid_body_modes(m.structure);
-  const Eigen::Matrix<double, 6, 6> mr = R.transpose() * m.M * R;
+namespace {
+MassProperties mass_properties_from(const Eigen::Matrix<double, 6, 6>& mr) {
   MassProperties p;
   p.mass_slug = mr(0, 0);
   // mr(0:3, 3:6) = -m c~  (kinetic coupling of translation and rotation about the origin).
@@ -134,6 +182,20 @@ MassProperties mass_properties(const FEModel& m) {
   cx << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
   p.inertia_cm_slugft2 = p.inertia_origin_slugft2 - p.mass_slug * cx.transpose() * cx;
   return p;
+}
+}  // namespace
+
+MassProperties mass_properties(const FEModel& m) {
+  const Eigen::MatrixXd R = rigid_body_modes(m.structure);
+  const Eigen::Matrix<double, 6, 6> mr = R.transpose() * m.M * R;
+  return mass_properties_from(mr);
+}
+
+MassProperties mass_properties(const SparseFEModel& m) {
+  const Eigen::MatrixXd R = rigid_body_modes(m.structure);
+  const Eigen::MatrixXd MR = m.M * R;
+  const Eigen::Matrix<double, 6, 6> mr = R.transpose() * MR;
+  return mass_properties_from(mr);
 }
 
 Eigen::MatrixXd actuator_matrix(int dof, const std::vector<ActuatorSpec>& acts) {
