@@ -196,8 +196,18 @@ int calibrate(const CalibrateOptions& o, std::ostream& out) {
   out << std::defaultfloat << std::setprecision(6) << "max |rel err| "
       << 100 * res.max_abs_rel_err << " %, 180 deg roll at 60 ft-lb: " << res.roll_time_s
       << " s (bound " << opt.roll_time_bound_s << " s), " << res.iterations
-      << " iterations\nwritten: " << o.out_path << "\n";
-  return res.max_abs_rel_err < 0.005 && res.roll_time_s < opt.roll_time_bound_s ? 0 : 3;
+      << " iterations\n";
+  const ScoleParams& q = res.model.params;
+  const bool converged = res.mesh_change < 1e-4;
+  out << "mesh: mast " << q.mast_elements << " elements, " << q.antenna_elements_per_tube
+      << " per antenna tube (" << 6 * build_structure(q).nodes.size()
+      << " DOF); at twice the elements the frequencies change by at most " << std::scientific
+      << std::setprecision(2) << res.mesh_change << std::defaultfloat << std::setprecision(6)
+      << " (max |rel err| there " << 100 * res.refined_max_abs_rel_err << " %)"
+      << (converged ? "" : ": NOT converged to 1e-4, refine the starting model's mesh") << "\n"
+      << "written: " << o.out_path << "\n";
+  return converged && res.max_abs_rel_err < 0.005 && res.roll_time_s < opt.roll_time_bound_s ? 0
+                                                                                             : 3;
 }
 
 int run(const RunOptions& o, std::ostream& out) {

@@ -73,9 +73,18 @@ double roll_time_s(const ScoleParams& p, double theta_rad, double M_max_ftlb) {
   return 2.0 * std::sqrt(theta_rad * mp.inertia_cm_slugft2(0, 0) / M_max_ftlb);
 }
 
+namespace {
+// The fit's eigen-analysis: sparse at every mesh (10 ms at 666 DOF against 0.4 s dense; the
+// two agree to 1e-9).
+ModalAnalysis fit_modes(const ScoleParams& p, int count) {
+  ModalOptions o;
+  o.solver = EigenSolver::Sparse;
+  return modal_analysis(assemble_sparse(build_structure(p)), 6 + count, o);
+}
+}  // namespace
+
 std::vector<double> elastic_frequencies_hz(const ScoleParams& p, int count) {
-  const FEModel fe = assemble(build_structure(p));
-  const ModalAnalysis ma = modal_analysis(fe, 6 + count);
+  const ModalAnalysis ma = fit_modes(p, count);
   std::vector<double> out(count);
   for (int i = 0; i < count; ++i) out[i] = ma.freq_hz(6 + i);
   return out;
@@ -93,8 +102,7 @@ CalibrationResult calibrate(const ModelFile& start, const CalibrationOptions& op
   // Residuals: relative frequency errors, then the roll-time penalty (zero when satisfied).
   auto residual = [&](const Vec& s, Vec& r, double* t_roll) {
     const ScoleParams p = from_unconstrained(p0, s);
-    const FEModel fe = assemble(build_structure(p));
-    const ModalAnalysis ma = modal_analysis(fe, 6 + nt);
+    const ModalAnalysis ma = fit_modes(p, nt);
     r.resize(nt + 1);
     for (int i = 0; i < nt; ++i) r(i) = (ma.freq_hz(6 + i) - target[i]) / target[i];
     const double T = 2.0 * std::sqrt(opt.roll_angle_rad * ma.mass.inertia_cm_slugft2(0, 0) /
@@ -164,12 +172,28 @@ CalibrationResult calibrate(const ModelFile& start, const CalibrationOptions& op
   res.roll_time_s = T;
   res.model_hz = elastic_frequencies_hz(res.model.params, nt);
   res.max_abs_rel_err = r.head(nt).cwiseAbs().maxCoeff();
+  {
+    // Mesh convergence: the same parameters with twice the elements on the mast and on every
+    // antenna tube (within the model file's limits).
+    ScoleParams fine = res.model.params;
+    fine.mast_elements = std::min(200, 2 * fine.mast_elements);
+    fine.antenna_elements_per_tube = std::min(50, 2 * fine.antenna_elements_per_tube);
+    const std::vector<double> f2 = elastic_frequencies_hz(fine, nt);
+    res.refined_hz = f2;
+    for (int i = 0; i < nt; ++i) {
+      res.mesh_change = std::max(res.mesh_change, std::abs(f2[i] / res.model_hz[i] - 1));
+      res.refined_max_abs_rel_err =
+          std::max(res.refined_max_abs_rel_err, std::abs(f2[i] / target[i] - 1));
+    }
+  }
   Calibration c;
   c.method = "Levenberg-Marquardt least squares on relative frequency errors (first " +
              std::to_string(nt) + " elastic modes, sorted) with a roll-time penalty";
   c.fitted = calibration_keys();
   c.residual_rel.assign(r.data(), r.data() + nt);
   c.max_abs_rel_err = res.max_abs_rel_err;
+  c.mesh_change_rel = res.mesh_change;
+  c.refined_max_abs_rel_err = res.refined_max_abs_rel_err;
   c.roll_180deg_time_s = T;
   c.roll_time_bound_s = opt.roll_time_bound_s;
   c.iterations = it;

@@ -33,6 +33,10 @@ struct CalibrationResult {
   double roll_time_s = 0;
   int iterations = 0;
   bool converged = false;
+  // Mesh check: the fitted parameters at twice the elements (mast and every antenna tube).
+  std::vector<double> refined_hz;
+  double mesh_change = 0;              // max |f_refined / f - 1|
+  double refined_max_abs_rel_err = 0;  // max |f_refined / target - 1|
 };
 
 // The names of the fitted parameters, as model-file keys.

@@ -328,7 +328,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   if (r.has("calibration")) {
     const toml::table& ca = r.table("calibration");
     r.only(ca, "calibration", {"method", "fitted", "residual_rel", "max_abs_rel_err",
-                               "roll_180deg_time_s", "roll_time_bound_s", "iterations", "date"});
+                               "roll_180deg_time_s", "roll_time_bound_s", "iterations", "date",
+                               "mesh_change_rel", "refined_max_abs_rel_err"});
     Calibration c;
     c.method = r.string(ca, "calibration", "method");
     if (auto arr = ca.get("fitted") ? ca.get("fitted")->as_array() : nullptr)
@@ -340,6 +341,10 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
     c.iterations = r.integer(ca, "calibration", "iterations");
     if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
+    if (ca.get("mesh_change_rel"))
+      c.mesh_change_rel = r.number(ca, "calibration", "mesh_change_rel");
+    if (ca.get("refined_max_abs_rel_err"))
+      c.refined_max_abs_rel_err = r.number(ca, "calibration", "refined_max_abs_rel_err");
     mf.calibration = c;
   }
   try {
@@ -426,6 +431,10 @@ std::string model_to_toml(const ModelFile& m) {
       << c.max_abs_rel_err << "\nroll_180deg_time_s = " << c.roll_180deg_time_s
       << "\nroll_time_bound_s = " << c.roll_time_bound_s << "\niterations = " << c.iterations
       << "\n";
+    if (c.mesh_change_rel >= 0)
+      o << "# the same parameters at twice the elements (mast and every antenna tube):\n"
+        << "mesh_change_rel = " << c.mesh_change_rel
+        << "\nrefined_max_abs_rel_err = " << c.refined_max_abs_rel_err << "\n";
     if (!c.date.empty()) o << "date = " << q(c.date) << "\n";
   }
   return o.str();

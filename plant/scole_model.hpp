@@ -74,6 +74,9 @@ struct Calibration {
   std::vector<std::string> fitted;      // parameter keys
   std::vector<double> residual_rel;     // (f_model - f_target) / f_target per target
   double max_abs_rel_err = 0;
+  double mesh_change_rel = -1;          // max change of the fitted frequencies at twice the
+                                        // elements (-1: not recorded)
+  double refined_max_abs_rel_err = -1;  // max |rel err| against the targets at that mesh
   double roll_180deg_time_s = 0;        // 2 sqrt(pi Ixx / 60 ft-lb)
   double roll_time_bound_s = 0;
   int iterations = 0;
