@@ -141,6 +141,53 @@ void fig3(const Run& r, const std::string& png, const std::string& title, std::o
   log << "  drew " << png << std::endl;
 }
 
+// Beside Fig. 8b: the same 30 deg cases with a plant of 30 premaneuver modes and controllers
+// designed on its first 15 ([design] modes = 15, the *_truth30 scenarios). Modes 16-30 are
+// neither modeled nor controlled: what the control puts into them is spillover, what they keep
+// at the end the residual motion of the uncontrolled modes.
+void truth_richer_than_design(std::ostringstream& md, const std::string& out, std::ostream& log,
+                              const std::vector<std::pair<std::string, const Case*>>& base) {
+  md << "### Beside Fig. 8b: a plant richer than the design model\n\nThe plant integrates 30 "
+        "premaneuver modes, the controllers design on the first 15 (`[design] modes = 15`; the "
+        "`*_truth30` scenarios). Modes 16-30 are unmodeled and uncontrolled: their energy "
+        "integral against the uncontrolled run's is the spillover, their energy at the end the "
+        "residual motion.\n\n| case | final energy, 30 / 15 modes in the plant (ft lbf) | "
+        "modes 16-30: energy integral (ft lbf s) | modes 16-30: peak / final energy (ft lbf) | "
+        "share of the final energy in modes 16-30 |\n|---|---|---|---|---|\n";
+  double none_integral = 0;
+  for (const auto& [label, b] : base) {
+    const bool uncontrolled = b->name == "fig5_roll30_none";
+    Case c;
+    if (uncontrolled) {
+      Scenario sc = load_scenario(resolve_scenario(b->name));
+      sc.plant.modes = 30;
+      c = run_case(b->name, out, log, &sc, b->name + "_truth30");
+    } else {
+      c = run_case(b->name + "_truth30", out, log);
+    }
+    const Run r(c.dir);
+    const std::vector<double>& t = r.t();
+    std::vector<double> hi(t.size(), 0.0);
+    for (int m = 16; m <= 30; ++m) {
+      const std::vector<double>& e = r.col("E_mode" + std::to_string(m) + "_ftlbf");
+      for (size_t i = 0; i < t.size(); ++i) hi[i] += e[i];
+    }
+    double integral = 0, peak = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (i > 0) integral += 0.5 * (hi[i] + hi[i - 1]) * (t[i] - t[i - 1]);
+      peak = std::max(peak, hi[i]);
+    }
+    if (uncontrolled) none_integral = integral;
+    const double fin = num(c, "final_energy");
+    md << "| " << label << " | " << fmt(fin) << " / " << fmt(num(*b, "final_energy")) << " | "
+       << fmt(integral);
+    if (!uncontrolled && none_integral > 0) md << " (" << fmt(integral / none_integral) << " x uncontrolled)";
+    md << " | " << fmt(peak) << " / " << fmt(hi.back()) << " | "
+       << fmt(fin > 0 ? hi.back() / fin : 0) << " |\n";
+  }
+  md << "\n";
+}
+
 }  // namespace
 
 int paper(const std::string& out, std::ostream& log) {
@@ -409,6 +456,9 @@ int paper(const std::string& out, std::ostream& log) {
   img("fig7a.png", "Fig. 7a");
   img("fig7b.png", "Fig. 7b");
   img("fig8.png", "Fig. 8");
+  truth_richer_than_design(md, out, log, {{"none", &none}, {"UDC, 10 pairs", &udc},
+                                          {"natural, distributed", &nat},
+                                          {"projected, collocated", &pco}});
 
   md << "## Fig. 9: torque on the shuttle about x0 (UDC, 30 deg)\n\nThe command (the maneuver's "
         "moment switched at samples plus the vibration control's) and the actuator's output "

@@ -54,7 +54,8 @@ nlohmann::json summary_extra(const SummaryInputs& in) {
   for (const auto& [name, s] : in.status.all()) rejected += s.rejected;
   nlohmann::json extra;
   extra["plant"] = {{"order", in.sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
-                    {"modes", in.sc.plant.modes}};
+                    {"modes", in.sc.plant.modes},
+                    {"design_modes", in.sc.design_modes_or_plant()}};
   extra["controller"] = controller_names(in);
   extra["transport"] = in.transport;
   extra["rejected"] = rejected;

@@ -299,7 +299,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   static const std::set<std::string> top = {"scenario", "plant",   "limits",   "maneuver",
                                             "actuators", "actuator", "sensors", "sensor",
                                             "disturbance", "controller", "controllers",
-                                            "swap", "faults", "launch"};
+                                            "swap", "faults", "launch", "design"};
   for (const auto& [k, v] : root)
     if (!top.count(std::string(k.str()))) r.fail("unknown table [" + std::string(k.str()) + "]");
 
@@ -358,6 +358,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     sc.plant.atol = r.number_or(*p, "plant", "atol", sc.plant.atol);
     if (!(sc.plant.rtol > 0) || sc.plant.rtol > 0.1) r.fail("'plant.rtol' must be in (0, 0.1]");
     if (!(sc.plant.atol > 0)) r.fail("'plant.atol' must be positive");
+  }
+  if (const toml::table* d = r.table_opt("design")) {
+    r.only(*d, "design", {"modes"});
+    sc.design_modes = r.integer_or(*d, "design", "modes", 0);
+    if (sc.design_modes < 6 || sc.design_modes > sc.plant.modes)
+      r.fail("'design.modes' = " + std::to_string(sc.design_modes) +
+             ": expected from 6 (the rigid-body modes) to plant.modes = " +
+             std::to_string(sc.plant.modes) + " (the design model is the plant's or smaller)");
   }
   if (const toml::table* l = r.table_opt("limits")) {
     r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});

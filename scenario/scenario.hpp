@@ -99,6 +99,12 @@ struct Scenario {
   long long steps = 1000;
   int command_delay_steps = 0;
   PlantOptions plant;
+  // [design] modes: the premaneuver modes (rigid ones included) of the design model the plant
+  // publishes and the controllers are built from; 0 (the default) takes the plant's own
+  // (plant.modes), so that the laws design on the plant they control. Fewer than the plant's
+  // leaves the plant's higher modes uncontrolled and unmodeled (spillover, residual motion).
+  int design_modes = 0;
+  int design_modes_or_plant() const { return design_modes > 0 ? design_modes : plant.modes; }
   double max_relative_rotation_rad = 0.35;  // small-motion limit: antenna vs shuttle
   double max_displacement_ft = 2.0;         // small-motion limit: any node DOF
   ManeuverSettings maneuver;

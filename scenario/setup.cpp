@@ -111,9 +111,10 @@ RunSetup make_setup(const Scenario& sc) {
   s.Xr = s.ma.X.leftCols(6);
   s.MXr = s.fe.M * s.Xr;
 
-  // The design model the controllers are built from (what the plant publishes).
+  // The design model the controllers are built from (what the plant publishes): the first
+  // design.modes premaneuver modes, which may be fewer than the plant integrates.
   DesignModel& dm = s.design;
-  const int nm = sc.plant.modes;
+  const int nm = sc.design_modes_or_plant();
   const Eigen::MatrixXd X = s.ma.X.leftCols(nm);
   const Eigen::MatrixXd MX = s.fe.M * X;
   dm.omega_rad_s.resize(nm);

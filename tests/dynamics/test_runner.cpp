@@ -175,6 +175,23 @@ TEST(ScenarioInput, UnknownKeyAndModesBeyondTheModelAreNamed) {
   expect_error(replace(scenario_text("fig5_roll30_none"), "modes = 15", "modez = 15"), "plant.modez");
   expect_error(replace(scenario_text("fig5_roll30_none"), "modes = 15", "modes = 100000"), "plant.modes");
 }
+TEST(ScenarioInput, DesignModesBeyondThePlantsAreNamed) {
+  const std::string t = scenario_text("fig6_roll30_udc10_truth30");
+  expect_error(replace(t, "modes = 15", "modes = 31"), "design.modes");
+  expect_error(replace(t, "modes = 15", "modes = 5"), "design.modes");
+  expect_error(replace(t, "modes = 15", "mode = 15"), "design.mode");
+}
+// The plant integrates its 30 modes; the design model it publishes has the first 15 only, and
+// they are the plant's own first 15 (same frequencies and mode rows).
+TEST(ScenarioInput, DesignModelIsTheDesignNotTheTruth) {
+  const scole::RunSetup rich = scole::make_setup(parse(scenario_text("fig6_roll30_udc10_truth30")));
+  const scole::RunSetup same = scole::make_setup(parse(scenario_text("fig6_roll30_udc10")));
+  EXPECT_EQ(rich.sc.plant.modes, 30);
+  ASSERT_EQ(rich.design.omega_rad_s.size(), 15);
+  EXPECT_EQ(rich.design.omega_rad_s, same.design.omega_rad_s);
+  EXPECT_EQ(rich.design.X_actuator, same.design.X_actuator);
+  EXPECT_EQ(rich.design.X_sensor.cols(), 15);
+}
 TEST(ScenarioInput, ShuttleSwitchingWithoutShuttleActuatorsIsRefused) {
   expect_error(replace(scenario_text("fig5_roll30_none"), "set = \"shuttle6\"", "set = \"none\""),
                "maneuver");
