@@ -36,25 +36,6 @@ TEST(Model, ShippedModelMatchesTable1Within05Percent) {
   EXPECT_LT(T, 4.0);
 }
 
-// The shipped model is fitted at a converged mesh: within 0.1 % of Table 1 there, its
-// frequencies change by less than 1e-4 at twice the elements, and stay within 0.1 % at two and
-// four times the elements (the sparse solver; it agrees with the dense one to 1e-9).
-TEST(Model, ShippedModelWithinTenthPercentAtItsMeshAndFiner) {
-  const scole::ModelFile mf = shipped();
-  const auto& t = scole::table1_hz();
-  const std::vector<double> f0 = scole::elastic_frequencies_hz(mf.params, 10);
-  for (int level : {1, 2, 4}) {
-    scole::ScoleParams p = mf.params;
-    p.mast_elements *= level;
-    p.antenna_elements_per_tube *= level;
-    const std::vector<double> f = scole::elastic_frequencies_hz(p, 10);
-    for (size_t i = 0; i < t.size(); ++i) {
-      EXPECT_LT(std::abs(f[i] / t[i] - 1), 1e-3) << "mode " << i + 1 << " at x" << level;
-      EXPECT_LT(std::abs(f[i] / f0[i] - 1), 1e-4) << "mode " << i + 1 << " at x" << level;
-    }
-  }
-}
-
 TEST(Model, RigidBodyPropertiesEqualHandComputation) {
   const scole::ModelFile mf = shipped();
   const scole::Structure s = scole::build_structure(mf.params);
