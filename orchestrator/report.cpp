@@ -457,7 +457,10 @@ Figure sensors_figure(const std::string& dir, const std::string& name) {
     if (b == std::string::npos) break;
     a = b + 1;
   }
-  if (cols.size() < 3 || cols[1] != "t_s") throw std::invalid_argument(path + ": no t_s column");
+  Figure f{dir + "/sensors.png", name + ": sensor channels, as measured (noise included)", {}};
+  if (cols.size() < 3) return f;  // no controller: no channel measured
+  if (cols[0] != "step" || cols[1] != "t_s")
+    throw std::invalid_argument(path + ": expected the columns step, t_s first");
   std::vector<std::vector<double>> v(cols.size());
   std::size_t n = 1;
   while (std::getline(in, line)) {
@@ -477,7 +480,6 @@ Figure sensors_figure(const std::string& dir, const std::string& name) {
       p = r.ptr + 1;
     }
   }
-  Figure f{dir + "/sensors.png", name + ": sensor channels, as measured (noise included)", {}};
   struct Kind {
     const char *tag, *quantity, *unit, *unit_text;
   };

@@ -74,6 +74,9 @@ struct Calibration {
   std::vector<std::string> fitted;      // parameter keys
   std::vector<double> residual_rel;     // (f_model - f_target) / f_target per target
   double max_abs_rel_err = 0;
+  double mesh_change_rel = -1;          // max change of the fitted frequencies at twice the
+                                        // elements (-1: not recorded)
+  double refined_max_abs_rel_err = -1;  // max |rel err| against the targets at that mesh
   double roll_180deg_time_s = 0;        // 2 sqrt(pi Ixx / 60 ft-lb)
   double roll_time_bound_s = 0;
   int iterations = 0;
@@ -99,8 +102,8 @@ Structure build_structure(const ScoleParams& p);
 void validate(const ScoleParams& p);
 // The most beam elements of a tube (the mast, an extra tube) and of an antenna tube: the
 // eigen-analysis of the largest model stays within seconds.
-constexpr int kMaxTubeElements = 50;
-constexpr int kMaxAntennaElements = 10;
+constexpr int kMaxTubeElements = 200;
+constexpr int kMaxAntennaElements = 50;
 
 // Reads a TOML model file; any missing, non-numeric, NaN, non-positive or unknown value throws
 // std::invalid_argument whose message starts with the file path and names the key.

@@ -385,7 +385,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   static const std::set<std::string> top = {"scenario", "plant",   "limits",   "maneuver",
                                             "actuators", "actuator", "sensors", "sensor",
                                             "disturbance", "controller", "controllers",
-                                            "swap", "faults", "launch"};
+                                            "swap", "faults", "launch", "design"};
   for (const auto& [k, v] : root)
     if (!top.count(std::string(k.str())))
       r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
@@ -459,6 +459,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       r.fail("'plant.rtol' = " + num(sc.plant.rtol) + ": expected a number in [1e-14, 0.1]");
     if (!(sc.plant.atol >= 1e-300) || sc.plant.atol > 1)
       r.fail("'plant.atol' = " + num(sc.plant.atol) + ": expected a number in [1e-300, 1]");
+  }
+  if (const toml::table* d = r.table_opt("design")) {
+    r.only(*d, "design", {"modes"});
+    sc.design_modes = r.integer_or(*d, "design", "modes", 0);
+    if (sc.design_modes < 6 || sc.design_modes > sc.plant.modes)
+      r.fail("'design.modes' = " + std::to_string(sc.design_modes) +
+             ": expected from 6 (the rigid-body modes) to plant.modes = " +
+             std::to_string(sc.plant.modes) + " (the design model is the plant's or smaller)");
   }
   if (const toml::table* l = r.table_opt("limits")) {
     r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
