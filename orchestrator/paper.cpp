@@ -51,20 +51,6 @@ std::string fmt(double v) {
   return o.str();
 }
 
-Line series(const Run& r, const std::string& title, const std::vector<double>& y, double scale = 1,
-            const std::string& style = "lw 2") {
-  Line l;
-  l.title = title;
-  l.x = r.t();
-  l.y = y;
-  for (double& v : l.y) v *= scale;
-  l.style = style;
-  return l;
-}
-Line series(const Run& r, const std::string& title, const std::string& col, double scale = 1,
-            const std::string& style = "lw 2") {
-  return series(r, title, r.col(col), scale, style);
-}
 
 // One panel per quantity, one line per run.
 struct Compared {
@@ -74,7 +60,7 @@ struct Compared {
 Panel compare(const std::vector<Compared>& runs, const std::string& col, const std::string& ylabel,
               bool logy = false) {
   Panel p{ylabel, {}, logy};
-  for (const auto& c : runs) p.lines.push_back(series(*c.run, c.title, col));
+  for (const auto& c : runs) p.lines.push_back(line(*c.run, c.title, col));
   return p;
 }
 // Effort as the paper's Fig. 7b, 11b, 12b, with forces and moments in panels of their own.
@@ -113,25 +99,25 @@ void fig3(const Run& r, const std::string& png, const std::string& title, std::o
     err.push_back(s.command.theta(x) * deg - target);
   }
   Figure f{png, title, {}};
-  Line lm = series(
+  Line lm = line(
       r, discrete ? "moment switched at samples (10 ms)" : "moment, continuous switching", m);
   lm.with = "steps";
   Panel pm{"moment about x0 (ft lbf)", {lm}};
   if (r.has("force_shuttle_rx_ftlbf"))
     pm.lines.push_back(
-        series(r, "actuator output (Eq. 27, a = -10)", "force_shuttle_rx_ftlbf", 1, "lw 1"));
+        line(r, "actuator output (Eq. 27, a = -10)", "force_shuttle_rx_ftlbf", 1, "lw 1"));
   pm.extra = "set xrange [0:" + fmt(T + 0.6) + "]";
   f.panels.push_back(pm);
-  Panel pw{"rate about x0 (deg/s)", {series(r, "commanded", w)}};
-  if (discrete) pw.lines.push_back(series(r, "continuous-time switching", wr, 1, "lw 1 dt 2"));
+  Panel pw{"rate about x0 (deg/s)", {line(r, "commanded", w)}};
+  if (discrete) pw.lines.push_back(line(r, "continuous-time switching", wr, 1, "lw 1 dt 2"));
   pw.extra = pm.extra;
   f.panels.push_back(pw);
-  Panel pt{"angle about x0 (deg)", {series(r, "commanded", th)}};
-  if (discrete) pt.lines.push_back(series(r, "continuous-time switching", thr, 1, "lw 1 dt 2"));
+  Panel pt{"angle about x0 (deg)", {line(r, "commanded", th)}};
+  if (discrete) pt.lines.push_back(line(r, "continuous-time switching", thr, 1, "lw 1 dt 2"));
   pt.extra = pm.extra;
   f.panels.push_back(pt);
   if (discrete) {
-    Panel pe{"angle less the target " + fmt(target) + " deg (deg)", {series(r, "commanded", err)}};
+    Panel pe{"angle less the target " + fmt(target) + " deg (deg)", {line(r, "commanded", err)}};
     pe.extra = "set xrange [" + fmt(0.6 * T) + ":" + fmt(T + 0.6) + "]\nset yrange [" + fmt(-0.2) +
                ":" + fmt(std::max(0.05, 2 * (s.command.final_error_rad() * deg))) +
                "]\nset arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb 'black'";
@@ -400,10 +386,10 @@ int paper(const std::string& out, std::ostream& log) {
     Figure q{out + "/fig9.png",
              "Fig. 9: torque on the shuttle about x0, 30 deg roll, uniform damping",
              {}};
-    Line c = series(rudc, "command (maneuver and vibration control)", "cmd_shuttle_rx_ftlbf");
+    Line c = line(rudc, "command (maneuver and vibration control)", "cmd_shuttle_rx_ftlbf");
     c.with = "steps";
     q.panels.push_back({"torque about x0 (ft lbf)",
-                        {c, series(rudc, "actuator output", "force_shuttle_rx_ftlbf", 1, "lw 1")}});
+                        {c, line(rudc, "actuator output", "force_shuttle_rx_ftlbf", 1, "lw 1")}});
     plot::draw(q);
     // Fig. 10: the y0 thruster at the hub, unlimited and clipped.
     double limit = INFINITY;
@@ -413,10 +399,10 @@ int paper(const std::string& out, std::ostream& log) {
     for (double& v : clipped) v = std::clamp(v, -limit, limit);
     Figure s10{
         out + "/fig10.png", "Fig. 10: force command of the y0 thruster at the antenna hub", {}};
-    Line lu = series(rudc, "unlimited", "cmd_hub_y_lbf");
-    Line lr = series(rsat, "saturated run: the law's command", "cmd_hub_y_lbf", 1,
+    Line lu = line(rudc, "unlimited", "cmd_hub_y_lbf");
+    Line lr = line(rsat, "saturated run: the law's command", "cmd_hub_y_lbf", 1,
                      "lw 1 dt 2 lc rgb 'gray40'");
-    Line lc = series(rsat, "saturated run: clipped to +-" + fmt(limit) + " lbf (applied)", clipped);
+    Line lc = line(rsat, "saturated run: clipped to +-" + fmt(limit) + " lbf (applied)", clipped);
     for (Line* l : {&lu, &lr, &lc}) l->with = "steps";
     s10.panels.push_back({"force command (lbf)", {lu, lr, lc}});
     s10.panels.back().extra = "set xrange [0:6]";

@@ -404,10 +404,8 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
 
 // ---- The figures of one run ----------------------------------------------------------------
 
-namespace {
-
-Line line(const Run& r, const std::string& title, const std::vector<double>& y, double scale = 1,
-          const std::string& style = "lw 2") {
+Line line(const Run& r, const std::string& title, const std::vector<double>& y, double scale,
+          const std::string& style) {
   Line l;
   l.title = title;
   l.x = r.t();
@@ -417,10 +415,12 @@ Line line(const Run& r, const std::string& title, const std::vector<double>& y, 
   l.style = style;
   return l;
 }
-Line line(const Run& r, const std::string& title, const std::string& col, double scale = 1,
-          const std::string& style = "lw 2") {
+Line line(const Run& r, const std::string& title, const std::string& col, double scale,
+          const std::string& style) {
   return line(r, title, r.col(col), scale, style);
 }
+
+namespace {
 
 const char* unit(int dir) { return dir < 3 ? "lbf" : "ftlbf"; }
 

@@ -63,6 +63,12 @@ double timelapse(const Run& r, const TimelapseOptions& o);
 // largest lag (acceleration) and the largest forward bounce (deceleration) among them.
 std::vector<double> timelapse_times(const Run& r, int frames = 10);
 
+// A line of a figure over the run's time: y (or the record's column col) times scale.
+plot::Line line(const Run& r, const std::string& title, const std::vector<double>& y,
+                double scale = 1, const std::string& style = "lw 2");
+plot::Line line(const Run& r, const std::string& title, const std::string& col, double scale = 1,
+                const std::string& style = "lw 2");
+
 // Writes DIR's figures (see plot_run in report.cpp for the list); returns the files written.
 // One line per figure goes to `log` when it is given.
 std::vector<std::string> plot_run(const std::string& dir, std::ostream* log = nullptr);
