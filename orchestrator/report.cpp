@@ -40,29 +40,35 @@ std::string fmt(double v, int prec = 3) {
   return o.str();
 }
 
-}  // namespace
+// A CSV of numbers: the header's names, one column each. Every row ends its line and has as
+// many fields as the header; an infinity is refused, and a NaN too unless nan_ok (a channel
+// nobody measured).
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  std::size_t rows = 0;
+};
 
-Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
-  summary_ = read_json(dir + "/summary.json");
-  name_ = summary_.value("scenario", std::string("run"));
-  std::ifstream in(record_, std::ios::binary);
-  if (!in) throw std::invalid_argument(record_ + ": cannot open the record");
+Table read_table(const std::string& path, bool nan_ok) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the record");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
+  Table t;
   const char* p = text.data();
   const char* end = p + text.size();
   const char* eol = std::find(p, end, '\n');
-  if (p == end) throw std::invalid_argument(record_ + ": empty record");
+  if (p == end) throw std::invalid_argument(path + ": empty record");
   for (const char* q = p; q <= eol && q < end;) {
     const char* c = std::find(q, eol, ',');
-    names_.emplace_back(q, c);
+    t.names.emplace_back(q, c);
     q = c + 1;
     if (c == eol) break;
   }
-  if (!names_.empty() && !names_.back().empty() && names_.back().back() == '\r')
-    names_.back().pop_back();
-  cols_.assign(names_.size(), {});
+  if (!t.names.empty() && !t.names.back().empty() && t.names.back().back() == '\r')
+    t.names.back().pop_back();
+  t.cols.assign(t.names.size(), {});
   p = eol == end ? end : eol + 1;
   std::size_t line = 1;
   while (p < end) {
@@ -74,29 +80,41 @@ Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
     }
     // A row is complete only with its newline (a record cut mid-row is refused, not drawn).
     if (eol == end)
-      throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+      throw std::invalid_argument(path + ": line " + std::to_string(line) +
                                   " is incomplete (no newline)");
-    for (std::size_t i = 0; i < names_.size(); ++i) {
+    for (std::size_t i = 0; i < t.names.size(); ++i) {
       double v = 0;
       const auto r = std::from_chars(p, eol, v);
-      if (r.ec != std::errc() || !std::isfinite(v))
-        throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
-                                    " is malformed (column " + names_[i] + ")");
-      cols_[i].push_back(v);
+      if (r.ec != std::errc() || std::isinf(v) || (std::isnan(v) && !nan_ok))
+        throw std::invalid_argument(path + ": line " + std::to_string(line) +
+                                    " is malformed (column " + t.names[i] + ")");
+      t.cols[i].push_back(v);
       p = r.ptr;
-      if (i + 1 < names_.size()) {
+      if (i + 1 < t.names.size()) {
         if (p >= eol || *p != ',')
-          throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+          throw std::invalid_argument(path + ": line " + std::to_string(line) +
                                       " has fewer columns than the header");
         ++p;
       }
     }
     if (p != eol && !(p + 1 == eol && *p == '\r'))
-      throw std::invalid_argument(record_ + ": line " + std::to_string(line) +
+      throw std::invalid_argument(path + ": line " + std::to_string(line) +
                                   " has more columns than the header");
     p = eol + 1;
-    ++rows_;
+    ++t.rows;
   }
+  return t;
+}
+
+}  // namespace
+
+Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
+  summary_ = read_json(dir + "/summary.json");
+  name_ = summary_.value("scenario", std::string("run"));
+  Table t = read_table(record_, false);
+  names_ = std::move(t.names);
+  cols_ = std::move(t.cols);
+  rows_ = t.rows;
   if (rows_ == 0) throw std::invalid_argument(record_ + ": no rows");
   if (summary_.contains("scenario_file") && summary_["scenario_file"].is_string()) {
     const std::string f = summary_["scenario_file"].get<std::string>();
@@ -446,40 +464,13 @@ Profile command_profile(const Run& r) {
 // per sensor channel, NaN for a channel no controller reads): a panel per kind and unit with
 // every channel some controller reads.
 Figure sensors_figure(const std::string& dir, const std::string& name) {
-  const std::string path = dir + "/measurements.csv";
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument(path + ": empty");
-  std::vector<std::string> cols;
-  for (std::size_t a = 0;;) {
-    const std::size_t b = line.find(',', a);
-    cols.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
-    if (b == std::string::npos) break;
-    a = b + 1;
-  }
+  const Table t = read_table(dir + "/measurements.csv", true);
+  const std::vector<std::string>& cols = t.names;
+  const std::vector<std::vector<double>>& v = t.cols;
   Figure f{dir + "/sensors.png", name + ": sensor channels, as measured (noise included)", {}};
   if (cols.size() < 3) return f;  // no controller: no channel measured
   if (cols[0] != "step" || cols[1] != "t_s")
-    throw std::invalid_argument(path + ": expected the columns step, t_s first");
-  std::vector<std::vector<double>> v(cols.size());
-  std::size_t n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (in.eof()) throw std::invalid_argument(path + ": line " + std::to_string(n) + " is incomplete");
-    const char* p = line.data();
-    const char* end = p + line.size();
-    for (std::size_t i = 0; i < cols.size(); ++i) {
-      double x = 0;
-      const auto r = std::from_chars(p, end, x);
-      // NaN marks a channel no controller reads; an infinity or a malformed field is refused.
-      if (r.ec != std::errc() || std::isinf(x) || (i + 1 < cols.size() ? r.ptr == end || *r.ptr != ','
-                                                                        : r.ptr != end))
-        throw std::invalid_argument(path + ": line " + std::to_string(n) + " is malformed (column " +
-                                    cols[i] + ")");
-      v[i].push_back(x);
-      p = r.ptr + 1;
-    }
-  }
+    throw std::invalid_argument(dir + "/measurements.csv: expected the columns step, t_s first");
   struct Kind {
     const char *tag, *quantity, *unit, *unit_text;
   };
