@@ -332,11 +332,13 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
     // Effort: the integral of the summed absolute commands (output units), Fig. 7b; `effort`
     // counts the vibration control's commands, `effort_total` the maneuver's too.
     // Both count the commands as applied (after saturation and failures).
-    const Eigen::VectorXd applied = a->profile.Fc_applied.head(a->command.size());
     // `effort` and `effort_total` add lbf s and ft lbf s as numbers (the paper's Fig. 7b);
-    // the _force and _moment parts keep them apart.
-    const Eigen::VectorXd vib = (applied - (a->command - a->feedback)).cwiseAbs();
-    const Eigen::VectorXd all = applied.cwiseAbs();
+    // the _force and _moment parts keep them apart. vib_ and all_ are kept from step to step.
+    const auto applied = a->profile.Fc_applied.head(a->command.size());
+    vib_ = (applied - (a->command - a->feedback)).cwiseAbs();
+    all_ = applied.cwiseAbs();
+    const Eigen::VectorXd& vib = vib_;
+    const Eigen::VectorXd& all = all_;
     double vf = 0, vm = 0, af = 0, am = 0;
     for (int i = 0; i < vib.size(); ++i) {
       const bool moment = s_.actuators[static_cast<size_t>(i)].dir >= 3;

@@ -134,6 +134,7 @@ class RecordComponent {
   double energy_integral_ = 0;  // int E dt, ft lbf s
   Eigen::Vector3d rot_peak_ = Eigen::Vector3d::Zero();
   Eigen::VectorXd last_cmd_, last_force_;
+  Eigen::VectorXd vib_, all_;  // this step's vibration and total commands, absolute
   std::vector<double> row_;
   long long rows_ = 0;
 };

@@ -235,9 +235,14 @@ std::string check_state(const RunSetup& s, const PlantOutput& o) {
     return os.str();
   }
   // Elastic displacement: x less its rigid-body part.
-  const Eigen::VectorXd el = o.x - s.Xr * (s.MXr.transpose() * o.x);
+  // Without temporaries on the heap (this runs every step): the six rigid-body amplitudes,
+  // then each node's translation less its rigid-body part.
+  const Eigen::Matrix<double, 6, 1> rigid = s.MXr.transpose() * o.x;
   double worst = 0;
-  for (int i = 0; i < el.size(); i += 6) worst = std::max(worst, el.segment<3>(i).norm());
+  for (int i = 0; i + 2 < o.x.size(); i += 6) {
+    const Eigen::Vector3d el = o.x.segment<3>(i) - s.Xr.middleRows<3>(i) * rigid;
+    worst = std::max(worst, el.norm());
+  }
   if (worst > s.sc.max_displacement_ft) {
     std::ostringstream os;
     os << "small-motion assumption broken: elastic displacement " << worst
