@@ -69,6 +69,21 @@ std::vector<Panel> effort_panels(const std::vector<Compared>& runs) {
           compare(runs, "effort_moment_ftlbf_s", "effort of the moments (ft lbf s)")};
 }
 
+// Tick marks at 1, 2 and 5 times the powers of ten between lo and hi, labelled: a log axis
+// that spans less than a decade or two has otherwise one label or none.
+std::string log_tics(const char* axis, double lo, double hi) {
+  std::string t = std::string("set ") + axis + "tics (";
+  bool first = true;
+  for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= std::ceil(std::log10(hi)); ++e)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, e);
+      if (v < lo || v > hi) continue;
+      t += (first ? "'" : ", '") + fmt(v) + "' " + fmt(v);
+      first = false;
+    }
+  return first ? std::string() : t + ")\n";
+}
+
 // Log axes over the points of two lines, with room for their labels.
 std::string range_xy(const Line& a, const Line& b) {
   double x0 = INFINITY, x1 = 0, y0 = INFINITY, y1 = 0;
@@ -77,7 +92,8 @@ std::string range_xy(const Line& a, const Line& b) {
       x0 = std::min(x0, l->x[i]), x1 = std::max(x1, l->x[i]);
       y0 = std::min(y0, l->y[i]), y1 = std::max(y1, l->y[i]);
     }
-  return "set logscale xy\nset xrange [" + fmt(x0 / 1.3) + ":" + fmt(x1 * 1.3) + "]\nset yrange [" +
+  return log_tics("x", x0 / 1.3, x1 * 1.3) + log_tics("y", y0 / 1.15, y1 * 1.15) +
+         "set logscale xy\nset xrange [" + fmt(x0 / 1.3) + ":" + fmt(x1 * 1.3) + "]\nset yrange [" +
          fmt(y0 / 1.15) + ":" + fmt(y1 * 1.15) + "]";
 }
 
@@ -338,6 +354,8 @@ int paper(const std::string& out, std::ostream& log) {
   t6.png = out + "/fig6.png";
   t6.title = "Fig. 6: 30 deg roll, uniform damping control, 10 actuators";
   t6.gain = gain;
+  t6.extremes_of = &rnone;
+  t6.extremes_name = "no control";
   timelapse(rudc, t6);
   log << "  drew " << t5.png << ", " << t6.png << " (deformation x" << gain << ")" << std::endl;
   std::string times;
@@ -492,6 +510,10 @@ int paper(const std::string& out, std::ostream& log) {
       t.png = out + "/" + files[i];
       t.title =
           "Fig. 12 (time-lapse): 180 deg roll at 60 ft lbf, " + three[static_cast<size_t>(i)].title;
+      if (i > 0) {
+        t.extremes_of = &rn12;
+        t.extremes_name = three[0].title;
+      }
       timelapse(*three[static_cast<size_t>(i)].run, t);
     }
     log << "  drew fig12a, fig12b, fig12c and the three time-lapses" << std::endl;

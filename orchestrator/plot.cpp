@@ -210,13 +210,21 @@ void draw(const Figure& f) {
     if (!out) throw OutputError("write failed: " + dat);
   }
   const int n = static_cast<int>(f.panels.size());
+  // The legend sits right of the plots; it is made wide enough for the longest title (about
+  // 7 px a character at font 10, and the line sample), the plots taking what is left.
+  std::size_t longest = 0;
+  for (const Panel& pa : f.panels)
+    for (const Line& l : pa.lines) longest = std::max(longest, l.title.size());
+  const double legend = (static_cast<double>(longest) + 6) * 7.0 / std::max(1, f.width_px);
+  const double key_x = std::clamp(0.99 - legend, 0.5, 0.715);
   std::ostringstream s;
   s << "set terminal pngcairo size " << f.width_px << ","
     << std::max(300, n * f.panel_height_px + 40) << " noenhanced font ',10'\n"
     << "set output " << quoted_file(f.png) << "\n"
     << "set multiplot layout " << n << ",1 title " << quoted(f.title) << " font ',12'\n"
-    << "set grid\nset key at screen 0.715, graph 1 left top Left reverse samplen 2 width 1\n"
-    << "set lmargin at screen 0.09\nset rmargin at screen 0.70\n";
+    << "set grid\nset key at screen " << key_x
+    << ", graph 1 left top Left reverse samplen 2 width 1\n"
+    << "set lmargin at screen 0.09\nset rmargin at screen " << key_x - 0.015 << "\n";
   for (int p = 0; p < n; ++p) {
     const Panel& pa = f.panels[static_cast<size_t>(p)];
     s << "unset arrow\nunset label\nset xlabel " << quoted(pa.xlabel) << "\nset ylabel "

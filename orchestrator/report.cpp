@@ -352,7 +352,8 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
     return Eigen::Vector2d((f % cols) * W, -(f / cols) * H) - mid;
   };
 
-  const auto [lag, bounce] = motion_extremes(r);
+  const auto [lag, bounce] = motion_extremes(o.extremes_of ? *o.extremes_of : r);
+  const std::string of = o.extremes_of && !o.extremes_name.empty() ? ", " + o.extremes_name : "";
   const std::string stem = o.png.substr(0, o.png.size() - 4);
   const std::string dat = stem + ".dat", gp = stem + ".gp";
   std::ostringstream labels;
@@ -379,11 +380,15 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
   }
   for (int f = 0; f < F; ++f) {
     const Eigen::Vector2d o0(origin(f)(0) + mid(0), origin(f)(1) + mid(1));
-    std::string text = "t = " + fmt(times[f], 3) + " s";
-    if (std::abs(times[f] - lag) < dt / 2) text += " (largest lag)";
-    if (std::abs(times[f] - bounce) < dt / 2) text += " (largest forward bounce)";
+    const std::string text = "t = " + fmt(times[f], 3) + " s";
+    std::string what;  // under the time: the instant's extreme, if it is one
+    if (std::abs(times[f] - lag) < dt / 2) what = "(largest lag" + of + ")";
+    if (std::abs(times[f] - bounce) < dt / 2) what = "(largest forward bounce" + of + ")";
     labels << "set label " << f + 1 << " " << quoted(text) << " at " << o0.x() << ","
            << o0.y() + ext.y() / 2 + 0.12 * H << " center font ',11'\n";
+    if (!what.empty())
+      labels << "set label " << 1000 + f << " " << quoted(what) << " at " << o0.x() << ","
+             << o0.y() + ext.y() / 2 + 0.06 * H << " center font ',10'\n";
   }
   // Axis triad and a scale bar in the first cell's lower left corner.
   const Eigen::Vector2d base(origin(0)(0) + mid(0) - ext(0) / 2 - 0.05 * W,

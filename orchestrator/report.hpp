@@ -53,6 +53,10 @@ struct TimelapseOptions {
   std::string title;            // the figure's title (the time-lapse's view is added)
   double gain = 0;              // deformation exaggeration; 0: chosen from this run
   std::vector<double> times_s;  // frames; empty: chosen where the motion is
+  // The run whose largest lag and forward bounce label the frames (its name in the labels);
+  // null: this run's own.
+  const Run* extremes_of = nullptr;
+  std::string extremes_name;
 };
 // The structure at several instants, viewed along the maneuver axis (from behind for a roll:
 // x0 into the page, y0 to the left, z0 up): the nominal rigid outline dashed, the deformed
