@@ -5,6 +5,7 @@ project(scole VERSION 0.1.0 LANGUAGES C CXX)
 option(SCOLE_BUILD_TESTS "Build the ctest suite" ON)
 option(SCOLE_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(SCOLE_WERROR "Treat warnings as errors" OFF)
+option(SCOLE_PYTHON "Build the Python package scole (pybind11-dev, python3-numpy)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -15,6 +16,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The Python extension is a shared object made of the project's static libraries: they are
+# compiled as position-independent code (the floating-point operations are the same).
+if(SCOLE_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Bit reproducibility: no fast-math, no -march=native, no FMA contraction.
 add_compile_options(-ffp-contract=off -fno-fast-math)
@@ -51,6 +57,9 @@ add_subdirectory(sensors)
 add_subdirectory(actuators)
 add_subdirectory(controllers)
 add_subdirectory(orchestrator)
+if(SCOLE_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/install.cmake)
 
 if(SCOLE_BUILD_TESTS)

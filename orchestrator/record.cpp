@@ -212,12 +212,14 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
     : s_(s), dir_(out_dir), dofs_(dofs), format_(format) {
   const int p = static_cast<int>(s.actuators.size());
   last_cmd_ = last_force_ = Eigen::VectorXd::Zero(p);
-  if (dir_.empty()) return;
-  // A summary.json of an earlier run in the directory would pass for this run's.
-  make_dirs(dir_);
-  if (std::remove((dir_ + "/summary.json").c_str()) != 0 && errno != ENOENT)
-    throw OutputError("cannot remove the earlier " + dir_ + "/summary.json: " +
-                      std::strerror(errno));
+  // A summary.json of an earlier run in the directory would pass for this run's. Without a
+  // directory the quantities are still made (the rows kept in memory, keep_rows).
+  if (!dir_.empty()) {
+    make_dirs(dir_);
+    if (std::remove((dir_ + "/summary.json").c_str()) != 0 && errno != ENOENT)
+      throw OutputError("cannot remove the earlier " + dir_ + "/summary.json: " +
+                        std::strerror(errno));
+  }
   std::vector<std::string> cols = {"step", "t_s", "theta_ref_rad", "theta_dot_ref_rad_per_s",
                                    "energy_total_ftlbf", "energy_elastic_ftlbf",
                                    "effort_lbf_s", "effort_total_lbf_s",

@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox iproute2 procps
   libhdf5-dev python3-h5py slurm-wlm munge
+  pybind11-dev python3-dev python3-numpy
 )
 missing=()
 for p in "${packages[@]}"; do
