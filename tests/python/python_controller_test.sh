@@ -57,7 +57,7 @@ n=$(sed -n 's/.*computed \([0-9]*\) steps.*/\1/p' "$work/pyudc.log")
 
 # The replay: the same swap scheduled, the Python controller started by the run.
 { sed '/^\[\[launch\]\]/,$d' "$work/live.toml"
-  printf '[[swap]]\nstep = %s\nfrom = "controller"\nto = "pyudc"\n\n[[launch]]\ncomponents = ["pyudc"]\ncommand = "%s %s {args}"\n' \
+  printf '[[swap]]\nstep = %s\nfrom = "controller"\nto = "pyudc"\n\n[[launch]]\ncomponents = ["pyudc"]\nexe = "%s"\ncommand = "{exe} %s {args}"\n' \
     "$step" "$py" "$ctl"
 } >"$work/replay.toml"
 "$scole" run "$work/replay.toml" --domain "$domain" --steps "$steps" --no-dofs --no-plots \
@@ -66,4 +66,4 @@ replay=$(read_json "$work/replay/summary.json" 'j["digest"]')
 [ "$replay" = "$live" ] || fail "live digest $live, replay $replay"
 echo "live swap to the Python UDC controller at step $step of $steps: digest $live, the C++ run's; its replay the same"
 grep 'computed' "$work/pyudc.log"
-echo "steps/s: C++ in process $(read_json "$work/cpp/summary.json" 'j.get("steps_per_s", 0)'), live $(read_json "$work/live/summary.json" 'j["steps_per_s"]'), replay $(read_json "$work/replay/summary.json" 'j["steps_per_s"]')"
+echo "steps/s: live $(read_json "$work/live/summary.json" 'j["steps_per_s"]'), replay $(read_json "$work/replay/summary.json" 'j["steps_per_s"]')"
