@@ -5,6 +5,7 @@
 # Debian's interpreter (/usr/bin/python3) is the one pybind11-dev and python3-numpy serve; a
 # python3 earlier on PATH (pyenv's, a virtualenv's) may have neither: -DPython_EXECUTABLE=...
 # picks another.
+include(GNUInstallDirs)
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()

@@ -13,6 +13,9 @@ add_test(NAME python.examples
 add_test(NAME python.controller_live_swap
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_controller_test.sh ${CMAKE_BINARY_DIR}
           ${SCOLE_SOURCE_DIR} ${SCOLE_PYTHON_EXECUTABLE_FOR_TESTS} 72)
-set_tests_properties(python.api python.examples PROPERTIES TIMEOUT 300 ENVIRONMENT "${scole_py_env}")
+add_test(NAME python.installed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installed_test.sh ${CMAKE_BINARY_DIR}
+          ${SCOLE_PYTHON_EXECUTABLE_FOR_TESTS})
+set_tests_properties(python.api python.examples python.installed PROPERTIES TIMEOUT 300 ENVIRONMENT "${scole_py_env}")
 set_tests_properties(python.controller_live_swap PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE
                      ENVIRONMENT "${scole_py_env}")
