@@ -4,8 +4,9 @@ UdcController is uniform damping control (Sec. VI, Eq. 60-64), the law of contro
 (UdcController) and controllers/control_laws.cpp (udc_uniform_gains, udc_decentralized,
 udc_centralized) with the same floating-point operations in the same order, so that the
 decentralized law (Eq. 64) gives the C++ law's commands bit for bit. The centralized law
-(Eq. 60) multiplies by the mass block with numpy's matrix product, whose summation order is not
-Eigen's: close to the C++ law, not bit-equal.
+(Eq. 60) multiplies by the mass block with numpy's matrix product, whose summation order need
+not be Eigen's: it is tested for closeness only (on fig6_roll30_udc10's 10 x 10 block the
+difference measured was 0, which nothing guarantees).
 
 Settings (the scenario's controller table): alpha_per_s (< 0), or R through Eq. 63 (default
 0.01); decentralized = 1 (default) for Eq. 64, 0 for Eq. 60.
