@@ -171,9 +171,15 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   nodes.push_back(std::make_unique<SensorsNode>(*contexts.back(), setup));
   const auto instances = startup_instances(s.sc);
   std::vector<ControllerNode*> controllers;        // null once retired
+  // The law of an external controller given by the caller (null: the project's laws).
+  auto law_of = [&](int def) -> LawFactory {
+    const ControllerDef& d = s.sc.controllers.at(static_cast<size_t>(def));
+    auto it = opt.external_laws.find(d.name);
+    return is_external(d) && it != opt.external_laws.end() ? it->second : nullptr;
+  };
   for (const auto& inst : instances) {
     contexts.push_back(context("controller", inst.name));
-    auto c = std::make_unique<ControllerNode>(*contexts.back(), s.sc);
+    auto c = std::make_unique<ControllerNode>(*contexts.back(), s.sc, law_of(inst.def));
     controllers.push_back(c.get());
     nodes.push_back(std::move(c));
   }
@@ -206,7 +212,8 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
       controllers[i] = nullptr;
       if (!roster.active_from(c->instance().def, c->fail_step() + 1)) continue;
       contexts.push_back(context("controller", c->options().name));
-      auto fresh = std::make_unique<ControllerNode>(*contexts.back(), s.sc);
+      auto fresh = std::make_unique<ControllerNode>(*contexts.back(), s.sc,
+                                                    law_of(c->instance().def));
       controllers.push_back(fresh.get());
       nodes.push_back(std::move(fresh));
       runners.push_back(std::make_unique<lockstep::Runner>(*nodes.back()));

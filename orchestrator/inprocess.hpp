@@ -7,10 +7,12 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "record.hpp"
+#include "roster.hpp"
 #include "setup.hpp"
 
 namespace scole {
@@ -26,6 +28,9 @@ struct RunOptions {
   // returned): the Python bindings take the rows kept in memory from it.
   std::function<void(RecordComponent&)> on_recorder;  // called at the start (keep_rows)
   std::function<void(const RecordComponent&)> on_finish;
+  // Laws of one's own for the scenario's controllers of type "external", by controller name
+  // (the Python bindings' laws): without one, such a controller cannot run in process.
+  std::map<std::string, LawFactory> external_laws;
 };
 
 // Runs the scenario in one process. Returns summary.json's content; throws

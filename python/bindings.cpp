@@ -20,6 +20,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -100,41 +101,6 @@ py::array_t<double> rows_array(const std::vector<double>& flat, const std::vecto
   return a;
 }
 
-// Runs a scenario's text in process (steps > 0: that many; out_dir empty: no files, the
-// record is kept in memory only).
-py::dict run_inprocess(const std::string& text, const std::string& path, long long steps,
-                       const std::string& out_dir, bool record_dofs, const std::string& record) {
-  std::vector<scole::Quantity> q, mq;
-  std::vector<double> rows, meas;
-  nlohmann::json j;
-  {
-    py::gil_scoped_release nogil;
-    scole::Scenario sc = scole::parse_scenario(text, path);
-    if (steps > 0) sc.steps = steps;
-    const scole::RunSetup setup = scole::make_setup(sc);
-    scole::check_controllers(sc, setup.design);
-    scole::RunOptions ro;
-    ro.out_dir = out_dir;
-    ro.record_dofs = record_dofs;
-    ro.record = scole::record_format_from_string(record);
-    ro.on_recorder = [](scole::RecordComponent& r) { r.keep_rows(true); };
-    ro.on_finish = [&](const scole::RecordComponent& r) {
-      q = r.quantities();
-      mq = r.measurement_quantities();
-      rows = r.kept_rows();
-      meas = r.kept_measurements();
-    };
-    j = scole::run_inprocess(setup, ro);
-  }
-  py::dict d;
-  d["summary"] = j.dump();
-  d["quantities"] = quantities(q);
-  d["rows"] = rows_array(rows, q);
-  d["measurement_quantities"] = quantities(mq);
-  d["measurements"] = rows_array(meas, mq);
-  return d;
-}
-
 // The design model an instance's law is built from, as numpy arrays.
 py::dict design_dict(const scole::DesignModel& d) {
   py::dict o;
@@ -211,12 +177,12 @@ class PythonLaw : public scole::Controller {
   std::string name_;
 };
 
-// The main of a controller process whose law is factory(design, settings), a Python object.
-int run_controller(py::object factory, std::vector<std::string> argv) {
-  // A borrowed handle: copies of the factory (the node keeps one) touch no reference count
-  // without the GIL; `factory` keeps the object alive until the process ends.
+// A law factory calling factory(design, settings), a Python object. The handle is borrowed:
+// copies of the factory (a node keeps one) touch no reference count without the GIL; the
+// caller keeps the object alive while the factory is used.
+scole::LawFactory python_factory(py::handle factory) {
   PyObject* f = factory.ptr();
-  scole::LawFactory make = [f](const scole::DesignModel& d, const scole::ControllerSettings& s) {
+  return [f](const scole::DesignModel& d, const scole::ControllerSettings& s) {
     py::gil_scoped_acquire gil;
     try {
       py::object law = py::handle(f)(design_dict(d), settings_dict(s));
@@ -227,6 +193,52 @@ int run_controller(py::object factory, std::vector<std::string> argv) {
       throw std::invalid_argument(e.what());
     }
   };
+}
+
+// Runs a scenario's text in process (steps > 0: that many; out_dir empty: no files, the
+// record is kept in memory only).
+// laws: controller name -> a Python factory, for the scenario's controllers of type
+// "external".
+py::dict run_inprocess(const std::string& text, const std::string& path, long long steps,
+                       const std::string& out_dir, bool record_dofs, const std::string& record,
+                       const py::dict& laws) {
+  std::map<std::string, scole::LawFactory> external;
+  for (auto item : laws) external[py::str(item.first).cast<std::string>()] = python_factory(item.second);
+  std::vector<scole::Quantity> q, mq;
+  std::vector<double> rows, meas;
+  nlohmann::json j;
+  {
+    py::gil_scoped_release nogil;
+    scole::Scenario sc = scole::parse_scenario(text, path);
+    if (steps > 0) sc.steps = steps;
+    const scole::RunSetup setup = scole::make_setup(sc);
+    scole::check_controllers(sc, setup.design);
+    scole::RunOptions ro;
+    ro.out_dir = out_dir;
+    ro.record_dofs = record_dofs;
+    ro.record = scole::record_format_from_string(record);
+    ro.external_laws = external;
+    ro.on_recorder = [](scole::RecordComponent& r) { r.keep_rows(true); };
+    ro.on_finish = [&](const scole::RecordComponent& r) {
+      q = r.quantities();
+      mq = r.measurement_quantities();
+      rows = r.kept_rows();
+      meas = r.kept_measurements();
+    };
+    j = scole::run_inprocess(setup, ro);
+  }
+  py::dict d;
+  d["summary"] = j.dump();
+  d["quantities"] = quantities(q);
+  d["rows"] = rows_array(rows, q);
+  d["measurement_quantities"] = quantities(mq);
+  d["measurements"] = rows_array(meas, mq);
+  return d;
+}
+
+// The main of a controller process whose law is factory(design, settings), a Python object.
+int run_controller(py::object factory, std::vector<std::string> argv) {
+  const scole::LawFactory make = python_factory(factory);
   std::vector<char*> args;
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
@@ -297,7 +309,8 @@ PYBIND11_MODULE(_scole, m) {
   m.def("resolve_scenario", &scole::resolve_scenario, py::arg("name_or_path"));
   m.def("default_scenario_name", &scole::default_scenario_name);
   m.def("run_inprocess", &run_inprocess, py::arg("text"), py::arg("path"), py::arg("steps") = -1,
-        py::arg("out_dir") = "", py::arg("record_dofs") = false, py::arg("record") = "csv");
+        py::arg("out_dir") = "", py::arg("record_dofs") = false, py::arg("record") = "csv",
+        py::arg("laws") = py::dict());
   m.def("instance_inputs", &instance_inputs, py::arg("text"), py::arg("path"), py::arg("instance"));
   m.def("law_commands", &law_commands, py::arg("text"), py::arg("path"), py::arg("instance"),
         py::arg("Y"), py::arg("k0") = 0);

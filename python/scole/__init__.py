@@ -252,14 +252,17 @@ class Result:
         return "Result(%s steps, digest %s)" % (self.summary.get("steps"), self.digest)
 
 
-def run(scenario="", steps=None, out_dir=None, record_dofs=False, record="csv", check=True):
+def run(scenario="", steps=None, out_dir=None, record_dofs=False, record="csv", check=True,
+        laws=None):
     """Runs a scenario (a Scenario, a name or a path) in this process, every component on the
     in-process bus (as `scole run --inprocess`). Returns a Result with the record as numpy
     arrays. out_dir: also write record.csv / record.h5 and summary.json there (record: "csv",
-    "hdf5" or "both"). check: raise RunError when the run failed."""
+    "hdf5" or "both"). check: raise RunError when the run failed. laws: {controller name: a
+    Python law (as for run_controller)} for the scenario's controllers of type "external", which
+    then run in process too."""
     sc = _as_scenario(scenario)
     r = _scole.run_inprocess(sc.text, sc.path, int(steps) if steps else -1, out_dir or "",
-                             bool(record_dofs), record)
+                             bool(record_dofs), record, dict(laws or {}))
     summary = _json.loads(r["summary"])
     res = Result(summary, Record(r["quantities"], r["rows"]),
                  Record(r["measurement_quantities"], r["measurements"]), out_dir)

@@ -134,5 +134,29 @@ class PythonUdcLaw(unittest.TestCase):
         self.assertLess(rel, 1e-13)
 
 
+class PythonLawInProcess(unittest.TestCase):
+    def test_scheduled_swap_to_the_python_law_keeps_the_digest(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        sc = scole.Scenario.load(os.path.join(here, "..", "..", "examples", "python",
+                                              "swap_udc_to_python_udc.toml"))
+        cpp = scole.run(sc, steps=STEPS)
+        made = []
+
+        def law(design, settings):
+            made.append(UdcController(design, settings))
+            return made[-1]
+
+        sc["swap"] = [{"step": 100, "from": "controller", "to": "pyudc"}]
+        py = scole.run(sc, steps=STEPS, laws={"pyudc": law})
+        self.assertEqual([(w["step"], w["to"]) for w in py.summary["swaps"]], [(100, "pyudc")])
+        self.assertEqual(len(made), 1)
+        self.assertGreaterEqual(made[0].steps, STEPS - 100)
+        self.assertEqual(py.digest, cpp.digest)
+        # Without the law the external controller cannot run in process: a clear error.
+        with self.assertRaises(ValueError) as e:
+            scole.run(sc, steps=STEPS)
+        self.assertIn("pyudc", str(e.exception))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
