@@ -11,6 +11,7 @@ add_library(scole_sim STATIC
   sweep.cpp       # sweeps and Monte Carlo: in parallel here, or a Slurm job array
   pacing.cpp      # real-time pacing of the grants, lateness
   hdf5_record.cpp # record.h5: one dataset per quantity, chunked, flushed per block
+  replay.cpp      # a recorded run's measurements fed to its controllers alone, compared
 )
 target_include_directories(scole_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${SCOLE_SOURCE_DIR})
 target_link_libraries(scole_sim

@@ -365,6 +365,26 @@ int sweep(const SweepOptions& o, std::ostream& out) {
   return sweep::run_local(s, dir, o.jobs, &out) == 0 ? 0 : 4;
 }
 
+int replay(const ReplayOptions& o, std::ostream& out) {
+  const replay::Result r = replay::run(o.options);
+  if (o.json) {
+    out << r.json().dump(2) << "\n";
+    return r.identical ? 0 : 4;
+  }
+  std::string names;
+  for (const auto& c : r.controllers) names += (names.empty() ? "" : ", ") + c;
+  out << "replay of " << names << " (" << r.scenario << ") against " << o.options.record << " ("
+      << r.format << "): ";
+  if (r.identical) {
+    out << "identical: " << r.steps << " steps, " << r.channels << " channels each\n";
+    return 0;
+  }
+  out << "differs at step " << r.step << ", channel " << r.channel << " (" << r.key
+      << "): recorded " << std::setprecision(17) << r.recorded << ", replayed " << r.replayed
+      << std::defaultfloat << " (" << r.steps << " steps compared)\n";
+  return 4;
+}
+
 int plot(const std::string& dir, std::ostream& out) {
   out << "plotting " << dir << std::endl;
   const auto files = report::plot_run(dir, &out);

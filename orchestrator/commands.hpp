@@ -3,6 +3,7 @@
 #pragma once
 
 #include "distributed.hpp"
+#include "replay.hpp"
 #include <ostream>
 #include <string>
 #include <vector>
@@ -76,6 +77,14 @@ struct SweepOptions {
 };
 // 0: every case done; 4: some case failed; 2: bad sweep file.
 int sweep(const SweepOptions& o, std::ostream& out);
+
+// scole replay: 0 identical; 4 the replayed commands differ from the record (the first step
+// and channel printed with both values); 2 bad input (the file and key named).
+struct ReplayOptions {
+  replay::Options options;
+  bool json = false;
+};
+int replay(const ReplayOptions& o, std::ostream& out);
 
 struct BenchOptions {
   std::string scenario;           // empty: the default scenario if its controller exists, else fig5

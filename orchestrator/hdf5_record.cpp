@@ -1,5 +1,6 @@
 #include "hdf5_record.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #ifdef SCOLE_HAVE_HDF5
@@ -200,6 +201,84 @@ void Hdf5Table::flush() {
   file_.flush();
 }
 
+Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw std::invalid_argument(path + ": not a readable HDF5 file (missing, truncated or another "
+                                "format)");
+  id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id_ < 0) throw std::invalid_argument(path + ": cannot open the HDF5 file");
+}
+
+Hdf5Reader::~Hdf5Reader() {
+  if (id_ >= 0) H5Fclose(id_);
+}
+
+bool Hdf5Reader::has(const std::string& name) const {
+  // Every link on the way must exist before the next is asked for.
+  std::string sofar;
+  for (size_t i = 0; i <= name.size(); ++i) {
+    if ((i == name.size() || name[i] == '/') && !sofar.empty() && sofar != "/") {
+      if (H5Lexists(id_, sofar.c_str(), H5P_DEFAULT) <= 0) return false;
+    }
+    if (i < name.size()) sofar += name[i];
+  }
+  return true;
+}
+
+Hdf5Reader::Data Hdf5Reader::read(const std::string& name) const {
+  const std::string where = path_ + ": dataset " + name;
+  if (!has(name)) throw std::invalid_argument(where + " is missing");
+  Id d(H5Dopen2(id_, name.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) throw std::invalid_argument(where + " cannot be opened (not a dataset?)");
+  Id space(H5Dget_space(d), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank != 1 && rank != 2) throw std::invalid_argument(where + ": expected 1 or 2 dimensions");
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  Data out;
+  out.rows = static_cast<long long>(dims[0]);
+  out.columns = static_cast<long long>(rank == 2 ? dims[1] : 1);
+  out.values.resize(static_cast<size_t>(out.rows * out.columns));
+  if (!out.values.empty() &&
+      H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()) < 0)
+    throw std::invalid_argument(where + " cannot be read (corrupt, or not numbers)");
+  return out;
+}
+
+std::vector<std::string> Hdf5Reader::attributes(const std::string& object,
+                                                const std::string& name) const {
+  if (!has(object) || H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+    return {};
+  Id a(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Id ftype(H5Aget_type(a), H5Tclose);
+  if (!a.ok() || H5Tget_class(ftype) != H5T_STRING || H5Tis_variable_str(ftype) <= 0)
+    throw std::invalid_argument(path_ + ": attribute " + name + " of " + object +
+                                ": expected variable-length strings");
+  Id space(H5Aget_space(a), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5Tget_cset(ftype));
+  std::vector<char*> p(static_cast<size_t>(std::max<hssize_t>(n, 0)), nullptr);
+  if (n > 0 && H5Aread(a, type, p.data()) < 0)
+    throw std::invalid_argument(path_ + ": attribute " + name + " of " + object +
+                                " cannot be read");
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c ? c : "");
+    if (c) H5free_memory(c);
+  }
+  return out;
+}
+
+std::optional<std::string> Hdf5Reader::attribute(const std::string& object,
+                                                 const std::string& name) const {
+  const std::vector<std::string> v = attributes(object, name);
+  if (v.size() != 1) return std::nullopt;
+  return v.front();
+}
+
 #else  // no HDF5 in this build
 
 bool hdf5_available() { return false; }
@@ -219,6 +298,16 @@ Hdf5Table::Hdf5Table(Hdf5File& file, const std::string&, std::vector<Quantity>, 
 Hdf5Table::~Hdf5Table() = default;
 void Hdf5Table::row(const double*) {}
 void Hdf5Table::flush() {}
+Hdf5Reader::Hdf5Reader(const std::string&) { none(); }
+Hdf5Reader::~Hdf5Reader() = default;
+bool Hdf5Reader::has(const std::string&) const { return false; }
+Hdf5Reader::Data Hdf5Reader::read(const std::string&) const { none(); }
+std::vector<std::string> Hdf5Reader::attributes(const std::string&, const std::string&) const {
+  none();
+}
+std::optional<std::string> Hdf5Reader::attribute(const std::string&, const std::string&) const {
+  none();
+}
 
 #endif
 

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,34 @@ class Hdf5Table {
   size_t pending_ = 0;
   std::vector<double> buf_;  // pending_ rows of width_
   std::vector<double> col_;  // one quantity's block, transposed out of buf_
+};
+
+// A record read back (scole replay): datasets of doubles and string attributes.
+class Hdf5Reader {
+ public:
+  // Throws std::invalid_argument naming the path when it is not a readable HDF5 file.
+  explicit Hdf5Reader(const std::string& path);
+  ~Hdf5Reader();
+  Hdf5Reader(const Hdf5Reader&) = delete;
+  Hdf5Reader& operator=(const Hdf5Reader&) = delete;
+  // Whether the object (a group or dataset, "/measurement/y") exists.
+  bool has(const std::string& name) const;
+  struct Data {
+    std::vector<double> values;  // rows x columns, row major
+    long long rows = 0, columns = 0;  // a 1-D dataset: one column
+  };
+  // Throws std::invalid_argument naming the file and the dataset when it is absent, not 1-D or
+  // 2-D, or unreadable.
+  Data read(const std::string& name) const;
+  // A string attribute of an object ("/" the root); nullopt when absent. attributes(): an
+  // attribute of strings (one string: a list of one).
+  std::optional<std::string> attribute(const std::string& object, const std::string& name) const;
+  std::vector<std::string> attributes(const std::string& object, const std::string& name) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  long long id_ = -1;
+  std::string path_;
 };
 
 }  // namespace scole

@@ -296,10 +296,19 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
   }
   meas_quantities_ = {scalar("step", "-", "step k"), scalar("t", "s", "t_k = k dt")};
   if (!s.sensors.empty()) meas_quantities_.push_back(y);
+  Quantity fb{"feedback",
+              "the feedback command the active controllers gave at step k from the measurement "
+              "of step k (before the command delay; 0 where no controller drives)",
+              cmd.columns, cmd.units};
+  std::vector<std::string> ccols = {"step", "t_s"};
+  for (const auto& a : s.actuators) ccols.push_back("fb_" + a.name + "_" + force_unit(a.dir));
+  cmd_quantities_ = {scalar("step", "-", "step k"), scalar("t", "s", "t_k = k dt")};
+  if (p > 0) cmd_quantities_.push_back(fb);
   if (dir_.empty()) return;
   if (has_csv(format_)) {
     csv_ = std::make_unique<CsvWriter>(dir_ + "/record.csv", cols);
     meas_csv_ = std::make_unique<CsvWriter>(dir_ + "/measurements.csv", mcols);
+    cmd_csv_ = std::make_unique<CsvWriter>(dir_ + "/commands.csv", ccols);
   }
   if (has_hdf5(format_)) {
     make_dirs(dir_);
@@ -314,7 +323,16 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
     // 100 rows a block: a killed run keeps all but its last second at dt = 0.01 s.
     h5_record_ = std::make_unique<Hdf5Table>(*h5_, "/", quantities_, 100);
     h5_meas_ = std::make_unique<Hdf5Table>(*h5_, "/measurement", meas_quantities_, 100);
+    h5_cmd_ = std::make_unique<Hdf5Table>(*h5_, "/command", cmd_quantities_, 100);
   }
+}
+
+void RecordComponent::add_command(long long k, const Eigen::VectorXd& fb) {
+  if (!cmd_csv_ && !h5_cmd_) return;
+  cmd_row_.assign({double(k), k * s_.sc.dt_s()});
+  for (int i = 0; i < fb.size(); ++i) cmd_row_.push_back(fb(i));
+  if (cmd_csv_) cmd_csv_->row(cmd_row_);
+  if (h5_cmd_) h5_cmd_->row(cmd_row_.data());
 }
 
 void RecordComponent::add_measurement(long long k, const Eigen::VectorXd& y) {
@@ -351,6 +369,10 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
     effort_total_ += all.sum() * dt;
     last_cmd_ = a->command;
     last_force_ = a->force_end;
+    // The feedback applied over step a->step was given at a->step - delay (Sec. VI.a); the
+    // first `delay` steps apply none.
+    if (a->step >= s_.sc.command_delay_steps)
+      add_command(a->step - s_.sc.command_delay_steps, a->feedback);
   }
   sha_.update(o.x);
   sha_.update(o.x_dot);
@@ -403,7 +425,9 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["digest"] = sha_.hex();
   for (const auto& [k, v] : extra.items()) j[k] = v;
   if (csv_) csv_->close();
+  if (cmd_csv_) cmd_csv_->close();
   if (h5_meas_) h5_meas_->flush();
+  if (h5_cmd_) h5_cmd_->flush();
   if (h5_record_) h5_record_->flush();
   if (h5_) j["record_format"] = to_string(format_);
   if (!dir_.empty()) write_json(dir_ + "/summary.json", j);

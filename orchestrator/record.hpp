@@ -3,8 +3,9 @@
 // (SHA-256 over the recorded plant state doubles, x then x_dot of every DOF, in step order)
 // and summary.json. With --record hdf5 (or both) the same quantities go to record.h5 as well
 // (hdf5_record.hpp): one dataset per quantity with its units, the scenario text and the
-// project's version as attributes, and the noisy measurements the controllers saw (the group
-// /measurement; measurements.csv beside record.csv).
+// project's version as attributes, the noisy measurements the controllers saw (the group
+// /measurement; measurements.csv beside record.csv) and the feedback commands the controllers
+// gave (the group /command; commands.csv), which `scole replay` compares a controller with.
 #pragma once
 
 #include <Eigen/Dense>
@@ -104,6 +105,11 @@ class RecordComponent {
   // The measurement every sensor channel gave at step k (the channels no controller reads are
   // NaN), in step order; recorded in measurements.csv and record.h5 /measurement.
   void add_measurement(long long k, const Eigen::VectorXd& y);
+  // The feedback command the active controllers gave at step k from the measurement of step k
+  // (one value per actuator, before the command delay; 0 where no controller drives), in step
+  // order; recorded in commands.csv and record.h5 /command. add() records it from the
+  // actuator step that applied it (k + command delay).
+  void add_command(long long k, const Eigen::VectorXd& feedback);
   // The record's quantities as record.h5 holds them (and, flattened, record.csv's columns).
   const std::vector<Quantity>& quantities() const { return quantities_; }
   // Every row kept in memory (keep_rows) for the Python bindings: rows x width, row major.
@@ -125,6 +131,10 @@ class RecordComponent {
   std::unique_ptr<Hdf5Table> h5_record_, h5_meas_;
   std::unique_ptr<CsvWriter> meas_csv_;
   std::vector<double> meas_row_;
+  std::vector<Quantity> cmd_quantities_;
+  std::unique_ptr<Hdf5Table> h5_cmd_;
+  std::unique_ptr<CsvWriter> cmd_csv_;
+  std::vector<double> cmd_row_;
   bool keep_ = false;
   std::vector<double> kept_, kept_meas_;
   Sha256 sha_;

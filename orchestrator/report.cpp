@@ -40,14 +40,7 @@ std::string fmt(double v, int prec = 3) {
   return o.str();
 }
 
-// A CSV of numbers: the header's names, one column each. Every row ends its line and has as
-// many fields as the header; an infinity is refused, and a NaN too unless nan_ok (a channel
-// nobody measured).
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
-  std::size_t rows = 0;
-};
+}  // namespace
 
 Table read_table(const std::string& path, bool nan_ok) {
   std::ifstream in(path, std::ios::binary);
@@ -105,8 +98,6 @@ Table read_table(const std::string& path, bool nan_ok) {
   }
   return t;
 }
-
-}  // namespace
 
 Run::Run(const std::string& dir) : dir_(dir), record_(dir + "/record.csv") {
   summary_ = read_json(dir + "/summary.json");

@@ -16,6 +16,16 @@
 
 namespace scole::report {
 
+// A CSV of numbers: the header's names, one column each. Every row ends its line and has as
+// many fields as the header; an infinity is refused, and a NaN too unless nan_ok (a channel
+// nobody measured). Throws std::invalid_argument naming the file and the line.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> cols;
+  std::size_t rows = 0;
+};
+Table read_table(const std::string& path, bool nan_ok);
+
 // A finished run's directory: summary.json, record.csv (by column) and, when its scenario
 // file is still there, the run's setup. Throws std::invalid_argument naming the file when the
 // record is missing or malformed.

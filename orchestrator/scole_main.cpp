@@ -63,6 +63,19 @@ int main(int argc, char** argv) {
   sweep->add_option("--partition", wo.partition, "Slurm partition (default: the cluster's)");
   sweep->add_flag("--wait", wo.wait, "with --slurm: wait until the table is written");
 
+  scole::cli::ReplayOptions rp;
+  CLI::App* replay = app.add_subcommand(
+      "replay", "feed a record's measurements to a controller alone; compare its commands");
+  replay->add_option("record", rp.options.record, "the run's directory, record.h5 or a CSV in it")
+      ->required();
+  replay->add_option("--component", rp.options.component, "the component replayed: controller");
+  replay->add_option("--controller", rp.options.controller,
+                     "a controller of the scenario instead of the recorded run's");
+  replay->add_option("--set", rp.options.set, "KEY=VALUE: change a scenario key (repeatable)");
+  replay->add_option("--scenario", rp.options.scenario, "the scenario instead of the record's");
+  replay->add_option("--format", rp.options.format, "csv or hdf5 (default: CSV when there)");
+  replay->add_flag("--json", rp.json, "print the outcome as JSON");
+
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "draw a run's record as PNG figures (gnuplot)");
   plot->add_option("dir", plot_dir, "the run's output directory")->required();
@@ -152,6 +165,7 @@ int main(int argc, char** argv) {
       return scole::cli::sweep(wo, std::cout);
     }
     if (*swap) return scole::cli::swap(so, std::cout);
+    if (*replay) return scole::cli::replay(rp, std::cout);
     if (*plot) return scole::cli::plot(plot_dir, std::cout);
     if (*paper) return scole::cli::paper(paper_dir, std::cout);
     if (*pong)

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -21,6 +22,7 @@
 
 #include "hdf5_record.hpp"
 #include "inprocess.hpp"
+#include "plot.hpp"
 #include "record.hpp"
 #include "scenario_edit.hpp"
 #include "setup.hpp"
@@ -91,6 +93,12 @@ const char* const kMetrics[] = {"steps",  "final_energy", "peak_energy", "energy
 
 }  // namespace
 
+std::vector<std::string> metric_names() {
+  std::vector<std::string> m(std::begin(kMetrics), std::end(kMetrics));
+  for (const char* a : {"x0", "y0", "z0"}) m.push_back(std::string("antenna_rotation_peak_") + a);
+  return m;
+}
+
 Sweep load(const std::string& path) {
   Sweep s;
   s.file = fs::absolute(path).string();
@@ -131,8 +139,26 @@ Sweep load(const std::string& path) {
         bad(path, "'sweep.record': expected none, csv, hdf5 or both");
       s.record = *r;
       if (s.record != "none") record_format_from_string(s.record);
+    } else if (key == "plot") {
+      const toml::array* a = v.as_array();
+      const std::vector<std::string> known = metric_names();
+      std::string names;
+      for (const auto& m : known) names += (names.empty() ? "" : ", ") + m;
+      if (!a || a->empty()) bad(path, "'sweep.plot': expected a list of metrics (" + names + ")");
+      for (const auto& x : *a) {
+        const auto m = x.value<std::string>();
+        if (!m || std::find(known.begin(), known.end(), *m) == known.end())
+          bad(path, "'sweep.plot': " + (m ? "'" + *m + "'" : std::string("a non-string")) +
+                        " is not a metric; expected some of " + names);
+        s.plot.push_back(*m);
+      }
+    } else if (key == "plot_x") {
+      const auto x = v.value<std::string>();
+      if (!x || x->empty()) bad(path, "'sweep.plot_x': expected \"case\" or a key of the sweep");
+      s.plot_x = *x;
     } else {
-      bad(path, "unknown key 'sweep." + key + "': expected scenario, steps, jobs or record");
+      bad(path, "unknown key 'sweep." + key +
+                    "': expected scenario, steps, jobs, record, plot or plot_x");
     }
   }
 
@@ -213,6 +239,11 @@ Sweep load(const std::string& path) {
     cases = combos;
   }
 
+  if (s.plot_x.empty()) s.plot_x = s.key_names.size() == 1 ? s.key_names.front() : "case";
+  if (s.plot_x != "case" &&
+      std::find(s.key_names.begin(), s.key_names.end(), s.plot_x) == s.key_names.end())
+    bad(path, "'sweep.plot_x': '" + s.plot_x + "' is neither \"case\" nor a key that varies");
+
   const std::string base_text = read_file(s.base_path);
   for (size_t i = 0; i < cases.size(); ++i) {
     Case c;
@@ -229,8 +260,55 @@ Sweep load(const std::string& path) {
     }
     s.cases.push_back(std::move(c));
   }
+  if (!s.plot.empty() && s.plot_x != "case")
+    for (const Case& c : s.cases)
+      for (const auto& [k, v] : c.keys) {
+        char* end = nullptr;
+        std::strtod(v.c_str(), &end);
+        if (k == s.plot_x && (v.empty() || *end != '\0'))
+          bad(path, "'sweep.plot_x': key " + k + " takes the value " + v + " in case " +
+                        std::to_string(c.index) + ", not a number (use \"case\")");
+      }
   return s;
 }
+
+namespace {
+// sweep.png: a panel per metric over the swept key (or the case index); failed cases left out.
+void plot_metrics(const Sweep& s, const std::string& out_dir, const std::vector<std::string>& cols,
+                  const std::vector<std::vector<double>>& table) {
+  const auto col = [&](const std::string& name) -> const std::vector<double>& {
+    return table[static_cast<size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin())];
+  };
+  const std::vector<double>& x = col(s.plot_x);
+  const std::vector<double>& failed = col("failed");
+  // Lines join the points only where x increases from case to case (one list swept);
+  // otherwise (draws, several keys) the cases are points.
+  bool increasing = true;
+  for (size_t i = 1; i < x.size(); ++i) increasing = increasing && x[i] > x[i - 1];
+  std::vector<plot::Panel> panels;
+  for (const auto& m : s.plot) {
+    plot::Line l;
+    l.title = m;
+    const std::vector<double>& y = col(m);
+    for (size_t i = 0; i < x.size(); ++i)
+      if (failed[i] == 0 && std::isfinite(y[i])) {
+        l.x.push_back(x[i]);
+        l.y.push_back(y[i]);
+      }
+    l.with = increasing ? "linespoints" : "points";
+    l.style = "lw 2 pt 7 ps 1";
+    panels.emplace_back(m, std::vector<plot::Line>{l}, false,
+                        s.plot_x == "case" ? std::string("case") : s.plot_x);
+  }
+  plot::Figure f(out_dir + "/sweep.png",
+                 "sweep " + fs::path(s.file).filename().string() + ": " +
+                     std::to_string(s.cases.size()) + " cases of " +
+                     fs::path(s.base_path).stem().string(),
+                 std::move(panels));
+  f.panel_height_px = 300;
+  plot::draw(f);
+}
+}  // namespace
 
 nlohmann::json run_case(const Sweep& s, int index, const std::string& out_dir) {
   if (index < 0 || index >= static_cast<int>(s.cases.size()))
@@ -384,9 +462,11 @@ int collect(const Sweep& s, const std::string& out_dir, std::ostream* progress) 
     t.flush();
     hdf5_strings(f, "digest", digests);
   }
+  if (!s.plot.empty()) plot_metrics(s, out_dir, cols, table);
   if (progress)
     *progress << "sweep: table of " << n << " cases: " << out_dir << "/sweep.csv"
-              << (hdf5_available() ? ", sweep.h5" : "") << (missing ? "; " : "")
+              << (hdf5_available() ? ", sweep.h5" : "") << (s.plot.empty() ? "" : ", sweep.png")
+              << (missing ? "; " : "")
               << (missing ? std::to_string(missing) + " failed or missing" : "") << std::endl;
   return missing;
 }

@@ -7,6 +7,9 @@
 //             steps = 200                       optional: override of the step count
 //             jobs = 2                          optional: parallel cases (default: the cores)
 //             record = "none"                   none (summary only), csv, hdf5 or both per case
+//             plot = ["peak_energy", "effort"]  optional: sweep.png, a panel per metric
+//             plot_x = "controller.R"           its x axis: a varying key or "case" (default:
+//                                               the key when one varies, else the case index)
 //   [values]  "controller.R" = [0.01, 0.1]      every combination of the lists
 //   [random]  seed = 7                          the draws' seed
 //             cases = 8                         draws per combination
@@ -34,12 +37,17 @@ struct Sweep {
   long long steps = -1;
   int jobs = 0;  // 0: the cores
   std::string record = "none";
+  std::vector<std::string> plot;  // the metrics drawn in sweep.png (empty: no plot)
+  std::string plot_x;             // "case" or a key of key_names
   std::vector<std::string> key_names;  // every key that varies, in the table's order
   std::vector<Case> cases;
 };
 
 // Reads and expands the sweep file; throws std::invalid_argument naming the file and key.
 Sweep load(const std::string& path);
+// The metrics of the table (and of `plot`): summary.json's keys, and the antenna's peak
+// rotations antenna_rotation_peak_{x0,y0,z0}.
+std::vector<std::string> metric_names();
 
 // One case in process; writes DIR/case_NNNN/{scenario.toml, summary.json[, record]} and returns
 // the summary.
@@ -50,7 +58,9 @@ nlohmann::json run_case(const Sweep& s, int index, const std::string& out_dir);
 int run_local(const Sweep& s, const std::string& out_dir, int jobs, std::ostream* progress);
 
 // The table of every case's summary from DIR/case_*/summary.json: DIR/sweep.csv (and sweep.h5
-// when HDF5 is built). Returns the number of cases missing or failed.
+// when HDF5 is built), and DIR/sweep.png (gnuplot) of the metrics in `plot` over plot_x, the
+// failed cases left out. Returns the number of cases missing or failed; throws
+// plot::PlotError when gnuplot fails.
 int collect(const Sweep& s, const std::string& out_dir, std::ostream* progress);
 
 // As a Slurm job array: writes DIR/slurm/array.sh (one task a case: scole sweep FILE --case

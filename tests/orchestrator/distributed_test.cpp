@@ -3,7 +3,8 @@
 // (the maneuver process too); bad samples rejected; a run whose record cannot be written
 // ends every process it started and leaves no registry entry. `scole run` is started as a process; every
 // process a test starts is killed by its PID when the test ends. DDS domains used (one per
-// test): 200-227 and 230 (228-229: the netns tests).
+// test): 200-227 and 230 (228-229: the netns tests), 72-73 (the measurements and commands
+// recorded by a distributed run against the in-process run's).
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -271,6 +273,36 @@ TEST(Distributed, TwoRunsAtOnce) {
   EXPECT_EQ(j1["digest"], ref);
   EXPECT_EQ(j2["digest"], ref);
   EXPECT_NE(j1["dds_domain"], j2["dds_domain"]);
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// What the controllers saw (measurements.csv) and gave (commands.csv), recorded by the
+// distributed run's recorder from the DDS topics, byte for byte the in-process run's.
+void expect_equal_measurements(const std::string& scenario, int domain) {
+  const std::string steps = "200";
+  const std::string a = out_dir("meas-inproc-" + scenario), b = out_dir("meas-cyclone-" + scenario);
+  auto [rc1, j1] = run(scenario, a, {"--inprocess", "--steps", steps, "--no-plots"});
+  ASSERT_EQ(rc1, 0);
+  auto [rc2, j2] = run(scenario, b, {"--domain", std::to_string(domain), "--steps", steps,
+                                     "--no-plots"});
+  ASSERT_EQ(rc2, 0);
+  EXPECT_EQ(j1["digest"], j2["digest"]);
+  for (const char* f : {"/measurements.csv", "/commands.csv"}) {
+    const std::string x = file_text(a + f), y = file_text(b + f);
+    EXPECT_GT(std::count(x.begin(), x.end(), '\n'), 200 - 1) << f;
+    EXPECT_TRUE(x == y) << scenario << f << " differs between the in-process and the Cyclone run";
+  }
+}
+
+TEST(Distributed, MeasurementsEqualInprocess) { expect_equal_measurements("fig6_roll30_udc10", 72); }
+TEST(Distributed, MeasurementsEqualInprocessPerNodeMix) {
+  expect_equal_measurements("mix_roll30_shuttle_udc_thrusters_pernode", 73);
 }
 
 TEST(Distributed, BadSamplesRejected) {

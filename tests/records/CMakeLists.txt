@@ -7,6 +7,15 @@ if(HDF5_FOUND)
 endif()
 gtest_discover_tests(records_test TEST_PREFIX "records." NO_PRETTY_VALUES PROPERTIES TIMEOUT 120)
 
+# scole replay: the library (recorded controllers identical, another gain's first difference)
+# and the command line (exit codes, truncated and corrupt records).
+add_executable(replay_test replay_test.cpp)
+target_link_libraries(replay_test PRIVATE scole_sim GTest::gtest_main)
+gtest_discover_tests(replay_test TEST_PREFIX "records.replay." NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
+add_test(NAME records.replay_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_cli.sh $<TARGET_FILE:scole>)
+set_tests_properties(records.replay_cli PROPERTIES TIMEOUT 200)
+
 # A sweep through a single-node Slurm (slurmctld, slurmd, munge) started on this machine:
 # the same digests as the local run. Skipped (77) only if the daemons cannot start here.
 add_test(NAME records.slurm_sweep

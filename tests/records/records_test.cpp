@@ -16,6 +16,7 @@
 #include "hdf5_record.hpp"
 #include "inprocess.hpp"
 #include "pacing.hpp"
+#include "plot.hpp"
 #include "record.hpp"
 #include "setup.hpp"
 
@@ -324,6 +325,60 @@ TEST(Sweep, LocalRunTableHasEachCasesDigest) {
   EXPECT_NE(table[0], table[1]);  // the seeds differ, so do the noisy runs
   if (hdf5_available()) {
     EXPECT_TRUE(fs::exists(out + "/sweep.h5"));
+  }
+}
+
+// plot = [...]: sweep.png, a complete PNG, a panel per metric over the swept key, one point
+// per case in its data file.
+TEST(Sweep, PlotOfChosenMetricsOverTheSweptKey) {
+  const std::string file = write_sweep("plot", R"([sweep]
+scenario = "fig6_roll30_udc10"
+steps = 20
+plot = ["peak_energy", "effort"]
+[values]
+"controller.R" = [0.01, 0.02, 0.05]
+)");
+  const sweep::Sweep s = sweep::load(file);
+  EXPECT_EQ(s.plot_x, "controller.R");
+  const std::string out = fs::path(file).parent_path().string() + "/out";
+  ASSERT_EQ(sweep::run_local(s, out, 2, nullptr), 0);
+  const std::string png = out + "/sweep.png";
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_NO_THROW(plot::check_png(png));
+  {
+    std::ifstream in(png, std::ios::binary);
+    char sig[8] = {};
+    in.read(sig, 8);
+    EXPECT_EQ(std::string(sig, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  }
+  // The data: two blocks (one per metric) of three points, x the three values of R.
+  std::ifstream dat(out + "/sweep.dat");
+  std::vector<std::vector<double>> xs(1);
+  std::string line;
+  while (std::getline(dat, line)) {
+    if (line.empty()) {
+      if (!xs.back().empty()) xs.emplace_back();
+      continue;
+    }
+    if (line[0] == '#') continue;
+    xs.back().push_back(std::stod(line));
+  }
+  if (xs.back().empty()) xs.pop_back();
+  ASSERT_EQ(xs.size(), 2u);
+  for (const auto& x : xs) EXPECT_EQ(x, (std::vector<double>{0.01, 0.02, 0.05}));
+}
+
+TEST(Sweep, PlotOfAnUnknownMetricNamesTheKey) {
+  for (const char* body : {"[sweep]\nscenario = \"fig6_roll30_udc10\"\nplot = [\"energy\"]\n",
+                           "[sweep]\nscenario = \"fig6_roll30_udc10\"\nplot = [\"effort\"]\n"
+                           "plot_x = \"controller.q\"\n[values]\n\"controller.R\" = [0.01]\n"}) {
+    try {
+      sweep::load(write_sweep("badplot", body));
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("'sweep.plot"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("sweep.toml"), std::string::npos) << e.what();
+    }
   }
 }
 

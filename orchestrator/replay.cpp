@@ -1,0 +1,420 @@
+#include "replay.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "controllers/controller_node.hpp"
+#include "grants.hpp"
+#include "hdf5_record.hpp"
+#include "lockstep/node.hpp"
+#include "plant/plant_samples.hpp"
+#include "report.hpp"
+#include "roster.hpp"
+#include "scenario_edit.hpp"
+#include "setup.hpp"
+
+namespace scole::replay {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
+
+// What the record holds for a replay of the controllers: the scenario, the measurements of
+// every step (rows x channels) and the feedback commands of every step (rows x actuators).
+struct Recorded {
+  std::string format;
+  std::vector<std::string> files;
+  std::string scenario_text, scenario_path;
+  std::string y_where, fb_where;         // the file (and dataset) of each, for messages
+  std::vector<std::string> fb_keys;      // the key of each actuator's column
+  long long y_rows = 0, fb_rows = 0;
+  int y_cols = 0, fb_cols = 0;
+  std::vector<double> y, fb;             // row major
+  nlohmann::json summary;                // summary.json beside the record, when there is one
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) bad(path + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Row r's step must be r: the record starts at step 0 and has every step in order.
+void check_steps(const std::vector<double>& step, const std::string& where) {
+  for (size_t r = 0; r < step.size(); ++r)
+    if (step[r] != static_cast<double>(r))
+      bad(where + ": row " + std::to_string(r + 1) + " has step " + std::to_string(step[r]) +
+          ", expected " + std::to_string(r) + " (the record must start at step 0, every step in "
+          "order)");
+}
+
+void read_csv(const std::string& dir, Recorded& r) {
+  r.format = "csv";
+  const std::string mp = dir + "/measurements.csv", cp = dir + "/commands.csv";
+  for (const std::string& p : {mp, cp})
+    if (!fs::is_regular_file(p))
+      bad(p + ": missing (the replay needs measurements.csv and commands.csv; a record of "
+              "--record hdf5 is replayed from record.h5)");
+  r.files = {mp, cp};
+  const report::Table m = report::read_table(mp, true);
+  const report::Table c = report::read_table(cp, false);
+  for (const auto* t : {&m, &c}) {
+    const std::string& p = t == &m ? mp : cp;
+    if (t->names.size() < 2 || t->names[0] != "step" || t->names[1] != "t_s")
+      bad(p + ": expected the columns step, t_s first");
+    if (t->rows == 0) bad(p + ": no rows");
+    check_steps(t->cols[0], p + ": column step");
+  }
+  r.y_where = mp;
+  r.fb_where = cp;
+  r.y_rows = static_cast<long long>(m.rows);
+  r.fb_rows = static_cast<long long>(c.rows);
+  r.y_cols = static_cast<int>(m.names.size()) - 2;
+  r.fb_cols = static_cast<int>(c.names.size()) - 2;
+  r.y.resize(m.rows * static_cast<size_t>(r.y_cols));
+  for (size_t i = 0; i < m.rows; ++i)
+    for (int j = 0; j < r.y_cols; ++j)
+      r.y[i * static_cast<size_t>(r.y_cols) + static_cast<size_t>(j)] = m.cols[2 + j][i];
+  r.fb.resize(c.rows * static_cast<size_t>(r.fb_cols));
+  for (size_t i = 0; i < c.rows; ++i)
+    for (int j = 0; j < r.fb_cols; ++j)
+      r.fb[i * static_cast<size_t>(r.fb_cols) + static_cast<size_t>(j)] = c.cols[2 + j][i];
+  for (int j = 0; j < r.fb_cols; ++j) r.fb_keys.push_back(cp + ": column " + c.names[2 + j]);
+}
+
+void read_hdf5(const std::string& path, Recorded& r) {
+  r.format = "hdf5";
+  r.files = {path};
+  if (!fs::is_regular_file(path)) bad(path + ": missing");
+  const Hdf5Reader h(path);
+  const auto text = h.attribute("/", "scenario_text");
+  if (!text || text->empty()) bad(path + ": attribute scenario_text of / is missing");
+  r.scenario_text = *text;
+  r.scenario_path = h.attribute("/", "scenario_file").value_or(path);
+  auto table = [&](const std::string& group, const std::string& name, long long& rows, int& cols,
+                   std::vector<double>& v, std::string& where) {
+    const Hdf5Reader::Data step = h.read(group + "/step");
+    where = path + ": dataset " + group + "/" + name;
+    if (step.rows == 0) bad(where + ": no rows");
+    check_steps(step.values, path + ": dataset " + group + "/step");
+    Hdf5Reader::Data d = h.read(group + "/" + name);
+    if (d.rows != step.rows)
+      bad(where + ": " + std::to_string(d.rows) + " rows, " + group + "/step has " +
+          std::to_string(step.rows));
+    rows = d.rows;
+    cols = static_cast<int>(d.columns);
+    v = std::move(d.values);
+  };
+  table("/measurement", "y", r.y_rows, r.y_cols, r.y, r.y_where);
+  table("/command", "feedback", r.fb_rows, r.fb_cols, r.fb, r.fb_where);
+  std::vector<std::string> names = h.attributes("/command/feedback", "columns");
+  for (int j = 0; j < r.fb_cols; ++j)
+    r.fb_keys.push_back(r.fb_where + " column " +
+                        (static_cast<size_t>(j) < names.size() ? names[static_cast<size_t>(j)]
+                                                               : std::to_string(j)));
+}
+
+Recorded read_record(const Options& o) {
+  const fs::path p(o.record);
+  if (!fs::exists(p)) bad(o.record + ": no such record (a run's directory, record.h5 or a CSV in it)");
+  const fs::path dir = fs::is_directory(p) ? p : p.parent_path();
+  std::string format = o.format;
+  if (format.empty()) {
+    if (!fs::is_directory(p))
+      format = p.extension() == ".h5" ? "hdf5" : "csv";
+    else
+      format = fs::exists(dir / "measurements.csv") || !fs::exists(dir / "record.h5") ? "csv"
+                                                                                      : "hdf5";
+  }
+  if (format != "csv" && format != "hdf5") bad("--format " + format + ": expected csv or hdf5");
+  Recorded r;
+  if (format == "csv")
+    read_csv(dir.string(), r);
+  else
+    read_hdf5(fs::is_directory(p) ? (dir / "record.h5").string() : p.string(), r);
+  const fs::path summary = dir / "summary.json";
+  if (fs::is_regular_file(summary)) {
+    try {
+      std::ifstream in(summary);
+      r.summary = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      bad(summary.string() + ": " + e.what());
+    }
+  }
+  if (!o.scenario.empty()) {
+    r.scenario_path = resolve_scenario(o.scenario);
+    r.scenario_text = read_text(r.scenario_path);
+  } else if (r.scenario_text.empty()) {
+    // A CSV record: the scenario file summary.json names, else scenario.toml beside it (a
+    // sweep's case).
+    if (r.summary.is_object() && r.summary.contains("scenario_file") &&
+        r.summary["scenario_file"].is_string() &&
+        fs::is_regular_file(r.summary["scenario_file"].get<std::string>())) {
+      r.scenario_path = r.summary["scenario_file"].get<std::string>();
+    } else if (fs::is_regular_file(dir / "scenario.toml")) {
+      r.scenario_path = (dir / "scenario.toml").string();
+    } else {
+      bad(summary.string() + ": key scenario_file: no scenario file to replay with (give it with "
+                             "--scenario)");
+    }
+    r.scenario_text = read_text(r.scenario_path);
+  }
+  return r;
+}
+
+// Each replay has an in-process bus of its own.
+std::uint32_t next_domain() {
+  static std::atomic<std::uint32_t> next{3u << 20};
+  return next++;
+}
+
+// The replayed commands, by instance and step.
+class Commands {
+ public:
+  explicit Commands(std::unique_ptr<dds::Reader<dds::CommandSample>> r) : r_(std::move(r)) {}
+  void drain(const std::string& run_id) {
+    buf_.clear();
+    r_->take(buf_, std::chrono::nanoseconds(0));
+    for (auto& c : buf_) {
+      if (c.run_id == run_id) got_[c.controller][c.step] = c.values;
+      r_->give_back(std::move(c));
+    }
+  }
+  const std::vector<double>* find(const std::string& inst, long long k) const {
+    auto i = got_.find(inst);
+    if (i == got_.end()) return nullptr;
+    auto j = i->second.find(k);
+    return j == i->second.end() ? nullptr : &j->second;
+  }
+  void drop_before(long long k) {
+    for (auto& [n, m] : got_) m.erase(m.begin(), m.lower_bound(k));
+  }
+
+ private:
+  std::unique_ptr<dds::Reader<dds::CommandSample>> r_;
+  std::vector<dds::CommandSample> buf_;
+  std::map<std::string, std::map<long long, std::vector<double>>> got_;
+};
+
+const char* unit_of(int dir) { return dir < 3 ? "lbf" : "ft lbf"; }
+
+}  // namespace
+
+nlohmann::json Result::json() const {
+  nlohmann::json j = {{"format", format},       {"files", files},
+                      {"scenario", scenario},   {"controllers", controllers},
+                      {"steps", steps},         {"channels", channels},
+                      {"identical", identical}};
+  if (!identical)
+    j["first_difference"] = {{"step", step},
+                             {"channel", channel},
+                             {"key", key},
+                             {"recorded", recorded},
+                             {"replayed", replayed}};
+  return j;
+}
+
+Result run(const Options& o) {
+  if (o.component != "controller")
+    bad("--component " + o.component +
+        ": expected controller (the one component a record can be replayed into so far)");
+  Recorded rec = read_record(o);
+  std::string text = rec.scenario_text;
+  for (const std::string& kv : o.set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) bad("--set " + kv + ": expected KEY=VALUE");
+    text = set_scenario_key(text, kv.substr(0, eq), kv.substr(eq + 1), "--set " + kv);
+  }
+  Scenario sc = parse_scenario(text, rec.scenario_path);
+  sc.text = text;
+  sc.steps = rec.y_rows;
+  const RunSetup setup = make_setup(sc);
+  const int ns = static_cast<int>(setup.sensors.size());
+  const int p = static_cast<int>(setup.actuators.size());
+  if (rec.y_cols != ns)
+    bad(rec.y_where + ": " + std::to_string(rec.y_cols) + " sensor channels; the scenario " +
+        sc.name + " has " + std::to_string(ns));
+  if (rec.fb_cols != p)
+    bad(rec.fb_where + ": " + std::to_string(rec.fb_cols) + " actuator channels; the scenario " +
+        sc.name + " has " + std::to_string(p));
+
+  // The controllers replayed and the swaps they follow.
+  Roster roster(sc);
+  if (rec.summary.is_object() && rec.summary.contains("swaps") && rec.summary["swaps"].is_array())
+    for (const auto& w : rec.summary["swaps"]) {
+      SwapEntry e;
+      e.step = w.value("step", 0LL);
+      e.from = w.value("from", std::string());
+      e.to = w.value("to", std::string());
+      e.how = w.value("how", std::string("live"));
+      if (e.how == "scheduled") continue;  // in the scenario already
+      if (roster.check(e).empty()) roster.add(e);
+    }
+  std::vector<int> defs;
+  if (o.controller.empty()) {
+    defs = roster.ever_active();
+  } else {
+    const int d = controller_index(sc, o.controller);
+    if (d < 0) {
+      std::string names;
+      for (const auto& c : sc.controllers) names += (names.empty() ? "" : ", ") + c.name;
+      bad("--controller " + o.controller + ": not a controller of " + rec.scenario_path +
+          " (it has: " + names + ")");
+    }
+    defs = {d};
+  }
+  std::vector<ControllerInstance> insts;
+  for (int d : defs) {
+    if (is_external(sc.controllers[static_cast<size_t>(d)]))
+      bad(rec.scenario_path + ": controller '" + sc.controllers[static_cast<size_t>(d)].name +
+          "' is external: its law runs outside the project and cannot be replayed in process");
+    for (auto& i : instances_of(sc, d)) insts.push_back(i);
+  }
+  check_controllers(sc, setup.design);
+
+  // The bus: every endpoint before any node starts, so that every match holds at once.
+  lockstep::ProcessOptions base;
+  base.scenario_path = rec.scenario_path;
+  base.run_id = sc.name + "-replay";
+  base.domain = next_domain();
+  base.vendor = dds::Vendor::InProcess;
+  base.steps = sc.steps;
+  base.component = "controller";
+  auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
+  auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
+  auto design = bus->make_writer<dds::DesignModelSampleData>(lockstep::kTopicDesign, {true});
+  distributed::Grants grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}),
+                             base.run_id, sc.dt_ns, sc.steps - 1, sc.steps);
+  grants.set_swaps(roster);
+  Commands active(bus->make_reader<dds::CommandSample>(lockstep::kTopicCommand, {true}));
+  Commands shadow(bus->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand, {false}));
+  // The measurement topics the instances read, with the channels each carries.
+  struct Topic {
+    std::vector<int> channels;
+    std::unique_ptr<dds::Writer<dds::MeasurementSample>> w;
+  };
+  std::map<std::string, Topic> topics;
+  for (const auto& i : insts) {
+    const std::string t =
+        i.per_node
+            ? lockstep::node_measurement_topic(sc.actuators[static_cast<size_t>(i.actuators[0])].name)
+            : std::string(lockstep::kTopicMeasurement);
+    if (topics.count(t)) continue;
+    Topic tp;
+    if (i.per_node) {
+      tp.channels = node_channels(setup.design, i.actuators[0]);
+    } else {
+      for (int c = 0; c < ns; ++c) tp.channels.push_back(c);
+    }
+    tp.w = bus->make_writer<dds::MeasurementSample>(t, {true});
+    topics.emplace(t, std::move(tp));
+  }
+  std::vector<std::unique_ptr<lockstep::NodeContext>> contexts;
+  std::vector<std::unique_ptr<ControllerNode>> nodes;
+  for (const auto& i : insts) {
+    lockstep::ProcessOptions po = base;
+    po.name = i.name;
+    contexts.push_back(std::make_unique<lockstep::NodeContext>(po));
+    nodes.push_back(std::make_unique<ControllerNode>(*contexts.back(), sc));
+  }
+  design->write(to_sample(base.run_id, setup.design));
+  std::vector<std::unique_ptr<lockstep::Runner>> runners;
+  for (auto& n : nodes) runners.push_back(std::make_unique<lockstep::Runner>(*n));
+  for (auto& r : runners) r->start(std::chrono::nanoseconds(0));
+  grants.write();
+
+  Result res;
+  res.format = rec.format;
+  res.files = rec.files;
+  res.scenario = sc.name;
+  for (const auto& i : insts) res.controllers.push_back(i.name);
+  // The actuators compared: every one (the recorded controllers; 0 where none drives), or the
+  // named controller's.
+  std::vector<bool> compared(static_cast<size_t>(p), o.controller.empty());
+  for (const auto& i : insts)
+    for (int a : i.actuators) compared[static_cast<size_t>(a)] = true;
+  for (bool c : compared) res.channels += c ? 1 : 0;
+
+  const long long n_cmp = std::min(rec.y_rows, rec.fb_rows);
+  dds::MeasurementSample m;
+  m.run_id = base.run_id;
+  Eigen::VectorXd fb(p);
+  for (long long k = 0; k < rec.y_rows; ++k) {
+    const double* y = rec.y.data() + k * rec.y_cols;
+    for (auto& [name, t] : topics) {
+      m.step = k;
+      m.values.resize(t.channels.size());
+      for (size_t c = 0; c < t.channels.size(); ++c) {
+        const double v = y[t.channels[c]];
+        if (!std::isfinite(v))
+          bad(rec.y_where + ": channel " + setup.sensors[static_cast<size_t>(t.channels[c])].name +
+              " at step " + std::to_string(k) +
+              " was not measured in the recorded run (no controller of it read the channel); " +
+              "the replayed controller reads it");
+        m.values[c] = v;
+      }
+      t.w->write(m);
+    }
+    for (bool any = true; any;) {
+      any = false;
+      for (auto& r : runners)
+        if (r->phase() != lockstep::Runner::Phase::Finished)
+          any = r->pump(std::chrono::nanoseconds(0)) || any;
+    }
+    active.drain(base.run_id);
+    shadow.drain(base.run_id);
+    if (k >= n_cmp) continue;
+    // The replayed feedback of step k, scattered as the actuators scatter it.
+    fb.setZero();
+    for (const auto& i : insts) {
+      if (o.controller.empty() && !roster.active(i.def, k)) continue;
+      const std::vector<double>* v = active.find(i.name, k);
+      if (!v) v = shadow.find(i.name, k);
+      if (!v || v->size() != i.actuators.size())
+        throw std::runtime_error("replay: controller instance " + i.name +
+                                 " gave no command for step " + std::to_string(k));
+      scatter(i, v->data(), fb);
+    }
+    active.drop_before(k + 1);
+    shadow.drop_before(k + 1);
+    ++res.steps;
+    const double* r = rec.fb.data() + k * rec.fb_cols;
+    for (int a = 0; a < p; ++a) {
+      if (!compared[static_cast<size_t>(a)]) continue;
+      // Bit for bit: the same code on the same doubles gives the same doubles.
+      if (!(r[a] == fb(a)) || std::signbit(r[a]) != std::signbit(fb(a))) {
+        res.identical = false;
+        res.step = k;
+        const auto& act = setup.actuators[static_cast<size_t>(a)];
+        res.channel = act.name + " (" + unit_of(act.dir) + ")";
+        res.key = rec.fb_keys[static_cast<size_t>(a)];
+        res.recorded = r[a];
+        res.replayed = fb(a);
+        return res;
+      }
+    }
+  }
+  grants.finish();
+  for (bool any = true; any;) {
+    any = false;
+    for (auto& r : runners)
+      if (r->phase() != lockstep::Runner::Phase::Finished)
+        any = r->pump(std::chrono::nanoseconds(0)) || any;
+  }
+  return res;
+}
+
+}  // namespace scole::replay
