@@ -12,7 +12,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "actuators/actuators_node.hpp"
 #include "controllers/controller_node.hpp"
+#include "controllers/maneuver_node.hpp"
 #include "grants.hpp"
 #include "hdf5_record.hpp"
 #include "lockstep/node.hpp"
@@ -41,6 +43,13 @@ struct Recorded {
   long long y_rows = 0, fb_rows = 0;
   int y_cols = 0, fb_cols = 0;
   std::vector<double> y, fb;             // row major
+  // The actuators' outputs (record.csv force_*, record.h5 /force): row k + 1 is the force at
+  // the end of step k. Read for --component actuators only.
+  std::string force_where;
+  std::vector<std::string> force_keys;
+  long long force_rows = 0;
+  int force_cols = 0;
+  std::vector<double> force;
   nlohmann::json summary;                // summary.json beside the record, when there is one
 };
 
@@ -95,6 +104,46 @@ void read_csv(const std::string& dir, Recorded& r) {
   for (int j = 0; j < r.fb_cols; ++j) r.fb_keys.push_back(cp + ": column " + c.names[2 + j]);
 }
 
+void read_csv_forces(const std::string& dir, Recorded& r) {
+  const std::string rp = dir + "/record.csv";
+  if (!fs::is_regular_file(rp)) bad(rp + ": missing (the actuators' replay compares its force_ columns)");
+  r.files.push_back(rp);
+  const report::Table t = report::read_table(rp, false);
+  if (t.names.empty() || t.names[0] != "step") bad(rp + ": expected the column step first");
+  check_steps(t.cols[0], rp + ": column step");
+  r.force_where = rp;
+  r.force_rows = static_cast<long long>(t.rows);
+  std::vector<size_t> cols;
+  for (size_t i = 0; i < t.names.size(); ++i)
+    if (t.names[i].rfind("force_", 0) == 0) {
+      cols.push_back(i);
+      r.force_keys.push_back(rp + ": column " + t.names[i]);
+    }
+  r.force_cols = static_cast<int>(cols.size());
+  r.force.resize(t.rows * cols.size());
+  for (size_t i = 0; i < t.rows; ++i)
+    for (size_t j = 0; j < cols.size(); ++j) r.force[i * cols.size() + j] = t.cols[cols[j]][i];
+}
+
+void read_hdf5_forces(const std::string& path, Recorded& r) {
+  const Hdf5Reader h(path);
+  const Hdf5Reader::Data step = h.read("/step");
+  check_steps(step.values, path + ": dataset /step");
+  Hdf5Reader::Data d = h.read("/force");
+  r.force_where = path + ": dataset /force";
+  if (d.rows != step.rows)
+    bad(r.force_where + ": " + std::to_string(d.rows) + " rows, /step has " +
+        std::to_string(step.rows));
+  r.force_rows = d.rows;
+  r.force_cols = static_cast<int>(d.columns);
+  r.force = std::move(d.values);
+  const std::vector<std::string> names = h.attributes("/force", "columns");
+  for (int j = 0; j < r.force_cols; ++j)
+    r.force_keys.push_back(r.force_where + " column " +
+                           (static_cast<size_t>(j) < names.size() ? names[static_cast<size_t>(j)]
+                                                                  : std::to_string(j)));
+}
+
 void read_hdf5(const std::string& path, Recorded& r) {
   r.format = "hdf5";
   r.files = {path};
@@ -141,10 +190,14 @@ Recorded read_record(const Options& o) {
   }
   if (format != "csv" && format != "hdf5") bad("--format " + format + ": expected csv or hdf5");
   Recorded r;
-  if (format == "csv")
+  const std::string h5 = fs::is_directory(p) ? (dir / "record.h5").string() : p.string();
+  if (format == "csv") {
     read_csv(dir.string(), r);
-  else
-    read_hdf5(fs::is_directory(p) ? (dir / "record.h5").string() : p.string(), r);
+    if (o.component == "actuators") read_csv_forces(dir.string(), r);
+  } else {
+    read_hdf5(h5, r);
+    if (o.component == "actuators") read_hdf5_forces(h5, r);
+  }
   const fs::path summary = dir / "summary.json";
   if (fs::is_regular_file(summary)) {
     try {
@@ -211,6 +264,113 @@ class Commands {
 
 const char* unit_of(int dir) { return dir < 3 ? "lbf" : "ft lbf"; }
 
+// Pumps every runner not finished until none makes progress: one step of the chain (the
+// nodes compute whatever is granted and in).
+template <class Runners>
+void pump_all(Runners& runners) {
+  for (bool any = true; any;) {
+    any = false;
+    for (auto& r : runners)
+      if (r->phase() != lockstep::Runner::Phase::Finished)
+        any = r->pump(std::chrono::nanoseconds(0)) || any;
+  }
+}
+
+// The actuators node alone: the recorded commands of the controllers active at each step (one
+// sample per instance, as the controllers wrote them) and the maneuver node's commands (a
+// function of the scenario alone) in; the force at the end of each step compared with the
+// record's.
+Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
+                        const Roster& roster) {
+  const int p = static_cast<int>(setup.actuators.size());
+  if (rec.force_cols != p)
+    bad(rec.force_where + ": " + std::to_string(rec.force_cols) +
+        " actuator force columns; the scenario " + sc.name + " has " + std::to_string(p));
+  lockstep::ProcessOptions base;
+  base.scenario_path = rec.scenario_path;
+  base.run_id = sc.name + "-replay";
+  base.domain = next_domain();
+  base.vendor = dds::Vendor::InProcess;
+  base.steps = sc.steps;
+  const std::shared_ptr<const RunSetup> shared(&setup, [](const RunSetup*) {});
+  auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
+  auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
+  distributed::Grants grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}),
+                             base.run_id, sc.dt_ns, sc.steps - 1, sc.steps);
+  grants.set_swaps(roster);
+  // The actuators wait for a writer per controller instance started with the run, and write
+  // to two readers (the plant and the recorder).
+  const std::vector<ControllerInstance> insts = all_instances(sc);
+  std::vector<std::unique_ptr<dds::Writer<dds::CommandSample>>> cmd;
+  for (size_t i = 0; i < startup_instances(sc).size(); ++i)
+    cmd.push_back(bus->make_writer<dds::CommandSample>(lockstep::kTopicCommand, {true}));
+  auto forces = bus->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
+  auto forces2 = bus->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
+  auto context = [&](const std::string& c) {
+    lockstep::ProcessOptions po = base;
+    po.component = po.name = c;
+    return std::make_unique<lockstep::NodeContext>(po);
+  };
+  auto man_ctx = context("maneuver"), act_ctx = context("actuators");
+  ManeuverNode maneuver(*man_ctx, shared);
+  ActuatorsNode actuators(*act_ctx, shared);
+  lockstep::Runner man_run(maneuver), act_run(actuators);
+  std::vector<lockstep::Runner*> runners = {&man_run, &act_run};
+  for (auto* r : runners) r->start(std::chrono::nanoseconds(0));
+  grants.write();
+
+  Result res;
+  res.format = rec.format;
+  res.files = rec.files;
+  res.scenario = sc.name;
+  res.controllers = {"actuators"};
+  res.channels = static_cast<std::size_t>(p);
+  // Step k needs the commands of step k (recorded up to fb_rows - 1) and its force is row k + 1.
+  const long long n = std::min(rec.fb_rows, rec.force_rows - 1);
+  std::map<long long, std::vector<double>> got;
+  std::vector<dds::ActuatorForceSample> buf;
+  dds::CommandSample c;
+  c.run_id = base.run_id;
+  for (long long k = 0; k < n; ++k) {
+    const double* fb = rec.fb.data() + k * rec.fb_cols;
+    for (const auto& i : insts) {
+      if (!roster.active(i.def, k)) continue;
+      c.controller = i.name;
+      c.step = k;
+      c.values.clear();
+      for (int a : i.actuators) c.values.push_back(fb[a]);
+      cmd.front()->write(c);
+    }
+    pump_all(runners);
+    buf.clear();
+    forces->take(buf, std::chrono::nanoseconds(0));
+    for (auto& f : buf)
+      if (f.run_id == base.run_id) got[f.step] = f.force_end;
+    auto it = got.find(k);
+    if (it == got.end() || it->second.size() != static_cast<size_t>(p))
+      throw std::runtime_error("replay: the actuators gave no force for step " + std::to_string(k));
+    ++res.steps;
+    const double* r = rec.force.data() + (k + 1) * rec.force_cols;
+    for (int a = 0; a < p; ++a) {
+      const double v = it->second[static_cast<size_t>(a)];
+      if (!(r[a] == v) || std::signbit(r[a]) != std::signbit(v)) {
+        res.identical = false;
+        res.step = k;
+        const auto& act = setup.actuators[static_cast<size_t>(a)];
+        res.channel = "force of " + act.name + " (" + unit_of(act.dir) + ")";
+        res.key = rec.force_keys[static_cast<size_t>(a)];
+        res.recorded = r[a];
+        res.replayed = v;
+        return res;
+      }
+    }
+    got.erase(got.begin(), got.upper_bound(k));
+  }
+  grants.finish();
+  pump_all(runners);
+  return res;
+}
+
 }  // namespace
 
 nlohmann::json Result::json() const {
@@ -228,9 +388,10 @@ nlohmann::json Result::json() const {
 }
 
 Result run(const Options& o) {
-  if (o.component != "controller")
-    bad("--component " + o.component +
-        ": expected controller (the one component a record can be replayed into so far)");
+  if (o.component != "controller" && o.component != "actuators")
+    bad("--component " + o.component + ": expected controller or actuators");
+  if (o.component == "actuators" && !o.controller.empty())
+    bad("--controller " + o.controller + ": only with --component controller");
   Recorded rec = read_record(o);
   std::string text = rec.scenario_text;
   for (const std::string& kv : o.set) {
@@ -263,6 +424,7 @@ Result run(const Options& o) {
       if (e.how == "scheduled") continue;  // in the scenario already
       if (roster.check(e).empty()) roster.add(e);
     }
+  if (o.component == "actuators") return replay_actuators(rec, sc, setup, roster);
   std::vector<int> defs;
   if (o.controller.empty()) {
     defs = roster.ever_active();
@@ -368,12 +530,7 @@ Result run(const Options& o) {
       }
       t.w->write(m);
     }
-    for (bool any = true; any;) {
-      any = false;
-      for (auto& r : runners)
-        if (r->phase() != lockstep::Runner::Phase::Finished)
-          any = r->pump(std::chrono::nanoseconds(0)) || any;
-    }
+    pump_all(runners);
     active.drain(base.run_id);
     shadow.drain(base.run_id);
     if (k >= n_cmp) continue;
@@ -408,12 +565,7 @@ Result run(const Options& o) {
     }
   }
   grants.finish();
-  for (bool any = true; any;) {
-    any = false;
-    for (auto& r : runners)
-      if (r->phase() != lockstep::Runner::Phase::Finished)
-        any = r->pump(std::chrono::nanoseconds(0)) || any;
-  }
+  pump_all(runners);
   return res;
 }
 

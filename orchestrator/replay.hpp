@@ -10,6 +10,11 @@
 //   out  scole/measurement[/<actuator>]   Measurement(k)     the recorded channels
 //   in   scole/command, scole/shadow_command                 the replayed commands
 //
+// `--component actuators`: the actuators node alone, fed the recorded commands (commands.csv,
+// one sample per active controller instance) and the maneuver node's commands (a function of
+// the scenario), its force at the end of each step compared with the record's (record.csv
+// force_*, record.h5 /force, row k + 1).
+//
 // The controllers replayed: the ones that drove the recorded run (each at the steps it was
 // active: the scenario's swaps and the live ones of summary.json), or the one named (its
 // commands on its own actuators, active or in shadow). The scenario: the record's (record.h5
@@ -25,7 +30,7 @@ namespace scole::replay {
 
 struct Options {
   std::string record;                 // a run's directory, or its record.h5 or a CSV in it
-  std::string component = "controller";
+  std::string component = "controller";  // controller or actuators
   std::string controller;             // empty: the controllers of the recorded run
   std::vector<std::string> set;       // KEY=VALUE edits of the scenario ("controller.R=0.02")
   std::string scenario;               // the scenario file instead of the record's

@@ -29,6 +29,8 @@ check() {  # check NAME EXPECTED_RC PATTERN -- command...
 
 check csv 0 "identical: 120 steps, 10 channels" -- "$scole" replay "$work/run"
 check hdf5 0 "(hdf5): identical: 120 steps" -- "$scole" replay "$work/run/record.h5"
+check actuators 0 "identical: 120 steps, 10 channels" -- \
+  "$scole" replay "$work/run" --component actuators
 check gain 4 "differs at step [0-9]*, channel .* recorded .*, replayed " -- \
   "$scole" replay "$work/run" --set controller.R=0.02
 check json 4 '"identical": false' -- "$scole" replay "$work/run" --format hdf5 \

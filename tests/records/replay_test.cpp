@@ -1,6 +1,7 @@
 // scole replay: a run's controllers fed the record's measurements alone give the recorded
 // commands bit for bit (CSV and HDF5, centralized, per node, across a scheduled swap, with a
-// command delay); another controller (a standby of another gain) is reported at the first
+// command delay), and its actuators fed the recorded commands the recorded forces; another
+// controller (a standby of another gain) is reported at the first
 // step and channel where its law, fed the same measurements directly, departs from the record.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -56,12 +57,14 @@ std::string record_run(const std::string& name, const std::string& text, long lo
 
 std::string scenario_text(const std::string& name) { return read_text(resolve_scenario(name)); }
 
-void expect_identical(const std::string& run, long long steps, std::size_t channels) {
+void expect_identical(const std::string& run, long long steps, std::size_t channels,
+                      const std::string& component = "controller") {
   for (const char* format : {"csv", "hdf5"}) {
     if (std::string(format) == "hdf5" && !hdf5_available()) continue;
     replay::Options o;
     o.record = run;
     o.format = format;
+    o.component = component;
     const replay::Result r = replay::run(o);
     EXPECT_TRUE(r.identical) << format << ": " << r.json().dump();
     EXPECT_EQ(r.steps, steps) << format;
@@ -75,6 +78,15 @@ TEST(Replay, RecordedControllerIsIdentical) {
   expect_identical(run, 150, 10);
 }
 
+// The actuators alone, fed the recorded commands: the recorded forces, with saturation too.
+TEST(Replay, ActuatorsAreIdentical) {
+  const std::string run = record_run("act", scenario_text("fig6_roll30_udc10"), 120);
+  expect_identical(run, 120, 10, "actuators");
+  const std::string sat =
+      record_run("act_sat", scenario_text("fig10_roll30_udc10_saturated"), 120);
+  expect_identical(sat, 120, 10, "actuators");
+}
+
 TEST(Replay, PerNodeControllersAreIdentical) {
   const std::string run =
       record_run("pernode", scenario_text("fig6_roll30_udc10_pernode"), 80);
@@ -86,6 +98,7 @@ TEST(Replay, ScheduledSwapIsIdentical) {
   const std::string run = record_run(
       "swap", scenario_text("swap_roll30_natural_then_udc_scheduled"), 330);
   expect_identical(run, 330, 10);
+  expect_identical(run, 330, 10, "actuators");
 }
 
 // A command given at step k acts from k + 2: the record holds the commands of steps 0..N-3.
@@ -94,6 +107,7 @@ TEST(Replay, CommandDelayIsIdentical) {
                                             "scenario.command_delay_steps", "2", "test");
   const std::string run = record_run("delay", text, 100);
   expect_identical(run, 98, 10);
+  expect_identical(run, 98, 10, "actuators");
 }
 
 // A standby of another gain: the replay's first difference is where its law, fed the recorded
@@ -162,8 +176,8 @@ TEST(Replay, BadInputNamesTheFileAndKey) {
   };
   replay::Options o;
   o.record = run;
-  o.component = "actuators";
-  EXPECT_NE(message(o).find("--component actuators"), std::string::npos);
+  o.component = "sensors";
+  EXPECT_NE(message(o).find("--component sensors"), std::string::npos);
   o.component = "controller";
   o.controller = "nope";
   EXPECT_NE(message(o).find("--controller nope"), std::string::npos);
