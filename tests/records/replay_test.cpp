@@ -85,6 +85,14 @@ TEST(Replay, ActuatorsAreIdentical) {
   const std::string sat =
       record_run("act_sat", scenario_text("fig10_roll30_udc10_saturated"), 120);
   expect_identical(sat, 120, 10, "actuators");
+  // A slower actuator (Eq. 27, a = -5 instead of -10) gives other forces from the same commands.
+  replay::Options o;
+  o.record = run;
+  o.component = "actuators";
+  o.set = {"actuators.a_per_s=-5.0"};
+  const replay::Result r = replay::run(o);
+  EXPECT_FALSE(r.identical);
+  EXPECT_NE(r.key.find("force_"), std::string::npos) << r.key;
 }
 
 TEST(Replay, PerNodeControllersAreIdentical) {
