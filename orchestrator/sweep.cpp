@@ -273,6 +273,15 @@ Sweep load(const std::string& path) {
 }
 
 namespace {
+std::string metric_unit(const std::string& m) {
+  if (m == "final_energy" || m == "peak_energy") return "ft lbf";
+  if (m == "energy_integral") return "ft lbf s";
+  if (m == "effort" || m == "effort_total") return "lbf s + ft lbf s";
+  if (m == "maneuver_s" || m == "wall_s") return "s";
+  if (m.rfind("antenna_rotation_peak", 0) == 0) return "rad";
+  return "-";
+}
+
 // sweep.png: a panel per metric over the swept key (or the case index); failed cases left out.
 void plot_metrics(const Sweep& s, const std::string& out_dir, const std::vector<std::string>& cols,
                   const std::vector<std::vector<double>>& table) {
@@ -297,7 +306,7 @@ void plot_metrics(const Sweep& s, const std::string& out_dir, const std::vector<
       }
     l.with = increasing ? "linespoints" : "points";
     l.style = "lw 2 pt 7 ps 1";
-    panels.emplace_back(m, std::vector<plot::Line>{l}, false,
+    panels.emplace_back(m + " (" + metric_unit(m) + ")", std::vector<plot::Line>{l}, false,
                         s.plot_x == "case" ? std::string("case") : s.plot_x);
   }
   plot::Figure f(out_dir + "/sweep.png",
