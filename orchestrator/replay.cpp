@@ -38,11 +38,11 @@ struct Recorded {
   std::string format;
   std::vector<std::string> files;
   std::string scenario_text, scenario_path;
-  std::string y_where, fb_where;         // the file (and dataset) of each, for messages
-  std::vector<std::string> fb_keys;      // the key of each actuator's column
+  std::string y_where, fb_where;     // the file (and dataset) of each, for messages
+  std::vector<std::string> fb_keys;  // the key of each actuator's column
   long long y_rows = 0, fb_rows = 0;
   int y_cols = 0, fb_cols = 0;
-  std::vector<double> y, fb;             // row major
+  std::vector<double> y, fb;  // row major
   // The actuators' outputs (record.csv force_*, record.h5 /force): row k + 1 is the force at
   // the end of step k. Read for --component actuators only.
   std::string force_where;
@@ -50,7 +50,7 @@ struct Recorded {
   long long force_rows = 0;
   int force_cols = 0;
   std::vector<double> force;
-  nlohmann::json summary;                // summary.json beside the record, when there is one
+  nlohmann::json summary;  // summary.json beside the record, when there is one
 };
 
 std::string read_text(const std::string& path) {
@@ -66,7 +66,8 @@ void check_steps(const std::vector<double>& step, const std::string& where) {
   for (size_t r = 0; r < step.size(); ++r)
     if (step[r] != static_cast<double>(r))
       bad(where + ": row " + std::to_string(r + 1) + " has step " + std::to_string(step[r]) +
-          ", expected " + std::to_string(r) + " (the record must start at step 0, every step in "
+          ", expected " + std::to_string(r) +
+          " (the record must start at step 0, every step in "
           "order)");
 }
 
@@ -75,8 +76,9 @@ void read_csv(const std::string& dir, Recorded& r) {
   const std::string mp = dir + "/measurements.csv", cp = dir + "/commands.csv";
   for (const std::string& p : {mp, cp})
     if (!fs::is_regular_file(p))
-      bad(p + ": missing (the replay needs measurements.csv and commands.csv; a record of "
-              "--record hdf5 is replayed from record.h5)");
+      bad(p +
+          ": missing (the replay needs measurements.csv and commands.csv; a record of "
+          "--record hdf5 is replayed from record.h5)");
   r.files = {mp, cp};
   const report::Table m = report::read_table(mp, true);
   const report::Table c = report::read_table(cp, false);
@@ -106,7 +108,8 @@ void read_csv(const std::string& dir, Recorded& r) {
 
 void read_csv_forces(const std::string& dir, Recorded& r) {
   const std::string rp = dir + "/record.csv";
-  if (!fs::is_regular_file(rp)) bad(rp + ": missing (the actuators' replay compares its force_ columns)");
+  if (!fs::is_regular_file(rp))
+    bad(rp + ": missing (the actuators' replay compares its force_ columns)");
   r.files.push_back(rp);
   const report::Table t = report::read_table(rp, false);
   if (t.names.empty() || t.names[0] != "step") bad(rp + ": expected the column step first");
@@ -178,15 +181,16 @@ void read_hdf5(const std::string& path, Recorded& r) {
 
 Recorded read_record(const Options& o) {
   const fs::path p(o.record);
-  if (!fs::exists(p)) bad(o.record + ": no such record (a run's directory, record.h5 or a CSV in it)");
+  if (!fs::exists(p))
+    bad(o.record + ": no such record (a run's directory, record.h5 or a CSV in it)");
   const fs::path dir = fs::is_directory(p) ? p : p.parent_path();
   std::string format = o.format;
   if (format.empty()) {
     if (!fs::is_directory(p))
       format = p.extension() == ".h5" ? "hdf5" : "csv";
     else
-      format = fs::exists(dir / "measurements.csv") || !fs::exists(dir / "record.h5") ? "csv"
-                                                                                      : "hdf5";
+      format =
+          fs::exists(dir / "measurements.csv") || !fs::exists(dir / "record.h5") ? "csv" : "hdf5";
   }
   if (format != "csv" && format != "hdf5") bad("--format " + format + ": expected csv or hdf5");
   Recorded r;
@@ -220,8 +224,9 @@ Recorded read_record(const Options& o) {
     } else if (fs::is_regular_file(dir / "scenario.toml")) {
       r.scenario_path = (dir / "scenario.toml").string();
     } else {
-      bad(summary.string() + ": key scenario_file: no scenario file to replay with (give it with "
-                             "--scenario)");
+      bad(summary.string() +
+          ": key scenario_file: no scenario file to replay with (give it with "
+          "--scenario)");
     }
     r.scenario_text = read_text(r.scenario_path);
   }
@@ -374,9 +379,8 @@ Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup&
 }  // namespace
 
 nlohmann::json Result::json() const {
-  nlohmann::json j = {{"format", format},       {"files", files},
-                      {"scenario", scenario},   {"controllers", controllers},
-                      {"steps", steps},         {"channels", channels},
+  nlohmann::json j = {{"format", format},           {"files", files}, {"scenario", scenario},
+                      {"controllers", controllers}, {"steps", steps}, {"channels", channels},
                       {"identical", identical}};
   if (!identical)
     j["first_difference"] = {{"step", step},
@@ -470,10 +474,9 @@ Result run(const Options& o) {
   };
   std::map<std::string, Topic> topics;
   for (const auto& i : insts) {
-    const std::string t =
-        i.per_node
-            ? lockstep::node_measurement_topic(sc.actuators[static_cast<size_t>(i.actuators[0])].name)
-            : std::string(lockstep::kTopicMeasurement);
+    const std::string t = i.per_node ? lockstep::node_measurement_topic(
+                                           sc.actuators[static_cast<size_t>(i.actuators[0])].name)
+                                     : std::string(lockstep::kTopicMeasurement);
     if (topics.count(t)) continue;
     Topic tp;
     if (i.per_node) {

@@ -29,21 +29,21 @@
 namespace scole::replay {
 
 struct Options {
-  std::string record;                 // a run's directory, or its record.h5 or a CSV in it
+  std::string record;                    // a run's directory, or its record.h5 or a CSV in it
   std::string component = "controller";  // controller or actuators
-  std::string controller;             // empty: the controllers of the recorded run
-  std::vector<std::string> set;       // KEY=VALUE edits of the scenario ("controller.R=0.02")
-  std::string scenario;               // the scenario file instead of the record's
-  std::string format;                 // csv or hdf5; empty: CSV when its files are there
+  std::string controller;                // empty: the controllers of the recorded run
+  std::vector<std::string> set;          // KEY=VALUE edits of the scenario ("controller.R=0.02")
+  std::string scenario;                  // the scenario file instead of the record's
+  std::string format;                    // csv or hdf5; empty: CSV when its files are there
 };
 
 struct Result {
-  std::string format;                 // csv or hdf5
-  std::vector<std::string> files;     // the files read
-  std::string scenario;               // its name
+  std::string format;                    // csv or hdf5
+  std::vector<std::string> files;        // the files read
+  std::string scenario;                  // its name
   std::vector<std::string> controllers;  // the instances replayed
-  long long steps = 0;                // steps compared
-  std::size_t channels = 0;           // actuator channels compared per step
+  long long steps = 0;                   // steps compared
+  std::size_t channels = 0;              // actuator channels compared per step
   bool identical = true;
   // The first difference: step, channel (actuator), the record's key, both values.
   long long step = -1;

@@ -3,6 +3,8 @@
 // command delay), and its actuators fed the recorded commands the recorded forces; another
 // controller (a standby of another gain) is reported at the first
 // step and channel where its law, fed the same measurements directly, departs from the record.
+#include "replay.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,7 +15,6 @@
 
 #include "inprocess.hpp"
 #include "record.hpp"
-#include "replay.hpp"
 #include "report.hpp"
 #include "roster.hpp"
 #include "scenario_edit.hpp"
@@ -25,7 +26,8 @@ using namespace scole;
 namespace {
 
 std::string temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("scole-replay-" + std::to_string(::getpid())) / name;
+  const fs::path d =
+      fs::temp_directory_path() / ("scole-replay-" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
@@ -82,8 +84,7 @@ TEST(Replay, RecordedControllerIsIdentical) {
 TEST(Replay, ActuatorsAreIdentical) {
   const std::string run = record_run("act", scenario_text("fig6_roll30_udc10"), 120);
   expect_identical(run, 120, 10, "actuators");
-  const std::string sat =
-      record_run("act_sat", scenario_text("fig10_roll30_udc10_saturated"), 120);
+  const std::string sat = record_run("act_sat", scenario_text("fig10_roll30_udc10_saturated"), 120);
   expect_identical(sat, 120, 10, "actuators");
   // A slower actuator (Eq. 27, a = -5 instead of -10) gives other forces from the same commands.
   replay::Options o;
@@ -96,15 +97,14 @@ TEST(Replay, ActuatorsAreIdentical) {
 }
 
 TEST(Replay, PerNodeControllersAreIdentical) {
-  const std::string run =
-      record_run("pernode", scenario_text("fig6_roll30_udc10_pernode"), 80);
+  const std::string run = record_run("pernode", scenario_text("fig6_roll30_udc10_pernode"), 80);
   expect_identical(run, 80, 10);
 }
 
 // The controller that drives changes at step 300: each is replayed at the steps it drove.
 TEST(Replay, ScheduledSwapIsIdentical) {
-  const std::string run = record_run(
-      "swap", scenario_text("swap_roll30_natural_then_udc_scheduled"), 330);
+  const std::string run =
+      record_run("swap", scenario_text("swap_roll30_natural_then_udc_scheduled"), 330);
   expect_identical(run, 330, 10);
   expect_identical(run, 330, 10, "actuators");
 }
