@@ -204,7 +204,8 @@ void Hdf5Table::flush() {
 Hdf5Reader::Hdf5Reader(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (H5Fis_hdf5(path.c_str()) <= 0)
-    throw std::invalid_argument(path + ": not a readable HDF5 file (missing, truncated or another "
+    throw std::invalid_argument(path +
+                                ": not a readable HDF5 file (missing, truncated or another "
                                 "format)");
   id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id_ < 0) throw std::invalid_argument(path + ": cannot open the HDF5 file");

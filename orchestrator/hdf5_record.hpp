@@ -82,7 +82,7 @@ class Hdf5Reader {
   // Whether the object (a group or dataset, "/measurement/y") exists.
   bool has(const std::string& name) const;
   struct Data {
-    std::vector<double> values;  // rows x columns, row major
+    std::vector<double> values;       // rows x columns, row major
     long long rows = 0, columns = 0;  // a 1-D dataset: one column
   };
   // Throws std::invalid_argument naming the file and the dataset when it is absent, not 1-D or

@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
       "replay", "feed a record's measurements to a controller alone; compare its commands");
   replay->add_option("record", rp.options.record, "the run's directory, record.h5 or a CSV in it")
       ->required();
-  replay->add_option("--component", rp.options.component, "the component replayed: controller (default) or actuators");
+  replay->add_option("--component", rp.options.component,
+                     "the component replayed: controller (default) or actuators");
   replay->add_option("--controller", rp.options.controller,
                      "a controller of the scenario instead of the recorded run's");
   replay->add_option("--set", rp.options.set, "KEY=VALUE: change a scenario key (repeatable)");

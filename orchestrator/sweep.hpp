@@ -37,8 +37,8 @@ struct Sweep {
   long long steps = -1;
   int jobs = 0;  // 0: the cores
   std::string record = "none";
-  std::vector<std::string> plot;  // the metrics drawn in sweep.png (empty: no plot)
-  std::string plot_x;             // "case" or a key of key_names
+  std::vector<std::string> plot;       // the metrics drawn in sweep.png (empty: no plot)
+  std::string plot_x;                  // "case" or a key of key_names
   std::vector<std::string> key_names;  // every key that varies, in the table's order
   std::vector<Case> cases;
 };

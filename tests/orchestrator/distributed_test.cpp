@@ -1,8 +1,8 @@
 // The distributed run against the in-process one: equal digests over each vendor combination,
 // repeated, under load and two runs at once; kill -9 and a stall of each kind of component
 // (the maneuver process too); bad samples rejected; a run whose record cannot be written
-// ends every process it started and leaves no registry entry. `scole run` is started as a process; every
-// process a test starts is killed by its PID when the test ends. DDS domains used (one per
+// ends every process it started and leaves no registry entry. `scole run` is started as a process;
+// every process a test starts is killed by its PID when the test ends. DDS domains used (one per
 // test): 200-227 and 230 (228-229: the netns tests), 72-73 (the measurements and commands
 // recorded by a distributed run against the in-process run's).
 #include <dirent.h>
@@ -289,8 +289,8 @@ void expect_equal_measurements(const std::string& scenario, int domain) {
   const std::string a = out_dir("meas-inproc-" + scenario), b = out_dir("meas-cyclone-" + scenario);
   auto [rc1, j1] = run(scenario, a, {"--inprocess", "--steps", steps, "--no-plots"});
   ASSERT_EQ(rc1, 0);
-  auto [rc2, j2] = run(scenario, b, {"--domain", std::to_string(domain), "--steps", steps,
-                                     "--no-plots"});
+  auto [rc2, j2] =
+      run(scenario, b, {"--domain", std::to_string(domain), "--steps", steps, "--no-plots"});
   ASSERT_EQ(rc2, 0);
   EXPECT_EQ(j1["digest"], j2["digest"]);
   for (const char* f : {"/measurements.csv", "/commands.csv"}) {
@@ -300,7 +300,9 @@ void expect_equal_measurements(const std::string& scenario, int domain) {
   }
 }
 
-TEST(Distributed, MeasurementsEqualInprocess) { expect_equal_measurements("fig6_roll30_udc10", 72); }
+TEST(Distributed, MeasurementsEqualInprocess) {
+  expect_equal_measurements("fig6_roll30_udc10", 72);
+}
 TEST(Distributed, MeasurementsEqualInprocessPerNodeMix) {
   expect_equal_measurements("mix_roll30_shuttle_udc_thrusters_pernode", 73);
 }
