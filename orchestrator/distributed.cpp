@@ -17,6 +17,7 @@
 #include "faults.hpp"
 #include "grants.hpp"
 #include "launch.hpp"
+#include "lockstep/cost.hpp"
 #include "lockstep/lockstep.hpp"
 #include "members.hpp"
 #include "paths/paths.hpp"
@@ -289,6 +290,7 @@ nlohmann::json run_distributed(const Options& o) {
   }
 
   const auto t_run0 = Clock::now();
+  lockstep::cost::begin();
   grants.set_swaps(roster);
   Pacer pacer(o.realtime, sc.dt_ns);
   if (pacer.enabled()) {
@@ -316,6 +318,8 @@ nlohmann::json run_distributed(const Options& o) {
                  std::move(r_swap), std::move(w_reply));
   Parts parts{sc, roster, members, status, grants, record, swaps, faults, measurements, pacer};
   run_steps(o, parts);
+  lockstep::cost::end();
+  lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
   const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
   record.write_shadow(sc.steps, nullptr);
   measurements.drain(recorder);

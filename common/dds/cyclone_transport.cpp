@@ -53,6 +53,7 @@ class CycloneWriter final : public Writer<T> {
     typename Tr::Lending lending;
     Tr::to_wire(sample, wire, lending);
     cyclone::check(dds_write(writer_.get(), &wire), std::string("dds_write(") + Tr::desc().m_typename + ")");
+    detail::count_write();
   }
 
   std::size_t matched_readers() override {
@@ -103,7 +104,10 @@ class CycloneReader final : public Reader<T> {
   }
 
   std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
-    if (data_waitset_.wait(timeout) == 0) return 0;
+    if (data_waitset_.wait(timeout) == 0) {
+      detail::count_take(0);
+      return 0;
+    }
     std::size_t taken = 0;
     for (;;) {
       std::array<void*, kTakeBatch> loaned{};
@@ -118,7 +122,10 @@ class CycloneReader final : public Reader<T> {
         ++taken;
       }
       if (n > 0) cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
-      if (static_cast<std::size_t>(n) < kTakeBatch) return taken;
+      if (static_cast<std::size_t>(n) < kTakeBatch) {
+        detail::count_take(taken);
+        return taken;
+      }
     }
   }
 

@@ -91,6 +91,7 @@ class FastDdsWriter final : public Writer<T> {
       throw std::runtime_error("Fast DDS DataWriter::write(" +
                                writer_.get()->get_topic()->get_name() + ") failed");
     }
+    detail::count_write();
   }
 
   std::size_t matched_readers() override {
@@ -133,6 +134,7 @@ class FastDdsReader final : public Reader<T> {
   std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
     if (reader_.get()->get_unread_count() == 0 &&
         !reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
+      detail::count_take(0);
       return 0;
     }
     std::size_t taken = 0;
@@ -142,6 +144,7 @@ class FastDdsReader final : public Reader<T> {
       out.push_back(Tr::from_wire(wire_));
       ++taken;
     }
+    detail::count_take(taken);
     return taken;
   }
 

@@ -1,6 +1,7 @@
 // Vendor-neutral parts of the transport facade.
 #include "dds/transport.hpp"
 
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,22 @@ Vendor vendor_from_string(std::string_view name) {
   throw std::invalid_argument("DDS vendor: got '" + std::string(name) +
                               "', expected 'cyclone', 'fastdds' or 'inprocess'");
 }
+
+namespace {
+std::atomic<long long> g_written{0}, g_taken{0}, g_take_calls{0};
+}  // namespace
+
+IoCounts io_counts() {
+  return {g_written.load(std::memory_order_relaxed), g_taken.load(std::memory_order_relaxed),
+          g_take_calls.load(std::memory_order_relaxed)};
+}
+namespace detail {
+void count_write() { g_written.fetch_add(1, std::memory_order_relaxed); }
+void count_take(std::size_t samples) {
+  g_take_calls.fetch_add(1, std::memory_order_relaxed);
+  g_taken.fetch_add(static_cast<long long>(samples), std::memory_order_relaxed);
+}
+}  // namespace detail
 
 bool operator==(const ProbeSample& a, const ProbeSample& b) { return bit_equal(a, b); }
 

@@ -163,6 +163,18 @@ class Participant {
 // process (no network, no config needed); see common/dds/inprocess_transport.cpp.
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id);
 
+// What this process's Cyclone and Fast DDS endpoints did so far (the in-process bus is not
+// counted): samples written, samples taken, and take() calls (polls included). For the
+// per-step cost table of `scole bench`.
+struct IoCounts {
+  long long written = 0, taken = 0, take_calls = 0;
+};
+IoCounts io_counts();
+namespace detail {
+void count_write();
+void count_take(std::size_t samples);
+}  // namespace detail
+
 namespace detail {
 template <class V>
 bool bit_equal_member(const V& a, const V& b) {

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "dds/config.hpp"
+#include "lockstep/cost.hpp"
 
 namespace scole::lockstep {
 
@@ -56,6 +57,7 @@ void Runner::start(std::chrono::nanoseconds timeout) {
   ls.status(Ready, -1, 0, node_.ready_text());
   k_ = node_.first_step();
   phase_ = Phase::Stepping;
+  cost::begin();
 }
 
 void Runner::done(long long step, const std::string& text) {
@@ -134,6 +136,7 @@ int Runner::run() {
   bool reported = false;
   while (phase_ != Phase::Finished) {
     if (phase_ == Phase::Done) {
+      cost::end();
       ls.await_finish();
       phase_ = Phase::Finished;
       break;
@@ -180,7 +183,10 @@ int node_main(const std::string& component, int argc, char** argv,
     NodeContext ctx(o);
     std::unique_ptr<Node> node = make(ctx);
     Runner r(*node);
-    return r.run();
+    const long long first = node->first_step();
+    const int rc = r.run();
+    cost::write(o.name.empty() ? component : o.name, component, r.step() - first);
+    return rc;
   } catch (const std::exception& e) {
     std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
               << "\n";
