@@ -45,3 +45,9 @@ target_link_libraries(scole_cli PUBLIC scole_sim PRIVATE scole_distributed scole
 add_executable(scole scole_main.cpp)
 target_link_libraries(scole PRIVATE scole_cli scole_distributed scole_paths CLI11::CLI11)
 add_dependencies(scole scole-plant scole-sensors scole-controller scole-maneuver scole-actuators)
+
+# scole-ring: a member of the bare DDS ring `scole bench` measures as the transport's floor
+# (vendor APIs and the generated types only, none of the lockstep runtime).
+add_executable(scole-ring ring_main.cpp)
+target_link_libraries(scole-ring PRIVATE scole_dds scole_idl_cyclone scole_idl_fastdds nlohmann_json::nlohmann_json)
+add_dependencies(scole scole-ring)

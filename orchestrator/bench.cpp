@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -96,6 +97,161 @@ double roundtrip_us(dds::Vendor ping_vendor, dds::Vendor pong_vendor, std::uint3
   return us;
 }
 
+std::string self_exe() {
+  std::error_code ec;
+  return std::filesystem::read_symlink("/proc/self/exe", ec).string();
+}
+
+// min, median and max of `v` (and every value).
+nlohmann::json spread(std::vector<double> v) {
+  if (v.empty()) return {{"min", 0.0}, {"median", 0.0}, {"max", 0.0}, {"all", v}};
+  nlohmann::json all = v;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  const double med = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return {{"min", v.front()}, {"median", med}, {"max", v.back()}, {"all", all}};
+}
+
+// Waits (bounded) for `pids`, killing what is left after `limit`; whether all exited 0.
+bool reap(std::vector<pid_t>& pids, std::chrono::seconds limit) {
+  bool ok = true;
+  const auto t0 = Clock::now();
+  while (!pids.empty()) {
+    for (auto it = pids.begin(); it != pids.end();) {
+      int st = 0;
+      const pid_t r = ::waitpid(*it, &st, WNOHANG);
+      if (r == *it) {
+        ok = ok && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+        it = pids.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (pids.empty()) break;
+    if (Clock::now() - t0 > limit) {
+      for (pid_t p : pids) {
+        ::kill(p, SIGKILL);
+        ::waitpid(p, nullptr, 0);
+      }
+      pids.clear();
+      return false;
+    }
+    ::usleep(20000);  // bounded reaping of the ring's processes, not synchronization
+  }
+  return ok;
+}
+
+// A bare ring of vendors.size() scole-ring processes (member i on vendors[i]): laps per
+// second and microseconds per lap over `repeats` timed segments of `laps` laps, and each
+// member's cost per lap.
+nlohmann::json ring_run(const std::vector<dds::Vendor>& vendors, int domain, int dof,
+                        long long laps, int repeats) {
+  const std::string exe = std::filesystem::path(self_exe()).parent_path().string() + "/scole-ring";
+  if (::access(exe.c_str(), X_OK) != 0) return {{"failure", exe + " not found"}};
+  const std::string dir = "/tmp/scole-bench-ring-" + std::to_string(::getpid());
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  const int n = static_cast<int>(vendors.size());
+  std::vector<pid_t> pids;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::string> args = {exe,
+                                     "--index", std::to_string(i),
+                                     "--size", std::to_string(n),
+                                     "--vendor", std::string(dds::to_string(vendors[static_cast<size_t>(i)])),
+                                     "--domain", std::to_string(domain),
+                                     "--dof", std::to_string(dof),
+                                     "--laps", std::to_string(laps),
+                                     "--repeats", std::to_string(repeats),
+                                     "--out", dir + "/" + std::to_string(i) + ".json"};
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(exe.c_str(), argv.data());
+      ::_exit(127);
+    }
+    pids.push_back(pid);
+  }
+  const bool ok = reap(pids, std::chrono::seconds(60 + laps * repeats / 500));
+  nlohmann::json j{{"processes", n}, {"sample", "PlantState"}, {"doubles", 3 * dof + 45},
+                   {"qos", "RELIABLE KEEP_ALL VOLATILE"}, {"hop", "listener on_data_available"}};
+  std::string vs;
+  for (auto v : vendors) vs += std::string(vs.empty() ? "" : ",") + std::string(dds::to_string(v));
+  j["vendors"] = vs;
+  nlohmann::json members = nlohmann::json::array();
+  double cpu = 0;
+  for (int i = 0; i < n; ++i) {
+    std::ifstream f(dir + "/" + std::to_string(i) + ".json");
+    nlohmann::json m;
+    try {
+      m = nlohmann::json::parse(f);
+    } catch (const std::exception&) {
+      j["failure"] = "ring member " + std::to_string(i) + " wrote no report";
+      break;
+    }
+    const double nl = std::max(1.0, m["laps"].get<double>());
+    if (i == 0) {
+      std::vector<double> us = m["us_per_lap"].get<std::vector<double>>(), lps;
+      for (double u : us) lps.push_back(u > 0 ? 1e6 / u : 0.0);
+      j["us_per_lap"] = spread(us);
+      j["laps_per_s"] = spread(lps);
+    }
+    cpu += m["cpu_us"].get<double>() / nl;
+    members.push_back({{"member", i},
+                       {"vendor", m["vendor"]},
+                       {"cpu_us_per_lap", m["cpu_us"].get<double>() / nl},
+                       {"switches_per_lap", (m["voluntary_switches"].get<double>() +
+                                             m["involuntary_switches"].get<double>()) / nl},
+                       {"involuntary_per_lap", m["involuntary_switches"].get<double>() / nl},
+                       {"written_per_lap", m["written"].get<double>() / nl},
+                       {"taken_per_lap", m["taken"].get<double>() / nl}});
+  }
+  j["members"] = members;
+  j["cpu_us_per_lap_all"] = cpu;
+  if (!ok && !j.contains("failure")) j["failure"] = "a ring process failed or did not end";
+  std::filesystem::remove_all(dir, ec);
+  return j;
+}
+
+// The per-process cost table of one lockstep run from the files in `dir` (lockstep/cost.hpp).
+nlohmann::json cost_table(const std::string& dir) {
+  nlohmann::json rows = nlohmann::json::array();
+  double cpu = 0, sw = 0, wr = 0, tk = 0;
+  std::error_code ec;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    nlohmann::json c;
+    try {
+      c = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      continue;
+    }
+    const double n = std::max(1.0, c["steps"].get<double>());
+    const double s = (c["voluntary_switches"].get<double>() + c["involuntary_switches"].get<double>()) / n;
+    rows.push_back({{"process", c["name"]},
+                    {"cpu_us_per_step", c["cpu_us"].get<double>() / n},
+                    {"switches_per_step", s},
+                    {"involuntary_per_step", c["involuntary_switches"].get<double>() / n},
+                    {"written_per_step", c["written"].get<double>() / n},
+                    {"taken_per_step", c["taken"].get<double>() / n},
+                    {"take_calls_per_step", c["take_calls"].get<double>() / n},
+                    {"peak_rss_kb", c["peak_rss_kb"]}});
+    cpu += c["cpu_us"].get<double>() / n;
+    sw += s;
+    wr += c["written"].get<double>() / n;
+    tk += c["taken"].get<double>() / n;
+  }
+  return {{"processes", rows},
+          {"total", {{"cpu_us_per_step", cpu}, {"switches_per_step", sw},
+                     {"written_per_step", wr}, {"taken_per_step", tk}}}};
+}
+
 nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds, int domain,
                             long long steps, const std::string& out_dir) {
   Options o;
@@ -140,7 +296,7 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
-  const int stages = 5 + c.per_node + c.swap + c.memory;  // in process, round trips, 3 vendors
+  const int stages = 5 + c.ring + c.per_node + c.swap + c.memory;  // in process, round trips, 3 vendors
   int stage = 0;
   auto say = [&](const std::string& what) {
     if (c.progress) *c.progress << "[" << ++stage << "/" << stages << "] " << what << std::endl;
@@ -181,28 +337,106 @@ nlohmann::json bench(const BenchConfig& c) {
   }
   j["roundtrip"] = rt;
 
-  // Lockstep over each vendor combination.
+  // The floor: bare rings of 4 and 5 processes per vendor combination (mixed: the lockstep's
+  // split, plant and sensors (and the orchestrator) on Cyclone, the rest on Fast DDS).
+  nlohmann::json rings;
+  auto ring_vendors = [&](const std::string& v, int n) {
+    std::vector<dds::Vendor> out;
+    for (int i = 0; i < n; ++i) {
+      if (v == "cyclone") out.push_back(C);
+      else if (v == "fastdds") out.push_back(F);
+      else out.push_back(i < n - 2 ? C : F);
+    }
+    return out;
+  };
+  if (c.ring) {
+    say("bare rings of 4 and 5 processes: cyclone, fastdds, mixed");
+    for (const char* v : {"cyclone", "fastdds", "mixed"}) {
+      for (int n : {4, 5}) {
+        const nlohmann::json r = ring_run(ring_vendors(v, n), c.domain, dof, c.ring_laps, c.repeats);
+        rings[v][std::to_string(n)] = r;
+        done(std::string(v) + ", " + std::to_string(n) + " processes: " +
+             (r.contains("us_per_lap") ? std::to_string(static_cast<int>(r["us_per_lap"]["median"].get<double>())) +
+                                             " us a lap (median)"
+                                       : r.value("failure", std::string("failed"))));
+      }
+    }
+    j["ring"] = rings;
+  }
+  auto ring_median = [&](const std::string& v, int n) {
+    if (!rings.contains(v) || !rings[v].contains(std::to_string(n)) ||
+        !rings[v][std::to_string(n)].contains("us_per_lap"))
+      return 0.0;
+    return rings[v][std::to_string(n)]["us_per_lap"]["median"].get<double>();
+  };
+
+  // Lockstep over each vendor combination, `repeats` runs each, with the cost of a step per
+  // process (of the run with the median speed).
+  const std::string cost_dir = "/tmp/scole-bench-cost-" + std::to_string(::getpid());
+  auto cost_run = [&](const std::string& scenario, const std::string& v, int domain) {
+    std::error_code ec;
+    std::filesystem::remove_all(cost_dir, ec);
+    std::filesystem::create_directories(cost_dir, ec);
+    ::setenv("SCOLE_COST_DIR", cost_dir.c_str(), 1);
+    nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "");
+    ::unsetenv("SCOLE_COST_DIR");
+    r["cost"] = cost_table(cost_dir);
+    std::filesystem::remove_all(cost_dir, ec);
+    return r;
+  };
+  // The runs of one vendor combination: speeds, and the median run.
+  auto repeated = [&](const std::string& scenario, const std::string& v, int domain) {
+    std::vector<nlohmann::json> runs;
+    std::vector<double> us;
+    for (int i = 0; i < std::max(1, c.repeats); ++i) {
+      runs.push_back(cost_run(scenario, v, domain));
+      const double sps = runs.back()["steps_per_s"].get<double>();
+      us.push_back(sps > 0 ? 1e6 / sps : 0.0);
+    }
+    std::vector<size_t> order(runs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return us[a] < us[b]; });
+    std::vector<double> sps;
+    for (double u : us) sps.push_back(u > 0 ? 1e6 / u : 0.0);
+    return std::make_tuple(runs[order[order.size() / 2]], spread(us), spread(sps), runs);
+  };
   nlohmann::json ls;
   int d = c.domain + 1;
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
-    say(std::string("lockstep over ") + v + ", " + std::to_string(c.steps) + " steps");
-    const nlohmann::json r = lockstep_run(c.scenario_path, v, d++, c.steps, "");
-    const double sps = r["steps_per_s"].get<double>();
+    say(std::string("lockstep over ") + v + ", " + std::to_string(c.repeats) + " x " +
+        std::to_string(c.steps) + " steps");
+    const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++);
     const double bound = rt[v]["bound_us_per_step"].get<double>();
     nlohmann::json rss;
     for (const auto& p : r["processes"]) rss[p["component"].get<std::string>()] = p["peak_rss_kb"];
-    ls[v] = {{"steps_per_s", sps},
-             {"us_per_step", sps > 0 ? 1e6 / sps : 0.0},
+    bool equal = true;
+    nlohmann::json failures = nlohmann::json::array();
+    for (const auto& x : runs) {
+      equal = equal && x["digest"] == digest;
+      if (!x["failure"].is_null()) failures.push_back(x["failure"]);
+    }
+    const double med = us["median"].get<double>();
+    ls[v] = {{"steps_per_s", sps_spread},
+             {"us_per_step", us},
+             {"processes", r["processes"].size()},
              {"bound_us_per_step", bound},
-             {"ratio_to_bound", sps > 0 ? (1e6 / sps) / bound : 0.0},
-             {"digest_equal_inprocess", r["digest"] == digest},
-             {"failure", r["failure"]},
-             {"peak_rss_kb", rss}};
-    done(std::to_string(static_cast<long long>(sps)) + " steps/s");
+             {"ratio_to_bound", med > 0 ? med / bound : 0.0},
+             {"digest_equal_inprocess", equal},
+             {"failure", failures.empty() ? nlohmann::json() : failures},
+             {"peak_rss_kb", rss},
+             {"cost", r["cost"]}};
+    for (int n : {4, 5}) {
+      const double ring = ring_median(v, n);
+      if (ring > 0) ls[v]["ratio_to_ring" + std::to_string(n)] = med / ring;
+    }
+    done(std::to_string(static_cast<long long>(sps_spread["median"].get<double>())) +
+         " steps/s (median; " + std::to_string(static_cast<long long>(sps_spread["min"].get<double>())) +
+         " - " + std::to_string(static_cast<long long>(sps_spread["max"].get<double>())) + ")");
   }
   j["lockstep"] = ls;
-  j["targets"] = {{"cyclone_steps_per_s", 5000}, {"ratio_to_bound", 2.0},
-                  {"per_node_12_steps_per_s", 2000}, {"swap_latency_ms", 100}};
+  j["targets"] = {{"cyclone_ratio_to_ring4", 1.5}, {"fastdds_ratio_to_ring4", 2.0},
+                  {"mixed_ratio_to_ring4", 2.0}, {"per_node_12_steps_per_s", 2500},
+                  {"per_node_ratio_to_ring17", 1.5}, {"swap_latency_ms", 100}};
 
   // Twelve per-node controller processes (UDC Eq. 64, one process per actuator).
   if (c.per_node) {
@@ -210,8 +444,8 @@ nlohmann::json bench(const BenchConfig& c) {
     const std::string path = resolve_scenario("fig12_roll180_udc12_pernode");
     const Scenario sc12 = load_for_run(path, c.steps);
     const nlohmann::json ref = run_inprocess(make_setup(sc12), scole::RunOptions{});
-    const nlohmann::json r = lockstep_run(path, "cyclone", c.domain + 4, c.steps, "");
-    const double sps = r["steps_per_s"].get<double>();
+    const auto [r, us, sps_spread, runs] = repeated(path, "cyclone", c.domain + 4);
+    const double sps = sps_spread["median"].get<double>();
     double cpu = 0, cpu_ctl = 0;
     int n_ctl = 0;
     for (const auto& p : r["processes"]) {
@@ -221,16 +455,29 @@ nlohmann::json bench(const BenchConfig& c) {
         ++n_ctl;
       }
     }
+    bool equal = true;
+    for (const auto& x : runs) equal = equal && x["digest"] == ref["digest"];
+    const int nproc = static_cast<int>(r["processes"].size());  // the orchestrator included
     j["per_node"] = {{"scenario", sc12.name},
                      {"controller_processes", n_ctl},
-                     {"processes", r["processes"].size()},
-                     {"steps_per_s", sps},
-                     {"us_per_step", sps > 0 ? 1e6 / sps : 0.0},
-                     {"cpu_us_per_step_all_processes", 1e6 * cpu / c.steps},
-                     {"cpu_us_per_step_per_controller", n_ctl ? 1e6 * cpu_ctl / n_ctl / c.steps : 0.0},
-                     {"digest_equal_inprocess", r["digest"] == ref["digest"]},
+                     {"processes", nproc},
+                     {"steps_per_s", sps_spread},
+                     {"us_per_step", us},
+                     {"cpu_us_per_step_all_processes_whole_run", 1e6 * cpu / c.steps},
+                     {"cpu_us_per_step_per_controller_whole_run", n_ctl ? 1e6 * cpu_ctl / n_ctl / c.steps : 0.0},
+                     {"digest_equal_inprocess", equal},
                      {"failure", r["failure"]},
-                     {"target_steps_per_s", 2000}};
+                     {"cost", r["cost"]},
+                     {"target_steps_per_s", 2500}};
+    if (c.ring) {
+      const nlohmann::json ring = ring_run(std::vector<dds::Vendor>(static_cast<size_t>(nproc), C),
+                                           c.domain, dof, c.ring_laps, c.repeats);
+      j["ring"]["cyclone"][std::to_string(nproc)] = ring;
+      if (ring.contains("us_per_lap") && ring["us_per_lap"]["median"].get<double>() > 0)
+        j["per_node"]["ratio_to_ring" + std::to_string(nproc)] =
+            us["median"].get<double>() / ring["us_per_lap"]["median"].get<double>();
+      j["per_node"]["ring_processes"] = nproc;
+    }
     done(std::to_string(static_cast<long long>(sps)) + " steps/s");
   }
 

@@ -4,6 +4,11 @@
 // memory streaming check (1,000 vs 100,000 steps); steps per second with 12 per-node
 // controller processes, and the latency of a live swap from the request to the takeover (to a
 // standby already computing in shadow, and to one started on request).
+// The transport's floor beside them, in the same run: bare rings of 4 and 5 `scole-ring`
+// processes (17 beside the per-node figure) passing the same sample with the same QoS, one
+// listener callback a hop, and each lockstep figure's ratio to them; the spread (min, median,
+// max) of several repeats; and per process of each lockstep run the cost of a step: CPU time,
+// context switches, samples written and taken (lockstep/cost.hpp).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +28,9 @@ struct BenchConfig {
   int domain = 220;  // domains domain .. domain + 5 are used
   bool per_node = true;  // 12 per-node controller processes (fig12_roll180_udc12_pernode)
   bool swap = true;      // live swap latency (swap_roll30_natural_to_udc)
+  bool ring = true;      // the bare DDS rings of 4, 5 (and 17) scole-ring processes
+  int repeats = 3;       // lockstep runs per vendor combination; timed segments of each ring
+  long long ring_laps = 2000;  // laps per timed ring segment
   std::ostream* progress = nullptr;  // one line per stage and its result, when given
 };
 

@@ -417,18 +417,25 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
         << std::setprecision(5) << v << "   target " << std::left << std::setw(12) << target
         << std::right << (std::isnan(v) ? "n/a" : ok ? "pass" : "FAIL") << "\n";
   };
-  err << "bench: measured against the targets\n";
-  const double cy = get(j, {"lockstep", "cyclone", "steps_per_s"});
-  row("lockstep steps/s, Cyclone", cy, ">= 5000", cy >= 5000);
+  err << "bench: measured against the targets (medians of the repeats)\n";
+  const double cy = get(j, {"lockstep", "cyclone", "steps_per_s", "median"});
+  row("lockstep steps/s, Cyclone", cy, ">= 6000", cy >= 6000);
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
-    const double r = get(j, {"lockstep", v, "ratio_to_bound"});
-    row(std::string("step time / 4 one-way latencies, ") + v, r, "<= 2", r <= 2.0);
+    const double limit = std::string(v) == "cyclone" ? 1.5 : 2.0;
+    const double r = get(j, {"lockstep", v, "ratio_to_ring4"});
+    row(std::string("step time / bare 4-process ring, ") + v, r,
+        "<= " + std::string(std::string(v) == "cyclone" ? "1.5" : "2"), r <= limit);
+    const double b = get(j, {"lockstep", v, "ratio_to_bound"});
+    row(std::string("step time / 4 one-way latencies, ") + v, b, "(info)", true);
     const bool eq = j["lockstep"][v].value("digest_equal_inprocess", false);
     row(std::string("digest equal to in process, ") + v, eq ? 1 : 0, "1 (equal)", eq);
   }
   if (j.contains("per_node")) {
-    const double p = get(j, {"per_node", "steps_per_s"});
-    row("steps/s with 12 per-node controllers", p, ">= 2000", p >= 2000);
+    const double p = get(j, {"per_node", "steps_per_s", "median"});
+    row("steps/s with 12 per-node controllers", p, ">= 2500", p >= 2500);
+    const int n = j["per_node"].value("ring_processes", 17);
+    const double r = get(j, {"per_node", ("ratio_to_ring" + std::to_string(n)).c_str()});
+    row("per-node step time / bare " + std::to_string(n) + "-process ring", r, "<= 1.5", r <= 1.5);
   }
   if (j.contains("swap_latency")) {
     const double a = get(j, {"swap_latency", "to_running_standby", "takeover_ms"});
@@ -440,6 +447,76 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
     const bool ok = j["memory"].value("within_10_percent", false);
     row("peak RSS 100,000 vs 1,000 steps within 10 %", ok ? 1 : 0, "1 (within)", ok);
   }
+  err << std::flush;
+}
+
+// The spreads of the rings and the lockstep runs, and the cost of a step per process.
+void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
+  auto num = [](const nlohmann::json& x, const char* k) {
+    return x.contains(k) && x[k].is_number() ? x[k].get<double>() : 0.0;
+  };
+  auto fixed = [](double v, int prec) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(prec) << v;
+    return s.str();
+  };
+  err << "bench: us per lap (ring) and per step (lockstep), min / median / max; the machine's "
+         "load counts\n";
+  auto spread_row = [&](const std::string& what, const nlohmann::json& us, const std::string& extra) {
+    if (!us.is_object()) return;
+    err << "  " << std::left << std::setw(40) << what << std::right << std::setw(8)
+        << fixed(num(us, "min"), 0) << std::setw(8) << fixed(num(us, "median"), 0) << std::setw(8)
+        << fixed(num(us, "max"), 0) << "  " << fixed(1e6 / std::max(1e-9, num(us, "median")), 0)
+        << "/s" << extra << "\n";
+  };
+  if (j.contains("ring"))
+    for (const auto& [v, by_n] : j["ring"].items())
+      for (const auto& [n, r] : by_n.items())
+        spread_row("ring of " + n + ", " + v, r.value("us_per_lap", nlohmann::json()),
+                   "  cpu " + fixed(num(r, "cpu_us_per_lap_all"), 0) + " us/lap");
+  auto ratio = [&](const nlohmann::json& x, const std::string& k) {
+    return x.contains(k) ? "  x" + fixed(x[k].get<double>(), 2) + " " + k.substr(9) : std::string();
+  };
+  if (j.contains("lockstep"))
+    for (const auto& [v, r] : j["lockstep"].items())
+      spread_row("lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
+                 r["us_per_step"], ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5"));
+  if (j.contains("per_node"))
+    spread_row("lockstep, 12 per-node controllers", j["per_node"]["us_per_step"],
+               ratio(j["per_node"], "ratio_to_ring" + std::to_string(j["per_node"].value("ring_processes", 17))));
+  auto cost = [&](const std::string& what, const nlohmann::json& c) {
+    if (!c.is_object() || !c.contains("processes")) return;
+    err << "bench: cost of a step, " << what
+        << " (CPU us, context switches (involuntary), samples written, taken, take calls)\n";
+    for (const auto& p : c["processes"])
+      err << "  " << std::left << std::setw(16) << p["process"].get<std::string>() << std::right
+          << std::setw(8) << fixed(num(p, "cpu_us_per_step"), 1) << std::setw(8)
+          << fixed(num(p, "switches_per_step"), 2) << " (" << fixed(num(p, "involuntary_per_step"), 2)
+          << ")" << std::setw(8) << fixed(num(p, "written_per_step"), 2) << std::setw(8)
+          << fixed(num(p, "taken_per_step"), 2) << std::setw(8)
+          << fixed(num(p, "take_calls_per_step"), 2) << "\n";
+    const auto& t = c["total"];
+    err << "  " << std::left << std::setw(16) << "all" << std::right << std::setw(8)
+        << fixed(num(t, "cpu_us_per_step"), 1) << std::setw(8) << fixed(num(t, "switches_per_step"), 2)
+        << "       " << std::setw(8) << fixed(num(t, "written_per_step"), 2) << std::setw(8)
+        << fixed(num(t, "taken_per_step"), 2) << "\n";
+  };
+  if (j.contains("lockstep"))
+    for (const auto& [v, r] : j["lockstep"].items()) cost("lockstep over " + v + " (median run)", r["cost"]);
+  if (j.contains("per_node")) cost("12 per-node controllers (median run)", j["per_node"]["cost"]);
+  if (j.contains("ring"))
+    for (const auto& [v, by_n] : j["ring"].items())
+      for (const auto& [n, r] : by_n.items()) {
+        if (!r.contains("members")) continue;
+        err << "bench: cost of a lap, ring of " << n << ", " << v
+            << " (CPU us, context switches (involuntary), written, taken)\n";
+        for (const auto& m : r["members"])
+          err << "  member " << std::left << std::setw(9) << m["member"].get<int>() << std::right
+              << std::setw(8) << fixed(num(m, "cpu_us_per_lap"), 1) << std::setw(8)
+              << fixed(num(m, "switches_per_lap"), 2) << " (" << fixed(num(m, "involuntary_per_lap"), 2)
+              << ")" << std::setw(8) << fixed(num(m, "written_per_lap"), 2) << std::setw(8)
+              << fixed(num(m, "taken_per_lap"), 2) << "\n";
+      }
   err << std::flush;
 }
 }  // namespace
@@ -464,9 +541,12 @@ int bench(const BenchOptions& o, std::ostream& out) {
   c.domain = o.domain;
   c.per_node = o.per_node;
   c.swap = o.swap;
+  c.ring = o.ring;
+  c.repeats = o.repeats;
   // Progress and the verdicts go to stderr; stdout carries the JSON alone, for machines.
   c.progress = &std::cerr;
   const nlohmann::json j = distributed::bench(c);
+  print_bench_tables(j, std::cerr);
   print_bench_verdicts(j, std::cerr);
   out << j.dump(2) << "\n";
   return 0;

@@ -85,6 +85,8 @@ struct BenchOptions {
   int domain = 220;               // first of the DDS domains used (6 consecutive)
   bool per_node = true;           // 12 per-node controller processes
   bool swap = true;               // live swap latency
+  bool ring = true;               // the bare DDS rings (scole-ring), the transport's floor
+  int repeats = 3;                // lockstep runs per vendor combination, ring segments
 };
 int bench(const BenchOptions& o, std::ostream& out);
 

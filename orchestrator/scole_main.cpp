@@ -116,6 +116,10 @@ int main(int argc, char** argv) {
   bench->add_flag_callback("--no-per-node", [&bo] { bo.per_node = false; },
                            "skip the 12 per-node controller processes run");
   bench->add_flag_callback("--no-swap", [&bo] { bo.swap = false; }, "skip the live swap latency");
+  bench->add_flag_callback("--no-ring", [&bo] { bo.ring = false; },
+                           "skip the bare DDS rings (the transport's floor)");
+  bench->add_option("--repeats", bo.repeats, "lockstep runs per vendor combination (spread)")
+      ->check(CLI::Range(1, 50));
 
   std::string pong_dds = "cyclone";
   int pong_domain = 0;
