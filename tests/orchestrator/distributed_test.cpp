@@ -3,7 +3,7 @@
 // (the maneuver process too); bad samples rejected; a run whose record cannot be written
 // ends every process it started and leaves no registry entry. `scole run` is started as a process; every
 // process a test starts is killed by its PID when the test ends. DDS domains used (one per
-// test): 200-227 and 230 (228-229: the netns tests).
+// test): 200-227 and 230 (228-229: the netns tests); 58: the bench's bare ring.
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -362,4 +362,42 @@ TEST(Distributed, RecordWriteFailureEndsEveryProcess) {
   }
   EXPECT_FALSE(std::filesystem::exists(entry)) << "registry entry left behind";
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
+}
+
+// The bench's bare ring (scole-ring): three members over each vendor combination pass the
+// token for 2 timed segments of 50 laps; each member takes and writes one sample a lap and
+// member 0 reports the time of each segment. DDS domain 58.
+TEST(Ring, ThreeMembersLapOverEachVendorCombination) {
+  const std::string exe = std::filesystem::path(SCOLE_EXE).parent_path().string() + "/scole-ring";
+  const std::vector<std::vector<std::string>> combos = {
+      {"cyclone", "cyclone", "cyclone"}, {"fastdds", "fastdds", "fastdds"}, {"cyclone", "fastdds", "fastdds"}};
+  for (const auto& vendors : combos) {
+    const std::string dir = out_dir("ring-" + vendors[0] + "-" + vendors[2]);
+    std::filesystem::create_directories(dir);
+    std::vector<Proc> members;
+    for (size_t i = 0; i < vendors.size(); ++i)
+      members.emplace_back(std::vector<std::string>{
+          exe, "--index", std::to_string(i), "--size", std::to_string(vendors.size()), "--vendor",
+          vendors[i], "--domain", "58", "--dof", "144", "--laps", "50", "--repeats", "2", "--out",
+          dir + "/" + std::to_string(i) + ".json"});
+    for (auto& m : members) ASSERT_EQ(m.wait(60s), 0) << vendors[0] << "," << vendors[2];
+    for (size_t i = 0; i < vendors.size(); ++i) {
+      std::ifstream f(dir + "/" + std::to_string(i) + ".json");
+      const nlohmann::json j = nlohmann::json::parse(f);
+      EXPECT_EQ(j["vendor"], vendors[i]);
+      EXPECT_EQ(j["laps"], 100);
+      // One sample a lap each way (the stop token at the end counts once more).
+      EXPECT_GE(j["taken"].get<long long>(), 100);
+      EXPECT_LE(j["taken"].get<long long>(), 102);
+      EXPECT_GE(j["written"].get<long long>(), 100);
+      EXPECT_LE(j["written"].get<long long>(), 102);
+      EXPECT_GT(j["cpu_us"].get<double>(), 0.0);
+      if (i == 0) {
+        ASSERT_EQ(j["us_per_lap"].size(), 2u);
+        for (const auto& us : j["us_per_lap"]) EXPECT_GT(us.get<double>(), 0.0);
+      } else {
+        EXPECT_FALSE(j.contains("us_per_lap"));
+      }
+    }
+  }
 }
