@@ -44,8 +44,10 @@ struct Options {
   long long grant_window = 64;          // steps granted ahead of the record (bounds
                                         // every writer's unacknowledged history)
   double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
-  int record_batch_us = 300;            // pause before taking more samples while the grants
-                                        // are more than a quarter window ahead (0: never)
+  int record_batch_us = 2000;           // pause before taking more samples while the grants
+                                        // are more than a quarter window ahead (0: never);
+                                        // 2000 rather than 300: a third fewer recorder CPU
+                                        // and wake-ups a step (docs/performance.md)
   double startup_timeout_s = 30.0;      // discovery and ready handshake
   bool progress = false;                // a progress bar on stderr (only if it is a tty)
   std::string bin_dir;                  // where scole-<component> are; empty: beside scole
