@@ -18,8 +18,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # The Python extension is a shared object made of the project's static libraries: they are
 # compiled as position-independent code (the floating-point operations are the same).
+# -fno-semantic-interposition keeps calls between the project's own functions direct, as in
+# the position-independent executables the compiler makes by default.
 if(SCOLE_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 # Bit reproducibility: no fast-math, no -march=native, no FMA contraction.

@@ -1,5 +1,5 @@
 # The Python package (python/): its API against the scole program, the example scripts that
-# need no DDS, and a Python controller swapped in live for the C++ one (DDS domain 72, apart
+# need no DDS, and a Python controller swapped in live for the C++ one (DDS domain 74, apart
 # from the other multi-process tests').
 if(NOT SCOLE_PYTHON)
   return()
@@ -12,7 +12,7 @@ add_test(NAME python.examples
           ${SCOLE_SOURCE_DIR})
 add_test(NAME python.controller_live_swap
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_controller_test.sh ${CMAKE_BINARY_DIR}
-          ${SCOLE_SOURCE_DIR} ${SCOLE_PYTHON_EXECUTABLE_FOR_TESTS} 72)
+          ${SCOLE_SOURCE_DIR} ${SCOLE_PYTHON_EXECUTABLE_FOR_TESTS} 74)
 add_test(NAME python.installed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installed_test.sh ${CMAKE_BINARY_DIR}
           ${SCOLE_PYTHON_EXECUTABLE_FOR_TESTS})
