@@ -33,27 +33,25 @@ ActuatorStep ActuatorComponent::step(long long k, const Eigen::VectorXd& maneuve
 }
 
 CommandInbox::CommandInbox(std::unique_ptr<dds::Reader<dds::CommandSample>> r,
-                           const Scenario& sc, std::string run_id)
-    : r_(std::move(r)), run_id_(std::move(run_id)), last_(sc.steps - 1) {
+                           const Scenario& sc, std::string run_id,
+                           const lockstep::Participant* ls)
+    : r_(std::move(r)), run_id_(std::move(run_id)), last_(sc.steps - 1), gate_(ls) {
   for (auto& c : all_instances(sc)) sizes_[c.name] = c.actuators.size();
 }
 
 bool CommandInbox::poll(std::chrono::nanoseconds timeout) {
-  buf_.clear();
-  if (r_->take(buf_, timeout) == 0) return false;
-  for (auto& c : buf_) {
-    auto it = sizes_.find(c.controller);
-    if (c.run_id != run_id_ || it == sizes_.end() || c.step < next_ || c.step > last_ ||
-        (pending_.count(c.controller) && pending_[c.controller].has(c.step)) ||
-        !lockstep::check_values(c.values, it->second, "command").empty()) {
-      ++rejected_;
-    } else {
-      pending_[c.controller].put(c.step, c);
-    }
-    r_->give_back(std::move(c));
-  }
-  buf_.clear();
-  return true;
+  return gate_.poll(
+      *r_, timeout, [](const dds::CommandSample& c) -> const std::string& { return c.controller; },
+      [&](dds::CommandSample& c) {
+        auto it = sizes_.find(c.controller);
+        if (c.run_id != run_id_ || it == sizes_.end() || c.step < next_ || c.step > last_ ||
+            (pending_.count(c.controller) && pending_[c.controller].has(c.step)) ||
+            !lockstep::check_values(c.values, it->second, "command").empty()) {
+          ++rejected_;
+        } else {
+          pending_[c.controller].put(c.step, c);
+        }
+      });
 }
 
 bool CommandInbox::has(const std::string& instance, long long k) const {
@@ -80,7 +78,7 @@ ActuatorsNode::ActuatorsNode(lockstep::NodeContext& c, std::shared_ptr<const Run
   force_ = output<dds::ActuatorForceSample>(kTopicActuatorForce, 2);  // plant, recorder
   cmds_ = input_port(std::make_unique<CommandInbox>(
                          participant().dds().make_reader<dds::CommandSample>(kTopicCommand, {true}),
-                         sc, run_id()),
+                         sc, run_id(), &participant()),
                      kTopicCommand, startup_instances(sc).size(), false);
   mans_ = input<dds::ManeuverCommandSample>(kTopicManeuverCommand, 1, false,
                                             [p](const dds::ManeuverCommandSample& m) {

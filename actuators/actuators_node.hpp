@@ -40,11 +40,13 @@ class ActuatorComponent {
 // step already used or beyond the run, a duplicate, or of the wrong length or non-finite.
 class CommandInbox : public lockstep::InputPort {
  public:
+  // Takes a command only from the controller its `controller` key names (SourceGate).
   CommandInbox(std::unique_ptr<dds::Reader<dds::CommandSample>> r, const Scenario& sc,
-               std::string run_id);
+               std::string run_id, const lockstep::Participant* ls = nullptr);
   bool poll(std::chrono::nanoseconds timeout) override;
   bool has(long long) const override { return false; }  // asked by instance: has(name, k)
-  long long rejected() const override { return rejected_; }
+  long long rejected() const override { return rejected_ + gate_.rejected(); }
+  std::map<dds::Source, long long> rejected_by() const override { return gate_.rejected_by(); }
   bool wait_for_writers(std::size_t n, std::chrono::nanoseconds t) override {
     return r_->wait_for_writers(n, t);
   }
@@ -59,7 +61,7 @@ class CommandInbox : public lockstep::InputPort {
   long long last_;
   std::map<std::string, size_t> sizes_;
   std::map<std::string, lockstep::StepMap<dds::CommandSample>> pending_;
-  std::vector<dds::CommandSample> buf_;
+  lockstep::SourceGate<dds::CommandSample> gate_;
   long long next_ = 0;
   long long rejected_ = 0;
 };

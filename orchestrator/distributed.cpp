@@ -151,6 +151,7 @@ struct Parts {
   StatusBoard& status;
   Grants& grants;
   Record& record;
+  Identities& ids;
   SwapDesk& swaps;
   Faults& faults;
   MeasurementTap& measurements;
@@ -193,6 +194,8 @@ void run_steps(const Options& o, Parts& p) {
       p.record.touch();  // a step granted now is due only from now on
     p.swaps.poll(p.faults.fallback_pending(), p.record.recorded());
     p.faults.check_reports();
+    // A member joined or started anew: every node learns its participant at once.
+    if (p.grants.set_members(p.ids)) p.grants.write();
     if (run_done(p) || p.faults.failed()) break;
     if (SignalGuard::received()) {
       p.faults.fail("orchestrator", p.record.recorded() + 1,
@@ -267,13 +270,16 @@ nlohmann::json run_distributed(const Options& o) {
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
-  const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors},
+  const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
+                           o.grant_window},
                           procs);
   for (auto& m : members.list) launcher.start(m);
-  StatusBoard status(std::move(r_status), run_id);
+  Identities ids;
+  StatusBoard status(std::move(r_status), run_id, members, ids);
+  measurements.bind(&ids);
   Grants grants(std::move(w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window);
   Record record(std::move(r_state), std::move(r_force), std::move(r_shadow), sc, setup, recorder,
-                run_id, o.out_dir);
+                run_id, o.out_dir, ids);
   Faults faults({sc, roster, members, status, launcher, procs, grants, record, o.step_deadline_s});
 
   const auto startup_deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
@@ -295,6 +301,7 @@ nlohmann::json run_distributed(const Options& o) {
     pacer.start(Clock::now());
     grants.limit(0);
   }
+  grants.set_members(ids);
   if (!faults.failed()) grants.write();
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   RegistryEntry registry(run_id);
@@ -306,7 +313,8 @@ nlohmann::json run_distributed(const Options& o) {
                   {"scenario", scenario_path},
                   {"steps", sc.steps},
                   {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
-                  {"data_dir", data_dir()}});
+                  {"data_dir", data_dir()},
+                  {"grant_window", o.grant_window}});
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
                  run_id.c_str(), domain.domain(), run_id.c_str());
@@ -314,7 +322,7 @@ nlohmann::json run_distributed(const Options& o) {
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
                  std::move(r_swap), std::move(w_reply));
-  Parts parts{sc, roster, members, status, grants, record, swaps, faults, measurements, pacer};
+  Parts parts{sc, roster, members, status, grants, record, ids, swaps, faults, measurements, pacer};
   run_steps(o, parts);
   const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
   record.write_shadow(sc.steps, nullptr);
@@ -330,7 +338,7 @@ nlohmann::json run_distributed(const Options& o) {
   const nlohmann::json extra =
       summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
                      lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
-                     faults.restarts(), record.shadow_rows()});
+                     faults.restarts(), record.shadow_rows(), &ids});
   nlohmann::json extra_m = extra;
   extra_m["measurement_rows"] = measurements.recorded() + 1;
   if (pacer.enabled()) extra_m["realtime"] = pacer.summary();

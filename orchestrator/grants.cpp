@@ -32,6 +32,13 @@ void Grants::set_swaps(const Roster& roster) {
   }
 }
 
+bool Grants::set_members(const Identities& ids) {
+  if (ids.version() == members_version_) return false;
+  members_version_ = ids.version();
+  ids.fill(grant_.member_name, grant_.member_id);
+  return true;
+}
+
 void Grants::follow(long long recorded) {
   if (grant_.step_max < last_ && recorded + window_ / 2 >= grant_.step_max) {
     grant_.step_max = std::min(last_, recorded + window_);
@@ -59,10 +66,11 @@ Record::Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
                std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
                std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
                const RunSetup& setup, RecordComponent& recorder, std::string run_id,
-               std::string out_dir)
+               std::string out_dir, Identities& ids)
     : r_state_(std::move(r_state)),
       r_force_(std::move(r_force)),
       r_shadow_(std::move(r_shadow)),
+      ids_(ids),
       sc_(sc),
       recorder_(recorder),
       run_id_(std::move(run_id)),
@@ -82,9 +90,20 @@ void Record::drain(std::chrono::nanoseconds timeout) {
   sbuf_.clear();
   fbuf_.clear();
   shbuf_.clear();
-  r_state_->take(sbuf_, timeout);
-  r_force_->take(fbuf_, 0ns);
-  r_shadow_->take(shbuf_, 0ns);
+  // Only the plant's states, the actuators' forces and a controller's own shadow commands
+  // count: any other writer's are dropped (Identities counts them).
+  from_.clear();
+  r_state_->take_from(sbuf_, &from_, timeout);
+  for (std::size_t i = 0; i < sbuf_.size(); ++i)
+    if (!ids_.vet("plant", from_[i])) sbuf_[i].run_id.clear();
+  from_.clear();
+  r_force_->take_from(fbuf_, &from_, 0ns);
+  for (std::size_t i = 0; i < fbuf_.size(); ++i)
+    if (!ids_.vet("actuators", from_[i])) fbuf_[i].run_id.clear();
+  from_.clear();
+  r_shadow_->take_from(shbuf_, &from_, 0ns);
+  for (std::size_t i = 0; i < shbuf_.size(); ++i)
+    if (!ids_.vet(shbuf_[i].controller, from_[i])) shbuf_[i].run_id.clear();
   // A duplicate step keeps the first sample (as the node runtime's inboxes do). The storage
   // of every sample taken goes back to its reader.
   for (auto& s : sbuf_) {

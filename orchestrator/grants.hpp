@@ -24,6 +24,7 @@
 #include "record.hpp"
 #include "dds/transport.hpp"
 #include "lockstep/step_map.hpp"
+#include "identities.hpp"
 #include "roster.hpp"
 
 namespace scole::distributed {
@@ -38,6 +39,8 @@ class Grants {
     return w_->wait_for_readers(n, timeout);
   }
   void set_swaps(const Roster& roster);  // the roster's swaps go with every grant
+  // The members' participants go with every grant (not written yet); whether they changed.
+  bool set_members(const Identities& ids);
   void write() { w_->write(grant_); }
   // Once the record is half way into the window: grants up to recorded + window, written.
   void follow(long long recorded);
@@ -53,6 +56,7 @@ class Grants {
   std::unique_ptr<dds::Writer<dds::StepGrantSample>> w_;
   dds::StepGrantSample grant_;
   long long last_, window_;
+  int members_version_ = -1;
 };
 
 class Record {
@@ -60,7 +64,8 @@ class Record {
   Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
          std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
          std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
-         const RunSetup& setup, RecordComponent& recorder, std::string run_id, std::string out_dir);
+         const RunSetup& setup, RecordComponent& recorder, std::string run_id, std::string out_dir,
+         Identities& ids);
   // The recorder's readers matched: one plant, one actuators, `controllers` shadow writers.
   bool wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout);
   void drain(std::chrono::nanoseconds timeout);  // takes what came, keeps the valid samples
@@ -79,6 +84,8 @@ class Record {
   std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state_;
   std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force_;
   std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow_;
+  Identities& ids_;  // a sample counts only from the member meant to write it
+  std::vector<dds::Source> from_;
   const Scenario& sc_;
   RecordComponent& recorder_;
   std::string run_id_, out_dir_;

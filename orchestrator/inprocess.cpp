@@ -45,13 +45,21 @@ class Conductor {
         record_(part_->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState),
                 part_->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce),
                 part_->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand), s.sc, s,
-                recorder_, o.run_id, opt.out_dir) {
+                recorder_, o.run_id, opt.out_dir, ids_) {
     grants_.set_swaps(Roster(s.sc));
     if (opt.measurements)
       measurements_ = std::make_unique<MeasurementTap>(*part_, s, o.run_id);
+    if (measurements_) measurements_->bind(&ids_);
     if (opt.on_recorder) opt.on_recorder(recorder_);
   }
+  // The node `name` writes from `id` (every node's participant is made here): the grants say
+  // so, and the record takes only the samples of the member meant to write them.
+  void member(const std::string& name, const dds::Source& id) {
+    ids_.bind(name, id);
+    if (grants_.set_members(ids_) && begun_) grants_.write();
+  }
   void begin() {
+    begun_ = true;
     if (pacer_.enabled()) {
       pacer_.start(Pacer::Clock::now());
       grants_.limit(0);
@@ -129,6 +137,8 @@ class Conductor {
 
   const RunSetup& s_;
   std::unique_ptr<dds::Participant> part_;
+  distributed::Identities ids_;  // before the record, which refers to it
+  bool begun_ = false;
   Pacer pacer_;
   std::unique_ptr<dds::Reader<dds::StatusSample>> status_;
   RecordComponent recorder_;
@@ -211,10 +221,12 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
       nodes.push_back(std::move(fresh));
       runners.push_back(std::make_unique<lockstep::Runner>(*nodes.back()));
       runners.back()->start(std::chrono::nanoseconds(0));
+      conductor.member(contexts.back()->options.name, contexts.back()->participant.dds().id());
       order.insert(order.end() - 2, runners.back().get());  // before the actuators and plant
     }
   };
 
+  for (const auto& c : contexts) conductor.member(c->options.name, c->participant.dds().id());
   conductor.begin();
   for (;;) {
     bool progress = false;

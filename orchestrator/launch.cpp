@@ -158,6 +158,7 @@ void Launcher::start(Member& m) const {
   po.vendor = cfg_.vendors.at(m.controller ? "controller" : m.component);
   po.steps = sc_.steps;
   po.dds_profile = cfg_.dds_profile;
+  po.grant_window = cfg_.grant_window;
   m.child = Child{};
   m.child.name = m.name;
   m.child.vendor = po.vendor;

@@ -96,6 +96,7 @@ struct LaunchConfig {
   std::string dds_profile;
   int domain = 0;
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()
+  long long grant_window = 64;                 // sizes the components' writer histories
 };
 
 // Starts a member: as the scenario's [[launch]] entry for it says (a command template, or

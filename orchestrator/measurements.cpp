@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "lockstep/lockstep.hpp"
+#include "identities.hpp"
 #include "roster.hpp"
 
 namespace scole {
@@ -46,10 +47,12 @@ bool MeasurementTap::drain(RecordComponent& recorder) {
   bool any = false;
   for (auto& t : topics_) {
     buf_.clear();
-    if (t.reader->take(buf_, std::chrono::nanoseconds(0)) == 0) continue;
+    from_.clear();
+    if (t.reader->take_from(buf_, &from_, std::chrono::nanoseconds(0)) == 0) continue;
     any = true;
-    for (auto& m : buf_) {
-      if (m.run_id == run_id_ && m.step >= next_ && m.step <= last_ && m.step > t.last_step &&
+    for (std::size_t j = 0; j < buf_.size(); ++j) {
+      auto& m = buf_[j];
+      if ((ids_ == nullptr || ids_->vet("sensors", from_[j])) && m.run_id == run_id_ && m.step >= next_ && m.step <= last_ && m.step > t.last_step &&
           m.values.size() == t.channels.size()) {
         t.last_step = m.step;
         auto it = pending_.find(m.step);

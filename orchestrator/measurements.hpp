@@ -17,11 +17,17 @@
 #include "dds/transport.hpp"
 #include "record.hpp"
 
+namespace scole::distributed {
+class Identities;
+}
+
 namespace scole {
 
 class MeasurementTap {
  public:
   MeasurementTap(dds::Participant& part, const RunSetup& s, std::string run_id);
+  // From now on only the sensors' samples count (the others are counted against their source).
+  void bind(distributed::Identities* ids) { ids_ = ids; }
   // Takes what came; records every complete step in order. Whether anything came.
   bool drain(RecordComponent& recorder);
   long long recorded() const { return next_ - 1; }
@@ -41,6 +47,8 @@ class MeasurementTap {
   // Step k: the full vector so far and how many topics have filled it.
   std::map<long long, std::pair<Eigen::VectorXd, size_t>> pending_;
   std::vector<dds::MeasurementSample> buf_;
+  std::vector<dds::Source> from_;
+  distributed::Identities* ids_ = nullptr;
   long long next_ = 0;
 };
 

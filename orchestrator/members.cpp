@@ -6,12 +6,29 @@ namespace scole::distributed {
 
 void StatusBoard::read(std::chrono::nanoseconds timeout) {
   buf_.clear();
-  reader_->take(buf_, timeout);
-  for (auto& s : buf_)
-    if (s.run_id == run_id_) {
-      if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
-      status_[s.component] = s;
+  from_.clear();
+  reader_->take_from(buf_, &from_, timeout);
+  for (std::size_t i = 0; i < buf_.size(); ++i) {
+    const dds::StatusSample& s = buf_[i];
+    if (s.run_id != run_id_) continue;
+    const int at = members_.index(s.component);
+    const dds::Source* bound = ids_.of(s.component);
+    if (at < 0) {
+      ids_.vet(s.component, from_[i]);  // no such member: counted
+      continue;
     }
+    const Member& m = members_.list[static_cast<std::size_t>(at)];
+    const bool own = bound != nullptr && *bound == from_[i];
+    // The process started for the member (a restart too), or, joined, the first to report.
+    const bool started = m.joined ? bound == nullptr : s.pid == m.child.pid;
+    if (!own && !started) {
+      ids_.vet(s.component, from_[i]);
+      continue;
+    }
+    if (!own && s.state >= lockstep::Ready) ids_.bind(s.component, from_[i]);
+    if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
+    status_[s.component] = s;
+  }
 }
 
 const dds::StatusSample* StatusBoard::find(const std::string& component) const {

@@ -10,16 +10,23 @@
 #include <vector>
 
 #include "dds/transport.hpp"
+#include "identities.hpp"
 #include "launch.hpp"
 #include "roster.hpp"
 
 namespace scole::distributed {
 
+struct Members;
+
 // The last Status of each component of this run, and the law each controller said it runs.
+// A member's participant is the one whose Status made it ready (the process started for it:
+// its pid; a joined member: the first to say so); from then on only that participant's Status
+// counts for it, until a process started anew for it (a restart) says it is ready.
 class StatusBoard {
  public:
-  StatusBoard(std::unique_ptr<dds::Reader<dds::StatusSample>> reader, std::string run_id)
-      : reader_(std::move(reader)), run_id_(std::move(run_id)) {}
+  StatusBoard(std::unique_ptr<dds::Reader<dds::StatusSample>> reader, std::string run_id,
+              const Members& members, Identities& ids)
+      : reader_(std::move(reader)), run_id_(std::move(run_id)), members_(members), ids_(ids) {}
   void read(std::chrono::nanoseconds timeout);
   const dds::StatusSample* find(const std::string& component) const;
   // Ready (or further) and sent by the process we started, not by its predecessor.
@@ -35,6 +42,9 @@ class StatusBoard {
   std::map<std::string, std::string> law_names_;  // instance -> its law (Ready text)
   std::map<std::string, dds::StatusSample> status_;
   std::vector<dds::StatusSample> buf_;
+  std::vector<dds::Source> from_;
+  const Members& members_;
+  Identities& ids_;
 };
 
 // The members (plant, sensors, maneuver, actuators, then controllers in the order started) and

@@ -68,6 +68,10 @@ nlohmann::json summary_extra(const SummaryInputs& in) {
   extra["swaps_refused"] = in.swaps_refused;
   extra["controller_faults"] = in.controller_faults;
   extra["shadow_rows"] = in.shadow_rows;
+  nlohmann::json refused = nlohmann::json::object();
+  if (in.ids)
+    for (const auto& [from, n] : in.ids->rejected_by()) refused[from.hex()] = n;
+  extra["refused_by"] = refused;
   extra["processes"] = processes(in);
   return extra;
 }

@@ -1,6 +1,7 @@
 // What a distributed run adds to summary.json beside the record's own keys: plant, controller,
 // transport, rejected, run_id, dds_domain, lockstep_s, steps_per_s, grant_window, swaps,
-// swaps_refused, controller_faults, shadow_rows and processes (component, pid, vendor,
+// swaps_refused, controller_faults, shadow_rows, refused_by (the samples of outsiders or of
+// the wrong member that the orchestrator's readers refused, by participant) and processes (component, pid, vendor,
 // peak_rss_kb, cpu_s, exit), the orchestrator first.
 #pragma once
 
@@ -29,6 +30,7 @@ struct SummaryInputs {
   nlohmann::json swaps_refused;
   nlohmann::json controller_faults;
   long long shadow_rows = 0;
+  const Identities* ids = nullptr;  // rejected_by: what the orchestrator's readers refused
 };
 
 nlohmann::json summary_extra(const SummaryInputs& in);

@@ -2,6 +2,8 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +27,8 @@ constexpr std::size_t kTakeBatch = 64;
 // burst of samples on one instance, bad ones included, never overwrites one not yet taken.
 cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
   cyclone::Qos qos = cyclone::reliable_keep_all_qos(kMaxBlocking);
+  if (writer && o.depth > 0 && !o.transient_local)
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, o.depth);
   if (o.transient_local) {
     dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
     if (writer) dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
@@ -102,7 +106,8 @@ class CycloneReader final : public Reader<T> {
     match_waitset_.attach(reader_.get());
   }
 
-  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
+  std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
+                        std::chrono::nanoseconds timeout) override {
     if (data_waitset_.wait(timeout) == 0) return 0;
     std::size_t taken = 0;
     for (;;) {
@@ -112,7 +117,9 @@ class CycloneReader final : public Reader<T> {
           dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch),
           "dds_take");
       for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[static_cast<std::size_t>(i)].valid_data) continue;
+        const dds_sample_info_t& info = infos[static_cast<std::size_t>(i)];
+        if (!info.valid_data) continue;
+        if (from != nullptr) from->push_back(source_of(info.publication_handle));
         out.push_back(Tr::from_wire(
             *static_cast<const typename Tr::Wire*>(loaned[static_cast<std::size_t>(i)])));
         ++taken;
@@ -120,6 +127,19 @@ class CycloneReader final : public Reader<T> {
       if (n > 0) cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
       if (static_cast<std::size_t>(n) < kTakeBatch) return taken;
     }
+  }
+
+  // The participant of a matched writer, looked up once per writer.
+  Source source_of(dds_instance_handle_t publication) {
+    auto it = sources_.find(publication);
+    if (it != sources_.end()) return it->second;
+    Source s;
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), publication)) {
+      std::memcpy(s.prefix.data(), ep->participant_key.v, s.prefix.size());
+      dds_builtintopic_free_endpoint(ep);
+      sources_.emplace(publication, s);  // unknown ones are asked again next time
+    }
+    return s;
   }
 
   std::size_t matched_writers() override {
@@ -144,6 +164,7 @@ class CycloneReader final : public Reader<T> {
   cyclone::Entity data_condition_;
   cyclone::WaitSet data_waitset_;
   cyclone::WaitSet match_waitset_;
+  std::map<dds_instance_handle_t, Source> sources_;
 };
 
 class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
@@ -151,7 +172,12 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
   explicit CycloneParticipant(std::uint32_t domain_id)
       : ParticipantOf(Vendor::Cyclone, domain_id),
         participant_(
-            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))) {}
+            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))) {
+    dds_guid_t guid{};
+    cyclone::check(dds_get_guid(participant_->get(), &guid), "dds_get_guid(participant)");
+    std::memcpy(id_.prefix.data(), guid.v, id_.prefix.size());
+  }
+  Source id() const override { return id_; }
 
  private:
   friend class ParticipantOf<CycloneParticipant>;
@@ -165,6 +191,7 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
   }
 
   std::shared_ptr<cyclone::Participant> participant_;
+  Source id_;
 };
 
 }  // namespace

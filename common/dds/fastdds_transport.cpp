@@ -1,6 +1,7 @@
 // Fast DDS implementation of the transport facade.
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -67,6 +68,10 @@ class StatusWaiter {
 // not yet taken).
 void make_durable(fdds::DurabilityQosPolicy& d, fdds::HistoryQosPolicy& h,
                   const EndpointQos& o, bool writer) {
+  if (writer && o.depth > 0 && !o.transient_local) {
+    h.kind = fdds::KEEP_LAST_HISTORY_QOS;
+    h.depth = o.depth;
+  }
   if (o.transient_local) {
     d.kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
     if (writer) {
@@ -114,6 +119,11 @@ class FastDdsWriter final : public Writer<T> {
   static fdds::DataWriterQos qos(const fastdds::Publisher& publisher, const EndpointQos& o) {
     fdds::DataWriterQos q = fastdds::reliable_keep_all_writer_qos(publisher, kMaxBlocking);
     make_durable(q.durability(), q.history(), o, true);
+    auto& r = q.resource_limits();  // a KEEP_LAST depth must fit the samples per instance
+    if (o.depth > r.max_samples_per_instance) {
+      r.max_samples_per_instance = o.depth;
+      r.max_samples = r.max_instances * o.depth;
+    }
     return q;
   }
   fastdds::Writer writer_;
@@ -130,7 +140,8 @@ class FastDdsReader final : public Reader<T> {
       : reader_(subscriber, std::move(topic), qos(*subscriber, o)),
         matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
 
-  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
+  std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
+                        std::chrono::nanoseconds timeout) override {
     if (reader_.get()->get_unread_count() == 0 &&
         !reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
       return 0;
@@ -139,6 +150,12 @@ class FastDdsReader final : public Reader<T> {
     fdds::SampleInfo info;
     while (reader_.get()->take_next_sample(&wire_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (from != nullptr) {
+        // Fast DDS's publication handle is the writer's GUID: its prefix is the participant's.
+        Source s;
+        for (std::size_t i = 0; i < s.prefix.size(); ++i) s.prefix[i] = info.publication_handle.value[i];
+        from->push_back(s);
+      }
       out.push_back(Tr::from_wire(wire_));
       ++taken;
     }
@@ -174,7 +191,11 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
       : ParticipantOf(Vendor::FastDds, domain_id),
         participant_(std::make_shared<fastdds::Participant>(domain_id)),
         publisher_(std::make_shared<fastdds::Publisher>(participant_)),
-        subscriber_(std::make_shared<fastdds::Subscriber>(participant_)) {}
+        subscriber_(std::make_shared<fastdds::Subscriber>(participant_)) {
+    const auto& prefix = participant_->get()->guid().guidPrefix;
+    std::memcpy(id_.prefix.data(), prefix.value, id_.prefix.size());
+  }
+  Source id() const override { return id_; }
 
  private:
   friend class ParticipantOf<FastDdsParticipant>;
@@ -197,6 +218,7 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
   std::shared_ptr<fastdds::Participant> participant_;
   std::shared_ptr<fastdds::Publisher> publisher_;
   std::shared_ptr<fastdds::Subscriber> subscriber_;
+  Source id_;
 };
 
 }  // namespace

@@ -42,9 +42,10 @@ std::chrono::nanoseconds bounded(std::chrono::nanoseconds timeout) {
 template <class T>
 class Queue {
  public:
-  void push(const T& sample) {
+  void push(const T& sample, const Source& from) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      from_.push_back(from);
       if (pool_.empty()) {
         items_.push_back(sample);
       } else {
@@ -63,23 +64,26 @@ class Queue {
     if (pool_.size() < kPool) pool_.push_back(std::move(sample));
   }
 
-  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) {
+  std::size_t take(std::vector<T>& out, std::vector<Source>* from,
+                   std::chrono::nanoseconds timeout) {
     if (timeout <= std::chrono::nanoseconds::zero()) {
       if (size_.load(std::memory_order_acquire) == 0) return 0;
       std::lock_guard<std::mutex> lock(mutex_);
-      return drain(out);
+      return drain(out, from);
     }
     std::unique_lock<std::mutex> lock(mutex_);
     if (!ready_.wait_for(lock, bounded(timeout), [&] { return !items_.empty(); })) return 0;
-    return drain(out);
+    return drain(out, from);
   }
 
  private:
   // Moves every sample out; items_ keeps its capacity, so the next pushes do not allocate.
-  std::size_t drain(std::vector<T>& out) {
+  std::size_t drain(std::vector<T>& out, std::vector<Source>* from) {
     const std::size_t n = items_.size();
     for (T& s : items_) out.push_back(std::move(s));
+    if (from != nullptr) from->insert(from->end(), from_.begin(), from_.end());
     items_.clear();
+    from_.clear();
     size_.store(0, std::memory_order_release);
     return n;
   }
@@ -88,6 +92,7 @@ class Queue {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::vector<T> items_;
+  std::vector<Source> from_;  // the writer's participant of each item
   std::vector<T> pool_;
   std::atomic<std::size_t> size_{0};
 };
@@ -133,8 +138,9 @@ bool compatible(const EndpointQos& writer, const EndpointQos& reader) {
 template <class T>
 class InProcessWriter final : public Writer<T> {
  public:
-  InProcessWriter(std::shared_ptr<Bus> bus, const std::string& topic, const EndpointQos& qos)
-      : bus_(std::move(bus)), qos_(qos) {
+  InProcessWriter(std::shared_ptr<Bus> bus, const std::string& topic, const EndpointQos& qos,
+                  const Source& from)
+      : bus_(std::move(bus)), qos_(qos), from_(from) {
     std::lock_guard<std::mutex> lock(bus_->mutex);
     topic_ = bus_->topic<T>(topic);
     topic_->writers.push_back(this);
@@ -163,7 +169,7 @@ class InProcessWriter final : public Writer<T> {
       auto [it, inserted] = history_.try_emplace(key_of(sample), sample);
       if (!inserted) it->second = sample;
     }
-    for (const auto& q : queues_) q->push(sample);
+    for (const auto& q : queues_) q->push(sample, from_);
   }
 
   std::size_t matched_readers() override {
@@ -183,7 +189,7 @@ class InProcessWriter final : public Writer<T> {
   void attach(const std::shared_ptr<Queue<T>>& queue, bool durable_reader = false) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (durable_reader) {
-      for (const auto& [key, sample] : history_) queue->push(sample);
+      for (const auto& [key, sample] : history_) queue->push(sample, from_);
     }
     queues_.push_back(queue);
     ++matched_;
@@ -202,6 +208,7 @@ class InProcessWriter final : public Writer<T> {
   std::shared_ptr<Bus> bus_;
   std::shared_ptr<TopicEntities<T>> topic_;  // guarded by the bus
   const EndpointQos qos_;
+  const Source from_;
   std::size_t matched_ = 0;                  // guarded by the bus
   std::mutex mutex_;                         // guards queues_ and history_
   std::vector<std::shared_ptr<Queue<T>>> queues_;
@@ -233,8 +240,9 @@ class InProcessReader final : public Reader<T> {
     bus_->matches_changed.notify_all();
   }
 
-  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) override {
-    return queue_->take(out, timeout);
+  std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
+                        std::chrono::nanoseconds timeout) override {
+    return queue_->take(out, from, timeout);
   }
   void give_back(T&& sample) override { queue_->give_back(std::move(sample));
   }
@@ -282,13 +290,20 @@ std::shared_ptr<Bus> bus_of_domain(std::uint32_t domain_id) {
 class InProcessParticipant final : public ParticipantOf<InProcessParticipant> {
  public:
   explicit InProcessParticipant(std::uint32_t domain_id)
-      : ParticipantOf(Vendor::InProcess, domain_id), bus_(bus_of_domain(domain_id)) {}
+      : ParticipantOf(Vendor::InProcess, domain_id), bus_(bus_of_domain(domain_id)) {
+    // A number per participant of this process (never reused), big-endian in the last bytes.
+    static std::atomic<std::uint64_t> next{1};
+    std::uint64_t n = next++;
+    for (std::size_t i = id_.prefix.size(); n != 0 && i-- > 0; n >>= 8)
+      id_.prefix[i] = static_cast<std::uint8_t>(n & 0xff);
+  }
+  Source id() const override { return id_; }
 
  private:
   friend class ParticipantOf<InProcessParticipant>;
   template <class T>
   std::unique_ptr<Writer<T>> writer_of(const std::string& topic, const EndpointQos& qos) {
-    return std::make_unique<InProcessWriter<T>>(bus_, topic, qos);
+    return std::make_unique<InProcessWriter<T>>(bus_, topic, qos, id_);
   }
   template <class T>
   std::unique_ptr<Reader<T>> reader_of(const std::string& topic, const EndpointQos& qos) {
@@ -296,6 +311,7 @@ class InProcessParticipant final : public ParticipantOf<InProcessParticipant> {
   }
 
   std::shared_ptr<Bus> bus_;
+  Source id_;
 };
 
 }  // namespace

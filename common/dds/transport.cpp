@@ -34,6 +34,33 @@ Vendor vendor_from_string(std::string_view name) {
                               "', expected 'cyclone', 'fastdds' or 'inprocess'");
 }
 
+std::string Source::hex() const {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s;
+  s.reserve(2 * prefix.size());
+  for (std::uint8_t b : prefix) {
+    s.push_back(kDigits[b >> 4]);
+    s.push_back(kDigits[b & 15]);
+  }
+  return s;
+}
+
+Source Source::from_hex(std::string_view s) {
+  Source out;
+  if (s.size() != 2 * out.prefix.size()) return {};
+  auto nibble = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    return -1;
+  };
+  for (std::size_t i = 0; i < out.prefix.size(); ++i) {
+    const int hi = nibble(s[2 * i]), lo = nibble(s[2 * i + 1]);
+    if (hi < 0 || lo < 0) return {};
+    out.prefix[i] = static_cast<std::uint8_t>(hi * 16 + lo);
+  }
+  return out;
+}
+
 bool operator==(const ProbeSample& a, const ProbeSample& b) { return bit_equal(a, b); }
 
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id) {

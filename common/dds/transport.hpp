@@ -23,7 +23,10 @@
 // A durable writer can drop a sample not yet acknowledged when it writes the next one on the
 // same instance: use it where the next sample is written only after the last was consumed
 // (the lock-stepped chain) or where only the latest matters (grants, status).
-// A writer's write() blocks up to 5 s when its history is full of unacknowledged samples.
+// With EndpointQos::depth, a volatile writer keeps KEEP_LAST depth instead of KEEP_ALL, and
+// never waits for a reader: one stopped, dead or slow (an outsider) misses samples instead.
+// A KEEP_ALL writer's write() blocks up to 5 s when its history is full of unacknowledged
+// samples. Readers stay KEEP_ALL.
 //
 // Lifetime: a Participant may be destroyed before the writers and readers it made; each of
 // them keeps the underlying vendor participant alive. Every entity is deleted by its
@@ -32,6 +35,7 @@
 // Threads: one writer or reader is used by one thread at a time.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -69,6 +73,27 @@ inline bool operator!=(const ProbeSample& a, const ProbeSample& b) { return !(a 
 
 struct EndpointQos {
   bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
+  // A volatile writer's history: 0 keeps every sample until acknowledged (KEEP_ALL; write()
+  // blocks while it is full); n > 0 keeps the last n per instance (KEEP_LAST n): write() never
+  // waits for a reader, and a reader more than n samples behind loses the oldest. The node
+  // runtime's outputs use a depth above what the grant window lets any member fall behind,
+  // so only a reader outside the run (stopped, dead or slow) can miss a sample.
+  int depth = 0;
+};
+
+// Who wrote a sample: the RTPS GUID prefix (12 bytes) of the writer's participant, the same
+// in both vendors (a Cyclone reader sees a Fast DDS writer's prefix as Fast DDS states it).
+// The in-process bus numbers its participants instead. All zero: unknown.
+struct Source {
+  std::array<std::uint8_t, 12> prefix{};
+  bool operator==(const Source& o) const { return prefix == o.prefix; }
+  bool operator!=(const Source& o) const { return prefix != o.prefix; }
+  bool operator<(const Source& o) const { return prefix < o.prefix; }
+  bool known() const { return *this != Source{}; }
+  // 24 lowercase hex digits.
+  std::string hex() const;
+  // Parses hex(); an unknown Source for anything else.
+  static Source from_hex(std::string_view s);
 };
 
 // A typed writer of one topic.
@@ -107,7 +132,13 @@ class Reader {
   // Waits up to `timeout` until at least one sample is available, then takes every available
   // sample and appends it to `out` in reception order. Returns the number appended (0 on
   // timeout); a zero timeout polls. Throws std::runtime_error on a vendor error.
-  virtual std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) = 0;
+  std::size_t take(std::vector<T>& out, std::chrono::nanoseconds timeout) {
+    return take_from(out, nullptr, timeout);
+  }
+  // take(), and for each sample appended, its writer's participant appended to `from` (when
+  // not null).
+  virtual std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
+                                std::chrono::nanoseconds timeout) = 0;
   // Writers this reader has matched (the reader-side view of discovery).
   virtual std::size_t matched_writers() = 0;
   // Blocks until the reader has matched at least `count` writers or `timeout` passes.
@@ -132,6 +163,8 @@ class Participant {
 
   virtual Vendor vendor() const = 0;
   virtual std::uint32_t domain_id() const = 0;
+  // This participant's identity, as a reader of its samples sees it (Reader::take_from).
+  virtual Source id() const = 0;
   // Typed endpoints: make_writer<PlantStateSample>("scole/plant_state"), for every type of
   // SCOLE_DDS_SAMPLE_TYPES. Throw std::runtime_error if the vendor refuses to create the topic
   // or the endpoint.

@@ -40,6 +40,7 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.steps = j.value("steps", o.steps);
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
+    o.grant_window = j.value("grant_window", o.grant_window);
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }
@@ -70,6 +71,10 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
     else if (key == "--dds-profile") o.dds_profile = v;
     else if (key == "--instance") o.name = v;
+    else if (key == "--grant-window") {
+      o.grant_window = parse_int(key, v);
+      if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
+    }
     else if (key == "--join") continue;
     else throw std::invalid_argument("unknown option " + key);
   }
@@ -89,7 +94,8 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
           "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
           "--steps", std::to_string(o.steps), "--give-up-s",
           std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile,
-          "--instance", o.name.empty() ? o.component : o.name};
+          "--instance", o.name.empty() ? o.component : o.name,
+          "--grant-window", std::to_string(o.grant_window)};
 }
 
 Participant::Participant(const ProcessOptions& o)
@@ -127,11 +133,36 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
       if (g.finish) finished_ = true;
       if (g.step_max > granted_) granted_ = g.step_max;
       if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
+      if (g.member_name != last_grant_.member_name || g.member_id != last_grant_.member_id) {
+        roster_.clear();
+        members_.clear();
+        for (std::size_t i = 0; i < g.member_name.size() && i < g.member_id.size(); ++i) {
+          const dds::Source id = dds::Source::from_hex(g.member_id[i]);
+          roster_[g.member_name[i]] = id;
+          members_[id] = g.member_name[i];
+        }
+        ++roster_version_;
+      }
       last_grant_ = g;
     }
     grants_->give_back(std::move(g));
   }
   if (finished_) throw Finished{};
+}
+
+Vetted Participant::vet(const std::string& member, const dds::Source& from) const {
+  if (roster_.empty()) return Vetted::Member;
+  auto it = members_.find(from);
+  if (it == members_.end()) return Vetted::Unknown;
+  return member.empty() || it->second == member ? Vetted::Member : Vetted::Other;
+}
+
+std::string writer_of(const std::string& topic) {
+  if (topic == kTopicPlantState || topic == kTopicDesign) return "plant";
+  if (topic.rfind(kTopicMeasurement, 0) == 0) return "sensors";
+  if (topic == kTopicManeuverCommand) return "maneuver";
+  if (topic == kTopicActuatorForce) return "actuators";
+  return "";
 }
 
 void Participant::await_finish() {

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -55,6 +56,16 @@ inline constexpr const char* kTopicSwapReply = "scole/swap_reply";
 inline std::string node_measurement_topic(const std::string& actuator) {
   return std::string(kTopicMeasurement) + "/" + actuator;
 }
+// The member meant to write a topic's samples (its name in the run); "" for the topics whose
+// writer a sample names itself (Command, shadow Command: its `controller` key) or that no
+// member writes (swap requests).
+std::string writer_of(const std::string& topic);
+// The history depth of a member's volatile writers for a grant window of `window` steps: no
+// member reader falls that far behind (it would stop the grants first), so KEEP_LAST of this
+// depth loses nothing in the run and never waits for a reader outside it.
+inline int history_depth(long long window) {
+  return static_cast<int>(std::min<long long>(2 * window + 16, 100000));
+}
 
 // StatusSample::state codes.
 // Waiting: the input of `step` has not come for kWaitReport (tells the orchestrator which
@@ -80,6 +91,7 @@ struct ProcessOptions {
   std::string config_dir;     // where those are; empty: dds::config_dir() (--join: the run's)
   std::string data_dir;       // --join: the run's data directory (models), unless
                               // SCOLE_DATA_DIR is set
+  long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
 };
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME]; or --join RUN_ID [--instance NAME] [...]: the run id,
@@ -112,6 +124,9 @@ inline std::string check_values(const std::vector<double>& v, std::size_t n, con
   return "";
 }
 
+// Whether a sample comes from the member meant to write it (Participant::vet).
+enum class Vetted { Member, Other, Unknown };
+
 // One input of a node: samples kept by step until consumed (the node runtime polls it).
 class InputPort {
  public:
@@ -120,10 +135,47 @@ class InputPort {
   virtual bool poll(std::chrono::nanoseconds timeout) = 0;
   virtual bool has(long long k) const = 0;
   virtual long long rejected() const = 0;
+  // Of those, the ones a SourceGate refused, by the participant that wrote them.
+  virtual std::map<dds::Source, long long> rejected_by() const { return {}; }
   virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
 };
 
 class Participant;
+
+// Only the samples whose writer the run's roster names for them pass (the roster: every
+// member's DDS participant, in each grant; Participant::vet). A sample from another member, or
+// from a participant no member, is rejected (counted by source); one from a participant the
+// roster does not name yet (a member that joined after the last grant read) waits, at most
+// kParked of them, until a grant names it. None of them occupies a step. Without a
+// Participant (unit tests), or before any grant named a member, every sample passes.
+template <class T>
+class SourceGate {
+ public:
+  static constexpr std::size_t kParked = 64;
+  explicit SourceGate(const Participant* ls) : ls_(ls) {}
+  // Takes from `r` (waiting up to `timeout` for the first sample); `writer(sample)` names the
+  // member meant to write it; `accept(sample)` gets each that passes (and may swap its storage
+  // with a spare one, which goes back to the reader). Whether anything came
+  // in or was let through.
+  template <class Writer, class Accept>
+  bool poll(dds::Reader<T>& r, std::chrono::nanoseconds timeout, Writer writer, Accept accept);
+  // Rejected so far, the samples waiting for their writer to be named included.
+  long long rejected() const { return rejected_ + static_cast<long long>(parked_.size()); }
+  std::map<dds::Source, long long> rejected_by() const {
+    std::map<dds::Source, long long> n = rejected_by_;
+    for (const auto& p : parked_) ++n[p.first];
+    return n;
+  }
+
+ private:
+  const Participant* ls_;
+  std::vector<T> buf_;
+  std::vector<dds::Source> from_;
+  std::vector<std::pair<dds::Source, T>> parked_;
+  int version_ = -1;
+  long long rejected_ = 0;
+  std::map<dds::Source, long long> rejected_by_;
+};
 
 // The samples of one input topic, kept by step until consumed. A sample is rejected (counted,
 // never applied) when it is from another run, for a step already consumed or beyond the
@@ -132,12 +184,15 @@ template <class T>
 class Inbox : public InputPort {
  public:
   using Validate = std::function<std::string(const T&)>;
+  // `ls`, `writer`: take samples only from the member `writer` (SourceGate); none: any.
   Inbox(std::unique_ptr<dds::Reader<T>> reader, std::string run_id, long long last_step,
-        Validate validate)
+        Validate validate, const Participant* ls = nullptr, std::string writer = "")
       : reader_(std::move(reader)),
         run_id_(std::move(run_id)),
         last_(last_step),
-        validate_(std::move(validate)) {}
+        validate_(std::move(validate)),
+        writer_(std::move(writer)),
+        gate_(ls) {}
 
   dds::Reader<T>& reader() { return *reader_; }
   bool wait_for_writers(std::size_t n, std::chrono::nanoseconds t) override {
@@ -146,19 +201,16 @@ class Inbox : public InputPort {
   // Takes what arrived (waiting up to `timeout` for the first sample); returns whether any did.
   // The storage of every sample taken goes back to the reader (dds::Reader::give_back).
   bool poll(std::chrono::nanoseconds timeout) override {
-    buf_.clear();
-    if (reader_->take(buf_, timeout) == 0) return false;
-    for (T& s : buf_) {
-      if (s.run_id != run_id_ || s.step < next_ || s.step > last_ || pending_.has(s.step) ||
-          !validate_(s).empty()) {
-        ++rejected_;
-      } else {
-        pending_.put(s.step, s);
-      }
-      reader_->give_back(std::move(s));
-    }
-    buf_.clear();
-    return true;
+    return gate_.poll(
+        *reader_, timeout, [&](const T&) -> const std::string& { return writer_; },
+        [&](T& s) {
+          if (s.run_id != run_id_ || s.step < next_ || s.step > last_ || pending_.has(s.step) ||
+              !validate_(s).empty()) {
+            ++rejected_;
+          } else {
+            pending_.put(s.step, s);
+          }
+        });
   }
   bool has(long long k) const override { return pending_.has(k); }
   // The lowest pending step, or -1.
@@ -170,15 +222,17 @@ class Inbox : public InputPort {
     next_ = k + 1;
     return s;
   }
-  long long rejected() const override { return rejected_; }
+  long long rejected() const override { return rejected_ + gate_.rejected(); }
+  std::map<dds::Source, long long> rejected_by() const override { return gate_.rejected_by(); }
 
  private:
   std::unique_ptr<dds::Reader<T>> reader_;
   std::string run_id_;
   long long last_;
   Validate validate_;
+  std::string writer_;
+  SourceGate<T> gate_;
   StepMap<T> pending_;
-  std::vector<T> buf_;
   long long next_ = 0;
   long long rejected_ = 0;
 };
@@ -209,6 +263,14 @@ class Participant {
   // Waits for the finish grant (bounded by give_up_s).
   void await_finish();
 
+  // Whether `from` is the participant the latest grant's roster names for `member` (with
+  // `member` empty: for any member): Member; another member's: Other; none the roster names:
+  // Unknown. Before any grant named a member (or with nobody to name them: unit
+  // tests), Member.
+  Vetted vet(const std::string& member, const dds::Source& from) const;
+  // Changes whenever the roster does.
+  int roster_version() const { return roster_version_; }
+
  private:
   ProcessOptions o_;
   std::unique_ptr<dds::Participant> dds_;
@@ -219,7 +281,54 @@ class Participant {
   bool finished_ = false;
   dds::StepGrantSample last_grant_;
   int swaps_version_ = 0;
+  std::map<std::string, dds::Source> roster_;     // member -> its participant
+  std::map<dds::Source, std::string> members_;    // participant -> member
+  int roster_version_ = 0;
 };
+
+template <class T>
+template <class Writer, class Accept>
+bool SourceGate<T>::poll(dds::Reader<T>& r, std::chrono::nanoseconds timeout, Writer writer,
+                         Accept accept) {
+  bool any = false;
+  // Lets `s` through or rejects it; false when its writer is not named yet.
+  auto vet = [&](T& s, const dds::Source& src) {
+    const Vetted v = ls_ ? ls_->vet(writer(s), src) : Vetted::Member;
+    if (v == Vetted::Unknown) return false;
+    if (v == Vetted::Member) {
+      accept(s);
+      any = true;
+    } else {
+      ++rejected_;
+      ++rejected_by_[src];
+    }
+    return true;
+  };
+  if (ls_ && !parked_.empty() && version_ != ls_->roster_version()) {
+    version_ = ls_->roster_version();
+    std::vector<std::pair<dds::Source, T>> kept;
+    for (auto& p : parked_)
+      if (!vet(p.second, p.first)) kept.push_back(std::move(p));
+    parked_ = std::move(kept);
+  }
+  buf_.clear();
+  from_.clear();
+  if (r.take_from(buf_, &from_, any ? std::chrono::nanoseconds(0) : timeout) == 0) return any;
+  for (std::size_t i = 0; i < buf_.size(); ++i) {
+    if (vet(buf_[i], from_[i])) {
+      r.give_back(std::move(buf_[i]));
+      continue;
+    }
+    if (parked_.size() == kParked) {  // the oldest waited longest: it is the one rejected
+      ++rejected_;
+      ++rejected_by_[parked_.front().first];
+      parked_.erase(parked_.begin());
+    }
+    parked_.emplace_back(from_[i], std::move(buf_[i]));
+  }
+  buf_.clear();
+  return true;
+}
 
 // Takes the swap list of the latest grant into `roster` (anything with set(step, from, to))
 // when it changed since `version`; returns whether it did.

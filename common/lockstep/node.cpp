@@ -108,9 +108,10 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
       InputPort* in = node_.blocking_input(k_);
       got = in != nullptr && in->poll(timeout);
       if (!got) {
-        const int version = ls.swaps_version();
+        const int version = ls.swaps_version(), members = ls.roster_version();
         ls.poll_grants(in != nullptr ? std::chrono::nanoseconds(0) : timeout);
-        got = ls.swaps_version() != version;
+        // A member named anew: its samples waiting in an inbox may go in now.
+        got = ls.swaps_version() != version || ls.roster_version() != members;
       }
     }
     node_.on_grant();
@@ -180,7 +181,13 @@ int node_main(const std::string& component, int argc, char** argv,
     NodeContext ctx(o);
     std::unique_ptr<Node> node = make(ctx);
     Runner r(*node);
-    return r.run();
+    const int rc = r.run();
+    for (const InputPort* in : node->inputs())
+      for (const auto& [from, n] : in->rejected_by())
+        std::cerr << "scole-" << component << ": refused " << n
+                  << " input samples written by participant " << from.hex()
+                  << " (not the member meant to write them)\n";
+    return rc;
   } catch (const std::exception& e) {
     std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
               << "\n";

@@ -128,7 +128,7 @@ class Node {
                   bool required = true) {
     auto in = std::make_unique<Inbox<T>>(participant().dds().template make_reader<T>(topic, {durable}),
                                          run_id(), last == kLastOfRun ? options().steps - 1 : last,
-                                         std::move(validate));
+                                         std::move(validate), &participant(), writer_of(topic));
     Inbox<T>* p = in.get();
     add_input(std::move(in), topic, peers, required);
     return p;
@@ -153,7 +153,8 @@ class Node {
   }
   template <class T>
   Output<T>* output(const std::string& topic, std::size_t peers, bool durable = false) {
-    auto out = std::make_unique<Output<T>>(participant().dds().template make_writer<T>(topic, {durable}),
+    const dds::EndpointQos qos{durable, history_depth(options().grant_window)};
+    auto out = std::make_unique<Output<T>>(participant().dds().template make_writer<T>(topic, qos),
                                            topic, peers);
     Output<T>* p = out.get();
     matchers_.push_back(std::make_unique<Port<T>>(out.get()));

@@ -18,9 +18,11 @@ class FakeReader final : public scole::dds::Reader<MeasurementSample> {
  public:
   std::deque<MeasurementSample>* queue;
   explicit FakeReader(std::deque<MeasurementSample>* q) : queue(q) {}
-  std::size_t take(std::vector<MeasurementSample>& out, std::chrono::nanoseconds) override {
+  std::size_t take_from(std::vector<MeasurementSample>& out, std::vector<scole::dds::Source>* from,
+                        std::chrono::nanoseconds) override {
     const std::size_t n = queue->size();
     for (auto& s : *queue) out.push_back(s);
+    if (from != nullptr) from->resize(from->size() + n);
     queue->clear();
     return n;
   }

@@ -1,0 +1,163 @@
+// scole-outsider: a participant that is no member of a run, for the security tests. It finds
+// the run by its registry entry (as `--join` does), then:
+//   --forge    copies every Command and ActuatorForce it sees, with the same run id, lengths
+//              and finite values, changed (x 1000 + 1), for that step and for every step up to
+//              the end of the run, and writes the copies as fast as it can;
+//   --listen   a RELIABLE KEEP_ALL reader of every data topic that takes what arrives;
+//              with --stop-after N it stops itself (SIGSTOP) once it has taken N samples, with
+//              --die-after N it kills itself (SIGKILL): the outside reader, stopped or dead
+//              mid-run, that a run must not wait for.
+// It ends when the run's registry entry is gone (the run is over) or after --timeout-s.
+// Prints what it did as one JSON line on stdout.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/config.hpp"
+#include "dds/transport.hpp"
+#include "lockstep/lockstep.hpp"
+#include "paths/paths.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace dds = scole::dds;
+namespace ls = scole::lockstep;
+
+template <class T>
+void forge(T& s, long long step) {
+  s.step = step;
+  if constexpr (std::is_same_v<T, dds::CommandSample>) {
+    for (double& v : s.values) v = v * 1000 + 1;
+  } else {
+    for (double& v : s.F_start) v = v * 1000 + 1;
+    for (double& v : s.force_end) v = v * 1000 + 1;
+    for (double& v : s.Fc) v = v * 1000 + 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string run_id, mode = "--forge";
+  double timeout_s = 120;
+  long long stop_after = -1, die_after = -1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--run" && i + 1 < argc) run_id = argv[++i];
+    else if (a == "--forge" || a == "--listen") mode = a;
+    else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
+    else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
+    else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
+    else {
+      std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --listen [--stop-after N | "
+                   "--die-after N]] [--timeout-s S]\n";
+      return 2;
+    }
+  }
+  const auto t0 = Clock::now();
+  const auto limit = std::chrono::duration<double>(timeout_s);
+  const std::string reg = scole::run_registry_dir() + "/" + run_id + ".json";
+  // The run registers itself once it steps; wait for it (polling a file: the run is another
+  // process, there is no other signal to wait on).
+  while (!std::filesystem::exists(reg)) {
+    if (Clock::now() - t0 > limit) {
+      std::cerr << "scole-outsider: no run " << run_id << " registered in " << reg << "\n";
+      return 1;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  nlohmann::json j;
+  for (int tries = 0;; ++tries) {  // the entry may be half written at first
+    try {
+      std::ifstream f(reg);
+      j = nlohmann::json::parse(f);
+      break;
+    } catch (const std::exception&) {
+      if (tries > 100) return 1;
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+  const long long steps = j.at("steps").get<long long>();
+  const std::string config_dir = j.value("config_dir", std::string());
+  const std::string profile = j.value("dds_profile", std::string("loopback"));
+  if (config_dir.empty()) dds::apply_config(profile);
+  else dds::apply_config(profile, config_dir);
+  auto part = dds::make_participant(dds::vendor_from_string(j.at("dds").get<std::string>()),
+                                    j.at("domain").get<std::uint32_t>());
+  auto r_cmd = part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true});
+  auto r_force = part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
+  auto r_state = part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState);
+  auto r_meas = part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
+  std::unique_ptr<dds::Writer<dds::CommandSample>> w_cmd;
+  std::unique_ptr<dds::Writer<dds::ActuatorForceSample>> w_force;
+  if (mode == "--forge") {
+    w_cmd = part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true});
+    w_force = part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
+  }
+  std::vector<dds::CommandSample> cmds;
+  std::vector<dds::ActuatorForceSample> forces;
+  std::vector<dds::PlantStateSample> states;
+  std::vector<dds::MeasurementSample> meas;
+  long long seen = 0, written = 0;
+  long long cmd_from = 0, force_from = 0;  // the next step to forge from
+  while (std::filesystem::exists(reg) && Clock::now() - t0 < limit) {
+    cmds.clear();
+    forces.clear();
+    states.clear();
+    meas.clear();
+    seen += static_cast<long long>(r_cmd->take(cmds, 5ms) + r_force->take(forces, 0ns) +
+                                   r_state->take(states, 0ns) + r_meas->take(meas, 0ns));
+    if (stop_after >= 0 && seen >= stop_after) {
+      std::cout << nlohmann::json{{"mode", "stopped"}, {"seen", seen}}.dump() << std::endl;
+      stop_after = -1;
+      ::raise(SIGSTOP);
+    }
+    if (die_after >= 0 && seen >= die_after) {
+      std::cout << nlohmann::json{{"mode", "killed"}, {"seen", seen}}.dump() << std::endl;
+      ::raise(SIGKILL);
+    }
+    if (!w_cmd) continue;
+    try {
+      // Every step not forged yet, ahead of the real samples (a forgery that arrives first
+      // must not take the step's place), then the step just seen once more.
+      for (auto& c : cmds) {
+        if (c.run_id != run_id) continue;
+        for (long long k = std::max<long long>(cmd_from, c.step); k < steps && k < c.step + 128; ++k) {
+          dds::CommandSample f = c;
+          forge(f, k);
+          w_cmd->write(f);
+          ++written;
+        }
+        cmd_from = std::max<long long>(cmd_from, c.step + 128);
+      }
+      for (auto& a : forces) {
+        if (a.run_id != run_id) continue;
+        for (long long k = std::max<long long>(force_from, a.step); k < steps && k < a.step + 128; ++k) {
+          dds::ActuatorForceSample f = a;
+          forge(f, k);
+          w_force->write(f);
+          ++written;
+        }
+        force_from = std::max<long long>(force_from, a.step + 128);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "scole-outsider: " << e.what() << "\n";
+    }
+  }
+  std::cout << nlohmann::json{{"mode", mode.substr(2)}, {"seen", seen}, {"forged", written},
+                              {"participant", part->id().hex()}}
+                   .dump()
+            << std::endl;
+  return 0;
+}
