@@ -212,7 +212,9 @@ void run_steps(const Options& o, Parts& p) {
 // After the finish grant: waits (bounded, on DDS) for the processes to end, then kills by PID
 // whatever still runs.
 void end_processes(bool ok, Members& members, StatusBoard& status, Processes& procs) {
-  const auto end_deadline = Clock::now() + (ok ? 3s : 1s);
+  // After a failure the survivors have the finish grant; whatever still runs 0.25 s later is
+  // killed (a run that failed has nothing left to wait for).
+  const auto end_deadline = Clock::now() + (ok ? 3s : 250ms);
   for (;;) {
     bool any = false;
     for (auto& m : members.list)
