@@ -102,3 +102,87 @@ TEST(AllFinite, FiniteValuesPassInfinitiesAndNaNsFail) {
       EXPECT_FALSE(all_finite(v)) << bad << " at " << at;
     }
 }
+
+// The writer binding: an inbox on the in-process bus takes samples only from the participant
+// the latest grant names for the member meant to write them.
+namespace {
+
+namespace dds = scole::dds;
+namespace ls = scole::lockstep;
+
+struct GateTest : ::testing::Test {
+  static constexpr std::uint32_t kDomain = (1u << 22) + 11;
+  ls::ProcessOptions options() {
+    ls::ProcessOptions o;
+    o.run_id = "run-a";
+    o.domain = kDomain;
+    o.vendor = dds::Vendor::InProcess;
+    o.steps = 10;
+    o.name = o.component = "controller";
+    return o;
+  }
+  std::unique_ptr<dds::Participant> orchestrator = dds::make_participant(dds::Vendor::InProcess, kDomain);
+  std::unique_ptr<dds::Writer<dds::StepGrantSample>> grants =
+      orchestrator->make_writer<dds::StepGrantSample>(ls::kTopicGrant, {true});
+  ls::Participant node{options()};
+  ls::Inbox<MeasurementSample> inbox{
+      node.dds().make_reader<MeasurementSample>(ls::kTopicMeasurement), "run-a", 9,
+      [](const MeasurementSample&) { return std::string(); }, &node, "sensors"};
+  std::unique_ptr<dds::Participant> sensors = dds::make_participant(dds::Vendor::InProcess, kDomain);
+  std::unique_ptr<dds::Participant> outsider = dds::make_participant(dds::Vendor::InProcess, kDomain);
+  std::unique_ptr<dds::Writer<MeasurementSample>> w_sensors =
+      sensors->make_writer<MeasurementSample>(ls::kTopicMeasurement);
+  std::unique_ptr<dds::Writer<MeasurementSample>> w_outsider =
+      outsider->make_writer<MeasurementSample>(ls::kTopicMeasurement);
+
+  void grant(std::vector<std::pair<std::string, const dds::Participant*>> members) {
+    dds::StepGrantSample g;
+    g.run_id = "run-a";
+    g.step_max = 9;
+    for (auto& [name, p] : members) {
+      g.member_name.push_back(name);
+      g.member_id.push_back(p->id().hex());
+    }
+    grants->write(g);
+    node.poll_grants(std::chrono::nanoseconds(0));
+  }
+};
+
+TEST_F(GateTest, OnlyTheBoundWriterTakesAStep) {
+  grant({{"sensors", sensors.get()}, {"controller", &node.dds()}});
+  // The forgeries come first, for this step and the next: neither may take the step's place.
+  w_outsider->write({"run-a", 0, {666}});
+  w_outsider->write({"run-a", 1, {666}});
+  w_sensors->write({"run-a", 0, {1}});
+  EXPECT_TRUE(inbox.poll(std::chrono::nanoseconds(0)));
+  ASSERT_TRUE(inbox.has(0));
+  EXPECT_FALSE(inbox.has(1));
+  EXPECT_EQ(inbox.pop(0).values[0], 1);
+  EXPECT_EQ(inbox.rejected(), 2);
+  const auto by = inbox.rejected_by();
+  ASSERT_EQ(by.size(), 1u);
+  EXPECT_EQ(by.begin()->first, outsider->id());
+  EXPECT_EQ(by.begin()->second, 2);
+}
+
+TEST_F(GateTest, AnotherMembersSampleIsRefused) {
+  grant({{"sensors", sensors.get()}, {"plant", outsider.get()}});
+  w_outsider->write({"run-a", 0, {666}});  // the plant writing the sensors' topic
+  inbox.poll(std::chrono::nanoseconds(0));
+  EXPECT_FALSE(inbox.has(0));
+  EXPECT_EQ(inbox.rejected(), 1);
+}
+
+TEST_F(GateTest, AMemberNamedLaterIsTakenOnceAGrantNamesIt) {
+  grant({{"plant", outsider.get()}});
+  w_sensors->write({"run-a", 0, {1}});  // the sensors, not named yet: waits
+  inbox.poll(std::chrono::nanoseconds(0));
+  EXPECT_FALSE(inbox.has(0));
+  grant({{"plant", outsider.get()}, {"sensors", sensors.get()}});
+  inbox.poll(std::chrono::nanoseconds(0));
+  ASSERT_TRUE(inbox.has(0));
+  EXPECT_EQ(inbox.pop(0).values[0], 1);
+  EXPECT_EQ(inbox.rejected(), 0);
+}
+
+}  // namespace
