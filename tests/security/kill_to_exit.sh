@@ -9,15 +9,16 @@ trap 'rm -rf "$out"' EXIT
 export SCOLE_RUN_REGISTRY="$out/registry"
 for comp in plant sensors controller maneuver actuators; do
   run_id="kill-$comp-$$"
+  # Paced in real time, so that the kill lands mid-run.
   "$exe" run "$scenario" --dds "$vendor" --run-id "$run_id" --no-dofs --out "$out/$comp" \
-    >"$out/$comp.log" 2>&1 &
+    --realtime >"$out/$comp.log" 2>&1 &
   rpid=$!
   # The run registers once it steps: then its children are all up.
   while [ ! -f "$SCOLE_RUN_REGISTRY/$run_id.json" ] && kill -0 "$rpid" 2>/dev/null; do
     sleep 0.05
   done
-  sleep 0.5  # mid-run
-  victim=$(pgrep -P "$rpid" -f "scole-$comp" | head -1)
+  sleep 1  # mid-run
+  victim=$(ps -o pid=,args= --ppid "$rpid" | awk -v c="scole-$comp" '$2 ~ c"$" { print $1; exit }')
   t0=$(date +%s.%N)
   kill -9 "$victim"
   wait "$rpid"
