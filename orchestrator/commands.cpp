@@ -264,9 +264,10 @@ int run(const RunOptions& o, std::ostream& out) {
   Scenario sc = load_scenario(path);
   if (o.steps > 0) sc.steps = o.steps;
   check_run_length(o, sc);
-  if (sc.plant.order == PlantOrder::Full && sc.steps > 100)
-    std::cerr << "scole: note: 'plant.order' = \"full\" integrates every DOF of the model, about "
-                 "a second a step on 2 cores: " << sc.steps << " steps may take "
+  if (sc.plant.order == PlantOrder::Full &&
+      sc.plant.full_integrator == FullOrderIntegrator::Cvode && sc.steps > 100)
+    std::cerr << "scole: note: 'plant.integrator' = \"cvode\" at full order integrates every DOF "
+                 "with BDF, about a second a step on 2 cores: " << sc.steps << " steps may take "
               << std::setprecision(2) << static_cast<double>(sc.steps) / 3600 << " h or more\n";
   if (!(o.realtime >= 0) || o.realtime > 1e6)
     throw std::invalid_argument("--realtime " + std::to_string(o.realtime) +

@@ -93,7 +93,31 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
   Xr_ = ma.X.leftCols(6);
   M_full_ = fe.M;
   K_full_ = fe.K;
-  if (opt.order == PlantOrder::QuasiModal) {
+  modal_full_ = opt.order == PlantOrder::Full &&
+                opt.full_integrator == FullOrderIntegrator::Exponential;
+  if (modal_full_) {
+    if (!(opt.exponential_max_step_s > 0) || !std::isfinite(opt.exponential_max_step_s))
+      throw std::invalid_argument("plant: the exponential integrator's step must be positive");
+    // The complete modal basis: every mode of the mesh (the dense solver's, if `ma` holds
+    // fewer), the rigid-body modes at exactly zero frequency.
+    ModalOptions mo;
+    mo.solver = EigenSolver::Dense;
+    const ModalAnalysis all = ma.X.cols() == n_dof_ ? ModalAnalysis{} : modal_analysis(fe, -1, mo);
+    const ModalAnalysis& m = ma.X.cols() == n_dof_ ? ma : all;
+    Xall_ = m.X;
+    lam_diag_ = m.lambda;
+    for (int r = 0; r < 6; ++r) lam_diag_(r) = 0.0;
+    nq_ = n_dof_;
+    identity_mass_ = true;
+    Minv_ = Eigen::MatrixXd::Identity(nq_, nq_);
+    K_ = lam_diag_.asDiagonal();
+    G1_ = Xall_.transpose() * rt.G1 * Xall_;
+    Kc1_ = Xall_.transpose() * rt.Kc1 * Xall_;
+    Kns1_ = Xall_.transpose() * rt.Kns1 * Xall_;
+    B_ = Xall_.transpose() * B;
+    Fa_ = Xall_.transpose() * Wa;
+    Fcen_ = Xall_.transpose() * Wc;
+  } else if (opt.order == PlantOrder::QuasiModal) {
     // Eq. (23)-(24): X^T M X = I, X^T K X = Lambda, G_bar = X^T G X, K_bar = X^T K_t X.
     nq_ = n_modes_;
     identity_mass_ = true;
@@ -126,18 +150,20 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
       throw std::invalid_argument("plant: the local vertical must not be zero");
     if (!ref_.theta) throw std::invalid_argument("plant: the gravity gradient needs theta(t)");
     const GravityGradientBasis g = gravity_gradient_basis(fe, rt.centre_ft);
-    const bool modal = opt.order == PlantOrder::QuasiModal;
+    const bool modal = opt.order == PlantOrder::QuasiModal || modal_full_;
+    const Eigen::MatrixXd& X = modal_full_ ? Xall_ : Xk_;
     for (int j = 0; j < 6; ++j) {
-      GGK_[j] = modal ? Eigen::MatrixXd(Xk_.transpose() * g.K[j] * Xk_) : g.K[j];
-      GGF_[j] = modal ? Eigen::VectorXd(Xk_.transpose() * g.F[j]) : g.F[j];
+      GGK_[j] = modal ? Eigen::MatrixXd(X.transpose() * g.K[j] * X) : g.K[j];
+      GGF_[j] = modal ? Eigen::VectorXd(X.transpose() * g.F[j]) : g.F[j];
     }
-    GGKI_ = modal ? Eigen::MatrixXd(Xk_.transpose() * g.K_I * Xk_) : g.K_I;
-    GGFI_ = modal ? Eigen::VectorXd(Xk_.transpose() * g.F_I) : g.F_I;
+    GGKI_ = modal ? Eigen::MatrixXd(X.transpose() * g.K_I * X) : g.K_I;
+    GGFI_ = modal ? Eigen::VectorXd(X.transpose() * g.F_I) : g.F_I;
   }
   y_ = Eigen::VectorXd::Zero(2 * nq_);
   profile_.F_start = profile_.Fc_applied = profile_.a_per_s = profile_.b =
       Eigen::VectorXd::Zero(B.cols());
   profile_.dt_s = 0;
+  if (modal_full_) return;  // no CVODE
 
   cv_ = std::make_unique<Cvode>();
   check(SUNContext_Create(nullptr, &cv_->ctx), "SUNContext_Create");
@@ -170,9 +196,10 @@ void Plant::set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& x_dot) {
   if (x.size() != n_dof_ || x_dot.size() != n_dof_)
     throw std::invalid_argument("plant state: expected " + std::to_string(n_dof_) + " DOF");
   started_ = false;
-  if (opt_.order == PlantOrder::QuasiModal) {
-    y_.head(nq_) = Xk_.transpose() * (M_full_ * x);  // Eq. (51): u = X^T M x
-    y_.tail(nq_) = Xk_.transpose() * (M_full_ * x_dot);
+  if (opt_.order == PlantOrder::QuasiModal || modal_full_) {
+    const Eigen::MatrixXd& X = modal_full_ ? Xall_ : Xk_;
+    y_.head(nq_) = X.transpose() * (M_full_ * x);  // Eq. (51): u = X^T M x
+    y_.tail(nq_) = X.transpose() * (M_full_ * x_dot);
   } else {
     y_.head(nq_) = x;
     y_.tail(nq_) = x_dot;
@@ -267,6 +294,10 @@ void Plant::advance(const ForceProfile& profile) {
   // force of Eq. 27 is; only its derivative jumps); it restarts when the input jumps (ideal or
   // failed actuators, a disturbance switched on or off) and at the reference motion's
   // breakpoints, where theta_ddot jumps.
+  if (modal_full_) {
+    advance_exponential(profile);
+    return;
+  }
   if (opt_.exact_when_constant && !gg_ && constant_over(t_, t_ + profile.dt_s)) {
     advance_exact(profile);
     return;
@@ -408,6 +439,12 @@ void Plant::output(PlantOutput& o) const {
     o.x_ddot.noalias() = Xk_ * qdd;
     o.u = q;
     o.u_dot = qd;
+  } else if (modal_full_) {
+    o.x.noalias() = Xall_ * q;
+    o.x_dot.noalias() = Xall_ * qd;
+    o.x_ddot.noalias() = Xall_ * qdd;
+    o.u = q.head(n_modes_);
+    o.u_dot = qd.head(n_modes_);
   } else {
     o.x = q;
     o.x_dot = qd;
@@ -421,10 +458,149 @@ void Plant::output(PlantOutput& o) const {
   if (opt_.order == PlantOrder::QuasiModal) {
     o.energy_total = o.energy_mode.sum();
     o.energy_elastic = o.energy_mode.tail(n_modes_ - 6).sum();
+  } else if (modal_full_) {
+    // 1/2 x'^T M x' + 1/2 x^T K x in the complete basis.
+    o.energy_total = 0.5 * (qd.squaredNorm() + lam_diag_.dot(q.cwiseProduct(q)));
+    o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
   } else {
     o.energy_total = 0.5 * o.x_dot.dot(M_full_ * o.x_dot) + 0.5 * o.x.dot(K_full_ * o.x);
     o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
   }
+}
+
+// The exponential integrator. Per mode r, with A_r = [[0, 1], [-w_r^2, 0]] and the coupling
+// entering the velocity row only, the phi-functions are needed on e_2 alone:
+// exp([[hA, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]]) = [[e^{hA}, phi_1, phi_2,
+// phi_3], ...] (phi_k(z) = (e^z - sum_{j<k} z^j / j!) / z^k), the same at h / 2 for the stages.
+struct Plant::PhiSet {
+  double h = 0;
+  Eigen::MatrixXd E, Eh;  // n x 4: e^{hA_r}, e^{hA_r/2} row-major (11, 12, 21, 22)
+  Eigen::MatrixXd ph;     // n x 2: phi_1(hA_r/2) e_2
+  Eigen::MatrixXd f1, f2, f3;  // n x 2: Cox-Matthews weights times e_2
+};
+
+const Plant::PhiSet& Plant::phi_set(double h) {
+  for (const auto& p : phi_)
+    if (p->h == h) return *p;
+  if (phi_.size() > 16) phi_.clear();  // breakpoints make a few odd lengths per maneuver
+  auto ps = std::make_unique<PhiSet>();
+  ps->h = h;
+  const int n = nq_;
+  ps->E.resize(n, 4);
+  ps->Eh.resize(n, 4);
+  ps->ph.resize(n, 2);
+  ps->f1.resize(n, 2);
+  ps->f2.resize(n, 2);
+  ps->f3.resize(n, 2);
+  for (int r = 0; r < n; ++r) {
+    Eigen::Matrix2d A;
+    A << 0, 1, -lam_diag_(r), 0;
+    Eigen::Matrix<double, 8, 8> Z = Eigen::Matrix<double, 8, 8>::Zero();
+    Z.topLeftCorner<2, 2>() = h * A;
+    Z.block<2, 2>(0, 2).setIdentity();
+    Z.block<2, 2>(2, 4).setIdentity();
+    Z.block<2, 2>(4, 6).setIdentity();
+    const Eigen::Matrix<double, 8, 8> F = Z.exp();
+    Eigen::Matrix<double, 4, 4> Zh = Eigen::Matrix<double, 4, 4>::Zero();
+    Zh.topLeftCorner<2, 2>() = 0.5 * h * A;
+    Zh.block<2, 2>(0, 2).setIdentity();
+    const Eigen::Matrix<double, 4, 4> Fh = Zh.exp();
+    ps->E.row(r) << F(0, 0), F(0, 1), F(1, 0), F(1, 1);
+    ps->Eh.row(r) << Fh(0, 0), Fh(0, 1), Fh(1, 0), Fh(1, 1);
+    const Eigen::Vector2d p1 = F.block<2, 1>(0, 3), p2 = F.block<2, 1>(0, 5),
+                          p3 = F.block<2, 1>(0, 7);
+    ps->ph.row(r) = Fh.block<2, 1>(0, 3).transpose();
+    ps->f1.row(r) = (p1 - 3 * p2 + 4 * p3).transpose();
+    ps->f2.row(r) = (p2 - 2 * p3).transpose();
+    ps->f3.row(r) = (4 * p3 - p2).transpose();
+  }
+  phi_.push_back(std::move(ps));
+  return *phi_.back();
+}
+
+// n(t, y): the modal acceleration less -Lambda u, i.e. everything but the constant part.
+void Plant::coupling(double t, const Eigen::VectorXd& y, Eigen::VectorXd& n) const {
+  actuator_force(t - t_interval_, scratch_act_);
+  n.resize(nq_);
+  accel(t, y.head(nq_), y.tail(nq_), scratch_act_, n);
+  n.noalias() += lam_diag_.cwiseProduct(y.head(nq_));
+}
+
+namespace {
+// y_r <- E_r y_r (2 x 2 per mode; E as PhiSet's rows), then += c W_r n_r.
+void modal_apply(const Eigen::MatrixXd& E, const Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  const Eigen::Index n = E.rows();
+  out.resize(2 * n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const double u = y(r), v = y(n + r);
+    out(r) = E(r, 0) * u + E(r, 1) * v;
+    out(n + r) = E(r, 2) * u + E(r, 3) * v;
+  }
+}
+void modal_add(const Eigen::MatrixXd& W, double c, const Eigen::VectorXd& f, Eigen::VectorXd& out) {
+  const Eigen::Index n = W.rows();
+  for (Eigen::Index r = 0; r < n; ++r) {
+    out(r) += c * W(r, 0) * f(r);
+    out(n + r) += c * W(r, 1) * f(r);
+  }
+}
+}  // namespace
+
+// Cox & Matthews (2002), ETDRK4, with the coupling in the velocity row:
+//   a = e^{hL/2} y + h/2 phi_1(hL/2) N(y, t)
+//   b = e^{hL/2} y + h/2 phi_1(hL/2) N(a, t + h/2)
+//   c = e^{hL/2} a + h/2 phi_1(hL/2) (2 N(b, t + h/2) - N(y, t))
+//   y+ = e^{hL} y + h [f1 N(y) + 2 f2 (N(a) + N(b)) + f3 N(c, t + h)].
+// t_last: where the last stage is evaluated (t0 + h, or just before it at a breakpoint, where
+// theta_ddot takes its value from the right).
+void Plant::etd_step(double t0, double h, double t_last) {
+  const PhiSet& P = phi_set(h);
+  Eigen::VectorXd &Ny = etd_n_[0], &Na = etd_n_[1], &Nb = etd_n_[2], &Nc = etd_n_[3];
+  Eigen::VectorXd &a = etd_s_[0], &b = etd_s_[1], &c = etd_s_[2];
+  coupling(t0, y_, Ny);
+  modal_apply(P.Eh, y_, a);
+  modal_add(P.ph, 0.5 * h, Ny, a);
+  coupling(t0 + 0.5 * h, a, Na);
+  modal_apply(P.Eh, y_, b);
+  modal_add(P.ph, 0.5 * h, Na, b);
+  coupling(t0 + 0.5 * h, b, Nb);
+  modal_apply(P.Eh, a, c);
+  Nc = 2 * Nb - Ny;  // scratch: the stage's combination
+  modal_add(P.ph, 0.5 * h, Nc, c);
+  coupling(t_last, c, Nc);
+  modal_apply(P.E, y_, b);  // b is free now: the new state
+  modal_add(P.f1, h, Ny, b);
+  Na += Nb;
+  modal_add(P.f2, 2 * h, Na, b);
+  modal_add(P.f3, h, Nc, b);
+  y_.swap(b);
+  total_rhs_ += 4;
+  ++total_steps_;
+}
+
+void Plant::advance_exponential(const ForceProfile& pr) {
+  profile_ = pr;
+  t_interval_ = t_;
+  const double t_end = t_ + pr.dt_s;
+  // Pieces between the reference motion's breakpoints (theta_ddot jumps there), each in equal
+  // steps of at most exponential_max_step_s.
+  std::vector<double> cuts;
+  for (double b : ref_.breakpoints_s)
+    if (b > t_ + 1e-12 && b < t_end - 1e-12) cuts.push_back(b);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(t_end);
+  double t0 = t_;
+  for (double t1 : cuts) {
+    const double len = t1 - t0;
+    const int m = std::max(1, static_cast<int>(std::ceil(len / opt_.exponential_max_step_s - 1e-9)));
+    const double h = len / m;
+    for (int i = 0; i < m; ++i) {
+      const double ts = t0 + i * h;
+      etd_step(ts, h, i + 1 < m ? ts + h : std::nextafter(t1, t0));
+    }
+    t0 = t1;
+  }
+  t_ = t_end;
 }
 
 long Plant::rhs_evaluations() const { return total_rhs_; }

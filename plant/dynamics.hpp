@@ -1,6 +1,7 @@
 // The maneuvering flexible spacecraft (Sec. III and V): the first-order perturbation equations
 // about a rest-to-rest single-axis rotation, quasi-modal (Eq. 23-24, premaneuver eigenvectors)
-// or full order (every FE DOF, the truth model), integrated with SUNDIALS CVODE between samples.
+// or full order (every FE DOF, the truth model), integrated with SUNDIALS CVODE between samples
+// (quasi-modal) or, full order, by an exponential integrator in the complete modal basis (below).
 //
 //   inputs   ReferenceMotion  theta_dot(t), theta_ddot(t) of the nominal frame about axis n
 //                             through the centre of mass, with its breakpoints (s)
@@ -29,6 +30,22 @@ namespace scole {
 
 enum class PlantOrder { QuasiModal, Full };
 
+// How the full-order plant is integrated.
+//   Exponential  the same equations in the complete modal basis (every mode of the mesh, so
+//                nothing is truncated: x = X u with X^T M X = I is a change of variables),
+//                u'' + Lambda u = n(t, u, u'), where n holds the time-varying maneuver coupling
+//                (theta_dot G, theta_dot^2 K_c, theta_ddot K_NS, the maneuver and gravity
+//                loads) and the actuator forces. The constant part is stepped exactly, mode by
+//                mode (e^{hA_r} and the phi-functions of each 2 x 2 block, from 8 x 8 matrix
+//                exponentials), and n by the fourth-order exponential Runge-Kutta of Cox and
+//                Matthews (four evaluations a step). The modes' frequencies up to 1e4 Hz cost
+//                nothing (no stiffness: n is bounded, ||theta_dot G|| <= 2 |theta_dot|), the
+//                steps are fixed (deterministic), the reference motion's breakpoints are steps'
+//                ends.
+//   Cvode        BDF with a dense analytic Jacobian in node DOF (about 840 right-hand sides a
+//                step of 0.01 s at 144 DOF): the reference the exponential one is checked on.
+enum class FullOrderIntegrator { Exponential, Cvode };
+
 struct PlantOptions {
   PlantOrder order = PlantOrder::QuasiModal;
   int modes = 15;          // premaneuver modes kept, rigid-body modes included (quasi-modal)
@@ -44,6 +61,9 @@ struct PlantOptions {
   // (matrix exponentials of augmented matrices, computed once per actuator decay rate).
   // CVODE integrates every interval of the maneuver either way.
   bool exact_when_constant = false;
+  // Full order only.
+  FullOrderIntegrator full_integrator = FullOrderIntegrator::Exponential;
+  double exponential_max_step_s = 0.01;  // the exponential integrator's longest step (s)
   // Gravity gradient in orbit (zero gravity, as Table 1, when orbit_rate2 = 0): mu / R^3 in
   // 1/s^2, and the local vertical in body axes at t = 0 (it turns with the maneuver).
   double orbit_rate2_per_s2 = 0;
@@ -109,6 +129,12 @@ class Plant {
              Eigen::Ref<Eigen::VectorXd> qdd) const;
 
   void actuator_force(double tau, Eigen::VectorXd& F) const;
+  // The exponential integrator (full order in the complete modal basis).
+  struct PhiSet;
+  const PhiSet& phi_set(double h);
+  void coupling(double t, const Eigen::VectorXd& y, Eigen::VectorXd& n) const;
+  void advance_exponential(const ForceProfile& p);
+  void etd_step(double t0, double h, double t_last);
   bool constant_over(double t0, double t1) const;
   void advance_exact(const ForceProfile& p);
   const Eigen::MatrixXd& exact_input(double a) const;  // 2n x p response to B e^{a s}
@@ -122,6 +148,10 @@ class Plant {
   Eigen::MatrixXd Minv_, K_, G1_, Kc1_, Kns1_, B_;
   Eigen::VectorXd Fa_, Fcen_;  // applied less inertial maneuver load (projected when modal)
   bool identity_mass_ = false;
+  bool modal_full_ = false;  // full order integrated in the complete modal basis Xall_
+  Eigen::MatrixXd Xall_;
+  std::vector<std::unique_ptr<PhiSet>> phi_;
+  mutable Eigen::VectorXd etd_n_[4], etd_s_[3];
   // For outputs.
   Eigen::MatrixXd M_full_, K_full_, Xk_, Xr_;  // Xr_: rigid-body modes (dof x 6)
   Eigen::VectorXd lam_k_;

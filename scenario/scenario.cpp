@@ -443,14 +443,23 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       sc.plant.orbit_rate2_per_s2 = 1.407645e16 / (R * R * R);
       sc.plant.local_vertical = lv;
     }
-    const std::string integ = r.string_or(*p, "plant", "integrator", "cvode");
-    if (integ == "cvode") sc.plant.exact_when_constant = false;
-    else if (integ == "exact_when_constant") sc.plant.exact_when_constant = true;
-    else r.fail("'plant.integrator' = \"" + integ + "\": expected \"cvode\" or \"exact_when_constant\"");
     const std::string order = r.string_or(*p, "plant", "order", "quasi_modal");
     if (order == "quasi_modal") sc.plant.order = PlantOrder::QuasiModal;
     else if (order == "full") sc.plant.order = PlantOrder::Full;
     else r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
+    // Quasi-modal: CVODE (default) or exact stepping where the coefficients are constant; full
+    // order: the exponential integrator in the complete modal basis (default) or CVODE's BDF.
+    const bool full = sc.plant.order == PlantOrder::Full;
+    const std::string integ = r.string_or(*p, "plant", "integrator", full ? "exponential" : "cvode");
+    sc.plant.exact_when_constant = false;
+    sc.plant.full_integrator = FullOrderIntegrator::Exponential;
+    if (integ == "cvode") sc.plant.full_integrator = FullOrderIntegrator::Cvode;
+    else if (integ == "exact_when_constant" && !full) sc.plant.exact_when_constant = true;
+    else if (integ == "exponential" && full) sc.plant.full_integrator = FullOrderIntegrator::Exponential;
+    else
+      r.fail("'plant.integrator' = \"" + integ + "\": expected " +
+             (full ? "\"exponential\" or \"cvode\" with 'plant.order' = \"full\""
+                   : "\"cvode\" or \"exact_when_constant\" with 'plant.order' = \"quasi_modal\""));
     // At least the 6 rigid-body modes; at most the model's DOF (checked below).
     sc.plant.modes = static_cast<int>(r.integer_in_or(*p, "plant", "modes", 6, 100000, 15));
     sc.plant.rtol = r.number_or(*p, "plant", "rtol", sc.plant.rtol);

@@ -248,6 +248,54 @@ TEST(Plant, QuasiModalWithEveryModeEqualsFullOrder) {
   EXPECT_LT(diff, 1e-6 * scale) << diff << " of " << scale;
 }
 
+TEST(Plant, ExponentialFullOrderMatchesCvodeThroughAManeuver) {
+  Fixture f(1);  // 60 DOF: CVODE's BDF affordable over the whole maneuver
+  const int dof = f.fe.dof();
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  const scole::RotatingTerms rt = scole::rotating_terms(f.fe, n, f.ma.mass.cm_ft);
+  const double I = n.dot(f.ma.mass.inertia_cm_slugft2 * n);
+  // Shuttle torque realization (the elastic modes are driven) and two Eq. 27 actuators.
+  Eigen::VectorXd Va = Eigen::VectorXd::Zero(dof), Vc = Eigen::VectorXd::Zero(dof);
+  Va(3) = I;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(dof, 2);
+  B(6 * f.fe.structure.node_index("hub") + 1, 0) = 1.0;
+  B(6 * f.fe.structure.node_index("mast_tip") + 2, 1) = 1.0;
+  scole::PlantOptions cv, ex;
+  cv.order = ex.order = scole::PlantOrder::Full;
+  cv.full_integrator = scole::FullOrderIntegrator::Cvode;
+  cv.rtol = 1e-10;
+  cv.atol = 1e-13;
+  // A 30 deg roll at 60 ft-lb: about 1.4 s, with the switch inside an interval.
+  const auto ref = roll(I, M_PI / 6, 60.0);
+  scole::Plant a(f.fe, f.ma, rt, cv, B, Va, Vc, ref);
+  scole::Plant b(f.fe, f.ma, rt, ex, B, Va, Vc, ref);
+  scole::ForceProfile p;
+  p.dt_s = 0.01;
+  p.a_per_s = Eigen::Vector2d(-10, -10);
+  p.b = Eigen::Vector2d(10, 10);
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(2);
+  double scale = 0, diff = 0, e_diff = 0, e_scale = 0;
+  for (int k = 0; k < 160; ++k) {
+    p.F_start = F;
+    p.Fc_applied = Eigen::Vector2d(0.1 * std::sin(0.1 * k), 0.05 * std::cos(0.07 * k));
+    a.advance(p);
+    b.advance(p);
+    F = p.force_at(p.dt_s);
+    const auto oa = a.output(), ob = b.output();
+    scale = std::max(scale, oa.x.cwiseAbs().maxCoeff());
+    diff = std::max(diff, (oa.x - ob.x).cwiseAbs().maxCoeff());
+    e_scale = std::max(e_scale, oa.energy_total);
+    e_diff = std::max(e_diff, std::abs(oa.energy_total - ob.energy_total));
+  }
+  ASSERT_GT(scale, 1e-3);
+  // Four evaluations a step, fixed steps of 0.01 s: the modes' frequencies cost nothing.
+  EXPECT_EQ(b.rhs_evaluations(), 4 * (160 + 2));  // the switch and the end cut an interval each
+  // CVODE at rtol 1e-10 against a fourth-order method whose error scales with
+  // (h ||n||)^4, h ||n|| ~ 0.01 x 2 theta_dot ~ 0.02: agreement to ~1e-7 of the response.
+  EXPECT_LT(diff, 1e-6 * scale) << diff << " of " << scale;
+  EXPECT_LT(e_diff, 1e-6 * e_scale) << e_diff << " of " << e_scale;
+}
+
 TEST(Plant, DistributedManeuverLeavesElasticEnergyNearZeroShuttleTorqueExcitesIt) {
   Fixture f;
   const int dof = f.fe.dof();
