@@ -373,8 +373,10 @@ int plot(const std::string& dir, std::ostream& out) {
   return 0;
 }
 
-int paper(const std::string& dir, std::ostream& out) {
-  const int disagreements = report::paper(dir, out);
+int paper(const std::string& dir, std::ostream& out, bool full_order) {
+  report::PaperOptions po;
+  po.full_order = full_order;
+  const int disagreements = report::paper(dir, out, po);
   (void)disagreements;  // reported on the page; measured disagreement is not a failure
   return 0;
 }

@@ -243,6 +243,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   nlohmann::json extra;
   extra["plant"] = {{"order", s.sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
                     {"modes", p.n_modes()},
+                    {"dof", p.dof()},
                     {"design_modes", s.sc.design_modes_or_plant()},
                     {"rhs_evaluations", p.rhs_evaluations()},
                     {"internal_steps", p.internal_steps()}};

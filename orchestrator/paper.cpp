@@ -28,14 +28,15 @@ struct Case {
 };
 
 Case run_case(const std::string& name, const std::string& out, std::ostream& log,
-              Scenario* override_sc = nullptr, const std::string& label = "") {
+              Scenario* override_sc = nullptr, const std::string& label = "",
+              bool record_dofs = true) {
   Case c;
   c.name = label.empty() ? name : label;
   c.dir = out + "/" + c.name;
   const Scenario sc = override_sc ? *override_sc : load_scenario(resolve_scenario(name));
   RunOptions o;
   o.out_dir = c.dir;
-  o.record_dofs = true;
+  o.record_dofs = record_dofs;
   c.summary = run_inprocess(make_setup(sc), o);
   log << "  ran " << std::left << std::setw(40) << c.name << std::right << " final energy "
       << std::setprecision(4) << c.summary["final_energy"].get<double>() << " ft lbf, effort "
@@ -174,9 +175,88 @@ void truth_richer_than_design(std::ostringstream& md, const std::string& out, st
   md << "\n";
 }
 
+// Full order against quasi-modal: the table of `scole paper --full-order`.
+void full_order_section(std::ostringstream& md, const std::string& out, std::ostream& log) {
+  md << "## Full order against quasi-modal\n\nEach Sec. VII scenario run again with the "
+        "full-order plant (`[plant] order = \"full\"`: every DOF of the mesh, the exponential "
+        "integrator) and compared with its quasi-modal run (the scenario's modes). The "
+        "differences are those of the modal truncation (and of Eq. 22's load on the modes left "
+        "out), the integrators agreeing to about 1e-7.\n\n| case | DOF / modes | peak energy, "
+        "full / quasi-modal (ft lbf) | final energy, full / quasi-modal (ft lbf) | antenna "
+        "rotation peak x0, y0, z0: full / quasi-modal (rad) | largest relative difference | "
+        "full order: steps/s |\n|---|---|---|---|---|---|---|\n";
+  double worst = 0;
+  for (const std::string& name : full_order_cases()) {
+    const OrderComparison c = compare_orders(name, out, log);
+    worst = std::max(worst, c.max_rel_diff);
+    md << "| " << name << " | " << c.dof << " / " << c.modes << " | " << fmt(c.full.peak_energy)
+       << " / " << fmt(c.quasi.peak_energy) << " | " << fmt(c.full.final_energy) << " / "
+       << fmt(c.quasi.final_energy) << " | ";
+    for (int a = 0; a < 3; ++a)
+      md << (a ? ", " : "") << fmt(c.full.rotation(a)) << " / " << fmt(c.quasi.rotation(a));
+    md << " | " << fmt(c.max_rel_diff) << " | " << fmt(c.full_steps_per_s) << " |\n";
+  }
+  md << "\nLargest relative difference of any of these quantities: " << fmt(worst) << ".\n\n";
+}
+
 }  // namespace
 
-int paper(const std::string& out, std::ostream& log) {
+std::vector<std::string> full_order_cases() {
+  return {"fig3a_roll30_m20",
+          "fig3b_roll180_m20",
+          "fig3c_roll180_m60",
+          "fig4a_impulse_r05",
+          "fig4b_impulse_r01",
+          "fig5_roll30_none",
+          "fig6_roll30_udc10",
+          "fig7_roll30_natural_distributed",
+          "fig7_roll30_projact_distsense",
+          "fig7_roll30_projected_collocated",
+          "fig10_roll30_udc10_saturated",
+          "fig12_roll180_natural_distributed",
+          "fig12_roll180_udc10",
+          "fig12_roll180_udc12"};
+}
+
+OrderComparison compare_orders(const std::string& name, const std::string& out,
+                               std::ostream& log, long long steps) {
+  Scenario sc = load_scenario(resolve_scenario(name));
+  if (steps > 0) sc.steps = steps;
+  OrderComparison r;
+  r.name = name;
+  r.modes = sc.plant.modes;
+  auto measures = [](const Case& c) {
+    OrderComparison::Measures m;
+    m.peak_energy = num(c, "peak_energy");
+    m.final_energy = num(c, "final_energy");
+    const auto& rot = c.summary["antenna_rotation_peak"];
+    m.rotation = Eigen::Vector3d(rot["x0"].get<double>(), rot["y0"].get<double>(),
+                                 rot["z0"].get<double>());
+    return m;
+  };
+  const Case q = run_case(name, out, log, &sc, name + "_quasi_modal", false);
+  sc.plant.order = PlantOrder::Full;
+  sc.plant.full_integrator = FullOrderIntegrator::Exponential;
+  sc.plant.exact_when_constant = false;
+  const Case f = run_case(name, out, log, &sc, name + "_full_order", false);
+  r.quasi = measures(q);
+  r.full = measures(f);
+  r.dof = f.summary["plant"].value("dof", 0);
+  const double wall = f.summary["wall_s"].get<double>();
+  r.full_steps_per_s = wall > 0 ? static_cast<double>(sc.steps) / wall : 0;
+  auto rel = [](double a, double b) {
+    const double s = std::max(std::abs(a), std::abs(b));
+    return s > 0 ? std::abs(a - b) / s : 0.0;
+  };
+  r.max_rel_diff = std::max({rel(r.full.peak_energy, r.quasi.peak_energy),
+                             rel(r.full.final_energy, r.quasi.final_energy),
+                             rel(r.full.rotation(0), r.quasi.rotation(0)),
+                             rel(r.full.rotation(1), r.quasi.rotation(1)),
+                             rel(r.full.rotation(2), r.quasi.rotation(2))});
+  return r;
+}
+
+int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
   make_dirs(out);
   int disagreements = 0;
   std::ostringstream md;
@@ -209,7 +289,7 @@ int paper(const std::string& out, std::ostream& log) {
   auto img = [&](const std::string& file, const std::string& alt) {
     md << "![" << alt << "](" << file << ")\n\n";
   };
-  const int stages = 7;
+  const int stages = po.full_order ? 8 : 7;
   int stage = 0;
   auto begin = [&](const std::string& what) {
     log << "[" << ++stage << "/" << stages << "] " << what << std::endl;
@@ -247,6 +327,46 @@ int paper(const std::string& out, std::ostream& log) {
   img("fig3a.png", "Fig. 3a");
   img("fig3b.png", "Fig. 3b");
   img("fig3c.png", "Fig. 3c");
+  {
+    // Sec. VII after Fig. 4: the effect of actuator dynamics on the maneuver control, as for
+    // the vibration control, grows with the ratio of the mean maneuver rate to the actuators'
+    // decay rate |a|. Figs. 3a-c apply the moment through Eq. 27; the same runs with ideal
+    // actuators (the moment applied as commanded) give the degradation.
+    md << "### The effect of actuator dynamics on the maneuver\n\nPaper (after Fig. 4): as "
+          "for the vibration control, the effect of actuator dynamics on the maneuver grows "
+          "with the ratio of the mean angular maneuver velocity to the actuator decay rate. "
+          "Measured: each Fig. 3 case with the moment applied ideally and through Eq. 27 (a = "
+          "-10); the lag leaves the rigid body off its target, which is energy of the "
+          "perturbed motion at the end.\n\n| case | mean rate / abs(a) | final energy, Eq. 27 / "
+          "ideal (ft lbf) | peak energy, Eq. 27 / ideal (ft lbf) | antenna rotation peak x0, "
+          "Eq. 27 / ideal (rad) |\n|---|---|---|---|---|\n";
+    const char* names[] = {"fig3a_roll30_m20", "fig3b_roll180_m20", "fig3c_roll180_m60"};
+    std::vector<double> ratio, degradation;
+    for (int i = 0; i < 3; ++i) {
+      Scenario sc = load_scenario(resolve_scenario(names[i]));
+      sc.act_dynamics = false;
+      const Case id = run_case(names[i], out, log, &sc, std::string(names[i]) + "_ideal", false);
+      const double rate = sc.maneuver.angle_rad / num(f3[i], "maneuver_s");
+      ratio.push_back(rate / std::abs(sc.act_a_per_s));
+      const double ef = num(f3[i], "final_energy"), ei = num(id, "final_energy");
+      degradation.push_back(ef - ei);
+      md << "| " << names[i] << " | " << fmt(ratio.back()) << " | " << fmt(ef) << " / " << fmt(ei)
+         << " | " << fmt(num(f3[i], "peak_energy")) << " / " << fmt(num(id, "peak_energy"))
+         << " | " << fmt(f3[i].summary["antenna_rotation_peak"]["x0"].get<double>()) << " / "
+         << fmt(id.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
+    }
+    // The ordering of the ratios: 3b (20 ft-lb) below 3a below 3c in rate, per case above.
+    bool monotone = true;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (ratio[static_cast<size_t>(i)] < ratio[static_cast<size_t>(j)] &&
+            !(degradation[static_cast<size_t>(i)] <= degradation[static_cast<size_t>(j)]))
+          monotone = false;
+    md << "\nActuator dynamics degrades the maneuver (final energy above the ideal one) in every "
+          "case, and more as the ratio grows: "
+       << verdict(monotone && *std::min_element(degradation.begin(), degradation.end()) > 0)
+       << "\n\n";
+  }
   md << "The uncontrolled 180 deg roll at 60 ft-lb: the paper reports deformations exceeding the "
         "small-motion assumption. Measured: antenna rotation relative to the shuttle up to "
      << fmt(f3[2].summary["antenna_rotation_peak"]["x0"].get<double>()) << " rad, peak energy "
@@ -518,6 +638,10 @@ int paper(const std::string& out, std::ostream& log) {
   img("fig12_udc10.png", "Fig. 12, time-lapse, UDC 10");
   img("fig12_udc12.png", "Fig. 12, time-lapse, UDC 12");
 
+  if (po.full_order) {
+    begin("full order against quasi-modal");
+    full_order_section(md, out, log);
+  }
   begin("writing paper.md");
   md << "## Reproduce\n\n    build/bin/scole paper --out " << out
      << "\n\nClaims not reproduced: " << disagreements << ".\n";

@@ -75,6 +75,28 @@ std::vector<std::string> plot_run(const std::string& dir, std::ostream* log = nu
 
 // Runs the cases and writes OUT/paper.md with its figures. Returns the number of claims the
 // measurements disagree with (0 when every finding is reproduced). One line per stage to log.
-int paper(const std::string& out_dir, std::ostream& log);
+struct PaperOptions {
+  bool full_order = false;  // also run every case at full order and compare (full_order_cases)
+};
+int paper(const std::string& out_dir, std::ostream& log, const PaperOptions& o = {});
+
+// A scenario run quasi-modal (as its file says) and at full order (every DOF, the exponential
+// integrator), in process, into OUT/NAME_quasi_modal and OUT/NAME_full_order; steps > 0
+// shortens both runs.
+struct OrderComparison {
+  struct Measures {
+    double peak_energy = 0, final_energy = 0;  // ft lbf
+    Eigen::Vector3d rotation = Eigen::Vector3d::Zero();  // antenna rotation peak x0 y0 z0, rad
+  };
+  std::string name;
+  int dof = 0, modes = 0;
+  Measures quasi, full;
+  double max_rel_diff = 0;  // the largest of the five quantities' |full - quasi| / max(|.|)
+  double full_steps_per_s = 0;
+};
+OrderComparison compare_orders(const std::string& name, const std::string& out_dir,
+                               std::ostream& log, long long steps = 0);
+// The Sec. VII scenarios `scole paper --full-order` checks.
+std::vector<std::string> full_order_cases();
 
 }  // namespace scole::report

@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   std::string paper_dir = "out/paper";
   CLI::App* paper = app.add_subcommand("paper", "run every Sec. VII case; write paper.md");
   paper->add_option("--out", paper_dir, "output directory (default: out/paper)");
+  bool paper_full = false;
+  paper->add_flag("--full-order", paper_full,
+                  "also run every case with the full-order plant and tabulate the differences");
   run->add_option("--domain", ro.d.domain, "DDS domain id (default: the first free of 100..149)");
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
   run->add_option("--grant-window", ro.d.grant_window, "steps granted ahead of the record")
@@ -153,7 +156,7 @@ int main(int argc, char** argv) {
     }
     if (*swap) return scole::cli::swap(so, std::cout);
     if (*plot) return scole::cli::plot(plot_dir, std::cout);
-    if (*paper) return scole::cli::paper(paper_dir, std::cout);
+    if (*paper) return scole::cli::paper(paper_dir, std::cout, paper_full);
     if (*pong)
       return scole::distributed::bench_pong(scole::dds::vendor_from_string(pong_dds),
                                             static_cast<std::uint32_t>(pong_domain));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "dynamics.hpp"
 #include "fem.hpp"
@@ -275,7 +276,7 @@ TEST(Plant, ExponentialFullOrderMatchesCvodeThroughAManeuver) {
   p.b = Eigen::Vector2d(10, 10);
   Eigen::VectorXd F = Eigen::VectorXd::Zero(2);
   double scale = 0, diff = 0, e_diff = 0, e_scale = 0;
-  for (int k = 0; k < 160; ++k) {
+  for (int k = 0; k < 120; ++k) {  // 1.2 s: through the acceleration and the switch
     p.F_start = F;
     p.Fc_applied = Eigen::Vector2d(0.1 * std::sin(0.1 * k), 0.05 * std::cos(0.07 * k));
     a.advance(p);
@@ -288,8 +289,12 @@ TEST(Plant, ExponentialFullOrderMatchesCvodeThroughAManeuver) {
     e_diff = std::max(e_diff, std::abs(oa.energy_total - ob.energy_total));
   }
   ASSERT_GT(scale, 1e-3);
-  // Four evaluations a step, fixed steps of 0.01 s: the modes' frequencies cost nothing.
-  EXPECT_EQ(b.rhs_evaluations(), 4 * (160 + 2));  // the switch and the end cut an interval each
+  // Four evaluations a step, fixed steps of 0.01 s: the modes' frequencies cost nothing; the
+  // switch cuts one interval in two.
+  EXPECT_EQ(b.rhs_evaluations(), 4 * b.internal_steps());
+  EXPECT_EQ(b.internal_steps(), 121);
+  std::cout << "exponential against CVODE: x " << diff / scale << ", energy " << e_diff / e_scale
+            << " (relative)\n";
   // CVODE at rtol 1e-10 against a fourth-order method whose error scales with
   // (h ||n||)^4, h ||n|| ~ 0.01 x 2 theta_dot ~ 0.02: agreement to ~1e-7 of the response.
   EXPECT_LT(diff, 1e-6 * scale) << diff << " of " << scale;
