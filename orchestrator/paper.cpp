@@ -202,6 +202,7 @@ void full_order_section(std::ostringstream& md, const std::string& out, std::ost
         "rotation peak x0, y0, z0: full / quasi-modal (rad) | largest relative difference | "
         "full order: steps/s |\n|---|---|---|---|---|---|---|\n";
   double worst = 0;
+  int failed_runs = 0;
   for (const std::string& name : full_order_cases()) {
     const OrderComparison c = compare_orders(name, out, log);
     worst = std::max(worst, c.max_rel_diff);
@@ -210,8 +211,15 @@ void full_order_section(std::ostringstream& md, const std::string& out, std::ost
        << fmt(c.quasi.final_energy) << " | ";
     for (int a = 0; a < 3; ++a)
       md << (a ? ", " : "") << fmt(c.full.rotation(a)) << " / " << fmt(c.quasi.rotation(a));
-    md << " | " << fmt(c.max_rel_diff) << " | " << fmt(c.full_steps_per_s) << " |\n";
+    md << " | " << fmt(c.max_rel_diff);
+    if (!c.full_failure.empty()) md << "; **full order " << c.full_failure << "**";
+    if (!c.quasi_failure.empty()) md << "; **quasi-modal " << c.quasi_failure << "**";
+    md << " | " << fmt(c.full_steps_per_s) << " |\n";
+    if (!c.full_failure.empty() || !c.quasi_failure.empty()) ++failed_runs;
   }
+  if (failed_runs > 0)
+    md << "\n" << failed_runs << " of these cases did not run to the end at full order or "
+       << "quasi-modal (marked above): their numbers are those up to the failure.\n";
   md << "\nLargest relative difference of any of these quantities: " << fmt(worst) << ".\n\n";
 }
 
@@ -257,6 +265,14 @@ OrderComparison compare_orders(const std::string& name, const std::string& out,
   const Case f = run_case(name, out, log, &sc, name + "_full_order", false);
   r.quasi = measures(q);
   r.full = measures(f);
+  auto failed = [](const Case& c) -> std::string {
+    const nlohmann::json& e = c.summary["failure"];
+    if (e.is_null()) return "";
+    return "failed at step " + std::to_string(e.value("step", -1LL)) + " (" +
+           e.value("component", std::string("?")) + "): " + e.value("cause", std::string("?"));
+  };
+  r.quasi_failure = failed(q);
+  r.full_failure = failed(f);
   r.dof = f.summary["plant"].value("dof", 0);
   const double wall = f.summary["wall_s"].get<double>();
   r.full_steps_per_s = wall > 0 ? static_cast<double>(sc.steps) / wall : 0;

@@ -107,6 +107,9 @@ struct OrderComparison {
   Measures quasi, full;
   double max_rel_diff = 0;  // the largest of the five quantities' |full - quasi| / max(|.|)
   double full_steps_per_s = 0;
+  // Empty when the run ended normally, else "failed at step K: cause" (its numbers are those
+  // up to the failure).
+  std::string quasi_failure, full_failure;
 };
 OrderComparison compare_orders(const std::string& name, const std::string& out_dir,
                                std::ostream& log, long long steps = 0);

@@ -22,15 +22,17 @@ export SCOLE_RUN_REGISTRY="$out/registry"
 run_id="outsider-$attack-$vendor-$$"
 case $attack in
   forge) args=(--forge) ;;
-  stop) args=(--listen --stop-after 300) ;;
-  kill) args=(--listen --die-after 300) ;;
+  stop) args=(--listen --stop-after 50) ;;
+  kill) args=(--listen --die-after 50) ;;
   *) echo "unknown attack $attack"; exit 2 ;;
 esac
 "$outsider" --run "$run_id" "${args[@]}" --timeout-s 150 >"$out/outsider.json" 2>"$out/outsider.log" &
 opid=$!
 t0=$(date +%s.%N)
 rc=0
-"$exe" run "$dir/$name.toml" --dds "$vendor" --run-id "$run_id" --no-dofs --out "$out/run" \
+# Paced at twice real time (5 s for the 1000 steps; the digest is the same paced or not), so
+# that the outsider has discovered the run and acts well before it ends.
+"$exe" run "$dir/$name.toml" --dds "$vendor" --run-id "$run_id" --no-dofs --realtime 2 --out "$out/run" \
   >"$out/log" 2>&1 || rc=$?
 t1=$(date +%s.%N)
 if [ "$attack" = stop ]; then kill -CONT "$opid" 2>/dev/null || true; fi
