@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <deque>
 #include <iomanip>
 #include <sstream>
@@ -223,8 +225,23 @@ Eigen::Vector3d antenna_rotation(const RunSetup& s, const Eigen::VectorXd& x) {
   return x.segment<3>(6 * s.hub + 3) - x.segment<3>(6 * s.shuttle + 3);
 }
 
+namespace {
+// Whether every entry is finite, from the exponent bits (an integer OR that vectorizes; this
+// runs every step on every DOF).
+bool finite(const Eigen::VectorXd& v) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ull, kOne = 1ull << 52;
+  std::uint64_t any = 0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, v.data() + i, sizeof bits);
+    any |= (bits & kExponent) + kOne;
+  }
+  return (any >> 63) == 0;
+}
+}  // namespace
+
 std::string check_state(const RunSetup& s, const PlantOutput& o) {
-  if (!o.x.allFinite() || !o.x_dot.allFinite() || !o.x_ddot.allFinite())
+  if (!finite(o.x) || !finite(o.x_dot) || !finite(o.x_ddot))
     return "non-finite plant state";
   const Eigen::Vector3d rot = antenna_rotation(s, o.x);
   if (rot.cwiseAbs().maxCoeff() > s.sc.max_relative_rotation_rad) {
