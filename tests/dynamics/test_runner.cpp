@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "scenario.hpp"
@@ -71,6 +72,33 @@ TEST(Runner, DiscreteSwitchingOvershootsTheTarget) {
   EXPECT_GT(s.command.theta_end_rad(), M_PI / 6);
   EXPECT_LT(s.command.theta_end_rad(), M_PI / 6 * 1.1);
   EXPECT_DOUBLE_EQ(s.reference.theta_end_rad(), M_PI / 6);
+}
+
+// The plant's per-step check: a NaN or an infinity anywhere in x, x_dot or x_ddot, and an
+// elastic displacement past the limit (a rigid-body motion alone is none), each named.
+TEST(Runner, StateCheckFindsNonFiniteEntriesAndElasticDisplacement) {
+  const scole::RunSetup s = scole::make_setup(parse(scenario_text("fig5_roll30_none")));
+  const int n = s.fe.dof();
+  scole::PlantOutput o;
+  o.x = o.x_dot = o.x_ddot = Eigen::VectorXd::Zero(n);
+  EXPECT_EQ(scole::check_state(s, o), "");
+  for (Eigen::VectorXd scole::PlantOutput::*v :
+       {&scole::PlantOutput::x, &scole::PlantOutput::x_dot, &scole::PlantOutput::x_ddot})
+    for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(),
+                       -std::numeric_limits<double>::infinity()})
+      for (int i : {0, n / 2, n - 1}) {
+        scole::PlantOutput b = o;
+        (b.*v)(i) = bad;
+        EXPECT_EQ(scole::check_state(s, b), "non-finite plant state") << i << " " << bad;
+      }
+  // A rigid translation of 5 ft in y0 of every node is no elastic displacement.
+  scole::PlantOutput r = o;
+  for (int i = 1; i < n; i += 6) r.x(i) = 5.0;
+  EXPECT_EQ(scole::check_state(s, r), "");
+  // One node's translation past the limit is.
+  scole::PlantOutput e = o;
+  e.x(n - 6 + 2) = 2.5 * s.sc.max_displacement_ft;
+  EXPECT_NE(scole::check_state(s, e).find("elastic displacement"), std::string::npos);
 }
 
 TEST(Runner, BlowUpStopsWithStepAndCauseAndKeepsTheRecord) {
