@@ -285,18 +285,25 @@ void pump_all(Runners& runners) {
 // sample per instance, as the controllers wrote them) and the maneuver node's commands (a
 // function of the scenario alone) in; the force at the end of each step compared with the
 // record's.
-Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
-                        const Roster& roster) {
-  const int p = static_cast<int>(setup.actuators.size());
-  if (rec.force_cols != p)
-    bad(rec.force_where + ": " + std::to_string(rec.force_cols) +
-        " actuator force columns; the scenario " + sc.name + " has " + std::to_string(p));
+// The options every replayed node starts from: an in-process bus of its own, the record's
+// scenario, the run's steps.
+lockstep::ProcessOptions replay_options(const Recorded& rec, const Scenario& sc) {
   lockstep::ProcessOptions base;
   base.scenario_path = rec.scenario_path;
   base.run_id = sc.name + "-replay";
   base.domain = next_domain();
   base.vendor = dds::Vendor::InProcess;
   base.steps = sc.steps;
+  return base;
+}
+
+Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
+                        const Roster& roster) {
+  const int p = static_cast<int>(setup.actuators.size());
+  if (rec.force_cols != p)
+    bad(rec.force_where + ": " + std::to_string(rec.force_cols) +
+        " actuator force columns; the scenario " + sc.name + " has " + std::to_string(p));
+  lockstep::ProcessOptions base = replay_options(rec, sc);
   const std::shared_ptr<const RunSetup> shared(&setup, [](const RunSetup*) {});
   auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
   auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
@@ -452,12 +459,7 @@ Result run(const Options& o) {
   check_controllers(sc, setup.design);
 
   // The bus: every endpoint before any node starts, so that every match holds at once.
-  lockstep::ProcessOptions base;
-  base.scenario_path = rec.scenario_path;
-  base.run_id = sc.name + "-replay";
-  base.domain = next_domain();
-  base.vendor = dds::Vendor::InProcess;
-  base.steps = sc.steps;
+  lockstep::ProcessOptions base = replay_options(rec, sc);
   base.component = "controller";
   auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
   auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
