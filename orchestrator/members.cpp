@@ -8,27 +8,52 @@ void StatusBoard::read(std::chrono::nanoseconds timeout) {
   buf_.clear();
   from_.clear();
   reader_->take_from(buf_, &from_, timeout);
-  for (std::size_t i = 0; i < buf_.size(); ++i) {
-    const dds::StatusSample& s = buf_[i];
-    if (s.run_id != run_id_) continue;
-    const int at = members_.index(s.component);
-    const dds::Source* bound = ids_.of(s.component);
-    if (at < 0) {
-      ids_.vet(s.component, from_[i]);  // no such member: counted
+  // A joined controller may be up before the swap that makes it a member: its last Status
+  // (TRANSIENT_LOCAL, sent once) waits here until then, from the first participant that sent
+  // one for that name (at most kMaxPending names).
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (members_.index(it->first) < 0) {
+      ++it;
       continue;
     }
-    const Member& m = members_.list[static_cast<std::size_t>(at)];
-    const bool own = bound != nullptr && *bound == from_[i];
-    // The process started for the member (a restart too), or, joined, the first to report.
-    const bool started = m.joined ? bound == nullptr : s.pid == m.child.pid;
-    if (!own && !started) {
-      ids_.vet(s.component, from_[i]);
-      continue;
-    }
-    if (!own && s.state >= lockstep::Ready) ids_.bind(s.component, from_[i]);
-    if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
-    status_[s.component] = s;
+    const auto [sample, from] = it->second;
+    it = pending_.erase(it);
+    consider(sample, from);
   }
+  for (std::size_t i = 0; i < buf_.size(); ++i)
+    if (buf_[i].run_id == run_id_) consider(buf_[i], from_[i]);
+}
+
+void StatusBoard::consider(const dds::StatusSample& s, const dds::Source& from) {
+  const int at = members_.index(s.component);
+  const dds::Source* bound = ids_.of(s.component);
+  if (at < 0) {
+    // A process that has ended (Done, Failed) is nobody's future member.
+    if (s.state == lockstep::Done || s.state == lockstep::Failed) {
+      pending_.erase(s.component);
+      ids_.vet(s.component, from);
+      return;
+    }
+    auto it = pending_.find(s.component);
+    if (it == pending_.end() && pending_.size() < kMaxPending)
+      pending_.emplace(s.component, std::make_pair(s, from));
+    else if (it != pending_.end() && it->second.second == from)
+      it->second.first = s;
+    else
+      ids_.vet(s.component, from);  // no such member: counted
+    return;
+  }
+  const Member& m = members_.list[static_cast<std::size_t>(at)];
+  const bool own = bound != nullptr && *bound == from;
+  // The process started for the member (a restart too), or, joined, the first to report.
+  const bool started = m.joined ? bound == nullptr : s.pid == m.child.pid;
+  if (!own && !started) {
+    ids_.vet(s.component, from);
+    return;
+  }
+  if (!own && s.state >= lockstep::Ready) ids_.bind(s.component, from);
+  if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
+  status_[s.component] = s;
 }
 
 const dds::StatusSample* StatusBoard::find(const std::string& component) const {

@@ -43,6 +43,10 @@ class StatusBoard {
   std::map<std::string, dds::StatusSample> status_;
   std::vector<dds::StatusSample> buf_;
   std::vector<dds::Source> from_;
+  // Status of names that are not members (yet), by name: the sample and who sent it.
+  static constexpr std::size_t kMaxPending = 64;
+  std::map<std::string, std::pair<dds::StatusSample, dds::Source>> pending_;
+  void consider(const dds::StatusSample& s, const dds::Source& from);
   const Members& members_;
   Identities& ids_;
 };

@@ -32,14 +32,17 @@ cpp=$(read_json "$work/cpp/summary.json" 'j["digest"]')
 
 # Live: the Python controller joins by the run id and is swapped in.
 id="py-live-$$"
+# Paced (x2: 15 s), so that the run is still going when the controller has joined and the
+# swap lands; the digest is the same paced or not.
 "$scole" run "$work/live.toml" --run-id "$id" --domain "$domain" --steps "$steps" \
-  --record-batch-us 50000 --no-dofs --no-plots --out "$work/live" >"$work/live.log" 2>&1 &
+  --realtime 2 --no-dofs --no-plots --out "$work/live" >"$work/live.log" 2>&1 &
 orch=$!; pids+=("$orch")
 for _ in $(seq 300); do [ -f "$SCOLE_RUN_REGISTRY/$id.json" ] && break; kill -0 "$orch" 2>/dev/null || break; sleep 0.1; done
 [ -f "$SCOLE_RUN_REGISTRY/$id.json" ] || fail "the run did not register"
 "$py" "$ctl" --join "$id" --instance pyudc >"$work/pyudc.log" 2>&1 &
 pidpy=$!; pids+=("$pidpy")
-timeout 60 "$scole" swap --run "$id" --to pyudc --json >"$work/swap.json" 2>"$work/swap.log" || fail "scole swap"
+timeout 60 "$scole" swap --run "$id" --to pyudc --json >"$work/swap.json" 2>"$work/swap.log" ||
+  fail "scole swap exited $?: $(cat "$work/swap.json")"
 state=$(read_json "$work/swap.json" 'j["state"]')
 step=$(read_json "$work/swap.json" 'j["step"]')
 [ "$state" = done ] || fail "swap state $state: $(cat "$work/swap.json")"

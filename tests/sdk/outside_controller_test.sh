@@ -31,14 +31,17 @@ unset SCOLE_CONFIG_DIR SCOLE_DATA_DIR
 cp "$src/examples/outside_controller/swap_roll30_udc_to_outside_pd.toml" "$work/live.toml"
 steps=6000
 id="sdk-live-$$"
+# Paced (x4: 15 s), so that the run is still going when the controller has joined and the
+# swap lands; the digest is the same paced or not.
 "$scole" run "$work/live.toml" --run-id "$id" --domain "$domain" --steps "$steps" \
-  --record-batch-us 50000 --no-dofs --out "$work/live" >"$work/live.log" 2>&1 &
+  --realtime 4 --no-dofs --out "$work/live" >"$work/live.log" 2>&1 &
 orch=$!; pids+=("$orch")
 for _ in $(seq 300); do [ -f "$SCOLE_RUN_REGISTRY/$id.json" ] && break; kill -0 "$orch" 2>/dev/null || break; sleep 0.1; done
 [ -f "$SCOLE_RUN_REGISTRY/$id.json" ] || fail "the run did not register"
 "$pd" --join "$id" --instance pd >"$work/pd.log" 2>&1 &
 pidpd=$!; pids+=("$pidpd")
-timeout 60 "$scole" swap --run "$id" --to pd --json >"$work/swap.json" 2>"$work/swap.log" || fail "scole swap"
+timeout 60 "$scole" swap --run "$id" --to pd --json >"$work/swap.json" 2>"$work/swap.log" ||
+  fail "scole swap exited $?: $(cat "$work/swap.json")"
 state=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["state"])' "$work/swap.json")
 step=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["step"])' "$work/swap.json")
 [ "$state" = done ] || fail "swap state $state: $(cat "$work/swap.json")"
