@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -62,77 +63,140 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& co
   std::string h;
   for (size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
   h += "\n";
-  if (std::fwrite(h.data(), 1, h.size(), f_) != h.size() || std::fflush(f_) != 0)
-    failed("its header");
+  if (std::fwrite(h.data(), 1, h.size(), f_) != h.size() || std::fflush(f_) != 0) {
+    const std::string why = std::strerror(errno);
+    std::fclose(f_);
+    f_ = nullptr;
+    throw OutputError("write failed: " + path_ + " (its header): " + why +
+                      "; summary.json is not written");
+  }
   good_bytes_ = static_cast<long>(h.size());
-  last_write_ = std::chrono::steady_clock::now();
+  // About 20 characters a value once formatted.
+  batch_rows_ = std::max<size_t>(1, kFlushBytes / (20 * std::max<size_t>(1, n_)));
+  staged_.values.reserve(batch_rows_ * n_);
+  staged_.first_row = 1;
+  last_handoff_ = std::chrono::steady_clock::now();
+  thread_ = std::thread([this] { write_loop(); });
 }
 
 CsvWriter::~CsvWriter() {
-  if (!f_) return;
-  // A run ending on an exception keeps its rows: the pending ones are written, or cut off
-  // whole.
-  if (!write_pending()) {
-    std::clearerr(f_);
-    if (::ftruncate(::fileno(f_), good_bytes_) != 0) {
-      // Nothing more can be done here: the next reader finds the partial row.
+  if (thread_.joinable()) {
+    // A run ending on an exception keeps its rows: the staged ones are written too, or cut
+    // off whole.
+    try {
+      if (!staged_.values.empty() && !failed_) hand_off();
+    } catch (const OutputError&) {
+      // Already cut off to the last complete row by the writer's thread.
     }
+    stop();
   }
-  std::fclose(f_);
+  if (f_) std::fclose(f_);
 }
 
-bool CsvWriter::write_pending() {
-  if (pending_.empty()) return true;
-  if (std::fwrite(pending_.data(), 1, pending_.size(), f_) != pending_.size() ||
-      std::fflush(f_) != 0)
+void CsvWriter::write_loop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [this] { return busy_ || stopping_; });
+    if (busy_) {
+      const bool write = failure_.empty();
+      lock.unlock();
+      std::string failure;
+      if (write && !write_batch(inflight_)) {
+        const std::string why = std::strerror(errno);
+        // Whatever part of the batch reached the file is cut off again.
+        std::clearerr(f_);
+        const bool cut = ::ftruncate(::fileno(f_), good_bytes_) == 0;
+        const long long rows = static_cast<long long>(inflight_.values.size() / n_);
+        const long long whole = inflight_.first_row - 1;
+        failure = "write failed: " + path_ + " (rows " + std::to_string(inflight_.first_row) +
+                  " to " + std::to_string(inflight_.first_row + rows - 1) + "): " + why + "; " +
+                  (cut ? "it holds the header and the " + std::to_string(whole) +
+                             " complete rows before"
+                       : std::string("it may end with a partial row")) +
+                  "; summary.json is not written";
+      }
+      lock.lock();
+      if (!failure.empty()) failure_ = failure;
+      busy_ = false;
+      cv_.notify_all();
+      continue;
+    }
+    return;  // stopping, nothing left to write
+  }
+}
+
+bool CsvWriter::write_batch(const Batch& b) {
+  text_.clear();
+  char tmp[32];
+  const double* v = b.values.data();
+  const size_t rows = b.values.size() / n_;
+  for (size_t r = 0; r < rows; ++r, v += n_) {
+    for (size_t i = 0; i < n_; ++i) {
+      if (i) text_ += ',';
+      // Shortest representation that reads back to the same double.
+      auto res = std::to_chars(tmp, tmp + sizeof tmp, v[i]);
+      text_.append(tmp, res.ptr);
+    }
+    text_ += '\n';
+  }
+  if (std::fwrite(text_.data(), 1, text_.size(), f_) != text_.size() || std::fflush(f_) != 0)
     return false;
-  good_bytes_ += static_cast<long>(pending_.size());
-  pending_.clear();
-  pending_rows_ = 0;
-  last_write_ = std::chrono::steady_clock::now();
+  good_bytes_ += static_cast<long>(text_.size());
   return true;
 }
 
-void CsvWriter::failed(const std::string& what) {
-  const std::string why = std::strerror(errno);
-  // Whatever part of the batch reached the file is cut off again.
-  std::clearerr(f_);
-  const bool cut = ::ftruncate(::fileno(f_), good_bytes_) == 0;
-  std::fclose(f_);
-  f_ = nullptr;
-  const long long whole = rows_ - pending_rows_;
-  pending_.clear();
-  throw OutputError("write failed: " + path_ + " (" + what + "): " + why + "; " +
-                    (cut ? "it holds the header and the " + std::to_string(whole) +
-                               " complete rows before"
-                         : std::string("it may end with a partial row")) +
-                    "; summary.json is not written");
+void CsvWriter::hand_off() {
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [this] { return !busy_; });
+    if (!failure_.empty()) throw_failure();
+    std::swap(staged_, inflight_);
+    busy_ = true;
+  }
+  cv_.notify_all();
+  staged_.values.clear();
+  staged_.first_row = rows_ + 1;
+  last_handoff_ = std::chrono::steady_clock::now();
+}
+
+void CsvWriter::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void CsvWriter::throw_failure() {
+  failed_ = true;
+  throw OutputError(failure_);
 }
 
 void CsvWriter::row(const std::vector<double>& v) {
   if (v.size() != n_) throw std::logic_error("record row has the wrong number of columns");
-  if (!f_) throw OutputError("write failed: " + path_ + " was closed after an error");
-  char tmp[32];
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (i) pending_ += ',';
-    // Shortest representation that reads back to the same double.
-    auto res = std::to_chars(tmp, tmp + sizeof tmp, v[i]);
-    pending_.append(tmp, res.ptr);
-  }
-  pending_ += '\n';
+  if (failed_ || !thread_.joinable())
+    throw OutputError("write failed: " + path_ + " was closed after an error");
+  staged_.values.insert(staged_.values.end(), v.begin(), v.end());
   ++rows_;
-  ++pending_rows_;
-  if (pending_.size() >= kFlushBytes ||
-      std::chrono::steady_clock::now() - last_write_ >= kFlushAge) {
-    if (!write_pending())
-      failed("rows " + std::to_string(rows_ - pending_rows_ + 1) + " to " + std::to_string(rows_));
-  }
+  if (staged_.values.size() >= batch_rows_ * n_ ||
+      std::chrono::steady_clock::now() - last_handoff_ >= kFlushAge)
+    hand_off();
 }
 
 void CsvWriter::close() {
-  if (!f_) return;
-  if (!write_pending())
-    failed("rows " + std::to_string(rows_ - pending_rows_ + 1) + " to " + std::to_string(rows_));
+  if (!thread_.joinable()) return;
+  try {
+    if (!staged_.values.empty() && !failed_) hand_off();
+  } catch (const OutputError&) {
+    stop();
+    throw;
+  }
+  stop();
+  if (!failure_.empty()) {
+    failed_ = true;
+    throw OutputError(failure_);
+  }
   std::FILE* f = f_;
   f_ = nullptr;
   if (std::fflush(f) != 0 || std::fclose(f) != 0)

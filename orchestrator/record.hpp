@@ -10,6 +10,9 @@
 
 #include <Eigen/Dense>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -58,11 +61,13 @@ class CsvWriter {
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
-  // Same length as columns. Rows reach the file (the kernel's page cache, which outlives the
-  // process) in batches: when kFlushBytes are pending or kFlushAge has passed since the last
-  // batch, and on close or destruction; a process killed outright loses at most that last
-  // batch. A batch that cannot be written whole is cut off again, so the file ends with its
-  // last complete row, and OutputError is thrown.
+  // Same length as columns. The values are kept as they are and formatted off the caller's
+  // thread: rows are handed to the writer's thread in batches (when about kFlushBytes of text
+  // are staged or kFlushAge has passed since the last batch, and on close or destruction),
+  // which formats them and writes them to the file (the kernel's page cache, which outlives
+  // the process). A process killed outright loses at most the batch being written and the one
+  // staged. A batch that cannot be written whole is cut off again, so the file ends with its
+  // last complete row, and the next row() or close() throws OutputError.
   void row(const std::vector<double>& values);
   static constexpr std::size_t kFlushBytes = 64 * 1024;
   static constexpr std::chrono::milliseconds kFlushAge{20};
@@ -72,17 +77,40 @@ class CsvWriter {
   long long rows() const { return rows_; }
 
  private:
-  [[noreturn]] void failed(const std::string& what);
-  // Writes the pending rows; false (errno set) when they did not all reach the file.
-  bool write_pending();
+  struct Batch {
+    std::vector<double> values;  // rows x n_, row major
+    long long first_row = 0;     // 1-based number of its first row
+  };
+  // Gives the staged rows to the writer's thread, after the batch before them is written.
+  void hand_off();
+  // Waits until the writer's thread has written every batch it was given.
+  void drain();
+  // Ends the writer's thread once every batch is written.
+  void stop();
+  [[noreturn]] void throw_failure();
+  void write_loop();
+  // Writes one batch; false (errno set) when it did not all reach the file.
+  bool write_batch(const Batch& b);
+
   std::FILE* f_ = nullptr;
   size_t n_ = 0;
+  size_t batch_rows_ = 1;
   std::string path_;
-  std::string pending_;        // complete rows not written yet
-  long long pending_rows_ = 0;
-  std::chrono::steady_clock::time_point last_write_;
+  Batch staged_;               // rows given, not handed to the writer's thread yet
+  long long rows_ = 0;         // rows given (written, in flight or staged)
+  std::chrono::steady_clock::time_point last_handoff_;
+
+  // Shared with the writer's thread, under mu_.
+  std::mutex mu_;
+  std::condition_variable cv_;
+  Batch inflight_;
+  bool busy_ = false;          // inflight_ holds a batch not written yet
+  bool stopping_ = false;
+  std::string failure_;        // the OutputError message, once a batch failed
+  bool failed_ = false;        // the caller was told (row and close throw from then on)
   long good_bytes_ = 0;        // the header and every complete row written
-  long long rows_ = 0;         // rows given (written or pending)
+  std::string text_;           // the writer thread's formatting buffer
+  std::thread thread_;
 };
 
 // Throw OutputError naming the path on failure.
