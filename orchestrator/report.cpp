@@ -456,6 +456,31 @@ Profile command_profile(const Run& r) {
   return p;
 }
 
+// A panel of more lines than can be told apart keeps the kMaxLines of largest peak magnitude,
+// in their order; its x label says how many of how many, and where the rest are.
+constexpr std::size_t kMaxLines = 8;
+void keep_largest(Panel& panel, const std::string& file) {
+  const std::size_t n = panel.lines.size();
+  if (n <= kMaxLines) return;
+  std::vector<double> peak(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (double y : panel.lines[i].y)
+      if (std::isfinite(y)) peak[i] = std::max(peak[i], std::abs(y));
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  // Ties go to the earlier channel, so the choice does not depend on the sort.
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return peak[a] > peak[b]; });
+  std::vector<bool> keep(n, false);
+  for (std::size_t i = 0; i < kMaxLines; ++i) keep[order[i]] = true;
+  std::vector<Line> kept;
+  for (std::size_t i = 0; i < n; ++i)
+    if (keep[i]) kept.push_back(std::move(panel.lines[i]));
+  panel.lines = std::move(kept);
+  panel.xlabel += "; the " + std::to_string(kMaxLines) + " of " + std::to_string(n) +
+                  " channels of largest peak (all in " + file + ")";
+}
+
 // The noisy measurements the controllers saw (measurements.csv: step, t_s, then one column
 // per sensor channel, NaN for a channel no controller reads): a panel per kind and unit with
 // every channel some controller reads.
@@ -492,6 +517,7 @@ Figure sensors_figure(const std::string& dir, const std::string& name) {
       l.style = "lw 1";
       panel.lines.push_back(std::move(l));
     }
+    keep_largest(panel, "measurements.csv");
     if (!panel.lines.empty()) f.panels.push_back(std::move(panel));
   }
   return f;
