@@ -1,19 +1,12 @@
 #include "controller_node.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "lockstep/eigen_copy.hpp"
 #include "plant/plant_samples.hpp"
 
 namespace scole {
-
-namespace {
-std::string input_topic(const Scenario& sc, const ControllerInstance& inst) {
-  return inst.per_node
-             ? lockstep::node_measurement_topic(sc.actuators[static_cast<size_t>(inst.actuators[0])].name)
-             : std::string(lockstep::kTopicMeasurement);
-}
-}  // namespace
 
 ControllerNode::ControllerNode(lockstep::NodeContext& c, LawFactory make_law)
     : ControllerNode(c, load_for_run(c.options.scenario_path, c.options.steps),
@@ -26,10 +19,10 @@ ControllerNode::ControllerNode(lockstep::NodeContext& c, const Scenario& sc, Law
   set_run_steps(sc_.steps);
   cmd_ = output<dds::CommandSample>(kTopicCommand, 1, true);  // actuators
   shadow_ = output<dds::CommandSample>(kTopicShadowCommand, 1);  // recorder
-  const std::string in = input_topic(sc_, inst_);
-  meas_ = input<dds::MeasurementSample>(in, 1, true, [this](const dds::MeasurementSample& m) {
-    return check_values(m.values, ns_, "measurement");
-  });
+  meas_ = input<dds::MeasurementSample>(kTopicMeasurement, 1, true,
+                                        [this](const dds::MeasurementSample& m) {
+                                          return check_measurement(m.values);
+                                        });
   design_ = reader<dds::DesignModelSampleData>(kTopicDesign, 1, true);
   c_.run_id = run_id();
   c_.controller = options().name;
@@ -43,14 +36,29 @@ void ControllerNode::prepare() {
     design_->take(got, std::chrono::milliseconds(100));
     for (const auto& d : got)
       if (d.run_id == run_id()) {
-        law_ = make_instance_law(from_sample(d), sc_, inst_, make_law_);
-        ns_ = law_.sensors.size();
+        const DesignModel design = from_sample(d);
+        law_ = make_instance_law(design, sc_, inst_, make_law_);
+        channels_ = design.sensors.size();
+        every_channel_ = law_.sensors.size() == channels_;
+        for (size_t i = 0; every_channel_ && i < channels_; ++i)
+          every_channel_ = law_.sensors[i] == static_cast<int>(i);
+        y_.resize(static_cast<Eigen::Index>(law_.sensors.size()));
         return;
       }
     if (std::chrono::steady_clock::now() - t0 > lockstep::kMatchTimeout)
       throw std::runtime_error("no design model from the plant in " +
                                std::to_string(lockstep::kMatchTimeout.count()) + " s");
   }
+}
+
+std::string ControllerNode::check_measurement(const std::vector<double>& v) const {
+  if (v.size() != channels_)
+    return "measurement: " + std::to_string(v.size()) + " values, expected " +
+           std::to_string(channels_);
+  for (int c : law_.sensors)
+    if (!std::isfinite(v[static_cast<size_t>(c)]))
+      return "measurement: non-finite value of channel " + std::to_string(c);
+  return "";
 }
 
 long long ControllerNode::adjust_step(long long k) {
@@ -81,7 +89,14 @@ lockstep::Step ControllerNode::compute(long long k) {
       last_done_ == k - 1)
     return retire(k - 1, "retired at step " + std::to_string(k));  // the new one drives from k
   const dds::MeasurementSample& m = meas_->pop(k);
-  const Eigen::VectorXd fb = law_.law->command(k, lockstep::vec(m.values));
+  // The instance's channels of the full measurement, in the order its law reads them.
+  if (every_channel_) {
+    y_ = lockstep::vec(m.values);
+  } else {
+    for (size_t i = 0; i < law_.sensors.size(); ++i)
+      y_(static_cast<Eigen::Index>(i)) = m.values[static_cast<size_t>(law_.sensors[i])];
+  }
+  const Eigen::VectorXd fb = law_.law->command(k, y_);
   if (static_cast<size_t>(fb.size()) != inst_.actuators.size())
     throw std::logic_error("controller gave " + std::to_string(fb.size()) + " commands");
   c_.step = k;

@@ -3,8 +3,8 @@
 // model alone (no FE code: the model comes from the plant over DDS).
 //
 //   in   scole/design_model               DesignModelSample  plant (durable), before Ready
-//   in   scole/measurement                Measurement(k)     sensors (durable); a per-node
-//        or scole/measurement/<actuator>                                 instance: its own
+//   in   scole/measurement                Measurement(k)     sensors (durable): every channel;
+//                                                                a per-node instance reads its own
 //   out  scole/command                    Command(k)         actuators (durable): when active
 //   out  scole/shadow_command             Command(k)         recorder: when not (yet) active
 //
@@ -44,12 +44,18 @@ class ControllerNode : public lockstep::Node {
     std::vector<double> values;
     bool sent_active;
   };
+  // Why a measurement cannot be used (its length, a non-finite channel the law reads), or "".
+  std::string check_measurement(const std::vector<double>& v) const;
   Scenario sc_;
   LawFactory make_law_;
   ControllerInstance inst_;
   Roster roster_;
   InstanceLaw law_;
-  size_t ns_ = 0;
+  // The full measurement's length (the design's channels), whether the law reads every one,
+  // and the channels it reads, gathered.
+  size_t channels_ = 0;
+  bool every_channel_ = false;
+  Eigen::VectorXd y_;
   lockstep::Output<dds::CommandSample>* cmd_;
   lockstep::Output<dds::CommandSample>* shadow_;
   dds::Reader<dds::DesignModelSampleData>* design_;

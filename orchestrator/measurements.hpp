@@ -1,11 +1,9 @@
-// The measurements the controllers saw, for the record: the recorder reads the topics the
-// sensors node writes (the full measurement when a centralized controller reads it, one topic
-// per actuator of a per-node controller with its collocated channels), assembles every
-// channel of step k (NaN for a channel no controller reads) and hands complete steps to
-// RecordComponent::add_measurement in step order.
+// The measurements the controllers saw, for the record: the recorder reads the measurement the
+// sensors node writes (every channel of step k, the sample every controller instance reads)
+// and hands each step, in step order, to RecordComponent::add_measurement, with NaN for a
+// channel no controller reads.
 //
-//   in   scole/measurement              Measurement(k)   when a centralized controller exists
-//   in   scole/measurement/<actuator>   Measurement(k)   per actuator of a per-node controller
+//   in   scole/measurement   Measurement(k)   when the scenario has a controller
 #pragma once
 
 #include <Eigen/Dense>
@@ -31,21 +29,16 @@ class MeasurementTap {
   // Takes what came; records every complete step in order. Whether anything came.
   bool drain(RecordComponent& recorder);
   long long recorded() const { return next_ - 1; }
-  // Every topic's reader matched its writer (the sensors), within `timeout`.
+  // The reader matched its writer (the sensors), within `timeout`.
   bool wait_for_writers(std::chrono::nanoseconds timeout);
 
  private:
-  struct Topic {
-    std::unique_ptr<dds::Reader<dds::MeasurementSample>> reader;
-    std::vector<int> channels;  // where its values go in the full vector
-    long long last_step = -1;   // the last step taken from it
-  };
-  std::vector<Topic> topics_;
+  std::unique_ptr<dds::Reader<dds::MeasurementSample>> reader_;  // null: no controller
+  std::vector<int> channels_read_;  // the channels some controller reads, recorded
   std::string run_id_;
   int channels_;
   long long last_;  // the last step measured
-  // Step k: the full vector so far and how many topics have filled it.
-  std::map<long long, std::pair<Eigen::VectorXd, size_t>> pending_;
+  std::map<long long, Eigen::VectorXd> pending_;  // taken steps not recorded yet
   std::vector<dds::MeasurementSample> buf_;
   std::vector<dds::Source> from_;
   distributed::Identities* ids_ = nullptr;

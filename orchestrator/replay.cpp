@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -469,26 +470,16 @@ Result run(const Options& o) {
   grants.set_swaps(roster);
   Commands active(bus->make_reader<dds::CommandSample>(lockstep::kTopicCommand, {true}));
   Commands shadow(bus->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand, {false}));
-  // The measurement topics the instances read, with the channels each carries.
-  struct Topic {
-    std::vector<int> channels;
-    std::unique_ptr<dds::Writer<dds::MeasurementSample>> w;
-  };
-  std::map<std::string, Topic> topics;
-  for (const auto& i : insts) {
-    const std::string t = i.per_node ? lockstep::node_measurement_topic(
-                                           sc.actuators[static_cast<size_t>(i.actuators[0])].name)
-                                     : std::string(lockstep::kTopicMeasurement);
-    if (topics.count(t)) continue;
-    Topic tp;
+  // The measurement every instance reads (all channels), and the channels some replayed
+  // instance reads: those must have been measured; the others go out as NaN, read by none.
+  std::vector<bool> read(static_cast<size_t>(ns), false);
+  for (const auto& i : insts)
     if (i.per_node) {
-      tp.channels = node_channels(setup.design, i.actuators[0]);
+      for (int c : node_channels(setup.design, i.actuators[0])) read[static_cast<size_t>(c)] = true;
     } else {
-      for (int c = 0; c < ns; ++c) tp.channels.push_back(c);
+      read.assign(read.size(), true);
     }
-    tp.w = bus->make_writer<dds::MeasurementSample>(t, {true});
-    topics.emplace(t, std::move(tp));
-  }
+  auto meas = bus->make_writer<dds::MeasurementSample>(lockstep::kTopicMeasurement, {true});
   std::vector<std::unique_ptr<lockstep::NodeContext>> contexts;
   std::vector<std::unique_ptr<ControllerNode>> nodes;
   for (const auto& i : insts) {
@@ -521,20 +512,19 @@ Result run(const Options& o) {
   Eigen::VectorXd fb(p);
   for (long long k = 0; k < rec.y_rows; ++k) {
     const double* y = rec.y.data() + k * rec.y_cols;
-    for (auto& [name, t] : topics) {
-      m.step = k;
-      m.values.resize(t.channels.size());
-      for (size_t c = 0; c < t.channels.size(); ++c) {
-        const double v = y[t.channels[c]];
-        if (!std::isfinite(v))
-          bad(rec.y_where + ": channel " + setup.sensors[static_cast<size_t>(t.channels[c])].name +
-              " at step " + std::to_string(k) +
-              " was not measured in the recorded run (no controller of it read the channel); " +
-              "the replayed controller reads it");
-        m.values[c] = v;
-      }
-      t.w->write(m);
+    m.step = k;
+    m.values.assign(static_cast<size_t>(ns), std::numeric_limits<double>::quiet_NaN());
+    for (int c = 0; c < ns; ++c) {
+      if (!read[static_cast<size_t>(c)]) continue;
+      const double v = y[c];
+      if (!std::isfinite(v))
+        bad(rec.y_where + ": channel " + setup.sensors[static_cast<size_t>(c)].name +
+            " at step " + std::to_string(k) +
+            " was not measured in the recorded run (no controller of it read the channel); " +
+            "the replayed controller reads it");
+      m.values[static_cast<size_t>(c)] = v;
     }
+    meas->write(m);
     pump_all(runners);
     active.drain(base.run_id);
     shadow.drain(base.run_id);

@@ -1,15 +1,13 @@
 // The sensors node: the sensor emulation (bias, seeded noise, quantization) of every channel.
 //
 //   in   scole/plant_state              PlantState(k)    plant        1 writer
-//   out  scole/measurement              Measurement(k)   every centralized controller (durable)
-//   out  scole/measurement/<actuator>   Measurement(k)   the per-node controller of that actuator:
-//                                                        its collocated channels (durable)
+//   out  scole/measurement   Measurement(k)   every controller instance (durable): every channel;
+//                                             a per-node instance picks its collocated ones
 //
 // Durable: a controller that joins late (swapped in, restarted) gets the step in flight.
 #pragma once
 
 #include <memory>
-#include <vector>
 
 #include "lockstep/node.hpp"
 #include "setup.hpp"
@@ -34,16 +32,11 @@ class SensorsNode : public lockstep::Node {
   lockstep::Step compute(long long k) override;
 
  private:
-  struct NodeOut {
-    std::vector<int> channels;
-    lockstep::Output<dds::MeasurementSample>* out;
-  };
   std::shared_ptr<const RunSetup> s_;
   SensorComponent sensors_;
   lockstep::Inbox<dds::PlantStateSample>* states_;
-  lockstep::Output<dds::MeasurementSample>* full_ = nullptr;  // null: no centralized reader
-  std::vector<NodeOut> nodes_;
-  dds::MeasurementSample m_, mn_;
+  lockstep::Output<dds::MeasurementSample>* out_ = nullptr;  // null: no controller at all
+  dds::MeasurementSample m_;
 };
 
 }  // namespace scole
