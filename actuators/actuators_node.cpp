@@ -35,11 +35,19 @@ ActuatorStep ActuatorComponent::step(long long k, const Eigen::VectorXd& maneuve
 CommandInbox::CommandInbox(std::unique_ptr<dds::Reader<dds::CommandSample>> r,
                            const Scenario& sc, std::string run_id,
                            const lockstep::Participant* ls)
-    : r_(std::move(r)), run_id_(std::move(run_id)), last_(sc.steps - 1), gate_(ls) {
+    : r_(std::move(r)), counted_(dynamic_cast<dds::SampleWait*>(r_.get())),
+      run_id_(std::move(run_id)), last_(sc.steps - 1), gate_(ls) {
   for (auto& c : all_instances(sc)) sizes_[c.name] = c.actuators.size();
 }
 
 bool CommandInbox::poll(std::chrono::nanoseconds timeout) {
+  // Counted once a step first waits for more than one command (a single controller instance
+  // needs no count: the reader's own wait wakes for it); from then on every take is.
+  if (counted_ && (counting_ || expect_ > 1)) {
+    counting_ = true;
+    counted_->wait_for_samples(expect_, timeout);
+    timeout = std::chrono::nanoseconds(0);  // what came is taken now, all of it
+  }
   return gate_.poll(
       *r_, timeout, [](const dds::CommandSample& c) -> const std::string& { return c.controller; },
       [&](dds::CommandSample& c) {
@@ -95,10 +103,20 @@ const ControllerInstance* ActuatorsNode::missing(long long k) const {
   return nullptr;
 }
 
+std::size_t ActuatorsNode::missing_count(long long k) const {
+  std::size_t n = 0;
+  for (const auto& c : instances_)
+    if (roster_.active(c.def, k) && !cmds_->has(c.name, k)) ++n;
+  return n;
+}
+
 bool ActuatorsNode::ready_for(long long k) { return !missing(k) && mans_->has(k); }
 
 lockstep::InputPort* ActuatorsNode::blocking_input(long long k) {
-  if (missing(k)) return cmds_;
+  if (const std::size_t n = missing_count(k)) {
+    cmds_->expect(n);
+    return cmds_;
+  }
   return mans_->has(k) ? nullptr : mans_;
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "dds/sample_wait.hpp"
 #include "lockstep/node.hpp"
 #include "roster.hpp"
 #include "setup.hpp"
@@ -54,9 +55,15 @@ class CommandInbox : public lockstep::InputPort {
   const dds::CommandSample& get(const std::string& instance, long long k) const;
   // Step k is used: it and everything before it is stale now.
   void consume(long long k);
+  // How many commands the step waits for: the next poll wakes once that many came (when the
+  // reader can count them, dds::SampleWait), not for each.
+  void expect(std::size_t n) { expect_ = n; }
 
  private:
   std::unique_ptr<dds::Reader<dds::CommandSample>> r_;
+  dds::SampleWait* counted_;  // r_ as a SampleWait, or null
+  std::size_t expect_ = 1;
+  bool counting_ = false;  // counted_ is used
   std::string run_id_;
   long long last_;
   std::map<std::string, size_t> sizes_;
@@ -76,8 +83,9 @@ class ActuatorsNode : public lockstep::Node {
   lockstep::Step compute(long long k) override;
 
  private:
-  // The first instance active at k whose command is not in, or null.
+  // The first instance active at k whose command is not in, or null; how many are not.
   const ControllerInstance* missing(long long k) const;
+  std::size_t missing_count(long long k) const;
   std::shared_ptr<const RunSetup> s_;
   Roster roster_;
   std::vector<ControllerInstance> instances_;

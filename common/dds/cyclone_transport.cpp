@@ -1,15 +1,19 @@
 // Cyclone DDS (C API) implementation of the transport facade.
 #include <array>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "dds/cyclone_entities.hpp"
 #include "dds/generated/cyclone_traits.hpp"
+#include "dds/sample_wait.hpp"
 #include "dds/vendor_factories.hpp"
 #include "scole_idl/cyclone/scole.h"
 
@@ -90,7 +94,7 @@ class CycloneWriter final : public Writer<T> {
 };
 
 template <class T>
-class CycloneReader final : public Reader<T> {
+class CycloneReader final : public Reader<T>, public SampleWait {
  public:
   using Tr = cyclone::Traits<T>;
   CycloneReader(const std::shared_ptr<cyclone::Participant>& participant,
@@ -105,6 +109,34 @@ class CycloneReader final : public Reader<T> {
     cyclone::check(dds_set_status_mask(reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS),
                    "dds_set_status_mask(reader)");
     match_waitset_.attach(reader_.get());
+  }
+
+  ~CycloneReader() override {
+    // Waits for a listener call in progress, before the members it uses go.
+    if (counting_) dds_set_listener(reader_.get(), nullptr);
+  }
+
+  // The samples are counted as they come by a data-available listener (on Cyclone's receive
+  // thread), set at the first call: it only reads (a dds_write there stalled Cyclone 0.10) and
+  // wakes the waiting thread once `count` are in.
+  bool wait_for_samples(std::size_t count, std::chrono::nanoseconds timeout) override {
+    if (!counting_) {
+      dds_listener_t* l = dds_create_listener(this);
+      dds_lset_data_available(l, &CycloneReader::on_data);
+      const dds_return_t r = dds_set_listener(reader_.get(), l);
+      dds_delete_listener(l);
+      cyclone::check(r, "dds_set_listener");
+      counting_ = true;
+      const std::size_t before = unread();  // in before the listener was
+      std::lock_guard<std::mutex> lock(arrived_mutex_);
+      arrived_ += before;
+    }
+    std::unique_lock<std::mutex> lock(arrived_mutex_);
+    wanted_ = count;
+    const bool got = arrived_cv_.wait_for(lock, timeout, [&] { return arrived_ >= count; });
+    arrived_ = 0;  // the caller takes every sample in now
+    wanted_ = std::numeric_limits<std::size_t>::max();
+    return got;
   }
 
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
@@ -167,11 +199,44 @@ class CycloneReader final : public Reader<T> {
   }
 
  private:
+  // Counts the samples not seen before (marking them read: take_from takes any state).
+  std::size_t unread() {
+    std::size_t n = 0;
+    for (;;) {
+      std::array<void*, kTakeBatch> loaned{};
+      std::array<dds_sample_info_t, kTakeBatch> infos{};
+      const dds_return_t r =
+          dds_read_mask(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch,
+                        DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
+      if (r <= 0) return n;
+      for (dds_return_t i = 0; i < r; ++i)
+        if (infos[static_cast<std::size_t>(i)].valid_data) ++n;
+      dds_return_loan(reader_.get(), loaned.data(), r);
+      if (static_cast<std::size_t>(r) < kTakeBatch) return n;
+    }
+  }
+
+  static void on_data(dds_entity_t, void* arg) {
+    auto* self = static_cast<CycloneReader*>(arg);
+    const std::size_t n = self->unread();
+    if (n == 0) return;
+    std::lock_guard<std::mutex> lock(self->arrived_mutex_);
+    self->arrived_ += n;
+    if (self->arrived_ >= self->wanted_) self->arrived_cv_.notify_one();
+  }
+
   cyclone::Reader reader_;
   cyclone::Entity data_condition_;
   cyclone::WaitSet data_waitset_;
   cyclone::WaitSet match_waitset_;
   std::map<dds_instance_handle_t, Source> sources_;
+  // wait_for_samples: the listener is set, the samples counted since the last wait, and how
+  // many the waiting thread wants (none waits: the largest size_t).
+  bool counting_ = false;
+  std::mutex arrived_mutex_;
+  std::condition_variable arrived_cv_;
+  std::size_t arrived_ = 0;
+  std::size_t wanted_ = std::numeric_limits<std::size_t>::max();
 };
 
 class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
