@@ -52,10 +52,6 @@ inline constexpr const char* kTopicDesign = "scole/design_model";
 inline constexpr const char* kTopicShadowCommand = "scole/shadow_command";
 inline constexpr const char* kTopicSwapRequest = "scole/swap_request";
 inline constexpr const char* kTopicSwapReply = "scole/swap_reply";
-// A per-node controller's input: the collocated channels of one actuator.
-inline std::string node_measurement_topic(const std::string& actuator) {
-  return std::string(kTopicMeasurement) + "/" + actuator;
-}
 // The member meant to write a topic's samples (its name in the run); "" for the topics whose
 // writer a sample names itself (Command, shadow Command: its `controller` key) or that no
 // member writes (swap requests).
