@@ -47,6 +47,9 @@ class CommandInbox : public lockstep::InputPort {
   bool has(long long) const override { return false; }  // asked by instance: has(name, k)
   long long rejected() const override { return rejected_ + gate_.rejected(); }
   std::map<dds::Source, long long> rejected_by() const override { return gate_.rejected_by(); }
+  std::optional<std::vector<dds::Source>> writer_sources() override {
+    return r_->matched_sources();
+  }
   bool wait_for_writers(std::size_t n, std::chrono::nanoseconds t) override {
     return r_->wait_for_writers(n, t);
   }

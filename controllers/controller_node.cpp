@@ -1,6 +1,7 @@
 #include "controller_node.hpp"
 
 #include <chrono>
+#include <iostream>
 
 #include "lockstep/eigen_copy.hpp"
 #include "plant/plant_samples.hpp"
@@ -37,16 +38,25 @@ ControllerNode::ControllerNode(lockstep::NodeContext& c, const Scenario& sc, Law
 
 void ControllerNode::prepare() {
   std::vector<dds::DesignModelSampleData> got;
+  std::vector<dds::Source> from;
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     got.clear();
-    design_->take(got, std::chrono::milliseconds(100));
-    for (const auto& d : got)
-      if (d.run_id == run_id()) {
-        law_ = make_instance_law(from_sample(d), sc_, inst_, make_law_);
-        ns_ = law_.sensors.size();
-        return;
+    from.clear();
+    design_->take_from(got, &from, std::chrono::milliseconds(100));
+    // Only the plant's: the ports matched once the grants' roster named it (node runtime).
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const auto& d = got[i];
+      if (d.run_id != run_id()) continue;
+      if (participant().vet("plant", from[i]) != lockstep::Vetted::Member) {
+        std::cerr << "scole-controller: refused a design model written by participant "
+                  << from[i].hex() << " (not the plant's)\n";
+        continue;
       }
+      law_ = make_instance_law(from_sample(d), sc_, inst_, make_law_);
+      ns_ = law_.sensors.size();
+      return;
+    }
     if (std::chrono::steady_clock::now() - t0 > lockstep::kMatchTimeout)
       throw std::runtime_error("no design model from the plant in " +
                                std::to_string(lockstep::kMatchTimeout.count()) + " s");

@@ -234,7 +234,8 @@ void check_run_options(const RunOptions& o) {
                                 ": expected a number in [0.05, 3600]");
   if (o.inprocess)
     for (const char* opt :
-         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us"})
+         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us",
+          "--lease-s"})
       if (given(o, opt))
         throw std::invalid_argument(std::string(opt) +
                                     ": a distributed run's option; an in-process run has no "
@@ -322,9 +323,13 @@ int run(const RunOptions& o, std::ostream& out) {
   if (has_hdf5(record)) out << dir << "/record.h5, ";
   out << dir << "/summary.json\n";
   int rc = 0;
-  if (!o.no_plots && !has_csv(record))
+  const bool failed = !j["failure"].is_null();
+  // A failed run ends at once: its figures (a second or more of gnuplot) are drawn on request.
+  if (!o.no_plots && failed)
+    out << "plots: not drawn (the run failed; scole plot " << dir << " draws them)\n";
+  if (!o.no_plots && !failed && !has_csv(record))
     out << "plots: not drawn (they are drawn from record.csv: --record both draws them)\n";
-  if (!o.no_plots && has_csv(record)) {
+  if (!o.no_plots && !failed && has_csv(record)) {
     try {
       report::plot_run(dir);
       out << "plots: " << dir << "/*.png\n";

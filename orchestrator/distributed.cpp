@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -113,7 +114,8 @@ Members startup_members(const Scenario& sc) {
 
 // Discovery and the ready handshake, until every member is ready or the run failed.
 void await_ready(const Options& o, Clock::time_point deadline, Members& members,
-                 StatusBoard& status, Processes& procs, Faults& faults) {
+                 StatusBoard& status, Processes& procs, Faults& faults, Grants& grants,
+                 const Identities& ids) {
   auto all_ready = [&]() {
     for (const auto& m : members.list)
       if (!m.gone && !status.ready(m)) return false;
@@ -130,6 +132,9 @@ void await_ready(const Options& o, Clock::time_point deadline, Members& members,
   while (!faults.failed() && !all_ready()) {
     status.read(50ms);
     if (reap_startup()) break;
+    faults.check_leases();
+    // A member said Starting: every node learns its participant before it counts matches.
+    if (grants.set_members(ids)) grants.write_roster();
     if (SignalGuard::received())
       faults.fail("orchestrator", -1,
                   "interrupted by signal " + std::to_string(SignalGuard::received()));
@@ -157,6 +162,7 @@ struct Parts {
   Faults& faults;
   MeasurementTap& measurements;
   Pacer& pacer;
+  RegistryEntry& registry;
 };
 
 // Every step recorded and every member that the last step needs says so (a standby or
@@ -197,6 +203,7 @@ void run_steps(const Options& o, Parts& p) {
     p.faults.check_reports();
     // A member joined or started anew: every node learns its participant at once.
     if (p.grants.set_members(p.ids)) p.grants.write();
+    p.registry.renew();
     if (run_done(p) || p.faults.failed()) break;
     if (SignalGuard::received()) {
       p.faults.fail("orchestrator", p.record.recorded() + 1,
@@ -205,6 +212,7 @@ void run_steps(const Options& o, Parts& p) {
     }
     if (p.faults.check_maneuver()) break;
     p.faults.check_deaths();
+    p.faults.check_leases();
     p.faults.check_stall();
   }
   bar.done();
@@ -213,10 +221,10 @@ void run_steps(const Options& o, Parts& p) {
 // After the finish grant: waits (bounded, on DDS) for the processes to end, then kills by PID
 // whatever still runs.
 void end_processes(bool ok, Members& members, StatusBoard& status, Processes& procs) {
-  // After a failure the survivors have the finish grant; whatever still runs 0.25 s later is
-  // killed (a run that failed has nothing left to wait for).
-  const auto end_deadline = Clock::now() + (ok ? 3s : 250ms);
-  for (;;) {
+  // After a failure the survivors are killed at once (a run that failed has nothing left to
+  // wait for; a joined one ends on the finish grant, or when the grant writer is gone).
+  const auto end_deadline = Clock::now() + 3s;
+  while (ok) {
     bool any = false;
     for (auto& m : members.list)
       if (!m.joined) any = procs.reap(m.child) || any;
@@ -255,26 +263,37 @@ nlohmann::json run_distributed(const Options& o) {
   Roster roster(sc);
   const std::string bin = o.bin_dir.empty() ? self_dir() : o.bin_dir;
   check_before_start(o, sc, setup, bin);
+  // Entries of runs whose orchestrator is gone (killed, or stopped past its lease) go now.
+  for (const auto& e : clean_stale_entries())
+    std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                 e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
   DomainLock domain(o.domain);
   const std::string run_id = make_run_id(o, sc);
   SignalGuard signals;
+  const double lease_s = o.lease_s > 0 ? o.lease_s : sc.faults.lease_s;
+  if (!(lease_s >= 0.1 && lease_s <= 60))
+    throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
+  const std::chrono::milliseconds lease(std::lround(lease_s * 1000));
 
   auto part =
       dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()));
-  auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true});
+  // The members end on their own when the grant writer loses its lease (the orchestrator died
+  // or stopped).
+  auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto r_force = part->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
   auto r_shadow = part->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand);
   auto r_swap = part->make_reader<dds::SwapRequestSample>(lockstep::kTopicSwapRequest);
-  auto w_reply = part->make_writer<dds::SwapReplySample>(lockstep::kTopicSwapReply, {true});
+  auto w_reply =
+      part->make_writer<dds::SwapReplySample>(lockstep::kTopicSwapReply, {true, 0, lease});
   RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
   MeasurementTap measurements(*part, setup, run_id);
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
   const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window},
+                           o.grant_window, lease},
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
@@ -287,7 +306,7 @@ nlohmann::json run_distributed(const Options& o) {
 
   const auto startup_deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
                                             std::chrono::duration<double>(o.startup_timeout_s));
-  await_ready(o, startup_deadline, members, status, procs, faults);
+  await_ready(o, startup_deadline, members, status, procs, faults, grants, ids);
   const size_t n_controllers_start = members.list.size() - 4;
   if (!faults.failed()) {
     const auto left = startup_deadline - Clock::now();
@@ -308,12 +327,11 @@ nlohmann::json run_distributed(const Options& o) {
   grants.set_members(ids);
   if (!faults.failed()) grants.write();
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
-  RegistryEntry registry(run_id);
+  RegistryEntry registry(run_id, lease);
   registry.write({{"run_id", run_id},
                   {"domain", domain.domain()},
                   {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
                   {"dds_profile", o.dds_profile},
-                  {"pid", ::getpid()},
                   {"scenario", scenario_path},
                   {"steps", sc.steps},
                   {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
@@ -326,7 +344,8 @@ nlohmann::json run_distributed(const Options& o) {
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
                  std::move(r_swap), std::move(w_reply));
-  Parts parts{sc, roster, members, status, grants, record, ids, swaps, faults, measurements, pacer};
+  Parts parts{sc,     roster,       members, status, grants,  record,
+              ids,    swaps,        faults,  measurements, pacer, registry};
   run_steps(o, parts);
   lockstep::cost::end();
   lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
@@ -366,6 +385,14 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
   };
   std::vector<nlohmann::json> found;
   std::error_code ec;
+  // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
+  for (const auto& e : clean_stale_entries()) {
+    if (!run_id.empty() && e.run_id == run_id && o.domain < 0)
+      throw std::invalid_argument("run '" + run_id + "' is not going on: its registry entry " +
+                                  e.path + " was stale (" + e.reason + "); removed it");
+    std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                 e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+  }
   for (const auto& e : fs::directory_iterator(registry_dir(), ec)) {
     if (e.path().extension() != ".json") continue;
     nlohmann::json j = read_reg(e.path());

@@ -2,7 +2,8 @@
 // (fork/exec, PIDs kept), waits for discovery and the ready handshake, grants steps ahead,
 // records the run as an observer of PlantState and ActuatorForce (RecordComponent: the same
 // record.csv and summary.json as run_inprocess; rows written in batches of at most 20 ms),
-// detects a component that dies (waitpid) or stalls (step deadline), and ends every process it started. The maneuver
+// detects a component that dies (waitpid), loses its liveliness lease (stopped, or dead on
+// another host) or stalls (step deadline), and ends every process it started. The maneuver
 // process runs ahead of the chain up to the grant: its death is reported once the chain has
 // used what it wrote, at the step the actuators wait for.
 //
@@ -54,6 +55,8 @@ struct Options {
   std::string run_id;                   // empty: <scenario>-<pid>-<ms>
   double swap_startup_timeout_s = 10;   // a swapped-in controller must be ready in this time
   bool announce = false;                // print the run id and domain on stderr
+  double lease_s = 0;                   // every member's liveliness lease (0.1..60 s);
+                                        // 0: the scenario's faults.lease_s (1 s)
 };
 
 // Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):

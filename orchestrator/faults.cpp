@@ -33,7 +33,7 @@ void Faults::check_reports() {
   for (const auto& m : c_.members.list) {
     if (m.gone) continue;
     const auto* s = c_.status.find(m.name);
-    if (s && s->state == lockstep::Failed && (m.joined || s->pid == m.child.pid))
+    if (s && s->state == lockstep::Failed && from_started(m, *s))
       fail(m.name, s->step, s->text);
   }
   // Restarted controllers back, or not in time.
@@ -94,34 +94,71 @@ bool Faults::check_maneuver() {
 void Faults::check_deaths() {
   for (auto& m : c_.members.list) {
     if (m.gone || m.joined || !m.child.running || c_.procs.reap(m.child)) continue;
-    if (m.name == "maneuver") {
-      maneuver_death_ = exit_cause(m.child);
-      maneuver_dead_at_ = Clock::now();
-      continue;
-    }
-    if (m.controller &&
-        (c_.sc.faults.controller != ControllerFaultPolicy::Abort || WIFEXITED(m.child.status))) {
-      controller_ended(m);
-      if (!failure_.is_null()) break;
-      continue;
-    }
-    // The others run on into the step the dead one cannot deliver: take what they (and
-    // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
-    // sensors, controllers and actuators work on step P and the plant on P + 1.
-    for (int i = 0; i < 5; ++i) c_.record.drain(20ms);
-    c_.record.record_complete();  // the failure step is stated against what the record holds
-    const long long P = c_.record.plant_step();
-    fail(m.name, m.name == "plant" ? P + 1 : P, exit_cause(m.child));
-    break;
+    if (lost(m, exit_cause(m.child), false)) break;
   }
 }
 
+void Faults::check_leases() {
+  const std::string name = c_.status.lease_lost();
+  if (name.empty()) return;
+  const int at = c_.members.index(name);
+  if (at < 0) return;
+  Member& m = c_.members.list[static_cast<std::size_t>(at)];
+  // A local process whose writers went because it is ending: its exit (waitpid) says how,
+  // if it comes within a tenth of the lease.
+  if (!m.joined && m.child.running) {
+    const auto since = lost_since_.emplace(name, Clock::now()).first->second;
+    if (!c_.procs.reap(m.child)) {
+      lost_since_.erase(name);
+      lost(m, exit_cause(m.child), false);
+      return;
+    }
+    if (Clock::now() - since < c_.launcher.lease() / 10) return;
+  }
+  lost_since_.erase(name);
+  const long long lease_ms = c_.launcher.lease().count();
+  std::string cause = "lease expired: no liveliness from its participant in " +
+                      std::to_string(lease_ms) + " ms";
+  if (!m.joined && m.child.running) {
+    c_.procs.kill(m.child);  // stopped or hung: it is ended here, as if it had died
+    cause += " (stopped or unresponsive; killed)";
+  }
+  lost(m, cause, true);
+}
+
+// A member died or lost its lease (`lease`): by the fault policy for a controller, else the
+// run fails. Whether the run failed.
+bool Faults::lost(Member& m, const std::string& cause, bool lease) {
+  c_.status.forget(m.name);  // its participant's lease is no news from now on
+  if (m.name == "maneuver") {
+    if (maneuver_death_.empty()) {
+      maneuver_death_ = cause;
+      maneuver_dead_at_ = Clock::now();
+    }
+    return false;
+  }
+  if (m.controller && !m.joined &&
+      (c_.sc.faults.controller != ControllerFaultPolicy::Abort ||
+       (!lease && WIFEXITED(m.child.status)))) {
+    controller_ended(m, cause);
+    return !failure_.is_null();
+  }
+  // The others run on into the step the dead one cannot deliver: take what they (and
+  // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
+  // sensors, controllers and actuators work on step P and the plant on P + 1.
+  for (int i = 0; i < 5; ++i) c_.record.drain(20ms);
+  c_.record.record_complete();  // the failure step is stated against what the record holds
+  const long long P = c_.record.plant_step();
+  fail(m.name, m.name == "plant" ? P + 1 : P, cause);
+  return true;
+}
+
 // A controller process ended: retired as planned, or a fault handled by the policy.
-void Faults::controller_ended(Member& m) {
+void Faults::controller_ended(Member& m, const std::string& cause) {
   const int def = m.inst.def;
   c_.status.read(0ns);
   const auto* st = c_.status.find(m.name);
-  const bool said_done = st && st->state == lockstep::Done && st->pid == m.child.pid;
+  const bool said_done = st && st->state == lockstep::Done && from_started(m, *st);
   const bool clean = WIFEXITED(m.child.status) && WEXITSTATUS(m.child.status) == 0;
   const long long k0 = std::max<long long>(c_.record.recorded(), 0);
   const bool active_now = c_.roster.active_from(def, k0);
@@ -132,7 +169,6 @@ void Faults::controller_ended(Member& m) {
     m.gone = true;
     return;
   }
-  const std::string cause = exit_cause(m.child);
   if (restart(m, cause) || fall_back(m, cause)) return;
   fail(m.name, c_.record.plant_step(), cause);
 }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <chrono>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -51,12 +52,16 @@ class Faults {
   bool check_maneuver();
   // Members that ended: a controller by the policy, any other fails the run.
   void check_deaths();
+  // Members whose liveliness lease expired (stopped, hung, dead on another host, a joined
+  // one): a local process still running is killed; then as check_deaths.
+  void check_leases();
   // A stall: no step recorded within the deadline while nothing is held on purpose.
   void check_stall();
 
  private:
   bool holding() const;  // a fallback or a restart pending: the chain waits on purpose
-  void controller_ended(Member& m);
+  void controller_ended(Member& m, const std::string& cause);
+  bool lost(Member& m, const std::string& cause, bool lease);
   bool restart(Member& m, const std::string& cause);
   bool fall_back(Member& m, const std::string& cause);
   void advance_fallback();
@@ -71,6 +76,7 @@ class Faults {
   nlohmann::json failure_ = nullptr;
   nlohmann::json restarts_ = nlohmann::json::array();
   std::optional<Fallback> fallback_;
+  std::map<std::string, std::chrono::steady_clock::time_point> lost_since_;  // lease_lost, local
   std::string maneuver_death_;  // how the maneuver process ended, while the chain runs on
   std::chrono::steady_clock::time_point maneuver_dead_at_{};
 };

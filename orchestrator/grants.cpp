@@ -81,8 +81,10 @@ Record::Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
 }
 
 bool Record::wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout) {
-  return r_state_->wait_for_writers(1, timeout) && r_force_->wait_for_writers(1, timeout) &&
-         r_shadow_->wait_for_writers(controllers, timeout);
+  // Counted by member: an outsider's writer on these topics does not stand in for one.
+  return wait_for_member_writers(*r_state_, ids_, "plant", 1, timeout) &&
+         wait_for_member_writers(*r_force_, ids_, "actuators", 1, timeout) &&
+         wait_for_member_writers(*r_shadow_, ids_, "", controllers, timeout);
 }
 
 void Record::drain(std::chrono::nanoseconds timeout) {

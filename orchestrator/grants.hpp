@@ -42,6 +42,13 @@ class Grants {
   // The members' participants go with every grant (not written yet); whether they changed.
   bool set_members(const Identities& ids);
   void write() { w_->write(grant_); }
+  // Before the first step is granted: the roster alone (step_max -1 grants nothing), so that
+  // the members count only each other's endpoints towards their startup matches.
+  void write_roster() {
+    dds::StepGrantSample g = grant_;
+    g.step_max = -1;
+    w_->write(g);
+  }
   // Once the record is half way into the window: grants up to recorded + window, written.
   void follow(long long recorded);
   void finish() noexcept;  // the finish grant; a failed write is ignored

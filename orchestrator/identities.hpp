@@ -4,6 +4,8 @@
 // write it; the grants carry this list so that every node does the same (lockstep::SourceGate).
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <map>
 #include <string>
 #include <utility>
@@ -35,6 +37,11 @@ class Identities {
     ++rejected_by_[from];
     return false;
   }
+  // The member `id` is bound to, or nullptr.
+  const std::string* member_of(const dds::Source& id) const {
+    auto it = by_source_.find(id);
+    return it == by_source_.end() ? nullptr : &it->second;
+  }
   // Changes with every bind.
   int version() const { return version_; }
   // Into a grant's member_name / member_id.
@@ -55,5 +62,30 @@ class Identities {
   std::map<dds::Source, long long> rejected_by_;
   int version_ = 0;
 };
+
+// Waits until `reader` matched `count` writers of members (`member`: of that member only, or
+// whose name starts with it when it ends in '*'), by the participants the handshake bound
+// (an outsider's writer never counts); the plain count when the transport cannot list its
+// matches. False after `timeout`.
+template <class Reader>
+bool wait_for_member_writers(Reader& reader, const Identities& ids, const std::string& member,
+                             std::size_t count, std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto sources = reader.matched_sources();
+    if (!sources) return reader.wait_for_writers(count, deadline - std::chrono::steady_clock::now());
+    std::size_t n = 0;
+    for (const auto& s : *sources) {
+      const std::string* m = ids.member_of(s);
+      if (m && (member.empty() || *m == member)) ++n;
+    }
+    if (n >= count) return true;
+    const auto left = deadline - std::chrono::steady_clock::now();
+    if (left <= std::chrono::nanoseconds(0)) return false;
+    // Until the next match (or 10 ms: a bind changes the count too).
+    reader.wait_for_writers(reader.matched_writers() + 1,
+                            std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(10)));
+  }
+}
 
 }  // namespace scole::distributed

@@ -10,7 +10,9 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <random>
 #include <stdexcept>
 
 #include "lockstep/lockstep.hpp"
@@ -77,10 +79,16 @@ void SignalGuard::restore() {
 int SignalGuard::received() { return g_signal; }
 
 Processes::~Processes() {
-  for (pid_t pid : running_) ::kill(pid, SIGTERM);
+  for (pid_t pid : running_) {
+    ::kill(-pid, SIGTERM);
+    ::kill(pid, SIGTERM);
+  }
   const auto until = Clock::now() + std::chrono::seconds(1);
   for (pid_t pid : running_) {
-    if (!exited_by(pid, until)) ::kill(pid, SIGKILL);
+    if (!exited_by(pid, until)) {
+      ::kill(-pid, SIGKILL);
+      ::kill(pid, SIGKILL);
+    }
     while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
     }
   }
@@ -99,10 +107,13 @@ pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& a
     // Only async-signal-safe calls until exec. The child dies with the orchestrator.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(126);
+    // A process group of its own: what a [[launch]] wrapper forks on this host is ended with it.
+    ::setpgid(0, 0);
     ::signal(SIGINT, SIG_IGN);  // a terminal's ^C reaches the orchestrator, which ends us
     ::execv(exe.c_str(), argv.data());
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // either side may come first; the other then fails harmlessly
   running_.insert(pid);
   return pid;
 }
@@ -125,6 +136,7 @@ bool Processes::reap(Child& c, bool block) {
 
 void Processes::kill(Child& c) {
   if (!c.running) return;
+  ::kill(-c.pid, SIGKILL);  // its group: the processes a wrapper forked too
   ::kill(c.pid, SIGKILL);
   reap(c, true);
 }
@@ -159,6 +171,7 @@ void Launcher::start(Member& m) const {
   po.steps = sc_.steps;
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
+  po.lease = cfg_.lease;
   m.child = Child{};
   m.child.name = m.name;
   m.child.vendor = po.vendor;
@@ -168,6 +181,12 @@ void Launcher::start(Member& m) const {
     m.joined = true;
     return;
   }
+  // Unique to this start of this member (a restart gets a new one): its Status says which
+  // process it is, whatever its pid (a wrapper may fork).
+  static std::random_device entropy;
+  char token[40];
+  std::snprintf(token, sizeof token, "%08x%08x-%d", entropy(), entropy(), ++starts_);
+  po.token = m.child.token = token;
   const auto args = lockstep::process_arguments(po);
   if (l) {
     std::string a;

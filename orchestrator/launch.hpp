@@ -28,6 +28,7 @@ struct Child {
   std::string name;
   dds::Vendor vendor = dds::Vendor::Cyclone;
   pid_t pid = -1;
+  std::string token;  // --token: its Status carries it (readiness by it, not by the pid)
   bool running = false;
   int status = 0;
   long peak_rss_kb = 0;
@@ -88,6 +89,11 @@ struct Member {
 
 Member controller_member(const ControllerInstance& inst);
 
+// Whether `s` comes from the process started for `m` (its token; a joined member: anyone).
+inline bool from_started(const Member& m, const dds::StatusSample& s) {
+  return m.joined || (!m.child.token.empty() && s.token == m.child.token);
+}
+
 // What every process of the run is started with.
 struct LaunchConfig {
   std::string scenario_path;  // absolute
@@ -97,6 +103,7 @@ struct LaunchConfig {
   int domain = 0;
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()
   long long grant_window = 64;                 // sizes the components' writer histories
+  std::chrono::milliseconds lease{1000};       // every member's liveliness lease
 };
 
 // Starts a member: as the scenario's [[launch]] entry for it says (a command template, or
@@ -107,11 +114,14 @@ class Launcher {
       : sc_(sc), cfg_(std::move(cfg)), procs_(procs) {}
   void start(Member& m) const;
 
+  std::chrono::milliseconds lease() const { return cfg_.lease; }
+
  private:
   const LaunchEntry* launch_of(const Member& m) const;
   const Scenario& sc_;
   LaunchConfig cfg_;
   Processes& procs_;
+  mutable int starts_ = 0;
 };
 
 }  // namespace scole::distributed

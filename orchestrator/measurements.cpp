@@ -39,7 +39,9 @@ MeasurementTap::MeasurementTap(dds::Participant& part, const RunSetup& s, std::s
 
 bool MeasurementTap::wait_for_writers(std::chrono::nanoseconds timeout) {
   for (auto& t : topics_)
-    if (!t.reader->wait_for_writers(1, timeout)) return false;
+    if (!(ids_ ? wait_for_member_writers(*t.reader, *ids_, "sensors", 1, timeout)
+               : t.reader->wait_for_writers(1, timeout)))
+      return false;
   return true;
 }
 

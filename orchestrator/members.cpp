@@ -1,5 +1,7 @@
 #include "members.hpp"
 
+#include <algorithm>
+
 #include "lockstep/lockstep.hpp"
 
 namespace scole::distributed {
@@ -46,14 +48,20 @@ void StatusBoard::consider(const dds::StatusSample& s, const dds::Source& from) 
   const Member& m = members_.list[static_cast<std::size_t>(at)];
   const bool own = bound != nullptr && *bound == from;
   // The process started for the member (a restart too), or, joined, the first to report.
-  const bool started = m.joined ? bound == nullptr : s.pid == m.child.pid;
+  const bool started = m.joined ? bound == nullptr : from_started(m, s);
   if (!own && !started) {
     ids_.vet(s.component, from);
     return;
   }
-  if (!own && s.state >= lockstep::Ready) ids_.bind(s.component, from);
+  // Bound from its first Status (Starting): the roster names it before it counts matches.
+  if (!own) ids_.bind(s.component, from);
   if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
   status_[s.component] = s;
+}
+
+void StatusBoard::forget(const std::string& member) {
+  if (const dds::Source* id = ids_.of(member)) handled_.insert(*id);
+  matched_.erase(member);
 }
 
 const dds::StatusSample* StatusBoard::find(const std::string& component) const {
@@ -64,7 +72,34 @@ const dds::StatusSample* StatusBoard::find(const std::string& component) const {
 bool StatusBoard::ready(const Member& m) const {
   const auto* s = find(m.name);
   if (!s || s->state < lockstep::Ready) return false;
-  return m.joined || s->pid == m.child.pid;
+  return from_started(m, *s);
+}
+
+std::string StatusBoard::lease_lost() {
+  // Fast DDS: the writer stays matched, not alive.
+  const dds::WriterLiveliness l = reader_->liveliness();
+  if (l.not_alive > 0)
+    for (const auto& m : members_.list) {
+      const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
+      if (id != nullptr && *id == l.last && !handled_.count(*id)) return m.name;
+    }
+  // Cyclone: an automatic lease that expires ends the remote participant, so its writers
+  // unmatch; so does a writer deleted by a process that is ending (the caller tells them
+  // apart by its pid, if it has one).
+  const auto sources = reader_->matched_sources();
+  if (!sources) return "";
+  for (const auto& m : members_.list) {
+    const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
+    if (id == nullptr || handled_.count(*id)) continue;
+    const bool matched = std::find(sources->begin(), sources->end(), *id) != sources->end();
+    auto seen = matched_.find(m.name);
+    if (matched) {
+      matched_[m.name] = *id;
+    } else if (seen != matched_.end() && seen->second == *id) {
+      return m.name;  // was matched from this participant, is no longer
+    }
+  }
+  return "";
 }
 
 bool StatusBoard::waiting(const std::string& component, long long k) const {

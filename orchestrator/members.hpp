@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -19,9 +20,10 @@ namespace scole::distributed {
 struct Members;
 
 // The last Status of each component of this run, and the law each controller said it runs.
-// A member's participant is the one whose Status made it ready (the process started for it:
-// its pid; a joined member: the first to say so); from then on only that participant's Status
-// counts for it, until a process started anew for it (a restart) says it is ready.
+// A member's participant is the one whose first Status (Starting) came from the process started
+// for it (the Status carries the token it was started with, whatever its pid: a [[launch]]
+// wrapper may fork; a joined member: the first to report); from then on only that
+// participant's Status counts for it, until a process started anew for it (a restart) reports.
 class StatusBoard {
  public:
   StatusBoard(std::unique_ptr<dds::Reader<dds::StatusSample>> reader, std::string run_id,
@@ -33,6 +35,13 @@ class StatusBoard {
   bool ready(const Member& m) const;
   bool waiting(const std::string& component, long long k) const;
   bool done(const std::string& component) const;
+  // The member whose Status writer (the participant bound to it) lost its liveliness lease:
+  // not alive by the vendor's liveliness-changed status (the last writer whose liveliness
+  // changed: Fast DDS), or matched and then unmatched (Cyclone ends a participant whose
+  // automatic lease expired; also a process that ends deletes its writers); "" when none.
+  std::string lease_lost();
+  // The member's participant now is no news to lease_lost (its loss was handled).
+  void forget(const std::string& member);
   const std::map<std::string, dds::StatusSample>& all() const { return status_; }
   const std::map<std::string, std::string>& law_names() const { return law_names_; }
 
@@ -49,6 +58,8 @@ class StatusBoard {
   void consider(const dds::StatusSample& s, const dds::Source& from);
   const Members& members_;
   Identities& ids_;
+  std::map<std::string, dds::Source> matched_;  // member -> its Status writer's participant, once matched
+  std::set<dds::Source> handled_;               // participants whose loss was stated
 };
 
 // The members (plant, sensors, maneuver, actuators, then controllers in the order started) and

@@ -3,8 +3,10 @@
 // which `scole swap` and joining components find it.
 #pragma once
 
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace scole::distributed {
 
@@ -24,20 +26,38 @@ class DomainLock {
 };
 
 // <registry_dir()>/<run_id>.json: written whole then renamed (a reader never sees half a
-// file), removed by remove() or on destruction, whichever comes first.
+// file), removed by remove() or on destruction, whichever comes first. write() adds the
+// orchestrator's pid and its start time (/proc/<pid>/stat: a pid used again by another
+// process is told apart) and lease_ms; renew() touches the file at most every lease / 2 while
+// the run goes on (its modification time is the entry's lease).
 class RegistryEntry {
  public:
-  explicit RegistryEntry(const std::string& run_id);
+  RegistryEntry(const std::string& run_id, std::chrono::milliseconds lease);
   ~RegistryEntry() { remove(); }
   RegistryEntry(const RegistryEntry&) = delete;
   RegistryEntry& operator=(const RegistryEntry&) = delete;
-  void write(const nlohmann::json& entry);
+  void write(nlohmann::json entry);
+  void renew();
   void remove();
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
+  std::chrono::milliseconds lease_;
+  std::chrono::steady_clock::time_point renewed_{};
   bool written_ = false;
 };
+
+// An entry of the registry whose run is over: its orchestrator's pid is gone (or is another
+// process now), or the entry was not renewed for max(3 leases, 3 s) (the orchestrator is
+// stopped or hung).
+struct StaleEntry {
+  std::string run_id, path, reason;
+};
+// Finds the stale entries of the registry (registry_dir()) and removes them; unreadable
+// files other than *.json are left alone.
+std::vector<StaleEntry> clean_stale_entries();
+// The start time of process `pid` (/proc/<pid>/stat, clock ticks after boot); -1 if none.
+long long process_start_time(int pid);
 
 }  // namespace scole::distributed

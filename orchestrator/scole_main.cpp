@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
   run->add_option("--step-deadline-s", ro.d.step_deadline_s,
                   "a step not recorded within this time is a stall")
       ->check(CLI::Range(0.05, 3600.0));
+  run->add_option("--lease-s", ro.d.lease_s,
+                  "every member's liveliness lease (default: the scenario's faults.lease_s, 1 s)")
+      ->check(CLI::Range(0.1, 60.0));
   run->add_option("--dds-profile", ro.d.dds_profile,
                   "DDS configuration in config/ (SCOLE_CONFIG_DIR): loopback (default) or a "
                   "filled unicast-peers profile for several hosts");

@@ -324,7 +324,9 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     sc.swaps.push_back(e);
   });
   if (const toml::table* f = r.table_opt("faults")) {
-    r.only(*f, "faults", {"controller", "fallback", "max_restarts", "restart_timeout_s"});
+    r.only(*f, "faults",
+           {"controller", "fallback", "max_restarts", "restart_timeout_s", "lease_s"});
+    sc.faults.lease_s = r.number_in_or(*f, "faults", "lease_s", 0.1, 60, 1.0);
     const std::string pol = r.string_or(*f, "faults", "controller", "abort");
     if (pol == "abort") sc.faults.controller = ControllerFaultPolicy::Abort;
     else if (pol == "restart") sc.faults.controller = ControllerFaultPolicy::Restart;

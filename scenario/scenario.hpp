@@ -80,6 +80,10 @@ struct FaultSettings {
   std::string fallback;       // the standby that takes over (policy fallback)
   int max_restarts = 3;       // per controller process (policy restart)
   double restart_timeout_s = 30;
+  // The liveliness lease of every member's writers ('faults.lease_s', 0.1..60 s; scole run
+  // --lease-s wins): a member that dies or stops, local or remote, is stated lost within
+  // the lease plus 10 %, and the members end on their own when the orchestrator is gone.
+  double lease_s = 1.0;
 };
 
 // How components are started: on this host by the orchestrator (the default), through a

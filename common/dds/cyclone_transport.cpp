@@ -35,7 +35,24 @@ cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
     dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
+  if (writer && o.lease.count() > 0)
+    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, cyclone::to_duration(o.lease));
   return qos;
+}
+
+// The instance handles of the endpoints `entity` matched (dds_get_matched_subscriptions or
+// dds_get_matched_publications).
+std::vector<dds_instance_handle_t> matched_handles(
+    dds_entity_t entity, dds_return_t (*list)(dds_entity_t, dds_instance_handle_t*, size_t)) {
+  std::vector<dds_instance_handle_t> h(16);
+  for (;;) {
+    const dds_return_t n = cyclone::check(list(entity, h.data(), h.size()), "matched endpoints");
+    if (static_cast<std::size_t>(n) <= h.size()) {
+      h.resize(static_cast<std::size_t>(n));
+      return h;
+    }
+    h.resize(static_cast<std::size_t>(n));
+  }
 }
 
 template <class T>
@@ -77,6 +94,23 @@ class CycloneWriter final : public Writer<T> {
     }
   }
 
+  std::optional<std::vector<Source>> matched_sources() override {
+    std::vector<Source> out;
+    for (dds_instance_handle_t h : matched_handles(writer_.get(), dds_get_matched_subscriptions)) {
+      auto it = sources_.find(h);
+      if (it == sources_.end()) {
+        dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer_.get(), h);
+        if (ep == nullptr) continue;  // unmatched meanwhile
+        Source s;
+        std::memcpy(s.prefix.data(), ep->participant_key.v, s.prefix.size());
+        dds_builtintopic_free_endpoint(ep);
+        it = sources_.emplace(h, s).first;
+      }
+      out.push_back(it->second);
+    }
+    return out;
+  }
+
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
     const dds_return_t ret = dds_wait_for_acks(writer_.get(), cyclone::to_duration(timeout));
     if (ret == DDS_RETCODE_TIMEOUT) return false;
@@ -87,6 +121,7 @@ class CycloneWriter final : public Writer<T> {
  private:
   cyclone::Writer writer_;
   cyclone::WaitSet waitset_;
+  std::map<dds_instance_handle_t, Source> sources_;
 };
 
 template <class T>
@@ -164,6 +199,24 @@ class CycloneReader final : public Reader<T> {
       if (left <= Clock::duration::zero()) return false;
       match_waitset_.wait(left);
     }
+  }
+
+  std::optional<std::vector<Source>> matched_sources() override {
+    std::vector<Source> out;
+    for (dds_instance_handle_t h : matched_handles(reader_.get(), dds_get_matched_publications)) {
+      const Source s = source_of(h);
+      if (s.known()) out.push_back(s);
+    }
+    return out;
+  }
+
+  WriterLiveliness liveliness() override {
+    dds_liveliness_changed_status_t status{};
+    cyclone::check(dds_get_liveliness_changed_status(reader_.get(), &status),
+                   "dds_get_liveliness_changed_status");
+    WriterLiveliness l{status.alive_count, status.not_alive_count, {}};
+    if (status.last_publication_handle != 0) l.last = source_of(status.last_publication_handle);
+    return l;
   }
 
  private:

@@ -10,6 +10,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -182,12 +184,16 @@ inline fdds::DataReaderQos reliable_keep_all_reader_qos(const Subscriber& subscr
 
 class Writer {
  public:
+  // `listener` (not owned; it must outlive the writer): its on_publication_matched.
   Writer(std::shared_ptr<Publisher> publisher, std::shared_ptr<Topic> topic,
-         const fdds::DataWriterQos& qos)
+         const fdds::DataWriterQos& qos, fdds::DataWriterListener* listener = nullptr)
       : publisher_(std::move(publisher)),
         topic_(std::move(topic)),
-        writer_(check_created(publisher_->get()->create_datawriter(topic_->get(), qos),
-                              "create_datawriter(" + topic_->get()->get_name() + ")")) {}
+        writer_(check_created(
+            publisher_->get()->create_datawriter(
+                topic_->get(), qos, listener,
+                listener ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none()),
+            "create_datawriter(" + topic_->get()->get_name() + ")")) {}
   ~Writer() { publisher_->get()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -202,12 +208,16 @@ class Writer {
 
 class Reader {
  public:
+  // `listener` (not owned; it must outlive the reader): its on_subscription_matched.
   Reader(std::shared_ptr<Subscriber> subscriber, std::shared_ptr<Topic> topic,
-         const fdds::DataReaderQos& qos)
+         const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener = nullptr)
       : subscriber_(std::move(subscriber)),
         topic_(std::move(topic)),
-        reader_(check_created(subscriber_->get()->create_datareader(topic_->get(), qos),
-                              "create_datareader(" + topic_->get()->get_name() + ")")) {}
+        reader_(check_created(
+            subscriber_->get()->create_datareader(
+                topic_->get(), qos, listener,
+                listener ? fdds::StatusMask::subscription_matched() : fdds::StatusMask::none()),
+            "create_datareader(" + topic_->get()->get_name() + ")")) {}
   ~Reader() { subscriber_->get()->delete_datareader(reader_); }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;

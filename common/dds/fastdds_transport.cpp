@@ -1,6 +1,10 @@
 // Fast DDS implementation of the transport facade.
+#include <array>
 #include <chrono>
 #include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <cstring>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -63,6 +67,49 @@ class StatusWaiter {
   fdds::WaitSet waitset_;
 };
 
+// The participants of the endpoints one writer or reader matched, kept from its matched
+// listener (Fast DDS 2.9 does not list matched endpoints: get_matched_* are unsupported). One
+// call per match or unmatch, in order: the count it states tells which it was.
+class MatchedSet {
+ public:
+  void changed(const fdds::InstanceHandle_t& h, std::int32_t current_count) {
+    std::array<std::uint8_t, 16> key{};
+    for (std::size_t i = 0; i < key.size(); ++i) key[i] = h.value[i];
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (current_count > static_cast<std::int32_t>(matched_.size())) {
+      Source s;  // the GUID's prefix is the participant's
+      std::memcpy(s.prefix.data(), key.data(), s.prefix.size());
+      matched_[key] = s;
+    } else if (current_count < static_cast<std::int32_t>(matched_.size())) {
+      matched_.erase(key);
+    }
+  }
+  std::vector<Source> sources() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Source> out;
+    for (const auto& m : matched_) out.push_back(m.second);
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::array<std::uint8_t, 16>, Source> matched_;
+};
+
+struct WriterMatches final : fdds::DataWriterListener {
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    set.changed(s.last_subscription_handle, s.current_count);
+  }
+  MatchedSet set;
+};
+struct ReaderMatches final : fdds::DataReaderListener {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
+    set.changed(s.last_publication_handle, s.current_count);
+  }
+  MatchedSet set;
+};
+
 // Durable: TRANSIENT_LOCAL; the writer keeps the last sample per instance (KEEP_LAST 1), a
 // reader everything it receives (KEEP_ALL: a burst on one instance never overwrites a sample
 // not yet taken).
@@ -87,7 +134,7 @@ class FastDdsWriter final : public Writer<T> {
   using Tr = fastdds::Traits<T>;
   FastDdsWriter(std::shared_ptr<fastdds::Publisher> publisher,
                 std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o)
-      : writer_(publisher, std::move(topic), qos(*publisher, o)),
+      : writer_(publisher, std::move(topic), qos(*publisher, o), &matches_),
         matched_(writer_.get()->get_statuscondition(), fdds::StatusMask::publication_matched()) {}
 
   void write(const T& sample) override {
@@ -111,6 +158,8 @@ class FastDdsWriter final : public Writer<T> {
     return matched_.wait_until([&] { return matched_readers() >= count; }, timeout);
   }
 
+  std::optional<std::vector<Source>> matched_sources() override { return matches_.set.sources(); }
+
   bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) override {
     return writer_.get()->wait_for_acknowledgments(fastdds::to_duration(timeout)) ==
            ReturnCode_t::RETCODE_OK;
@@ -120,6 +169,13 @@ class FastDdsWriter final : public Writer<T> {
   static fdds::DataWriterQos qos(const fastdds::Publisher& publisher, const EndpointQos& o) {
     fdds::DataWriterQos q = fastdds::reliable_keep_all_writer_qos(publisher, kMaxBlocking);
     make_durable(q.durability(), q.history(), o, true);
+    if (o.lease.count() > 0) {
+      // Asserted every quarter lease, so that a reader sees it lost at most a lease after the
+      // last assertion, which is at most a quarter lease before the process stopped.
+      q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = fastdds::to_duration(o.lease);
+      q.liveliness().announcement_period = fastdds::to_duration(o.lease / 4);
+    }
     auto& r = q.resource_limits();  // a KEEP_LAST depth must fit the samples per instance
     if (o.depth > r.max_samples_per_instance) {
       r.max_samples_per_instance = o.depth;
@@ -127,6 +183,7 @@ class FastDdsWriter final : public Writer<T> {
     }
     return q;
   }
+  WriterMatches matches_;  // outlives the writer
   fastdds::Writer writer_;
   StatusWaiter matched_;
   typename Tr::Wire wire_;
@@ -138,7 +195,7 @@ class FastDdsReader final : public Reader<T> {
   using Tr = fastdds::Traits<T>;
   FastDdsReader(std::shared_ptr<fastdds::Subscriber> subscriber,
                 std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o)
-      : reader_(subscriber, std::move(topic), qos(*subscriber, o)),
+      : reader_(subscriber, std::move(topic), qos(*subscriber, o), &matches_),
         matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
 
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
@@ -177,12 +234,27 @@ class FastDdsReader final : public Reader<T> {
     return matched_.wait_until([&] { return matched_writers() >= count; }, timeout);
   }
 
+  std::optional<std::vector<Source>> matched_sources() override { return matches_.set.sources(); }
+
+  WriterLiveliness liveliness() override {
+    fdds::LivelinessChangedStatus status;
+    if (reader_.get()->get_liveliness_changed_status(status) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("Fast DDS get_liveliness_changed_status failed");
+    WriterLiveliness l{static_cast<std::size_t>(status.alive_count),
+                       static_cast<std::size_t>(status.not_alive_count), {}};
+    // The publication handle is the writer's GUID: its prefix is the participant's.
+    for (std::size_t i = 0; i < l.last.prefix.size(); ++i)
+      l.last.prefix[i] = status.last_publication_handle.value[i];
+    return l;
+  }
+
  private:
   static fdds::DataReaderQos qos(const fastdds::Subscriber& subscriber, const EndpointQos& o) {
     fdds::DataReaderQos q = fastdds::reliable_keep_all_reader_qos(subscriber);
     make_durable(q.durability(), q.history(), o, false);
     return q;
   }
+  ReaderMatches matches_;  // outlives the reader
   fastdds::Reader reader_;
   StatusWaiter matched_;
   typename Tr::Wire wire_;

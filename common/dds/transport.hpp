@@ -40,6 +40,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -79,7 +80,13 @@ struct EndpointQos {
   // runtime's outputs use a depth above what the grant window lets any member fall behind,
   // so only a reader outside the run (stopped, dead or slow) can miss a sample.
   int depth = 0;
+  // A writer's liveliness lease (AUTOMATIC): its middleware asserts it while its process runs
+  // (with Fast DDS, every quarter lease), so a reader states it lost (Reader::liveliness) at
+  // most `lease` after the process died or was stopped, local or remote. Zero: no lease
+  // (infinite, the vendors' default). Readers request none, so they match any writer.
+  std::chrono::nanoseconds lease{0};
 };
+
 
 // Who wrote a sample: the RTPS GUID prefix (12 bytes) of the writer's participant, the same
 // in both vendors (a Cyclone reader sees a Fast DDS writer's prefix as Fast DDS states it).
@@ -94,6 +101,14 @@ struct Source {
   std::string hex() const;
   // Parses hex(); an unknown Source for anything else.
   static Source from_hex(std::string_view s);
+};
+
+// The liveliness of a reader's matched writers (the vendor's liveliness-changed status):
+// how many are alive and how many lost their lease, and the participant of the last whose
+// liveliness changed (alive or lost). A writer deleted or unmatched is in neither count.
+struct WriterLiveliness {
+  std::size_t alive = 0, not_alive = 0;
+  Source last;
 };
 
 // A typed writer of one topic.
@@ -113,6 +128,9 @@ class Writer {
   // before the reader has matched the writer are lost to a VOLATILE reader (seen: 20 of 100,
   // Fast DDS -> Cyclone). Wait here and for the reader's ready signal (its wait_for_writers).
   virtual bool wait_for_readers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+  // The participant of each matched reader (the vendor's matched subscriptions), or nothing
+  // when the transport cannot tell (the in-process bus, which no outsider reaches).
+  virtual std::optional<std::vector<Source>> matched_sources() { return std::nullopt; }
   // Blocks until every matched reader acknowledged every sample written, or `timeout`.
   // Cyclone writers need ~100-200 ms after the last sample (their heartbeat interval).
   virtual bool wait_for_acknowledgments(std::chrono::nanoseconds timeout) = 0;
@@ -146,6 +164,11 @@ class Reader {
   // taking its last samples leaves a Fast DDS writer waiting for them until the reader's
   // participant lease (10 s with Cyclone) expires.
   virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+  // The participant of each matched writer, or nothing when the transport cannot tell (as
+  // Writer::matched_sources).
+  virtual std::optional<std::vector<Source>> matched_sources() { return std::nullopt; }
+  // The liveliness of the matched writers now (the in-process bus: all alive, none lost).
+  virtual WriterLiveliness liveliness() { return {matched_writers(), 0, {}}; }
   // Hands a taken sample back when it is used up: a reader that can (the in-process bus)
   // copies a later sample into its storage instead of allocating anew; the others drop it.
   virtual void give_back(T&&) {}

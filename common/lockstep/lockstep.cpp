@@ -1,7 +1,10 @@
 #include "lockstep/lockstep.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -41,9 +44,15 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
     o.grant_window = j.value("grant_window", o.grant_window);
+    o.lease = std::chrono::milliseconds(j.value("lease_ms", o.lease.count()));
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }
+  const int pid = j.value("pid", 0);
+  if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH)
+    throw std::invalid_argument("--join " + id + ": the run is over: its orchestrator (pid " +
+                                std::to_string(pid) + ") is gone (" + path +
+                                " is stale; the next scole run or scole swap removes it)");
   have_domain = true;
 }
 }  // namespace
@@ -75,6 +84,13 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
       o.grant_window = parse_int(key, v);
       if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
     }
+    else if (key == "--lease-ms") {
+      o.lease = std::chrono::milliseconds(parse_int(key, v));
+      if (o.lease < kLeaseMin || o.lease > kLeaseMax)
+        throw std::invalid_argument("--lease-ms " + v + ": expected " +
+                                    std::to_string(kLeaseMin.count()) + ".." +
+                                    std::to_string(kLeaseMax.count()));
+    } else if (key == "--token") o.token = v;
     else if (key == "--join") continue;
     else throw std::invalid_argument("unknown option " + key);
   }
@@ -95,7 +111,8 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
           "--steps", std::to_string(o.steps), "--give-up-s",
           std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile,
           "--instance", o.name.empty() ? o.component : o.name,
-          "--grant-window", std::to_string(o.grant_window)};
+          "--grant-window", std::to_string(o.grant_window), "--lease-ms",
+          std::to_string(o.lease.count()), "--token", o.token};
 }
 
 Participant::Participant(const ProcessOptions& o)
@@ -105,10 +122,37 @@ Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participa
     : o_(o),
       dds_(std::move(p)),
       grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true})),
-      status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true})) {}
+      status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true, 0, o.lease})) {}
 
 bool Participant::wait_matched(std::chrono::nanoseconds timeout) {
-  return grants_->wait_for_writers(1, timeout) && status_->wait_for_readers(1, timeout);
+  const bool ok = grants_->wait_for_writers(1, timeout) && status_->wait_for_readers(1, timeout);
+  orchestrator_matched_ = orchestrator_matched_ || ok;
+  return ok;
+}
+
+void Participant::check_orchestrator() {
+  // In process, the orchestrator is the caller: nothing to watch.
+  if (dds_->vendor() == dds::Vendor::InProcess) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_check_) return;
+  next_check_ = now + std::chrono::milliseconds(20);
+  const dds::WriterLiveliness l = grants_->liveliness();
+  // The orchestrator's, or (before its first grant named it) the only grant writer's.
+  if (l.not_alive > 0 && (l.alive == 0 || (orchestrator_.known() && l.last == orchestrator_)))
+    throw std::runtime_error("the orchestrator is gone: its grant writer's liveliness lease (" +
+                             std::to_string(o_.lease.count()) + " ms) expired");
+  // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
+  bool unmatched = orchestrator_matched_ && grants_->matched_writers() == 0;
+  if (!unmatched && orchestrator_.known())
+    if (const auto sources = grants_->matched_sources()) {
+      const bool listed =
+          std::find(sources->begin(), sources->end(), orchestrator_) != sources->end();
+      unmatched = orchestrator_listed_ && !listed;
+      orchestrator_listed_ = orchestrator_listed_ || listed;
+    }
+  if (unmatched)
+    throw std::runtime_error("the orchestrator is gone: its grant writer unmatched (lease " +
+                             std::to_string(o_.lease.count()) + " ms)");
 }
 
 void Participant::status(State state, long long step, long long rejected,
@@ -122,14 +166,18 @@ void Participant::status(State state, long long step, long long rejected,
   s.pid = static_cast<std::int32_t>(::getpid());
   s.ready = state != Starting;
   s.rejected = rejected;
+  s.token = o_.token;
   status_->write(s);
 }
 
 void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   grant_buf_.clear();
-  grants_->take(grant_buf_, timeout);
-  for (auto& g : grant_buf_) {
+  grant_from_.clear();
+  grants_->take_from(grant_buf_, &grant_from_, timeout);
+  for (std::size_t i = 0; i < grant_buf_.size(); ++i) {
+    auto& g = grant_buf_[i];
     if (g.run_id == o_.run_id) {
+      if (!orchestrator_.known()) orchestrator_ = grant_from_[i];
       if (g.finish) finished_ = true;
       if (g.step_max > granted_) granted_ = g.step_max;
       if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
@@ -148,6 +196,7 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
     grants_->give_back(std::move(g));
   }
   if (finished_) throw Finished{};
+  check_orchestrator();
 }
 
 Vetted Participant::vet(const std::string& member, const dds::Source& from) const {
@@ -155,6 +204,22 @@ Vetted Participant::vet(const std::string& member, const dds::Source& from) cons
   auto it = members_.find(from);
   if (it == members_.end()) return Vetted::Unknown;
   return member.empty() || it->second == member ? Vetted::Member : Vetted::Other;
+}
+
+std::optional<std::size_t> Participant::count_members(
+    const std::optional<std::vector<dds::Source>>& sources, const std::string& member,
+    bool orchestrator) const {
+  if (!sources) return std::nullopt;
+  std::size_t n = 0;
+  for (const dds::Source& s : *sources) {
+    if (orchestrator && orchestrator_.known() && s == orchestrator_) {
+      ++n;
+      continue;
+    }
+    auto it = members_.find(s);
+    if (it != members_.end() && (member.empty() || it->second == member)) ++n;
+  }
+  return n;
 }
 
 std::string writer_of(const std::string& topic) {

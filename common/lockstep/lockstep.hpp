@@ -11,8 +11,10 @@
 // one) needs only the latest.
 //
 // Protocol (orchestrator side in orchestrator/distributed.cpp):
-//   1. a component creates every endpoint, waits for the writer-side and the reader-side
-//      match of each (counts known from the wiring), then writes Status{ready = true};
+//   1. a component creates every endpoint, writes Status{state = Starting} once the grant and
+//      status endpoints matched (the orchestrator binds it and sends the roster in a grant of
+//      step_max -1), waits for the writer-side and the reader-side match of each port by
+//      members' endpoints (counts known from the wiring), then writes Status{ready = true};
 //   2. the orchestrator, once every component is ready and its own endpoints are matched,
 //      grants steps [0, W) and grants further as the record advances (grant ahead);
 //   3. a component computes step k only when k is granted and every input of step k is in its
@@ -30,6 +32,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -92,9 +95,20 @@ struct ProcessOptions {
   std::string data_dir;       // --join: the run's data directory (models), unless
                               // SCOLE_DATA_DIR is set
   long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
+  // The liveliness lease of every writer of the process (dds::EndpointQos::lease): the
+  // orchestrator states the member lost this long after it died or stopped; and the process
+  // ends on its own when the orchestrator's grant writer loses its own lease (or unmatches).
+  std::chrono::milliseconds lease{1000};
+  // Given to a process started by the orchestrator, carried in its Status: the member it was
+  // started for is ready when a Status with this token says so, whatever the process's pid
+  // (a [[launch]] wrapper may fork). Empty: none (a joined member).
+  std::string token;
 };
+// The lease's bounds (--lease-ms, 'run.lease_s'): long enough for the middleware to assert
+// it under load, short enough to be a failure detector.
+inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME]; or --join RUN_ID [--instance NAME] [...]: the run id,
+// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T]; or --join RUN_ID [--instance NAME] [...]: the run id,
 // domain, vendor, profile, scenario and steps from the run's registry entry;
 // throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
@@ -138,6 +152,8 @@ class InputPort {
   // Of those, the ones a SourceGate refused, by the participant that wrote them.
   virtual std::map<dds::Source, long long> rejected_by() const { return {}; }
   virtual bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) = 0;
+  // The participants of its matched writers; nothing when the transport cannot tell.
+  virtual std::optional<std::vector<dds::Source>> writer_sources() { return std::nullopt; }
 };
 
 class Participant;
@@ -197,6 +213,9 @@ class Inbox : public InputPort {
   dds::Reader<T>& reader() { return *reader_; }
   bool wait_for_writers(std::size_t n, std::chrono::nanoseconds t) override {
     return reader_->wait_for_writers(n, t);
+  }
+  std::optional<std::vector<dds::Source>> writer_sources() override {
+    return reader_->matched_sources();
   }
   // Takes what arrived (waiting up to `timeout` for the first sample); returns whether any did.
   // The storage of every sample taken goes back to the reader (dds::Reader::give_back).
@@ -262,6 +281,10 @@ class Participant {
 
   // Waits for the finish grant (bounded by give_up_s).
   void await_finish();
+  // Throws std::runtime_error when the orchestrator is gone: its grant writer lost its
+  // liveliness lease, or it was matched and is no longer (checked at most every 20 ms;
+  // poll_grants calls it).
+  void check_orchestrator();
 
   // Whether `from` is the participant the latest grant's roster names for `member` (with
   // `member` empty: for any member): Member; another member's: Other; none the roster names:
@@ -270,6 +293,12 @@ class Participant {
   Vetted vet(const std::string& member, const dds::Source& from) const;
   // Changes whenever the roster does.
   int roster_version() const { return roster_version_; }
+  // Of the matched endpoints' participants `sources`, how many the roster names for `member`
+  // (empty: for any member), the orchestrator's counted too with `orchestrator`; none before
+  // a grant named the members (an outsider's endpoint never counts). Nothing when the
+  // transport cannot list its matches (`sources` empty: the in-process bus).
+  std::optional<std::size_t> count_members(const std::optional<std::vector<dds::Source>>& sources,
+                                           const std::string& member, bool orchestrator) const;
 
  private:
   ProcessOptions o_;
@@ -277,6 +306,7 @@ class Participant {
   std::unique_ptr<dds::Reader<dds::StepGrantSample>> grants_;
   std::unique_ptr<dds::Writer<dds::StatusSample>> status_;
   std::vector<dds::StepGrantSample> grant_buf_;
+  std::vector<dds::Source> grant_from_;
   long long granted_ = -1;
   bool finished_ = false;
   dds::StepGrantSample last_grant_;
@@ -284,6 +314,9 @@ class Participant {
   std::map<std::string, dds::Source> roster_;     // member -> its participant
   std::map<dds::Source, std::string> members_;    // participant -> member
   int roster_version_ = 0;
+  dds::Source orchestrator_;  // the participant whose grants this run's are
+  bool orchestrator_matched_ = false, orchestrator_listed_ = false;
+  std::chrono::steady_clock::time_point next_check_{};
 };
 
 template <class T>

@@ -42,18 +42,48 @@ void Node::add_input(std::unique_ptr<InputPort> port, const std::string& topic,
   input_entries_.push_back({std::move(port), topic, peers, required});
 }
 
+namespace {
+// Waits until `members()` (the matched endpoints of the run's members) reaches `peers`,
+// reading grants meanwhile (they name the members); when the transport cannot list its
+// matches, for the plain count (`plain`). False at `deadline`.
+template <class Members, class Plain>
+bool await_members(Participant& ls, std::size_t peers, Members members, Plain plain,
+                   Clock::time_point deadline) {
+  for (;;) {
+    const std::optional<std::size_t> n = members();
+    if (!n) return plain(std::max<Clock::duration>(deadline - Clock::now(), Clock::duration{}));
+    if (*n >= peers) return true;
+    if (Clock::now() > deadline) return false;
+    ls.poll_grants(std::chrono::milliseconds(20));
+  }
+}
+}  // namespace
+
 void Runner::start(std::chrono::nanoseconds timeout) {
   auto unmatched = [](const std::string& what) {
     return std::runtime_error("discovery: " + what + " not matched in " +
                               std::to_string(kMatchTimeout.count()) + " s");
   };
-  for (auto& m : node_.matchers_)
-    if (!m->matched(timeout)) throw unmatched(m->name());
-  for (auto& in : node_.input_entries_)
-    if (!in.port->wait_for_writers(in.peers, timeout)) throw unmatched(in.topic);
-  node_.prepare();
+  const auto deadline = Clock::now() + timeout;
   Participant& ls = node_.participant();
   if (!ls.wait_matched(timeout)) throw unmatched("grant/status");
+  // The orchestrator binds the member to this participant and names it in the grants.
+  ls.status(Starting, -1, 0);
+  for (auto& m : node_.matchers_)
+    if (!await_members(
+            ls, m->peers(), [&] { return m->members(ls); },
+            [&](Clock::duration left) { return m->matched(left); }, deadline))
+      throw unmatched(m->name());
+  for (auto& in : node_.input_entries_) {
+    const std::string writer = writer_of(in.topic);
+    if (!await_members(
+            ls, in.peers,
+            [&] { return ls.count_members(in.port->writer_sources(), writer, false); },
+            [&](Clock::duration left) { return in.port->wait_for_writers(in.peers, left); },
+            deadline))
+      throw unmatched(in.topic);
+  }
+  node_.prepare();
   ls.status(Ready, -1, 0, node_.ready_text());
   k_ = node_.first_step();
   phase_ = Phase::Stepping;
@@ -129,7 +159,11 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
 }
 
 int Runner::run() {
-  start(kMatchTimeout);
+  try {
+    start(kMatchTimeout);
+  } catch (const Finished&) {  // the run ended before this node was ready
+    return 0;
+  }
   Participant& ls = node_.participant();
   const auto give_up = std::chrono::duration<double>(node_.options().give_up_s);
   auto t0 = Clock::now(), last_input = t0;

@@ -21,8 +21,11 @@
 //   };
 //   int main(int argc, char** argv) { return lockstep::node_main<MyNode>("controller", argc, argv); }
 //
-// Lifecycle (named states, the runtime's): Starting (ports made) -> Ready (every port
-// matched, prepare() done, Status ready written) -> Stepping (compute(k) for each step k from
+// Lifecycle (named states, the runtime's): Starting (ports made; Status Starting written once
+// the grant and status endpoints matched: the orchestrator then names the member's
+// participant in the grants' roster) -> Ready (every port matched by as many endpoints of the
+// run's members as it needs, an outsider's never counting; prepare() done, Status ready
+// written) -> Stepping (compute(k) for each step k from
 // first_step() to last_step(), each once k is granted and ready_for(k) holds) -> Done (Status
 // Done written; waits for the finish grant) | Failed (compute returned Step::Fail: Status
 // Failed with the cause; waits for the finish grant) | Retired (compute returned
@@ -32,6 +35,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -153,7 +157,7 @@ class Node {
   }
   template <class T>
   Output<T>* output(const std::string& topic, std::size_t peers, bool durable = false) {
-    const dds::EndpointQos qos{durable, history_depth(options().grant_window)};
+    const dds::EndpointQos qos{durable, history_depth(options().grant_window), options().lease};
     auto out = std::make_unique<Output<T>>(participant().dds().template make_writer<T>(topic, qos),
                                            topic, peers);
     Output<T>* p = out.get();
@@ -184,7 +188,11 @@ class Node {
   friend class Runner;
   struct AnyPort {
     virtual ~AnyPort() = default;
+    // The plain count reached (when the transport cannot list its matches).
     virtual bool matched(std::chrono::nanoseconds timeout) = 0;
+    // How many of the matched endpoints are the run's members' (Participant::count_members).
+    virtual std::optional<std::size_t> members(const Participant& ls) = 0;
+    virtual std::size_t peers() const = 0;
     virtual std::string name() const = 0;
   };
   template <class T>
@@ -193,18 +201,28 @@ class Node {
     bool matched(std::chrono::nanoseconds t) override {
       return out->writer().wait_for_readers(out->peers(), t);
     }
+    // Readers of any member, and the orchestrator's (the recorder).
+    std::optional<std::size_t> members(const Participant& ls) override {
+      return ls.count_members(out->writer().matched_sources(), "", true);
+    }
+    std::size_t peers() const override { return out->peers(); }
     std::string name() const override { return out->topic(); }
     Output<T>* out;
   };
   template <class T>
   struct ReaderPort : AnyPort {
     ReaderPort(std::unique_ptr<dds::Reader<T>> r, std::string t, std::size_t n)
-        : reader(std::move(r)), topic(std::move(t)), peers(n) {}
-    bool matched(std::chrono::nanoseconds t) override { return reader->wait_for_writers(peers, t); }
+        : reader(std::move(r)), topic(std::move(t)), n_peers(n) {}
+    bool matched(std::chrono::nanoseconds t) override { return reader->wait_for_writers(n_peers, t); }
+    // Writers of the member meant to write the topic.
+    std::optional<std::size_t> members(const Participant& ls) override {
+      return ls.count_members(reader->matched_sources(), writer_of(topic), false);
+    }
+    std::size_t peers() const override { return n_peers; }
     std::string name() const override { return topic; }
     std::unique_ptr<dds::Reader<T>> reader;
     std::string topic;
-    std::size_t peers;
+    std::size_t n_peers;
   };
   struct InputEntry {
     std::unique_ptr<InputPort> port;

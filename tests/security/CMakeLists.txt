@@ -6,7 +6,7 @@ add_executable(scole-outsider outsider_main.cpp)
 target_link_libraries(scole-outsider PRIVATE scole_lockstep scole_paths nlohmann_json::nlohmann_json)
 
 foreach(vendor cyclone fastdds)
-  foreach(attack forge stop kill)
+  foreach(attack forge stop kill early)
     add_test(NAME security.${attack}.${vendor}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outsider_test.sh $<TARGET_FILE:scole>
               $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
@@ -14,4 +14,32 @@ foreach(vendor cyclone fastdds)
     set_tests_properties(security.${attack}.${vendor} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
+endforeach()
+
+# Liveliness leases, forking [[launch]] wrappers, the orchestrator killed, stale registry
+# entries (liveliness_test.sh). Each on a DDS domain of its own (241..250); run them in a
+# network namespace of their own too (unshare -Urn).
+set(_live_cases
+  "stop.plant cyclone 241 stop plant"
+  "stop.controller fastdds 242 stop controller"
+  "stop.actuators mixed 243 stop actuators"
+  "joined cyclone 244 joined"
+  "joined.fastdds fastdds 246 joined"
+  "wrapper cyclone 247 wrapper"
+  "orphans cyclone 248 orphans"
+  "orphans.fastdds fastdds 249 orphans"
+  "orphans.mixed mixed 250 orphans"
+  "stale cyclone 241 stale")
+foreach(c IN LISTS _live_cases)
+  string(REPLACE " " ";" c "${c}")
+  list(GET c 0 name)
+  list(GET c 1 vendor)
+  list(GET c 2 domain)
+  list(SUBLIST c 3 -1 rest)
+  add_test(NAME security.live.${name}.${vendor}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/liveliness_test.sh $<TARGET_FILE:scole>
+            ${SCOLE_SOURCE_DIR}/scenarios ${vendor} ${domain}
+            ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt ${rest})
+  set_tests_properties(security.live.${name}.${vendor} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
+    ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
 endforeach()

@@ -7,6 +7,11 @@
 //              with --stop-after N it stops itself (SIGSTOP) once it has taken N samples, with
 //              --die-after N it kills itself (SIGKILL): the outside reader, stopped or dead
 //              mid-run, that a run must not wait for.
+//   --early    --domain D --dds V: on the run's domain before the run starts, a writer and a
+//              reader of every data topic (each counts as a match of the members' endpoints
+//              unless they count members only) and, durable, a design model forged for the run
+//              (the controllers must take only the plant's); it waits for the run to register
+//              and to end.
 // It ends when the run's registry entry is gone (the run is over) or after --timeout-s.
 // Prints what it did as one JSON line on stdout.
 #include <signal.h>
@@ -49,13 +54,16 @@ void forge(T& s, long long step) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string run_id, mode = "--forge";
+  std::string run_id, mode = "--forge", vendor = "cyclone";
+  int domain = -1;
   double timeout_s = 120;
   long long stop_after = -1, die_after = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--run" && i + 1 < argc) run_id = argv[++i];
-    else if (a == "--forge" || a == "--listen") mode = a;
+    else if (a == "--forge" || a == "--listen" || a == "--early") mode = a;
+    else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
+    else if (a == "--dds" && i + 1 < argc) vendor = argv[++i];
     else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
     else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
     else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
@@ -68,6 +76,44 @@ int main(int argc, char** argv) {
   const auto t0 = Clock::now();
   const auto limit = std::chrono::duration<double>(timeout_s);
   const std::string reg = scole::run_registry_dir() + "/" + run_id + ".json";
+  if (mode == "--early") {
+    if (domain < 0) {
+      std::cerr << "scole-outsider: --early needs --domain\n";
+      return 2;
+    }
+    dds::apply_config("loopback");
+    auto part = dds::make_participant(dds::vendor_from_string(vendor), static_cast<std::uint32_t>(domain));
+    auto w_state = part->make_writer<dds::PlantStateSample>(ls::kTopicPlantState);
+    auto w_meas = part->make_writer<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
+    auto w_cmd = part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true});
+    auto w_shadow = part->make_writer<dds::CommandSample>(ls::kTopicShadowCommand);
+    auto w_man = part->make_writer<dds::ManeuverCommandSample>(ls::kTopicManeuverCommand);
+    auto w_force = part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
+    auto w_design = part->make_writer<dds::DesignModelSampleData>(ls::kTopicDesign, {true});
+    auto r_state = part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState);
+    auto r_meas = part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
+    auto r_cmd = part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true});
+    auto r_shadow = part->make_reader<dds::CommandSample>(ls::kTopicShadowCommand);
+    auto r_man = part->make_reader<dds::ManeuverCommandSample>(ls::kTopicManeuverCommand);
+    auto r_force = part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
+    auto r_design = part->make_reader<dds::DesignModelSampleData>(ls::kTopicDesign, {true});
+    dds::DesignModelSampleData forged;  // the run's id, and a model of nothing
+    forged.run_id = run_id;
+    forged.n_modes = 1;
+    forged.omega_rad_s = {1e3};
+    w_design->write(forged);
+    std::cout << nlohmann::json{{"mode", "early"}, {"participant", part->id().hex()}}.dump()
+              << std::endl;
+    bool registered = false;
+    while (Clock::now() - t0 < limit) {  // polling a file: the run is another process
+      const bool now = std::filesystem::exists(reg);
+      if (registered && !now) return 0;
+      registered = registered || now;
+      std::this_thread::sleep_for(20ms);
+    }
+    std::cerr << "scole-outsider: run " << run_id << " did not register and end in time\n";
+    return 1;
+  }
   // The run registers itself once it steps; wait for it (polling a file: the run is another
   // process, there is no other signal to wait on).
   while (!std::filesystem::exists(reg)) {

@@ -4,7 +4,11 @@
 #   forge: scole-outsider --forge writes altered copies of every Command and ActuatorForce
 #          (right run id, step, lengths, finite values); they must be refused and counted;
 #   stop:  an outside RELIABLE reader stops itself (SIGSTOP) mid-run;
-#   kill:  an outside RELIABLE reader kills itself (SIGKILL) mid-run.
+#   kill:  an outside RELIABLE reader kills itself (SIGKILL) mid-run;
+#   early: scole-outsider --early is on the run's domain (DDS domain 245) before the run
+#          starts, with a writer and a reader of every data topic and a durable design
+#          model forged for the run: none of them may count towards a member's startup
+#          matches, and the controller must take the plant's design model only.
 # Usage: outsider_test.sh SCOLE OUTSIDER SCENARIO_DIR NAME VENDOR ATTACK DIGESTS
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
@@ -24,6 +28,7 @@ case $attack in
   forge) args=(--forge) ;;
   stop) args=(--listen --stop-after 50) ;;
   kill) args=(--listen --die-after 50) ;;
+  early) args=(--early --domain 245 --dds "$vendor") ;;
   *) echo "unknown attack $attack"; exit 2 ;;
 esac
 "$outsider" --run "$run_id" "${args[@]}" --timeout-s 150 >"$out/outsider.json" 2>"$out/outsider.log" &
@@ -32,13 +37,16 @@ t0=$(date +%s.%N)
 rc=0
 # Paced at twice real time (5 s for the 1000 steps; the digest is the same paced or not), so
 # that the outsider has discovered the run and acts well before it ends.
-"$exe" run "$dir/$name.toml" --dds "$vendor" --run-id "$run_id" --no-dofs --realtime 2 --out "$out/run" \
-  >"$out/log" 2>&1 || rc=$?
+domain=()
+[ "$attack" = early ] && domain=(--domain 245)
+"$exe" run "$dir/$name.toml" --dds "$vendor" --run-id "$run_id" "${domain[@]}" --no-dofs --realtime 2 \
+  --out "$out/run" >"$out/log" 2>&1 || rc=$?
 t1=$(date +%s.%N)
 if [ "$attack" = stop ]; then kill -CONT "$opid" 2>/dev/null || true; fi
 wait "$opid" 2>/dev/null || true
 opid=
 cat "$out/outsider.json" "$out/outsider.log" || true
+grep "refused a design model" "$out/log" || true
 if [ "$rc" != 0 ]; then
   echo "FAIL: the run with an outsider ($attack) exited $rc"
   tail -20 "$out/log"
@@ -57,6 +65,8 @@ if attack == "forge":
     print(f"forged samples written: {forged}")
     # Every forgery reaches the actuators' or plant's inbox or the recorder and is refused.
     ok = ok and forged > 0 and s["rejected"] + sum(s.get("refused_by", {}).values()) > 0
+elif attack == "early":
+    ok = ok and any(l.get("mode") == "early" for l in lines)
 else:
     ok = ok and any(l.get("mode") in ("stopped", "killed") for l in lines)
 print("PASS" if ok else f"FAIL: pinned digest {want}")
