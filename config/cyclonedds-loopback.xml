@@ -23,5 +23,11 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <!-- A writer deleted with samples not acknowledged (the finish grant to a member that
+         died) waits this long for them (default 1 s): the whole of a failed run's teardown.
+         Every acknowledgement that matters came long before (the lock-stepped chain). -->
+    <Internal>
+      <WriterLingerDuration>100 ms</WriterLingerDuration>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -17,19 +17,19 @@ foreach(vendor cyclone fastdds)
 endforeach()
 
 # Liveliness leases, forking [[launch]] wrappers, the orchestrator killed, stale registry
-# entries (liveliness_test.sh). Each on a DDS domain of its own (241..250); run them in a
+# entries (liveliness_test.sh). Each on a DDS domain of its own (81..90: 241..250 are past the RTPS port mapping, which ends at 232); run them in a
 # network namespace of their own too (unshare -Urn).
 set(_live_cases
-  "stop.plant cyclone 241 stop plant"
-  "stop.controller fastdds 242 stop controller"
-  "stop.actuators mixed 243 stop actuators"
-  "joined cyclone 244 joined"
-  "joined.fastdds fastdds 246 joined"
-  "wrapper cyclone 247 wrapper"
-  "orphans cyclone 248 orphans"
-  "orphans.fastdds fastdds 249 orphans"
-  "orphans.mixed mixed 250 orphans"
-  "stale cyclone 241 stale")
+  "stop.plant cyclone 81 stop plant"
+  "stop.controller fastdds 82 stop controller"
+  "stop.actuators mixed 83 stop actuators"
+  "joined cyclone 84 joined"
+  "joined.fastdds fastdds 86 joined"
+  "wrapper cyclone 87 wrapper"
+  "orphans cyclone 88 orphans"
+  "orphans.fastdds fastdds 89 orphans"
+  "orphans.mixed mixed 90 orphans"
+  "stale cyclone 81 stale")
 foreach(c IN LISTS _live_cases)
   string(REPLACE " " ";" c "${c}")
   list(GET c 0 name)

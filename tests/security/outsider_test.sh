@@ -5,7 +5,7 @@
 #          (right run id, step, lengths, finite values); they must be refused and counted;
 #   stop:  an outside RELIABLE reader stops itself (SIGSTOP) mid-run;
 #   kill:  an outside RELIABLE reader kills itself (SIGKILL) mid-run;
-#   early: scole-outsider --early is on the run's domain (DDS domain 245) before the run
+#   early: scole-outsider --early is on the run's domain (DDS domain 85) before the run
 #          starts, with a writer and a reader of every data topic and a durable design
 #          model forged for the run: none of them may count towards a member's startup
 #          matches, and the controller must take the plant's design model only.
@@ -28,7 +28,7 @@ case $attack in
   forge) args=(--forge) ;;
   stop) args=(--listen --stop-after 50) ;;
   kill) args=(--listen --die-after 50) ;;
-  early) args=(--early --domain 245 --dds "$vendor") ;;
+  early) args=(--early --domain 85 --dds "$vendor") ;;
   *) echo "unknown attack $attack"; exit 2 ;;
 esac
 "$outsider" --run "$run_id" "${args[@]}" --timeout-s 150 >"$out/outsider.json" 2>"$out/outsider.log" &
@@ -38,7 +38,7 @@ rc=0
 # Paced at twice real time (5 s for the 1000 steps; the digest is the same paced or not), so
 # that the outsider has discovered the run and acts well before it ends.
 domain=()
-[ "$attack" = early ] && domain=(--domain 245)
+[ "$attack" = early ] && domain=(--domain 85)
 "$exe" run "$dir/$name.toml" --dds "$vendor" --run-id "$run_id" "${domain[@]}" --no-dofs --realtime 2 \
   --out "$out/run" >"$out/log" 2>&1 || rc=$?
 t1=$(date +%s.%N)
