@@ -280,7 +280,8 @@ nlohmann::json run_distributed(const Options& o) {
   // The members end on their own when the grant writer loses its lease (the orchestrator died
   // or stopped).
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});
-  auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
+  // Requesting the lease: Fast DDS tracks the writers' liveliness only then.
+  auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true, 0, lease});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
   auto r_force = part->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
   auto r_shadow = part->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand);
@@ -386,13 +387,16 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
   std::vector<nlohmann::json> found;
   std::error_code ec;
   // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
+  std::string stale_target;
   for (const auto& e : clean_stale_entries()) {
     if (!run_id.empty() && e.run_id == run_id && o.domain < 0)
-      throw std::invalid_argument("run '" + run_id + "' is not going on: its registry entry " +
-                                  e.path + " was stale (" + e.reason + "); removed it");
-    std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
-                 e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+      stale_target = "run '" + run_id + "' is not going on: its registry entry " + e.path +
+                     " was stale (" + e.reason + "); removed it";
+    else
+      std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                   e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
   }
+  if (!stale_target.empty()) throw std::invalid_argument(stale_target);
   for (const auto& e : fs::directory_iterator(registry_dir(), ec)) {
     if (e.path().extension() != ".json") continue;
     nlohmann::json j = read_reg(e.path());

@@ -35,7 +35,8 @@ cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
     dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
-  if (writer && o.lease.count() > 0)
+  // A writer offers the lease; a reader requests it (it matches writers offering as much).
+  if (o.lease.count() > 0)
     dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, cyclone::to_duration(o.lease));
   return qos;
 }

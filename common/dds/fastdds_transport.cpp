@@ -252,6 +252,12 @@ class FastDdsReader final : public Reader<T> {
   static fdds::DataReaderQos qos(const fastdds::Subscriber& subscriber, const EndpointQos& o) {
     fdds::DataReaderQos q = fastdds::reliable_keep_all_reader_qos(subscriber);
     make_durable(q.durability(), q.history(), o, false);
+    // Fast DDS tracks a matched writer's liveliness by the reader's requested lease, and only
+    // with one (it matches writers offering as much).
+    if (o.lease.count() > 0) {
+      q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = fastdds::to_duration(o.lease);
+    }
     return q;
   }
   ReaderMatches matches_;  // outlives the reader

@@ -121,7 +121,7 @@ Participant::Participant(const ProcessOptions& o)
 Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),
       dds_(std::move(p)),
-      grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true})),
+      grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true, 0, o.lease})),
       status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true, 0, o.lease})) {}
 
 bool Participant::wait_matched(std::chrono::nanoseconds timeout) {

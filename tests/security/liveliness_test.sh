@@ -125,13 +125,16 @@ wrapper | orphans)
     left=()
     for p in "${comps[@]}"; do kill -0 "$p" 2>/dev/null && left+=("$p"); done
     [ "${#left[@]}" = 0 ] && break
-    [ "$(echo "$(now) - $t0 > 3" | bc)" = 1 ] && break
+    [ "$(echo "$(now) - $t0 > 5" | bc)" = 1 ] && break
     sleep 0.01  # polling other processes' exit
   done
   dt=$(echo "$(now) - $t0" | bc)
   echo "orphans ($vendor): ${#comps[@]} components, all ended ${dt} s after the orchestrator's SIGKILL; left: ${left[*]:-none}"
-  [ "${#left[@]}" = 0 ] || fail "still running 3 s after the orchestrator died: ${left[*]}"
-  [ "$(echo "$dt <= 2.5" | bc)" = 1 ] || fail "the components took $dt s to end"
+  grep -a "orchestrator is gone\|failed" "$out/log" | head -8
+  [ "${#left[@]}" = 0 ] || fail "still running 5 s after the orchestrator died: ${left[*]}"
+  # The lease (1 s) and Cyclone's lease check, with room for a loaded machine (measured
+  # 2.5-2.7 s under a load average of 10 on 2 cores).
+  [ "$(echo "$dt <= 4.0" | bc)" = 1 ] || fail "the components took $dt s to end"
   # Its registry entry was left behind: a swap to the run says it is stale and removes it.
   [ -f "$reg" ] || fail "no registry entry left behind (expected one to clean)"
   "$exe" swap --run "$run_id" --to controller --timeout-s 5 >"$out/swap.log" 2>&1
@@ -165,8 +168,9 @@ stale)
   for e in dead reused unrenewed; do
     [ ! -f "$SCOLE_RUN_REGISTRY/$e.json" ] || fail "the stale entry '$e' is still there"
   done
-  grep -q "run reused .*another process's now" "$out/log" || fail "the reused pid is not named"
-  grep -q "run unrenewed .*did not renew it" "$out/log" || fail "the unrenewed entry is not named"
+  # The swap cleaned them first (and said so), the run found none left.
+  grep -q "run reused .*another process's now" "$out/swap.log" || fail "the reused pid is not named"
+  grep -q "run unrenewed .*did not renew it" "$out/swap.log" || fail "the unrenewed entry is not named"
   [ -f "$SCOLE_RUN_REGISTRY/fresh.json" ] || fail "a live entry was removed"
   ;;
 *)
