@@ -83,14 +83,17 @@ std::string StatusBoard::lease_lost() {
       const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
       if (id != nullptr && *id == l.last && !handled_.count(*id)) return m.name;
     }
-  // Cyclone: an automatic lease that expires ends the remote participant, so its writers
-  // unmatch; so does a writer deleted by a process that is ending (the caller tells them
-  // apart by its pid, if it has one).
+  // A joined member's writers unmatched: its participant's lease expired (Cyclone ends a
+  // remote participant at its lease), or it ended.
   const auto sources = reader_->matched_sources();
   if (!sources) return "";
   for (const auto& m : members_.list) {
     const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
-    if (id == nullptr || handled_.count(*id)) continue;
+    // A process started here that ends is found by waitpid; its writers unmatch first.
+    if (id == nullptr || handled_.count(*id) || !m.joined) continue;
+    // One that said Done or Failed is ending (a retiring controller): its exit tells how.
+    const auto* st = find(m.name);
+    if (st != nullptr && (st->state == lockstep::Done || st->state == lockstep::Failed)) continue;
     const bool matched = std::find(sources->begin(), sources->end(), *id) != sources->end();
     auto seen = matched_.find(m.name);
     if (matched) {
