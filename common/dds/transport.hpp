@@ -83,7 +83,10 @@ struct EndpointQos {
   // A writer's liveliness lease (AUTOMATIC): its middleware asserts it while its process runs
   // (with Fast DDS, every quarter lease), so a reader states it lost (Reader::liveliness) at
   // most `lease` after the process died or was stopped, local or remote. Zero: no lease
-  // (infinite, the vendors' default). Readers request none, so they match any writer.
+  // (infinite, the vendors' default). A reader with a lease requests it: it matches only
+  // writers that offer as much, and Fast DDS tracks a writer's liveliness only for such a
+  // reader. Give readers of inputs none (they match any writer, an outsider's included, whose
+  // samples are then refused and counted).
   std::chrono::nanoseconds lease{0};
 };
 
