@@ -233,9 +233,8 @@ void check_run_options(const RunOptions& o) {
     throw std::invalid_argument("--step-deadline-s " + num(o.d.step_deadline_s) +
                                 ": expected a number in [0.05, 3600]");
   if (o.inprocess)
-    for (const char* opt :
-         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us",
-          "--lease-s"})
+    for (const char* opt : {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s",
+                            "--record-batch-us", "--lease-s"})
       if (given(o, opt))
         throw std::invalid_argument(std::string(opt) +
                                     ": a distributed run's option; an in-process run has no "

@@ -1,6 +1,4 @@
 #include "distributed.hpp"
-#include "measurements.hpp"
-#include "pacing.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -20,7 +18,9 @@
 #include "launch.hpp"
 #include "lockstep/cost.hpp"
 #include "lockstep/lockstep.hpp"
+#include "measurements.hpp"
 #include "members.hpp"
+#include "pacing.hpp"
 #include "paths/paths.hpp"
 #include "record.hpp"
 #include "registry.hpp"
@@ -293,9 +293,10 @@ nlohmann::json run_distributed(const Options& o) {
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
-  const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window, lease},
-                          procs);
+  const Launcher launcher(
+      sc,
+      {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors, o.grant_window, lease},
+      procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
   StatusBoard status(std::move(r_status), run_id, members, ids);
@@ -345,8 +346,8 @@ nlohmann::json run_distributed(const Options& o) {
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
                  std::move(r_swap), std::move(w_reply));
-  Parts parts{sc,     roster,       members, status, grants,  record,
-              ids,    swaps,        faults,  measurements, pacer, registry};
+  Parts parts{sc,  roster, members, status,       grants, record,
+              ids, swaps,  faults,  measurements, pacer,  registry};
   run_steps(o, parts);
   lockstep::cost::end();
   lockstep::cost::write("orchestrator", "orchestrator", sc.steps);

@@ -33,8 +33,7 @@ void Faults::check_reports() {
   for (const auto& m : c_.members.list) {
     if (m.gone) continue;
     const auto* s = c_.status.find(m.name);
-    if (s && s->state == lockstep::Failed && from_started(m, *s))
-      fail(m.name, s->step, s->text);
+    if (s && s->state == lockstep::Failed && from_started(m, *s)) fail(m.name, s->step, s->text);
   }
   // Restarted controllers back, or not in time.
   for (auto& m : c_.members.list)
@@ -117,8 +116,8 @@ void Faults::check_leases() {
   }
   lost_since_.erase(name);
   const long long lease_ms = c_.launcher.lease().count();
-  std::string cause = "lease expired: no liveliness from its participant in " +
-                      std::to_string(lease_ms) + " ms";
+  std::string cause =
+      "lease expired: no liveliness from its participant in " + std::to_string(lease_ms) + " ms";
   if (!m.joined && m.child.running) {
     c_.procs.kill(m.child);  // stopped or hung: it is ended here, as if it had died
     cause += " (stopped or unresponsive; killed)";

@@ -73,7 +73,8 @@ bool wait_for_member_writers(Reader& reader, const Identities& ids, const std::s
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     const auto sources = reader.matched_sources();
-    if (!sources) return reader.wait_for_writers(count, deadline - std::chrono::steady_clock::now());
+    if (!sources)
+      return reader.wait_for_writers(count, deadline - std::chrono::steady_clock::now());
     std::size_t n = 0;
     for (const auto& s : *sources) {
       const std::string* m = ids.member_of(s);
@@ -83,8 +84,8 @@ bool wait_for_member_writers(Reader& reader, const Identities& ids, const std::s
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::nanoseconds(0)) return false;
     // Until the next match (or 10 ms: a bind changes the count too).
-    reader.wait_for_writers(reader.matched_writers() + 1,
-                            std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(10)));
+    reader.wait_for_writers(reader.matched_writers() + 1, std::min<std::chrono::nanoseconds>(
+                                                              left, std::chrono::milliseconds(10)));
   }
 }
 

@@ -58,8 +58,9 @@ class StatusBoard {
   void consider(const dds::StatusSample& s, const dds::Source& from);
   const Members& members_;
   Identities& ids_;
-  std::map<std::string, dds::Source> matched_;  // member -> its Status writer's participant, once matched
-  std::set<dds::Source> handled_;               // participants whose loss was stated
+  std::map<std::string, dds::Source>
+      matched_;                    // member -> its Status writer's participant, once matched
+  std::set<dds::Source> handled_;  // participants whose loss was stated
 };
 
 // The members (plant, sensors, maneuver, actuators, then controllers in the order started) and

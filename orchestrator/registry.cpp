@@ -113,9 +113,10 @@ std::vector<StaleEntry> clean_stale_entries() {
       const auto age = fs::file_time_type::clock::now() - fs::last_write_time(e.path(), ec);
       const auto limit = std::chrono::milliseconds(std::max<long long>(3 * lease_ms, 3000));
       if (!ec && age > limit)
-        reason = "its orchestrator (pid " + std::to_string(pid) + ") did not renew it in " +
-                 std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(age).count()) +
-                 " ms (lease " + std::to_string(lease_ms) + " ms: stopped or hung)";
+        reason =
+            "its orchestrator (pid " + std::to_string(pid) + ") did not renew it in " +
+            std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(age).count()) +
+            " ms (lease " + std::to_string(lease_ms) + " ms: stopped or hung)";
     }
     if (reason.empty()) continue;
     fs::remove(e.path(), ec);

@@ -2,15 +2,15 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
-#include <map>
-#include <mutex>
-#include <optional>
 #include <cstring>
 #include <fastdds/dds/core/condition/StatusCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -241,7 +241,8 @@ class FastDdsReader final : public Reader<T> {
     if (reader_.get()->get_liveliness_changed_status(status) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("Fast DDS get_liveliness_changed_status failed");
     WriterLiveliness l{static_cast<std::size_t>(status.alive_count),
-                       static_cast<std::size_t>(status.not_alive_count), {}};
+                       static_cast<std::size_t>(status.not_alive_count),
+                       {}};
     // The publication handle is the writer's GUID: its prefix is the participant's.
     for (std::size_t i = 0; i < l.last.prefix.size(); ++i)
       l.last.prefix[i] = status.last_publication_handle.value[i];

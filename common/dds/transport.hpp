@@ -90,7 +90,6 @@ struct EndpointQos {
   std::chrono::nanoseconds lease{0};
 };
 
-
 // Who wrote a sample: the RTPS GUID prefix (12 bytes) of the writer's participant, the same
 // in both vendors (a Cyclone reader sees a Fast DDS writer's prefix as Fast DDS states it).
 // The in-process bus numbers its participants instead. All zero: unknown.

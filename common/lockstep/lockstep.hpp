@@ -24,8 +24,8 @@
 //      reads a grant with finish = true (the orchestrator also ends it by PID).
 #pragma once
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -108,9 +108,9 @@ struct ProcessOptions {
 // it under load, short enough to be a failure detector.
 inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T]; or --join RUN_ID [--instance NAME] [...]: the run id,
-// domain, vendor, profile, scenario and steps from the run's registry entry;
-// throws std::invalid_argument naming a wrong or missing option.
+// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T]; or --join RUN_ID [--instance
+// NAME] [...]: the run id, domain, vendor, profile, scenario and steps from the run's registry
+// entry; throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
 

@@ -61,9 +61,12 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--run" && i + 1 < argc) run_id = argv[++i];
-    else if (a == "--forge" || a == "--listen" || a == "--early") mode = a;
-    else if (a == "--domain" && i + 1 < argc) domain = std::stoi(argv[++i]);
-    else if (a == "--dds" && i + 1 < argc) vendor = argv[++i];
+    else if (a == "--forge" || a == "--listen" || a == "--early")
+      mode = a;
+    else if (a == "--domain" && i + 1 < argc)
+      domain = std::stoi(argv[++i]);
+    else if (a == "--dds" && i + 1 < argc)
+      vendor = argv[++i];
     else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
     else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
     else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
@@ -82,7 +85,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     dds::apply_config("loopback");
-    auto part = dds::make_participant(dds::vendor_from_string(vendor), static_cast<std::uint32_t>(domain));
+    auto part =
+        dds::make_participant(dds::vendor_from_string(vendor), static_cast<std::uint32_t>(domain));
     auto w_state = part->make_writer<dds::PlantStateSample>(ls::kTopicPlantState);
     auto w_meas = part->make_writer<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
     auto w_cmd = part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true});
