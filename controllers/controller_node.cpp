@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
 
 #include "lockstep/eigen_copy.hpp"
 #include "plant/plant_samples.hpp"
@@ -30,21 +31,30 @@ ControllerNode::ControllerNode(lockstep::NodeContext& c, const Scenario& sc, Law
 
 void ControllerNode::prepare() {
   std::vector<dds::DesignModelSampleData> got;
+  std::vector<dds::Source> from;
   const auto t0 = std::chrono::steady_clock::now();
   for (;;) {
     got.clear();
-    design_->take(got, std::chrono::milliseconds(100));
-    for (const auto& d : got)
-      if (d.run_id == run_id()) {
-        const DesignModel design = from_sample(d);
-        law_ = make_instance_law(design, sc_, inst_, make_law_);
-        channels_ = design.sensors.size();
-        every_channel_ = law_.sensors.size() == channels_;
-        for (size_t i = 0; every_channel_ && i < channels_; ++i)
-          every_channel_ = law_.sensors[i] == static_cast<int>(i);
-        y_.resize(static_cast<Eigen::Index>(law_.sensors.size()));
-        return;
+    from.clear();
+    design_->take_from(got, &from, std::chrono::milliseconds(100));
+    // Only the plant's: the ports matched once the grants' roster named it (node runtime).
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const auto& d = got[i];
+      if (d.run_id != run_id()) continue;
+      if (participant().vet("plant", from[i]) != lockstep::Vetted::Member) {
+        std::cerr << "scole-controller: refused a design model written by participant "
+                  << from[i].hex() << " (not the plant's)\n";
+        continue;
       }
+      const DesignModel design = from_sample(d);
+      law_ = make_instance_law(design, sc_, inst_, make_law_);
+      channels_ = design.sensors.size();
+      every_channel_ = law_.sensors.size() == channels_;
+      for (size_t i = 0; every_channel_ && i < channels_; ++i)
+        every_channel_ = law_.sensors[i] == static_cast<int>(i);
+      y_.resize(static_cast<Eigen::Index>(law_.sensors.size()));
+      return;
+    }
     if (std::chrono::steady_clock::now() - t0 > lockstep::kMatchTimeout)
       throw std::runtime_error("no design model from the plant in " +
                                std::to_string(lockstep::kMatchTimeout.count()) + " s");

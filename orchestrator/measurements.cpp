@@ -30,7 +30,9 @@ MeasurementTap::MeasurementTap(dds::Participant& part, const RunSetup& s, std::s
 }
 
 bool MeasurementTap::wait_for_writers(std::chrono::nanoseconds timeout) {
-  return !reader_ || reader_->wait_for_writers(1, timeout);
+  if (!reader_) return true;
+  return ids_ ? wait_for_member_writers(*reader_, *ids_, "sensors", 1, timeout)
+              : reader_->wait_for_writers(1, timeout);
 }
 
 bool MeasurementTap::drain(RecordComponent& recorder) {
