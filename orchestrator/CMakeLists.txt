@@ -33,11 +33,12 @@ add_library(scole_distributed STATIC
   swaps.cpp       # live swap requests
   faults.cpp      # fault policies, death and stall attribution
   summary.cpp     # the distributed run's summary.json keys
+  secure.cpp      # DDS Security: the run's CA, identities, governance and permissions
   distributed.cpp
   bench.cpp
 )
 target_include_directories(scole_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep PRIVATE scole_paths)
+target_link_libraries(scole_distributed PUBLIC scole_sim scole_lockstep PRIVATE scole_paths OpenSSL::Crypto)
 
 add_library(scole_cli STATIC commands.cpp)
 target_include_directories(scole_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -253,8 +253,10 @@ nlohmann::json cost_table(const std::string& dir) {
 }
 
 nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds, int domain,
-                            long long steps, const std::string& out_dir) {
+                            long long steps, const std::string& out_dir,
+                            const std::string& secure = "none") {
   Options o;
+  o.secure = secure;
   o.scenario_path = scenario;
   o.steps = steps;
   o.dds = dds;
@@ -296,7 +298,7 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
-  const int stages = 5 + c.ring + c.per_node + c.swap + c.memory;  // in process, round trips, 3 vendors
+  const int stages = 5 + c.ring + c.per_node + c.swap + c.memory + c.secure;  // in process, round trips, 3 vendors
   int stage = 0;
   auto say = [&](const std::string& what) {
     if (c.progress) *c.progress << "[" << ++stage << "/" << stages << "] " << what << std::endl;
@@ -373,23 +375,25 @@ nlohmann::json bench(const BenchConfig& c) {
   // Lockstep over each vendor combination, `repeats` runs each, with the cost of a step per
   // process (of the run with the median speed).
   const std::string cost_dir = "/tmp/scole-bench-cost-" + std::to_string(::getpid());
-  auto cost_run = [&](const std::string& scenario, const std::string& v, int domain) {
+  auto cost_run = [&](const std::string& scenario, const std::string& v, int domain,
+                      const std::string& secure) {
     std::error_code ec;
     std::filesystem::remove_all(cost_dir, ec);
     std::filesystem::create_directories(cost_dir, ec);
     ::setenv("SCOLE_COST_DIR", cost_dir.c_str(), 1);
-    nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "");
+    nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "", secure);
     ::unsetenv("SCOLE_COST_DIR");
     r["cost"] = cost_table(cost_dir);
     std::filesystem::remove_all(cost_dir, ec);
     return r;
   };
   // The runs of one vendor combination: speeds, and the median run.
-  auto repeated = [&](const std::string& scenario, const std::string& v, int domain) {
+  auto repeated = [&](const std::string& scenario, const std::string& v, int domain,
+                      const std::string& secure = "none") {
     std::vector<nlohmann::json> runs;
     std::vector<double> us;
     for (int i = 0; i < std::max(1, c.repeats); ++i) {
-      runs.push_back(cost_run(scenario, v, domain));
+      runs.push_back(cost_run(scenario, v, domain, secure));
       const double sps = runs.back()["steps_per_s"].get<double>();
       us.push_back(sps > 0 ? 1e6 / sps : 0.0);
     }
@@ -434,6 +438,34 @@ nlohmann::json bench(const BenchConfig& c) {
          " - " + std::to_string(static_cast<long long>(sps_spread["max"].get<double>())) + ")");
   }
   j["lockstep"] = ls;
+
+  // DDS Security (secure.hpp, sign) against the plain runs above, per vendor: the same
+  // lockstep runs, every message signed and every participant authenticated.
+  if (c.secure) {
+    nlohmann::json sec;
+    for (const char* v : {"cyclone", "fastdds"}) {
+      say(std::string("lockstep over ") + v + " with --secure, " + std::to_string(c.repeats) +
+          " x " + std::to_string(c.steps) + " steps");
+      const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, c.domain + 1, "sign");
+      bool equal = true;
+      nlohmann::json failures = nlohmann::json::array();
+      for (const auto& x : runs) {
+        equal = equal && x["digest"] == digest;
+        if (!x["failure"].is_null()) failures.push_back(x["failure"]);
+      }
+      const double plain = ls[v]["steps_per_s"]["median"].get<double>();
+      const double secured = sps_spread["median"].get<double>();
+      sec[v] = {{"steps_per_s", sps_spread},
+                {"plain_steps_per_s", plain},
+                {"ratio_to_plain", plain > 0 ? secured / plain : 0.0},
+                {"digest_equal_inprocess", equal},
+                {"failure", failures.empty() ? nlohmann::json() : failures},
+                {"cost", r["cost"]}};
+      done(std::to_string(static_cast<long long>(secured)) + " steps/s (median), " +
+           std::to_string(plain > 0 ? secured / plain : 0.0) + " of plain");
+    }
+    j["secure"] = sec;
+  }
   j["targets"] = {{"cyclone_ratio_to_ring4", 1.5}, {"fastdds_ratio_to_ring4", 2.0},
                   {"mixed_ratio_to_ring4", 2.0}, {"per_node_12_steps_per_s", 2500},
                   {"per_node_ratio_to_ring17", 1.5}, {"swap_latency_ms", 100}};

@@ -8,7 +8,8 @@
 // processes (17 beside the per-node figure) passing the same sample with the same QoS, one
 // listener callback a hop, and each lockstep figure's ratio to them; the spread (min, median,
 // max) of several repeats; and per process of each lockstep run the cost of a step: CPU time,
-// context switches, samples written and taken (lockstep/cost.hpp).
+// context switches, samples written and taken (lockstep/cost.hpp). DDS Security against
+// plain: the Cyclone and Fast DDS lockstep runs again with --secure, and their ratio.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +30,7 @@ struct BenchConfig {
   bool per_node = true;  // 12 per-node controller processes (fig12_roll180_udc12_pernode)
   bool swap = true;      // live swap latency (swap_roll30_natural_to_udc)
   bool ring = true;      // the bare DDS rings of 4, 5 (and 17) scole-ring processes
+  bool secure = true;    // the Cyclone and Fast DDS lockstep runs again with DDS Security
   int repeats = 3;       // lockstep runs per vendor combination; timed segments of each ring
   long long ring_laps = 2000;  // laps per timed ring segment
   std::ostream* progress = nullptr;  // one line per stage and its result, when given

@@ -229,12 +229,15 @@ void check_run_options(const RunOptions& o) {
     throw std::invalid_argument("--steps " + std::to_string(o.steps) + ": expected >= 1");
   if (o.d.domain < -1 || o.d.domain > 230)
     throw std::invalid_argument("--domain " + std::to_string(o.d.domain) + ": expected 0..230");
+  if (!o.d.secure.empty() && o.d.secure != "none" && o.d.secure != "sign" && o.d.secure != "encrypt")
+    throw std::invalid_argument("--secure=" + o.d.secure + ": expected sign, encrypt or none");
   if (!(o.d.step_deadline_s >= 0.05 && o.d.step_deadline_s <= 3600))
     throw std::invalid_argument("--step-deadline-s " + num(o.d.step_deadline_s) +
                                 ": expected a number in [0.05, 3600]");
   if (o.inprocess)
     for (const char* opt :
-         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us"})
+         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us",
+          "--secure"})
       if (given(o, opt))
         throw std::invalid_argument(std::string(opt) +
                                     ": a distributed run's option; an in-process run has no "
@@ -504,6 +507,15 @@ void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
     for (const auto& [v, r] : j["lockstep"].items())
       spread_row("lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
                  r["us_per_step"], ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5"));
+  if (j.contains("secure"))
+    for (const auto& [v, r] : j["secure"].items()) {
+      nlohmann::json us;  // steps/s spread as us per step (min and max swap)
+      const auto& s = r["steps_per_s"];
+      for (const auto& [k, from] : {std::pair{"min", "max"}, {"median", "median"}, {"max", "min"}})
+        us[k] = num(s, from) > 0 ? 1e6 / num(s, from) : 0.0;
+      spread_row("lockstep, " + v + " --secure", us,
+                 "  x" + fixed(num(r, "ratio_to_plain"), 2) + " plain");
+    }
   if (j.contains("per_node"))
     spread_row("lockstep, 12 per-node controllers", j["per_node"]["us_per_step"],
                ratio(j["per_node"], "ratio_to_ring" + std::to_string(j["per_node"].value("ring_processes", 17))));
@@ -565,6 +577,7 @@ int bench(const BenchOptions& o, std::ostream& out) {
   c.per_node = o.per_node;
   c.swap = o.swap;
   c.ring = o.ring;
+  c.secure = o.secure;
   c.repeats = o.repeats;
   // Progress and the verdicts go to stderr; stdout carries the JSON alone, for machines.
   c.progress = &std::cerr;

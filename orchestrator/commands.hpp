@@ -95,6 +95,7 @@ struct BenchOptions {
   bool per_node = true;           // 12 per-node controller processes
   bool swap = true;               // live swap latency
   bool ring = true;               // the bare DDS rings (scole-ring), the transport's floor
+  bool secure = true;             // the lockstep runs with DDS Security against plain
   int repeats = 3;                // lockstep runs per vendor combination, ring segments
 };
 int bench(const BenchOptions& o, std::ostream& out);

@@ -24,6 +24,7 @@
 #include "record.hpp"
 #include "registry.hpp"
 #include "roster.hpp"
+#include "secure.hpp"
 #include "summary.hpp"
 #include "swaps.hpp"
 
@@ -98,6 +99,55 @@ std::string make_run_id(const Options& o, const Scenario& sc) {
                             std::chrono::system_clock::now().time_since_epoch())
                             .count());
 }
+
+// The DDS Security mode of a run: --secure, else the scenario's; refused with --dds mixed.
+secure::Mode secure_mode(const Options& o, const Scenario& sc) {
+  const secure::Mode m = o.secure.empty()
+                             ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
+                             : secure::mode_from_string(o.secure, "--secure");
+  if (m != secure::Mode::None && o.dds == "mixed")
+    throw std::invalid_argument(
+        std::string(o.secure.empty() ? sc.source_path + ": 'scenario.secure'" : "--secure") +
+        " with --dds mixed: DDS Security between Cyclone DDS 0.10 and Fast DDS 2.9 participants "
+        "did not complete its handshake when tried; secure runs are Cyclone-only or Fast "
+        "DDS-only (--dds cyclone or --dds fastdds)");
+  return m;
+}
+
+// A secured run's files (secure.hpp): <out>/secure, or, for a run that writes no files, a
+// temporary folder removed with the run. Written before any participant exists.
+class SecureFiles {
+ public:
+  SecureFiles(secure::Mode mode, const Options& o, const RunSetup& setup, int domain,
+              const std::string& run_id) {
+    if (mode == secure::Mode::None) return;
+    if (o.out_dir.empty()) {
+      char tmpl[] = "/tmp/scole-secure-XXXXXX";
+      if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp(/tmp/scole-secure-XXXXXX) failed");
+      root_ = std::string(tmpl) + "/secure";
+      temp_ = tmpl;
+    } else {
+      root_ = std::filesystem::absolute(o.out_dir).lexically_normal().string() + "/secure";
+    }
+    auto access = secure::member_ports(setup);
+    access[secure::kOrchestrator] = secure::orchestrator_access(access);
+    access[secure::kSwap] = secure::swap_access();
+    secure::write_run_security(root_, mode, domain, run_id, access);
+  }
+  ~SecureFiles() {
+    std::error_code ec;
+    if (!temp_.empty()) std::filesystem::remove_all(temp_, ec);
+  }
+  SecureFiles(const SecureFiles&) = delete;
+  SecureFiles& operator=(const SecureFiles&) = delete;
+  const std::string& root() const { return root_; }  // empty: not secured
+  dds::Security of(const std::string& participant) const {
+    return root_.empty() ? dds::Security{} : secure::security_of(root_, participant);
+  }
+
+ private:
+  std::string root_, temp_;
+};
 
 // The members: plant, sensors, maneuver, actuators and the controllers the run starts with.
 Members startup_members(const Scenario& sc) {
@@ -255,12 +305,15 @@ nlohmann::json run_distributed(const Options& o) {
   Roster roster(sc);
   const std::string bin = o.bin_dir.empty() ? self_dir() : o.bin_dir;
   check_before_start(o, sc, setup, bin);
+  const secure::Mode mode = secure_mode(o, sc);
   DomainLock domain(o.domain);
   const std::string run_id = make_run_id(o, sc);
+  const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;
 
-  auto part =
-      dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()));
+  auto part = dds::make_participant(vendors.at("orchestrator"),
+                                    static_cast<uint32_t>(domain.domain()),
+                                    secured.of(secure::kOrchestrator));
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true});
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
@@ -274,7 +327,7 @@ nlohmann::json run_distributed(const Options& o) {
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
   const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window},
+                           o.grant_window, secured.root()},
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
@@ -318,7 +371,8 @@ nlohmann::json run_distributed(const Options& o) {
                   {"steps", sc.steps},
                   {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
                   {"data_dir", data_dir()},
-                  {"grant_window", o.grant_window}});
+                  {"grant_window", o.grant_window},
+                  {"secure_dir", secured.root()}});
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
                  run_id.c_str(), domain.domain(), run_id.c_str());
@@ -348,6 +402,7 @@ nlohmann::json run_distributed(const Options& o) {
   nlohmann::json extra_m = extra;
   extra_m["measurement_rows"] = measurements.recorded() + 1;
   if (pacer.enabled()) extra_m["realtime"] = pacer.summary();
+  if (mode != secure::Mode::None) extra_m["secure"] = secure::to_string(mode);
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra_m);
 }
@@ -397,7 +452,15 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
                                                             : "loopback";
   if (o.to.empty()) throw std::invalid_argument("--to: the controller to swap in is required");
   dds::apply_config(profile);
-  auto part = dds::make_participant(dds::vendor_from_string(o.dds), static_cast<uint32_t>(domain));
+  // A secured run: the request goes out under the run's `swap` identity.
+  const std::string secure_root = reg.is_object() ? reg.value("secure_dir", std::string()) : "";
+  dds::Security sec;
+  if (!secure_root.empty()) {
+    sec = secure::security_of(secure_root, secure::kSwap);
+    sec.check("the run's DDS Security files (registry 'secure_dir')");
+  }
+  auto part =
+      dds::make_participant(dds::vendor_from_string(o.dds), static_cast<uint32_t>(domain), sec);
   auto r_reply = part->make_reader<dds::SwapReplySample>(lockstep::kTopicSwapReply, {true});
   auto w_req = part->make_writer<dds::SwapRequestSample>(lockstep::kTopicSwapRequest);
   const auto t0 = Clock::now();

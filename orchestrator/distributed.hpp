@@ -54,6 +54,8 @@ struct Options {
   std::string run_id;                   // empty: <scenario>-<pid>-<ms>
   double swap_startup_timeout_s = 10;   // a swapped-in controller must be ready in this time
   bool announce = false;                // print the run id and domain on stderr
+  std::string secure;                   // DDS Security: none, sign or encrypt (secure.hpp);
+                                        // empty: the scenario's (scenario.secure)
 };
 
 // Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):

@@ -159,6 +159,7 @@ void Launcher::start(Member& m) const {
   po.steps = sc_.steps;
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
+  if (!cfg_.secure_dir.empty()) po.secure_dir = cfg_.secure_dir + "/" + m.name;
   m.child = Child{};
   m.child.name = m.name;
   m.child.vendor = po.vendor;

@@ -97,6 +97,8 @@ struct LaunchConfig {
   int domain = 0;
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()
   long long grant_window = 64;                 // sizes the components' writer histories
+  std::string secure_dir;                      // a secured run's secure/ (each member gets
+                                               // its own folder in it); empty: none
 };
 
 // Starts a member: as the scenario's [[launch]] entry for it says (a command template, or

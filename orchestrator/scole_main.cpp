@@ -100,6 +100,12 @@ int main(int argc, char** argv) {
                   "recorder pause between takes while the grants are well ahead (0: none)")
       ->check(CLI::Range(0, 100000));
 
+  run->add_option("--secure", ro.d.secure,
+                  "DDS Security: sign (when given alone: every participant authenticated by the "
+                  "run's own CA, its topics by permission, every message signed), encrypt (and "
+                  "encrypted) or none (default: the scenario's 'scenario.secure')")
+      ->expected(0, 1)
+      ->default_str("sign");
   run->add_option("--run-id", ro.d.run_id,
                   "the run's id (default: <scenario>-<pid>-<ms>); scole swap and joining "
                   "components name the run by it");
@@ -135,6 +141,8 @@ int main(int argc, char** argv) {
   bench->add_flag_callback("--no-swap", [&bo] { bo.swap = false; }, "skip the live swap latency");
   bench->add_flag_callback("--no-ring", [&bo] { bo.ring = false; },
                            "skip the bare DDS rings (the transport's floor)");
+  bench->add_flag_callback("--no-secure", [&bo] { bo.secure = false; },
+                           "skip the lockstep runs with DDS Security (--secure) against plain");
   bench->add_option("--repeats", bo.repeats, "lockstep runs per vendor combination (spread)")
       ->check(CLI::Range(1, 50));
 

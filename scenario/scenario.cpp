@@ -395,7 +395,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   sc.text = text;
   const toml::table& s = r.table("scenario");
   r.only(s, "scenario", {"name", "description", "model", "dt_s", "duration_s",
-                         "command_delay_steps", "seed"});
+                         "command_delay_steps", "seed", "secure"});
   sc.name = r.safe_name("scenario.name", r.string(s, "scenario", "name"));
   sc.description = r.string_or(s, "scenario", "description", "");
   const std::string model = r.string_or(s, "scenario", "model", "");
@@ -422,6 +422,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       static_cast<int>(r.integer_in_or(s, "scenario", "command_delay_steps", 0, 1000, 0));
   sc.seed = static_cast<std::uint64_t>(
       r.integer_in_or(s, "scenario", "seed", 0, std::numeric_limits<long long>::max(), 1));
+  sc.secure = r.string_or(s, "scenario", "secure", "none");
+  if (sc.secure != "none" && sc.secure != "sign" && sc.secure != "encrypt")
+    r.fail("'scenario.secure' = " + Reader::quote(sc.secure) + ": expected none, sign or encrypt");
 
   if (const toml::table* p = r.table_opt("plant")) {
     r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient",

@@ -126,6 +126,9 @@ struct Scenario {
   std::vector<SwapEntry> swaps;            // [[swap]], in step order
   FaultSettings faults;
   std::vector<LaunchEntry> launch;
+  // DDS Security of a distributed run (`scole run --secure` overrides it): none, sign (every
+  // participant authenticated, every message signed) or encrypt (encrypted as well).
+  std::string secure = "none";
 
   double dt_s() const { return dt_ns * 1e-9; }
 };

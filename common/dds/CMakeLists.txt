@@ -13,3 +13,13 @@ target_include_directories(scole_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 # through dds/transport.hpp; the vendor libraries stay private: their headers never do.
 target_link_libraries(scole_dds PUBLIC scole_idl_samples PRIVATE scole_idl_cyclone scole_idl_fastdds)
 target_link_libraries(scole_dds PRIVATE scole_paths)
+# Cyclone's builtin DDS Security plugins (Debian ships them in libddsc0debian/, off the
+# loader's path): their directory, for the participant's dds.sec.*.library.path properties.
+find_library(SCOLE_CYCLONE_SECURITY_AUTH dds_security_auth
+  PATH_SUFFIXES libddsc0debian ${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian)
+if(SCOLE_CYCLONE_SECURITY_AUTH)
+  get_filename_component(SCOLE_CYCLONE_SECURITY_DIR ${SCOLE_CYCLONE_SECURITY_AUTH} DIRECTORY)
+else()
+  set(SCOLE_CYCLONE_SECURITY_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian)
+endif()
+target_compile_definitions(scole_dds PRIVATE SCOLE_CYCLONE_SECURITY_DIR="${SCOLE_CYCLONE_SECURITY_DIR}")

@@ -76,9 +76,10 @@ inline Qos reliable_keep_all_qos(std::chrono::nanoseconds max_blocking) {
 
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain_id)
+  // `qos`: null for the defaults (the DDS Security properties when given, dds.sec.*).
+  explicit Participant(dds_domainid_t domain_id, const dds_qos_t* qos = nullptr)
       : domain_id_(domain_id),
-        entity_(dds_create_participant(domain_id, nullptr, nullptr),
+        entity_(dds_create_participant(domain_id, qos, nullptr),
                 "dds_create_participant(domain " + std::to_string(domain_id) + ")") {}
   dds_entity_t get() const { return entity_.get(); }
   dds_domainid_t domain_id() const { return domain_id_; }

@@ -2,6 +2,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -174,12 +175,45 @@ class CycloneReader final : public Reader<T> {
   std::map<dds_instance_handle_t, Source> sources_;
 };
 
+// Where Cyclone's builtin security plugins are (Debian: libddsc0debian/ beside libddsc): the
+// environment variable SCOLE_CYCLONE_SECURITY_DIR if set, else the directory CMake found.
+std::string plugin_path(const char* name) {
+  const char* env = std::getenv("SCOLE_CYCLONE_SECURITY_DIR");
+  const std::string dir = env && *env ? env : SCOLE_CYCLONE_SECURITY_DIR;
+  return dir + "/lib" + name + ".so";
+}
+
+// The participant QoS of DDS Security (the property names of dds_security_api_defs.h).
+cyclone::Qos security_qos(const Security& sec) {
+  cyclone::Qos qos = cyclone::make_qos();
+  if (!sec.enabled()) return qos;
+  const auto set = [&](const char* name, const std::string& value) {
+    dds_qset_prop(qos.get(), name, value.c_str());
+  };
+  set("dds.sec.auth.library.path", plugin_path("dds_security_auth"));
+  set("dds.sec.auth.library.init", "init_authentication");
+  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  set("dds.sec.auth.identity_ca", "file:" + sec.identity_ca);
+  set("dds.sec.auth.identity_certificate", "file:" + sec.identity_certificate);
+  set("dds.sec.auth.private_key", "file:" + sec.private_key);
+  set("dds.sec.access.library.path", plugin_path("dds_security_ac"));
+  set("dds.sec.access.library.init", "init_access_control");
+  set("dds.sec.access.library.finalize", "finalize_access_control");
+  set("dds.sec.access.permissions_ca", "file:" + sec.permissions_ca);
+  set("dds.sec.access.governance", "file:" + sec.governance);
+  set("dds.sec.access.permissions", "file:" + sec.permissions);
+  set("dds.sec.crypto.library.path", plugin_path("dds_security_crypto"));
+  set("dds.sec.crypto.library.init", "init_crypto");
+  set("dds.sec.crypto.library.finalize", "finalize_crypto");
+  return qos;
+}
+
 class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
  public:
-  explicit CycloneParticipant(std::uint32_t domain_id)
+  CycloneParticipant(std::uint32_t domain_id, const Security& sec)
       : ParticipantOf(Vendor::Cyclone, domain_id),
-        participant_(
-            std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id))) {
+        participant_(std::make_shared<cyclone::Participant>(
+            static_cast<dds_domainid_t>(domain_id), security_qos(sec).get())) {
     dds_guid_t guid{};
     cyclone::check(dds_get_guid(participant_->get(), &guid), "dds_get_guid(participant)");
     std::memcpy(id_.prefix.data(), guid.v, id_.prefix.size());
@@ -203,8 +237,9 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
 
 }  // namespace
 
-std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id) {
-  return std::make_unique<CycloneParticipant>(domain_id);
+std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id,
+                                                     const Security& security) {
+  return std::make_unique<CycloneParticipant>(domain_id, security);
 }
 
 }  // namespace scole::dds

@@ -188,11 +188,33 @@ class FastDdsReader final : public Reader<T> {
   typename Tr::Wire wire_;
 };
 
+// A participant of the default profile, with the DDS Security properties of the builtin
+// plugins (PropertyPolicy) when `sec` is enabled. Fast DDS reads "file://" URIs (PKIDH.cpp),
+// Cyclone "file:" ones.
+std::shared_ptr<fastdds::Participant> make_secured(std::uint32_t domain_id, const Security& sec) {
+  if (!sec.enabled()) return std::make_shared<fastdds::Participant>(domain_id);
+  fdds::DomainParticipantQos qos = fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  auto& p = qos.properties().properties();
+  const auto set = [&](const std::string& name, const std::string& value) {
+    p.emplace_back(name, value);
+  };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + sec.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + sec.identity_certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + sec.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + sec.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + sec.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + sec.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  return std::make_shared<fastdds::Participant>(domain_id, qos);
+}
+
 class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
  public:
-  explicit FastDdsParticipant(std::uint32_t domain_id)
+  FastDdsParticipant(std::uint32_t domain_id, const Security& sec)
       : ParticipantOf(Vendor::FastDds, domain_id),
-        participant_(std::make_shared<fastdds::Participant>(domain_id)),
+        participant_(make_secured(domain_id, sec)),
         publisher_(std::make_shared<fastdds::Publisher>(participant_)),
         subscriber_(std::make_shared<fastdds::Subscriber>(participant_)) {
     const auto& prefix = participant_->get()->guid().guidPrefix;
@@ -226,8 +248,9 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
 
 }  // namespace
 
-std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id) {
-  return std::make_unique<FastDdsParticipant>(domain_id);
+std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id,
+                                                     const Security& security) {
+  return std::make_unique<FastDdsParticipant>(domain_id, security);
 }
 
 }  // namespace scole::dds

@@ -1,7 +1,10 @@
 // Vendor-neutral parts of the transport facade.
 #include "dds/transport.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -79,6 +82,38 @@ Source Source::from_hex(std::string_view s) {
 }
 
 bool operator==(const ProbeSample& a, const ProbeSample& b) { return bit_equal(a, b); }
+
+Security Security::in_dir(const std::string& dir) {
+  const std::string d = std::filesystem::absolute(dir).lexically_normal().string() + "/";
+  return {d + "identity_ca.pem",    d + "identity.pem",   d + "identity_key.pem",
+          d + "permissions_ca.pem", d + "governance.p7s", d + "permissions.p7s"};
+}
+
+void Security::check(const std::string& option) const {
+  for (const std::string* f : {&identity_ca, &identity_certificate, &private_key, &permissions_ca,
+                               &governance, &permissions}) {
+    std::error_code ec;
+    if (f->empty()) throw std::invalid_argument(option + ": a security file is not named");
+    if (!std::filesystem::is_regular_file(*f, ec))
+      throw std::invalid_argument(option + ": " + *f + ": not found (or not a regular file)");
+    if (::access(f->c_str(), R_OK) != 0)
+      throw std::invalid_argument(option + ": " + *f + ": not readable");
+  }
+}
+
+std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id,
+                                              const Security& security) {
+  if (!security.enabled()) return make_participant(vendor, domain_id);
+  switch (vendor) {
+    case Vendor::Cyclone:
+      return make_cyclone_participant(domain_id, security);
+    case Vendor::FastDds:
+      return make_fastdds_participant(domain_id, security);
+    case Vendor::InProcess:
+      break;
+  }
+  throw std::invalid_argument("DDS Security: the in-process bus has no network to protect");
+}
 
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id) {
   switch (vendor) {

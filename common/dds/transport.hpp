@@ -40,6 +40,8 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -170,11 +172,25 @@ class Participant {
   // or the endpoint.
   template <class T>
   std::unique_ptr<Writer<T>> make_writer(const std::string& topic, const EndpointQos& qos = {}) {
-    return new_writer(static_cast<const T*>(nullptr), topic, qos);
+    auto w = new_writer(static_cast<const T*>(nullptr), topic, qos);
+    note(written_, topic);
+    return w;
   }
   template <class T>
   std::unique_ptr<Reader<T>> make_reader(const std::string& topic, const EndpointQos& qos = {}) {
-    return new_reader(static_cast<const T*>(nullptr), topic, qos);
+    auto r = new_reader(static_cast<const T*>(nullptr), topic, qos);
+    note(read_, topic);
+    return r;
+  }
+  // The topics of the writers and of the readers made on this participant so far (what a
+  // node's ports declared: the permissions of a member of a secured run).
+  std::set<std::string> topics_written() const {
+    std::lock_guard<std::mutex> lock(topics_mutex_);
+    return written_;
+  }
+  std::set<std::string> topics_read() const {
+    std::lock_guard<std::mutex> lock(topics_mutex_);
+    return read_;
   }
 
  protected:
@@ -187,6 +203,35 @@ class Participant {
                                                 const EndpointQos& qos) = 0;
   SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_DECLARE_ENDPOINTS)
 #undef SCOLE_DDS_DECLARE_ENDPOINTS
+
+ private:
+  void note(std::set<std::string>& topics, const std::string& topic) {
+    std::lock_guard<std::mutex> lock(topics_mutex_);
+    topics.insert(topic);
+  }
+  mutable std::mutex topics_mutex_;
+  std::set<std::string> written_, read_;
+};
+
+// DDS Security of a participant: the builtin plugins of both vendors (PKI-DH authentication,
+// Access-Permissions access control, AES-GCM-GMAC cryptography), from the files of one
+// component's folder (what orchestrator/secure.hpp writes for each member of a run):
+//   identity_ca.pem     the run's CA certificate (it signs every identity)
+//   identity.pem        this participant's certificate, subject CN=<member>
+//   identity_key.pem    its private key (ECDSA P-256)
+//   permissions_ca.pem  the CA that signed the two documents below
+//   governance.p7s      what is protected on the domain (S/MIME, signed)
+//   permissions.p7s     what this participant may publish and subscribe to (S/MIME, signed)
+// Every path absolute. All empty: no security (a plain participant).
+struct Security {
+  std::string identity_ca, identity_certificate, private_key;
+  std::string permissions_ca, governance, permissions;
+  bool enabled() const { return !identity_ca.empty(); }
+  // The six files of a component's folder `dir` (made absolute).
+  static Security in_dir(const std::string& dir);
+  // Throws std::invalid_argument "<option>: <file>: <why>" for the first of the six that is not
+  // a readable regular file.
+  void check(const std::string& option) const;
 };
 
 // Creates a participant in `domain_id` (0..230 with the default RTPS port mapping and 60
@@ -195,6 +240,11 @@ class Participant {
 // Vendor::InProcess: an in-memory bus per domain id shared by every participant of this
 // process (no network, no config needed); see common/dds/inprocess_transport.cpp.
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id);
+// The same with DDS Security (`security.enabled()`; else a plain one). Throws std::runtime_error
+// when the vendor refuses the files (a permissions document that does not grant the domain, a
+// certificate the CA did not sign), std::invalid_argument for the in-process bus.
+std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id,
+                                              const Security& security);
 
 // What this process's Cyclone and Fast DDS endpoints did so far (the in-process bus is not
 // counted): samples written, samples taken, and take() calls (polls included). For the

@@ -25,7 +25,8 @@ long long parse_int(const std::string& key, const std::string& v) {
 namespace {
 // --join RUN_ID: what the run's registry entry says (run id, domain, vendor, profile, scenario,
 // steps); options given on the command line win.
-void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_domain) {
+void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_domain,
+                        std::string& secure_root) {
   const std::string path = run_registry_dir() + "/" + id + ".json";
   std::ifstream f(path);
   if (!f) throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
@@ -41,6 +42,7 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
     o.grant_window = j.value("grant_window", o.grant_window);
+    secure_root = j.value("secure_dir", std::string());
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }
@@ -52,9 +54,11 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
   ProcessOptions o;
   o.component = component;
   bool have_domain = false;
+  std::string secure_root;  // a secured run's secure/ folder, from its registry entry
   // --join first: the explicit options below override what the registry says.
   for (int i = 1; i + 1 < argc; ++i)
-    if (std::string(argv[i]) == "--join") join_from_registry(argv[i + 1], o, have_domain);
+    if (std::string(argv[i]) == "--join")
+      join_from_registry(argv[i + 1], o, have_domain, secure_root);
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(key + ": missing value");
@@ -71,6 +75,7 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
     else if (key == "--dds-profile") o.dds_profile = v;
     else if (key == "--instance") o.name = v;
+    else if (key == "--secure") o.secure_dir = v;
     else if (key == "--grant-window") {
       o.grant_window = parse_int(key, v);
       if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
@@ -86,20 +91,27 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
         "--dds inprocess: a process on the in-process bus reaches no other process; expected "
         "cyclone or fastdds");
   if (o.name.empty()) o.name = component;
+  if (o.secure_dir.empty() && !secure_root.empty()) o.secure_dir = secure_root + "/" + o.name;
+  if (!o.secure_dir.empty()) dds::Security::in_dir(o.secure_dir).check("--secure " + o.secure_dir);
   return o;
 }
 
 std::vector<std::string> process_arguments(const ProcessOptions& o) {
-  return {"--scenario", o.scenario_path, "--run-id", o.run_id,
+  std::vector<std::string> a = {"--scenario", o.scenario_path, "--run-id", o.run_id,
           "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
           "--steps", std::to_string(o.steps), "--give-up-s",
           std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile,
           "--instance", o.name.empty() ? o.component : o.name,
           "--grant-window", std::to_string(o.grant_window)};
+  if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});
+  return a;
 }
 
 Participant::Participant(const ProcessOptions& o)
-    : Participant(o, dds::make_participant(o.vendor, o.domain)) {}
+    : Participant(o, dds::make_participant(o.vendor, o.domain,
+                                           o.secure_dir.empty()
+                                               ? dds::Security{}
+                                               : dds::Security::in_dir(o.secure_dir))) {}
 
 Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),

@@ -92,9 +92,12 @@ struct ProcessOptions {
   std::string data_dir;       // --join: the run's data directory (models), unless
                               // SCOLE_DATA_DIR is set
   long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
+  std::string secure_dir;       // --secure DIR: this participant's DDS Security files
+                                // (dds::Security::in_dir); empty: none (--join: the run's
+                                // secure/<instance>)
 };
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME]; or --join RUN_ID [--instance NAME] [...]: the run id,
+// [--dds-profile P] [--instance NAME] [--secure DIR]; or --join RUN_ID [--instance NAME] [...]: the run id,
 // domain, vendor, profile, scenario and steps from the run's registry entry;
 // throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);

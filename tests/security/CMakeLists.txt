@@ -15,3 +15,16 @@ foreach(vendor cyclone fastdds)
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
+
+# DDS Security (--secure): the digest, an unauthenticated outsider, a member's identity used
+# for a topic its permissions do not grant.
+foreach(vendor cyclone fastdds)
+  foreach(case digest outsider denied)
+    add_test(NAME security.secure.${case}.${vendor}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh $<TARGET_FILE:scole>
+              $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
+              ${vendor} ${case} ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt)
+    set_tests_properties(security.secure.${case}.${vendor} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+      ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+  endforeach()
+endforeach()

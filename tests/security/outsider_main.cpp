@@ -7,6 +7,13 @@
 //              with --stop-after N it stops itself (SIGSTOP) once it has taken N samples, with
 //              --die-after N it kills itself (SIGKILL): the outside reader, stopped or dead
 //              mid-run, that a run must not wait for.
+//   --blind    writes a Command (controller "udc10") and an ActuatorForce for every step of the
+//              run, 10 values each, without having seen any (what an outsider that sees nothing
+//              can still try), then forges what it sees as --forge does.
+// With --identity DIR it joins under the DDS Security files of DIR (a member's folder of a
+// secured run, or one made for the test; --identity-of NAME: the run's own folder of member
+// NAME); without, it has none (unauthenticated). An endpoint
+// the run's access control refuses is listed in "refused" (its creation failed).
 // It ends when the run's registry entry is gone (the run is over) or after --timeout-s.
 // Prints what it did as one JSON line on stdout.
 #include <signal.h>
@@ -34,6 +41,18 @@ using Clock = std::chrono::steady_clock;
 namespace dds = scole::dds;
 namespace ls = scole::lockstep;
 
+// Makes an endpoint; one the vendor refuses (access control) is null, its topic in `refused`.
+template <class Make>
+auto try_make(Make make, const char* topic, std::vector<std::string>& refused) -> decltype(make()) {
+  try {
+    return make();
+  } catch (const std::exception& e) {
+    std::cerr << "scole-outsider: " << topic << ": refused: " << e.what() << "\n";
+    refused.push_back(topic);
+    return nullptr;
+  }
+}
+
 template <class T>
 void forge(T& s, long long step) {
   s.step = step;
@@ -49,19 +68,21 @@ void forge(T& s, long long step) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string run_id, mode = "--forge";
+  std::string run_id, mode = "--forge", identity, identity_of;
   double timeout_s = 120;
   long long stop_after = -1, die_after = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--run" && i + 1 < argc) run_id = argv[++i];
-    else if (a == "--forge" || a == "--listen") mode = a;
+    else if (a == "--forge" || a == "--listen" || a == "--blind") mode = a;
+    else if (a == "--identity" && i + 1 < argc) identity = argv[++i];
+    else if (a == "--identity-of" && i + 1 < argc) identity_of = argv[++i];
     else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
     else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
     else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
     else {
-      std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --listen [--stop-after N | "
-                   "--die-after N]] [--timeout-s S]\n";
+      std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --blind | --listen "
+                   "[--stop-after N | --die-after N]] [--identity DIR | --identity-of NAME] [--timeout-s S]\n";
       return 2;
     }
   }
@@ -93,31 +114,77 @@ int main(int argc, char** argv) {
   const std::string profile = j.value("dds_profile", std::string("loopback"));
   if (config_dir.empty()) dds::apply_config(profile);
   else dds::apply_config(profile, config_dir);
-  auto part = dds::make_participant(dds::vendor_from_string(j.at("dds").get<std::string>()),
-                                    j.at("domain").get<std::uint32_t>());
-  auto r_cmd = part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true});
-  auto r_force = part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
-  auto r_state = part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState);
-  auto r_meas = part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
+  // --identity-of NAME: the folder of NAME in the run's own secure/ (from its registry entry).
+  if (!identity_of.empty()) identity = j.value("secure_dir", std::string()) + "/" + identity_of;
+  dds::Security sec;
+  if (!identity.empty()) {
+    sec = dds::Security::in_dir(identity);
+    try {
+      sec.check("--identity " + identity);
+    } catch (const std::exception& e) {
+      std::cerr << "scole-outsider: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  std::unique_ptr<dds::Participant> part;
+  try {
+    part = dds::make_participant(dds::vendor_from_string(j.at("dds").get<std::string>()),
+                                 j.at("domain").get<std::uint32_t>(), sec);
+  } catch (const std::exception& e) {
+    std::cout << nlohmann::json{{"mode", mode.substr(2)}, {"participant_refused", e.what()}}.dump()
+              << std::endl;
+    return 0;
+  }
+  std::vector<std::string> refused;
+  auto r_cmd = try_make([&] { return part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true}); },
+                        ls::kTopicCommand, refused);
+  auto r_force = try_make(
+      [&] { return part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
+      ls::kTopicActuatorForce, refused);
+  auto r_state = try_make(
+      [&] { return part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState); },
+      ls::kTopicPlantState, refused);
+  auto r_meas = try_make(
+      [&] { return part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true}); },
+      ls::kTopicMeasurement, refused);
   std::unique_ptr<dds::Writer<dds::CommandSample>> w_cmd;
   std::unique_ptr<dds::Writer<dds::ActuatorForceSample>> w_force;
-  if (mode == "--forge") {
-    w_cmd = part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true});
-    w_force = part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
+  std::vector<std::string> refused_writers;
+  if (mode != "--listen") {
+    w_cmd = try_make([&] { return part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true}); },
+                     ls::kTopicCommand, refused_writers);
+    w_force = try_make(
+        [&] { return part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
+        ls::kTopicActuatorForce, refused_writers);
   }
+  // What the run's readers of those topics matched (an unauthenticated writer matches none).
+  auto matched = [&] {
+    nlohmann::json m;
+    if (w_cmd) m["command"] = w_cmd->matched_readers();
+    if (w_force) m["actuator_force"] = w_force->matched_readers();
+    return m;
+  };
+  nlohmann::json max_matched = matched();
   std::vector<dds::CommandSample> cmds;
   std::vector<dds::ActuatorForceSample> forces;
   std::vector<dds::PlantStateSample> states;
   std::vector<dds::MeasurementSample> meas;
   long long seen = 0, written = 0;
   long long cmd_from = 0, force_from = 0;  // the next step to forge from
+  long long blind_from = 0;                 // the next step to write blind
   while (std::filesystem::exists(reg) && Clock::now() - t0 < limit) {
     cmds.clear();
     forces.clear();
     states.clear();
     meas.clear();
-    seen += static_cast<long long>(r_cmd->take(cmds, 5ms) + r_force->take(forces, 0ns) +
-                                   r_state->take(states, 0ns) + r_meas->take(meas, 0ns));
+    std::size_t got = 0;
+    if (r_cmd) got += r_cmd->take(cmds, 5ms);
+    if (r_force) got += r_force->take(forces, r_cmd ? 0ns : std::chrono::nanoseconds(5ms));
+    if (r_state) got += r_state->take(states, 0ns);
+    if (r_meas) got += r_meas->take(meas, 0ns);
+    seen += static_cast<long long>(got);
+    for (auto& [k, v] : matched().items())
+      if (v.get<long long>() > max_matched.value(k, 0LL)) max_matched[k] = v;
     if (stop_after >= 0 && seen >= stop_after) {
       std::cout << nlohmann::json{{"mode", "stopped"}, {"seen", seen}}.dump() << std::endl;
       stop_after = -1;
@@ -127,12 +194,30 @@ int main(int argc, char** argv) {
       std::cout << nlohmann::json{{"mode", "killed"}, {"seen", seen}}.dump() << std::endl;
       ::raise(SIGKILL);
     }
-    if (!w_cmd) continue;
+    if (!w_cmd && !w_force) continue;
     try {
+      // Blind: a batch of steps a pass, written whether or not anyone matched.
+      for (long long k = blind_from; mode == "--blind" && k < steps && k < blind_from + 50; ++k) {
+        if (w_cmd) {
+          w_cmd->write(dds::CommandSample{run_id, "udc10", k, std::vector<double>(10, 1.0)});
+          ++written;
+        }
+        if (w_force) {
+          dds::ActuatorForceSample f;
+          f.run_id = run_id;
+          f.step = k;
+          f.dt_s = 0.01;
+          for (auto* v : {&f.F_start, &f.Fc, &f.a, &f.b, &f.command_total, &f.feedback, &f.force_end})
+            v->assign(10, 1.0);
+          w_force->write(f);
+          ++written;
+        }
+      }
+      if (mode == "--blind") blind_from = std::min(steps, blind_from + 50);
       // Every step not forged yet, ahead of the real samples (a forgery that arrives first
       // must not take the step's place), then the step just seen once more.
       for (auto& c : cmds) {
-        if (c.run_id != run_id) continue;
+        if (c.run_id != run_id || !w_cmd) continue;
         for (long long k = std::max<long long>(cmd_from, c.step); k < steps && k < c.step + 128; ++k) {
           dds::CommandSample f = c;
           forge(f, k);
@@ -142,7 +227,7 @@ int main(int argc, char** argv) {
         cmd_from = std::max<long long>(cmd_from, c.step + 128);
       }
       for (auto& a : forces) {
-        if (a.run_id != run_id) continue;
+        if (a.run_id != run_id || !w_force) continue;
         for (long long k = std::max<long long>(force_from, a.step); k < steps && k < a.step + 128; ++k) {
           dds::ActuatorForceSample f = a;
           forge(f, k);
@@ -155,8 +240,14 @@ int main(int argc, char** argv) {
       std::cerr << "scole-outsider: " << e.what() << "\n";
     }
   }
-  std::cout << nlohmann::json{{"mode", mode.substr(2)}, {"seen", seen}, {"forged", written},
-                              {"participant", part->id().hex()}}
+  std::cout << nlohmann::json{{"mode", mode.substr(2)},
+                              {"seen", seen},
+                              {"forged", written},
+                              {"participant", part->id().hex()},
+                              {"authenticated", sec.enabled()},
+                              {"refused_readers", refused},
+                              {"refused_writers", refused_writers},
+                              {"matched_max", max_matched}}
                    .dump()
             << std::endl;
   return 0;
