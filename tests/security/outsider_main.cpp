@@ -158,13 +158,15 @@ int main(int argc, char** argv) {
         ls::kTopicActuatorForce, refused_writers);
   }
   // What the run's readers of those topics matched (an unauthenticated writer matches none).
-  auto matched = [&] {
-    nlohmann::json m;
-    if (w_cmd) m["command"] = w_cmd->matched_readers();
-    if (w_force) m["actuator_force"] = w_force->matched_readers();
-    return m;
+  // The most readers of the run each writer matched (its own reader of the topic aside).
+  std::size_t matched_cmd = 0, matched_force = 0;
+  auto others = [](std::size_t n, bool own) { return n > (own ? 1u : 0u) ? n - (own ? 1 : 0) : 0; };
+  auto note_matched = [&] {
+    if (w_cmd) matched_cmd = std::max(matched_cmd, others(w_cmd->matched_readers(), r_cmd != nullptr));
+    if (w_force)
+      matched_force = std::max(matched_force, others(w_force->matched_readers(), r_force != nullptr));
   };
-  nlohmann::json max_matched = matched();
+  std::vector<dds::Source> from;
   std::vector<dds::CommandSample> cmds;
   std::vector<dds::ActuatorForceSample> forces;
   std::vector<dds::PlantStateSample> states;
@@ -177,14 +179,14 @@ int main(int argc, char** argv) {
     forces.clear();
     states.clear();
     meas.clear();
-    std::size_t got = 0;
-    if (r_cmd) got += r_cmd->take(cmds, 5ms);
-    if (r_force) got += r_force->take(forces, r_cmd ? 0ns : std::chrono::nanoseconds(5ms));
-    if (r_state) got += r_state->take(states, 0ns);
-    if (r_meas) got += r_meas->take(meas, 0ns);
-    seen += static_cast<long long>(got);
-    for (auto& [k, v] : matched().items())
-      if (v.get<long long>() > max_matched.value(k, 0LL)) max_matched[k] = v;
+    from.clear();
+    if (r_cmd) r_cmd->take_from(cmds, &from, 5ms);
+    if (r_force) r_force->take_from(forces, &from, r_cmd ? 0ns : std::chrono::nanoseconds(5ms));
+    if (r_state) r_state->take_from(states, &from, 0ns);
+    if (r_meas) r_meas->take_from(meas, &from, 0ns);
+    // Its own samples (its readers match its own writers) are not seen from the run.
+    for (const auto& s : from) seen += s != part->id();
+    note_matched();
     if (stop_after >= 0 && seen >= stop_after) {
       std::cout << nlohmann::json{{"mode", "stopped"}, {"seen", seen}}.dump() << std::endl;
       stop_after = -1;
@@ -247,7 +249,8 @@ int main(int argc, char** argv) {
                               {"authenticated", sec.enabled()},
                               {"refused_readers", refused},
                               {"refused_writers", refused_writers},
-                              {"matched_max", max_matched}}
+                              {"matched_max", {{"command", matched_cmd},
+                                               {"actuator_force", matched_force}}}}
                    .dump()
             << std::endl;
   return 0;

@@ -72,7 +72,8 @@ if files < 6 * 7:
     print(f"FAIL: {files} files in secure/, expected 6 for each of at least 7 participants")
     sys.exit(1)
 if case != "digest":
-    o = [json.loads(l) for l in open(sys.argv[4]) if l.strip()][-1]
+    # Fast DDS logs its errors on stdout too: the JSON lines are the outsider's.
+    o = [json.loads(l) for l in open(sys.argv[4]) if l.startswith("{")][-1]
     print(f"outsider: {o}")
     if case == "outsider":
         ok = (not o["authenticated"] and o["seen"] == 0 and o["forged"] > 0 and
