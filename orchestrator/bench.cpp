@@ -298,7 +298,8 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
-  const int stages = 5 + c.ring + c.per_node + c.swap + c.memory + c.secure;  // in process, round trips, 3 vendors
+  const int stages =
+      5 + c.ring + c.per_node + c.swap + c.memory + 2 * c.secure;  // in process, round trips, 3 vendors
   int stage = 0;
   auto say = [&](const std::string& what) {
     if (c.progress) *c.progress << "[" << ++stage << "/" << stages << "] " << what << std::endl;

@@ -229,15 +229,15 @@ void check_run_options(const RunOptions& o) {
     throw std::invalid_argument("--steps " + std::to_string(o.steps) + ": expected >= 1");
   if (o.d.domain < -1 || o.d.domain > 230)
     throw std::invalid_argument("--domain " + std::to_string(o.d.domain) + ": expected 0..230");
-  if (!o.d.secure.empty() && o.d.secure != "none" && o.d.secure != "sign" && o.d.secure != "encrypt")
+  if (!o.d.secure.empty() && o.d.secure != "none" && o.d.secure != "sign" &&
+      o.d.secure != "encrypt")
     throw std::invalid_argument("--secure=" + o.d.secure + ": expected sign, encrypt or none");
   if (!(o.d.step_deadline_s >= 0.05 && o.d.step_deadline_s <= 3600))
     throw std::invalid_argument("--step-deadline-s " + num(o.d.step_deadline_s) +
                                 ": expected a number in [0.05, 3600]");
   if (o.inprocess)
-    for (const char* opt :
-         {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s", "--record-batch-us",
-          "--secure"})
+    for (const char* opt : {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s",
+                            "--record-batch-us", "--secure"})
       if (given(o, opt))
         throw std::invalid_argument(std::string(opt) +
                                     ": a distributed run's option; an in-process run has no "

@@ -1,6 +1,4 @@
 #include "distributed.hpp"
-#include "measurements.hpp"
-#include "pacing.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -19,7 +17,9 @@
 #include "launch.hpp"
 #include "lockstep/cost.hpp"
 #include "lockstep/lockstep.hpp"
+#include "measurements.hpp"
 #include "members.hpp"
+#include "pacing.hpp"
 #include "paths/paths.hpp"
 #include "record.hpp"
 #include "registry.hpp"
@@ -102,9 +102,9 @@ std::string make_run_id(const Options& o, const Scenario& sc) {
 
 // The DDS Security mode of a run: --secure, else the scenario's; refused with --dds mixed.
 secure::Mode secure_mode(const Options& o, const Scenario& sc) {
-  const secure::Mode m = o.secure.empty()
-                             ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
-                             : secure::mode_from_string(o.secure, "--secure");
+  const secure::Mode m =
+      o.secure.empty() ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
+                       : secure::mode_from_string(o.secure, "--secure");
   if (m != secure::Mode::None && o.dds == "mixed")
     throw std::invalid_argument(
         std::string(o.secure.empty() ? sc.source_path + ": 'scenario.secure'" : "--secure") +
@@ -123,7 +123,8 @@ class SecureFiles {
     if (mode == secure::Mode::None) return;
     if (o.out_dir.empty()) {
       char tmpl[] = "/tmp/scole-secure-XXXXXX";
-      if (::mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp(/tmp/scole-secure-XXXXXX) failed");
+      if (::mkdtemp(tmpl) == nullptr)
+        throw std::runtime_error("mkdtemp(/tmp/scole-secure-XXXXXX) failed");
       root_ = std::string(tmpl) + "/secure";
       temp_ = tmpl;
     } else {
@@ -311,9 +312,9 @@ nlohmann::json run_distributed(const Options& o) {
   const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;
 
-  auto part = dds::make_participant(vendors.at("orchestrator"),
-                                    static_cast<uint32_t>(domain.domain()),
-                                    secured.of(secure::kOrchestrator));
+  auto part =
+      dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()),
+                            secured.of(secure::kOrchestrator));
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true});
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
   auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
@@ -326,7 +327,8 @@ nlohmann::json run_distributed(const Options& o) {
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
-  const Launcher launcher(sc, {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
+  const Launcher launcher(sc,
+                          {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
                            o.grant_window, secured.root()},
                           procs);
   for (auto& m : members.list) launcher.start(m);

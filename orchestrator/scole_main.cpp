@@ -141,8 +141,9 @@ int main(int argc, char** argv) {
   bench->add_flag_callback("--no-swap", [&bo] { bo.swap = false; }, "skip the live swap latency");
   bench->add_flag_callback("--no-ring", [&bo] { bo.ring = false; },
                            "skip the bare DDS rings (the transport's floor)");
-  bench->add_flag_callback("--no-secure", [&bo] { bo.secure = false; },
-                           "skip the lockstep runs with DDS Security (--secure) against plain");
+  bench->add_flag_callback(
+      "--no-secure", [&bo] { bo.secure = false; },
+      "skip the lockstep runs with DDS Security (--secure) against plain");
   bench->add_option("--repeats", bo.repeats, "lockstep runs per vendor combination (spread)")
       ->check(CLI::Range(1, 50));
 

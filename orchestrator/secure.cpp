@@ -168,6 +168,7 @@ std::string utc(long offset_s) {
 
 const char* kind_of(Mode m) { return m == Mode::Encrypt ? "ENCRYPT" : "SIGN"; }
 
+// clang-format off (the documents line by line)
 // OMG DDS Security 1.1, 9.4.1.2 (the elements in the schema's order, which both vendors need).
 // Signed: the payload is not signed on its own (data_protection_kind NONE): Fast DDS 2.9 fails
 // to decode every payload so signed ("Error decoding encoded payload", the run stalls at step
@@ -231,6 +232,8 @@ std::string permissions(const std::string& name, const Access& a, int domain) {
          "  </permissions>\n"
          "</dds>\n";
 }
+
+// clang-format on
 
 // In-process buses of their own (far above the DDS range and the in-process runs' buses).
 std::uint32_t next_bus() {

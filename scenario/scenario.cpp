@@ -394,8 +394,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   sc.source_path = source_path;
   sc.text = text;
   const toml::table& s = r.table("scenario");
-  r.only(s, "scenario", {"name", "description", "model", "dt_s", "duration_s",
-                         "command_delay_steps", "seed", "secure"});
+  r.only(s, "scenario",
+         {"name", "description", "model", "dt_s", "duration_s", "command_delay_steps", "seed",
+          "secure"});
   sc.name = r.safe_name("scenario.name", r.string(s, "scenario", "name"));
   sc.description = r.string_or(s, "scenario", "description", "");
   const std::string model = r.string_or(s, "scenario", "model", "");

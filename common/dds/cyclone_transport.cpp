@@ -212,8 +212,8 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
  public:
   CycloneParticipant(std::uint32_t domain_id, const Security& sec)
       : ParticipantOf(Vendor::Cyclone, domain_id),
-        participant_(std::make_shared<cyclone::Participant>(
-            static_cast<dds_domainid_t>(domain_id), security_qos(sec).get())) {
+        participant_(std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id),
+                                                            security_qos(sec).get())) {
     dds_guid_t guid{};
     cyclone::check(dds_get_guid(participant_->get(), &guid), "dds_get_guid(participant)");
     std::memcpy(id_.prefix.data(), guid.v, id_.prefix.size());
@@ -238,7 +238,7 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
 }  // namespace
 
 std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id,
-                                                     const Security& security) {
+                                                      const Security& security) {
   return std::make_unique<CycloneParticipant>(domain_id, security);
 }
 

@@ -54,10 +54,9 @@ class Participant {
                           "create_participant(domain " + std::to_string(domain_id) + ")")) {}
   // With a QoS of its own (the default profile's plus the DDS Security properties).
   Participant(fdds::DomainId_t domain_id, const fdds::DomainParticipantQos& qos)
-      : participant_(
-            check_created(fdds::DomainParticipantFactory::get_instance()->create_participant(
-                              domain_id, qos),
-                          "create_participant(domain " + std::to_string(domain_id) + ")")) {}
+      : participant_(check_created(
+            fdds::DomainParticipantFactory::get_instance()->create_participant(domain_id, qos),
+            "create_participant(domain " + std::to_string(domain_id) + ")")) {}
   ~Participant() {
     // Children are gone (each holds a shared_ptr to this); nothing else to delete.
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

@@ -193,7 +193,8 @@ class FastDdsReader final : public Reader<T> {
 // Cyclone "file:" ones.
 std::shared_ptr<fastdds::Participant> make_secured(std::uint32_t domain_id, const Security& sec) {
   if (!sec.enabled()) return std::make_shared<fastdds::Participant>(domain_id);
-  fdds::DomainParticipantQos qos = fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  fdds::DomainParticipantQos qos =
+      fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
   auto& p = qos.properties().properties();
   const auto set = [&](const std::string& name, const std::string& value) {
     p.emplace_back(name, value);
@@ -249,7 +250,7 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
 }  // namespace
 
 std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id,
-                                                     const Security& security) {
+                                                      const Security& security) {
   return std::make_unique<FastDdsParticipant>(domain_id, security);
 }
 

@@ -11,9 +11,9 @@
 namespace scole::dds {
 
 std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id,
-                                                     const Security& security = {});
+                                                      const Security& security = {});
 std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id,
-                                                     const Security& security = {});
+                                                      const Security& security = {});
 std::unique_ptr<Participant> make_inprocess_participant(std::uint32_t domain_id);
 
 // The part every vendor's Participant shares: its vendor and domain, and the new_writer /

@@ -97,21 +97,25 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
 }
 
 std::vector<std::string> process_arguments(const ProcessOptions& o) {
-  std::vector<std::string> a = {"--scenario", o.scenario_path, "--run-id", o.run_id,
-          "--domain", std::to_string(o.domain), "--dds", std::string(dds::to_string(o.vendor)),
-          "--steps", std::to_string(o.steps), "--give-up-s",
-          std::to_string(static_cast<long long>(o.give_up_s)), "--dds-profile", o.dds_profile,
-          "--instance", o.name.empty() ? o.component : o.name,
-          "--grant-window", std::to_string(o.grant_window)};
+  std::vector<std::string> a = {
+      "--scenario",     o.scenario_path,
+      "--run-id",       o.run_id,
+      "--domain",       std::to_string(o.domain),
+      "--dds",          std::string(dds::to_string(o.vendor)),
+      "--steps",        std::to_string(o.steps),
+      "--give-up-s",    std::to_string(static_cast<long long>(o.give_up_s)),
+      "--dds-profile",  o.dds_profile,
+      "--instance",     o.name.empty() ? o.component : o.name,
+      "--grant-window", std::to_string(o.grant_window)};
   if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});
   return a;
 }
 
 Participant::Participant(const ProcessOptions& o)
-    : Participant(o, dds::make_participant(o.vendor, o.domain,
-                                           o.secure_dir.empty()
-                                               ? dds::Security{}
-                                               : dds::Security::in_dir(o.secure_dir))) {}
+    : Participant(
+          o, dds::make_participant(
+                 o.vendor, o.domain,
+                 o.secure_dir.empty() ? dds::Security{} : dds::Security::in_dir(o.secure_dir))) {}
 
 Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),

@@ -97,9 +97,9 @@ struct ProcessOptions {
                                 // secure/<instance>)
 };
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME] [--secure DIR]; or --join RUN_ID [--instance NAME] [...]: the run id,
-// domain, vendor, profile, scenario and steps from the run's registry entry;
-// throws std::invalid_argument naming a wrong or missing option.
+// [--dds-profile P] [--instance NAME] [--secure DIR]; or --join RUN_ID [--instance NAME] [...]: the
+// run id, domain, vendor, profile, scenario and steps from the run's registry entry; throws
+// std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
 

@@ -28,3 +28,8 @@ foreach(vendor cyclone fastdds)
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
+add_test(NAME security.secure.bad_input
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_bad_input.sh $<TARGET_FILE:scole>
+          $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
+set_tests_properties(security.secure.bad_input PROPERTIES TIMEOUT 60
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")

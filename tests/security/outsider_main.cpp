@@ -74,15 +74,19 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--run" && i + 1 < argc) run_id = argv[++i];
-    else if (a == "--forge" || a == "--listen" || a == "--blind") mode = a;
-    else if (a == "--identity" && i + 1 < argc) identity = argv[++i];
-    else if (a == "--identity-of" && i + 1 < argc) identity_of = argv[++i];
+    else if (a == "--forge" || a == "--listen" || a == "--blind")
+      mode = a;
+    else if (a == "--identity" && i + 1 < argc)
+      identity = argv[++i];
+    else if (a == "--identity-of" && i + 1 < argc)
+      identity_of = argv[++i];
     else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
     else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
     else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
     else {
       std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --blind | --listen "
-                   "[--stop-after N | --die-after N]] [--identity DIR | --identity-of NAME] [--timeout-s S]\n";
+                   "[--stop-after N | --die-after N]] [--identity DIR | --identity-of NAME] "
+                   "[--timeout-s S]\n";
       return 2;
     }
   }
@@ -136,14 +140,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::vector<std::string> refused;
-  auto r_cmd = try_make([&] { return part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true}); },
-                        ls::kTopicCommand, refused);
-  auto r_force = try_make(
-      [&] { return part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
-      ls::kTopicActuatorForce, refused);
-  auto r_state = try_make(
-      [&] { return part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState); },
-      ls::kTopicPlantState, refused);
+  auto r_cmd =
+      try_make([&] { return part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true}); },
+               ls::kTopicCommand, refused);
+  auto r_force =
+      try_make([&] { return part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
+               ls::kTopicActuatorForce, refused);
+  auto r_state =
+      try_make([&] { return part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState); },
+               ls::kTopicPlantState, refused);
   auto r_meas = try_make(
       [&] { return part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true}); },
       ls::kTopicMeasurement, refused);
@@ -151,8 +156,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<dds::Writer<dds::ActuatorForceSample>> w_force;
   std::vector<std::string> refused_writers;
   if (mode != "--listen") {
-    w_cmd = try_make([&] { return part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true}); },
-                     ls::kTopicCommand, refused_writers);
+    w_cmd =
+        try_make([&] { return part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true}); },
+                 ls::kTopicCommand, refused_writers);
     w_force = try_make(
         [&] { return part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
         ls::kTopicActuatorForce, refused_writers);
@@ -162,9 +168,11 @@ int main(int argc, char** argv) {
   std::size_t matched_cmd = 0, matched_force = 0;
   auto others = [](std::size_t n, bool own) { return n > (own ? 1u : 0u) ? n - (own ? 1 : 0) : 0; };
   auto note_matched = [&] {
-    if (w_cmd) matched_cmd = std::max(matched_cmd, others(w_cmd->matched_readers(), r_cmd != nullptr));
+    if (w_cmd)
+      matched_cmd = std::max(matched_cmd, others(w_cmd->matched_readers(), r_cmd != nullptr));
     if (w_force)
-      matched_force = std::max(matched_force, others(w_force->matched_readers(), r_force != nullptr));
+      matched_force =
+          std::max(matched_force, others(w_force->matched_readers(), r_force != nullptr));
   };
   std::vector<dds::Source> from;
   std::vector<dds::CommandSample> cmds;
@@ -173,7 +181,7 @@ int main(int argc, char** argv) {
   std::vector<dds::MeasurementSample> meas;
   long long seen = 0, written = 0;
   long long cmd_from = 0, force_from = 0;  // the next step to forge from
-  long long blind_from = 0;                 // the next step to write blind
+  long long blind_from = 0;                // the next step to write blind
   while (std::filesystem::exists(reg) && Clock::now() - t0 < limit) {
     cmds.clear();
     forces.clear();
@@ -209,7 +217,8 @@ int main(int argc, char** argv) {
           f.run_id = run_id;
           f.step = k;
           f.dt_s = 0.01;
-          for (auto* v : {&f.F_start, &f.Fc, &f.a, &f.b, &f.command_total, &f.feedback, &f.force_end})
+          for (auto* v :
+               {&f.F_start, &f.Fc, &f.a, &f.b, &f.command_total, &f.feedback, &f.force_end})
             v->assign(10, 1.0);
           w_force->write(f);
           ++written;
@@ -249,8 +258,8 @@ int main(int argc, char** argv) {
                               {"authenticated", sec.enabled()},
                               {"refused_readers", refused},
                               {"refused_writers", refused_writers},
-                              {"matched_max", {{"command", matched_cmd},
-                                               {"actuator_force", matched_force}}}}
+                              {"matched_max",
+                               {{"command", matched_cmd}, {"actuator_force", matched_force}}}}
                    .dump()
             << std::endl;
   return 0;
