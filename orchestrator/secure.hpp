@@ -12,8 +12,8 @@
 //
 // A participant's folder is all it needs (a component on another host gets only its own).
 // The governance refuses unauthenticated participants and protects discovery, liveliness and
-// every topic with signatures (Mode::Sign: RTPS messages, submessages and payloads signed,
-// AES-GMAC) or encryption (Mode::Encrypt: AES-GCM). The permissions of a member are the
+// every topic with signatures (Mode::Sign: RTPS messages and submessages signed, AES-GMAC; the
+// payloads through the submessages that carry them) or encryption (Mode::Encrypt: AES-GCM). The permissions of a member are the
 // topics its node's ports declare (member_ports); the orchestrator publishes the grants and
 // swap replies and reads every scole topic; `scole swap` writes swap requests and reads the
 // replies. Everything is allowed on the run's domain only, until the certificates expire (a
