@@ -57,6 +57,8 @@ struct Options {
   bool announce = false;                // print the run id and domain on stderr
   double lease_s = 0;                   // every member's liveliness lease (0.1..60 s);
                                         // 0: the scenario's faults.lease_s (1 s)
+  std::string secure;                   // DDS Security: none, sign or encrypt (secure.hpp);
+                                        // empty: the scenario's (scenario.secure)
 };
 
 // Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):

@@ -172,6 +172,7 @@ void Launcher::start(Member& m) const {
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
   po.lease = cfg_.lease;
+  if (!cfg_.secure_dir.empty()) po.secure_dir = cfg_.secure_dir + "/" + m.name;
   m.child = Child{};
   m.child.name = m.name;
   m.child.vendor = po.vendor;

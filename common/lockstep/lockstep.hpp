@@ -99,14 +99,17 @@ struct ProcessOptions {
   // started for is ready when a Status with this token says so, whatever the process's pid
   // (a [[launch]] wrapper may fork). Empty: none (a joined member).
   std::string token;
+  std::string secure_dir;       // --secure DIR: this participant's DDS Security files
+                                // (dds::Security::in_dir); empty: none (--join: the run's
+                                // secure/<instance>)
 };
 // The lease's bounds (--lease-ms, 'run.lease_s'): long enough for the middleware to assert
 // it under load, short enough to be a failure detector.
 inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T]; or --join RUN_ID [--instance
-// NAME] [...]: the run id, domain, vendor, profile, scenario and steps from the run's registry
-// entry; throws std::invalid_argument naming a wrong or missing option.
+// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]; or --join
+// RUN_ID [--instance NAME] [...]: the run id, domain, vendor, profile, scenario and steps from
+// the run's registry entry; throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
 
