@@ -400,9 +400,10 @@ int plot(const std::string& dir, std::ostream& out) {
   return 0;
 }
 
-int paper(const std::string& dir, std::ostream& out, bool full_order) {
+int paper(const std::string& dir, std::ostream& out, bool full_order, const std::string& page) {
   report::PaperOptions po;
   po.full_order = full_order;
+  po.page = page;
   const int disagreements = report::paper(dir, out, po);
   (void)disagreements;  // reported on the page; measured disagreement is not a failure
   return 0;

@@ -62,7 +62,8 @@ int swap(const SwapOptions& o, std::ostream& out);
 
 // PNG figures of a run's record (gnuplot); the results page of every Sec. VII case.
 int plot(const std::string& dir, std::ostream& out);
-int paper(const std::string& dir, std::ostream& out, bool full_order = false);
+int paper(const std::string& dir, std::ostream& out, bool full_order = false,
+          const std::string& page = "");
 
 struct SweepOptions {
   std::string file;          // SWEEP.toml

@@ -3,6 +3,7 @@
 // beside the paper's claim and the measured numbers.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -98,6 +99,25 @@ std::string range_xy(const Line& a, const Line& b) {
          fmt(y0 / 1.15) + ":" + fmt(y1 * 1.15) + "]";
 }
 
+}  // namespace
+
+// The largest rigid-body roll error of a run (rad about x0): the rigid rotation modes'
+// coordinates u4-u6 times their rotation about x0 (any node's: the motion is rigid).
+double peak_rigid_roll_error(const Run& r) {
+  const RunSetup& s = *r.setup();
+  const int d = 6 * s.shuttle + 3;
+  std::vector<double> roll(r.t().size(), 0.0);
+  for (int m = 3; m < 6; ++m) {
+    const std::vector<double>& u = r.col("u" + std::to_string(m + 1));
+    for (size_t i = 0; i < roll.size(); ++i) roll[i] += s.ma.X(d, m) * u[i];
+  }
+  double p = 0;
+  for (double v : roll) p = std::max(p, std::abs(v));
+  return p;
+}
+
+namespace {
+
 // Fig. 3: the maneuver's switching history, rate and angle; the switching at samples and the
 // overshoot it causes for Fig. 3a.
 void fig3(const Run& r, const std::string& png, const std::string& title, std::ostream& log) {
@@ -191,8 +211,122 @@ void truth_richer_than_design(std::ostringstream& md, const std::string& out, st
   md << "\n";
 }
 
+// Sec. VIII, robustness of the mass-matrix maneuver distribution: the Eq. (22) loads with each
+// node's mass off by +-error as the distribution sees it, against the moment at the shuttle.
+// Returns whether the claim is reproduced (see the criterion in the page's text).
+bool mass_distribution_section(std::ostringstream& md, const std::string& out, std::ostream& log,
+                               const Case& shuttle_moment) {
+  md << "## Sec. VIII: robustness of the mass-matrix maneuver distribution\n\nPaper "
+        "(conclusions): the force distributions of the maneuver (Eq. 22) and of UDC depend "
+        "only on the mass matrix, which is time invariant, so they are not affected during the "
+        "maneuver and are robust. Measured: the 30 deg roll without vibration control applied by "
+        "the Eq. 22 loads at every node DOF (switched at samples, through Eq. 27), with each "
+        "node's mass as the distribution sees it off by +-e (`maneuver.distribution_mass_error`, "
+        "the sign per node from a fixed sequence), against the same roll applied as a moment at "
+        "the shuttle (`fig5_roll30_none`). The criterion, set before measuring: robust if the "
+        "elastic energy excited grows smoothly with e and at e = 10 % stays below that of the "
+        "moment at the shuttle.\n\n| maneuver applied by | mass error e | peak elastic energy "
+        "(ft lbf) | final elastic energy (ft lbf) | antenna rotation peak x0 (rad) |\n"
+        "|---|---|---|---|---|\n";
+  auto row = [&](const std::string& what, const std::string& e, const Case& c) {
+    md << "| " << what << " | " << e << " | " << fmt(num(c, "peak_energy_elastic")) << " | "
+       << fmt(num(c, "final_energy_elastic")) << " | "
+       << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
+  };
+  row("moment at the shuttle", "-", shuttle_moment);
+  std::vector<double> peaks;
+  double at10 = 0;
+  for (double e : {0.0, 0.02, 0.05, 0.1, 0.2, 0.5}) {
+    Case c;
+    if (e == 0.0) {
+      c = run_case("claim_massdist_roll30_distributed_none", out, log, nullptr, "", false);
+    } else if (e == 0.1) {
+      c = run_case("claim_massdist_roll30_distributed_err10_none", out, log, nullptr, "", false);
+      at10 = num(c, "peak_energy_elastic");
+    } else {
+      Scenario sc = load_scenario(resolve_scenario("claim_massdist_roll30_distributed_none"));
+      sc.maneuver.distribution_mass_error = e;
+      c = run_case(sc.name, out, log, &sc, sc.name + "_err" + fmt(100 * e), false);
+    }
+    peaks.push_back(num(c, "peak_energy_elastic"));
+    row("Eq. 22 at every node DOF", fmt(100 * e) + " %", c);
+  }
+  bool smooth = true;
+  for (size_t i = 1; i < peaks.size(); ++i) smooth = smooth && peaks[i] >= peaks[i - 1];
+  const bool ok = smooth && at10 < num(shuttle_moment, "peak_energy_elastic");
+  md << "\nPeak elastic energy at e = 10 % against the moment at the shuttle: " << fmt(at10)
+     << " vs " << fmt(num(shuttle_moment, "peak_energy_elastic")) << " ft lbf ("
+     << fmt(at10 / num(shuttle_moment, "peak_energy_elastic")) << " x); growing with e: "
+     << (smooth ? "yes" : "no") << ". ";
+  return ok;
+}
+
+// Sec. VIII, the actuator locations: the maneuver's moment applied at other nodes than the
+// shuttle, and UDC with its four thrusters elsewhere than the mast tip and the hub.
+std::pair<bool, bool> placement_section(std::ostringstream& md, const std::string& out,
+                                        std::ostream& log, const Case& shuttle_moment,
+                                        const Case& udc10) {
+  md << "## Sec. VIII: the optimal actuator locations are the points of maximum mass\n\nPaper "
+        "(conclusions): the optimal actuator locations are the points of maximum mass, both for "
+        "the maneuver and for the vibration control. Measured, for the maneuver: the 30 deg "
+        "roll without vibration control, its moment switched at samples through Eq. 27 at the "
+        "shuttle (13.85 slug, `fig5_roll30_none`) or at a node of the appendage; for the "
+        "vibration control: the 30 deg roll under decentralized UDC with the shuttle's six "
+        "actuators and four thrusters (x0, y0) at the mast tip and the hub (`fig6_roll30_udc10`) "
+        "or at other antenna nodes. The Eq. 64 mass of each thruster is in the table.\n\n"
+        "| maneuver moment at | peak elastic energy (ft lbf) | final elastic energy (ft lbf) "
+        "| antenna rotation peak x0 (rad) |\n|---|---|---|---|\n";
+  struct Alt {
+    std::string where, scenario;
+  };
+  bool man_ok = true;
+  auto mrow = [&](const std::string& where, const Case& c) {
+    md << "| " << where << " | " << fmt(num(c, "peak_energy_elastic")) << " | "
+       << fmt(num(c, "final_energy_elastic")) << " | "
+       << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>());
+    if (!c.summary["failure"].is_null())
+      md << "; **failed at step " << c.summary["failure"].value("step", -1LL) << ": "
+         << c.summary["failure"].value("cause", std::string("?")) << "**";
+    md << " |\n";
+  };
+  mrow("shuttle", shuttle_moment);
+  for (const Alt& a : {Alt{"mast tip", "claim_placement_roll30_moment_mast_tip_none"},
+                       Alt{"antenna hub", "claim_placement_roll30_moment_hub_none"}}) {
+    const Case c = run_case(a.scenario, out, log, nullptr, "", false);
+    mrow(a.where, c);
+    man_ok = man_ok &&
+             num(shuttle_moment, "peak_energy_elastic") < num(c, "peak_energy_elastic") &&
+             num(shuttle_moment, "final_energy_elastic") < num(c, "final_energy_elastic");
+  }
+  md << "\nThe moment at the shuttle excites the least elastic energy: "
+     << (man_ok ? "yes" : "no") << ".\n\n| UDC, thrusters at | Eq. 64 mass of the four "
+        "thrusters (slug) | final energy (ft lbf) | energy integral (ft lbf s) | effort (lbf s "
+        "+ ft lbf s) |\n|---|---|---|---|---|\n";
+  auto urow = [&](const std::string& where, const Case& c) {
+    const RunSetup s = make_setup(load_scenario(c.summary["scenario_file"].get<std::string>()));
+    std::string masses;
+    for (size_t i = 6; i < s.design.actuators.size(); ++i)
+      masses += (masses.empty() ? "" : ", ") + fmt(s.design.m_actuator(static_cast<int>(i)));
+    md << "| " << where << " | " << masses << " | " << fmt(num(c, "final_energy")) << " | "
+       << fmt(num(c, "energy_integral")) << " | " << fmt(num(c, "effort")) << " |\n";
+  };
+  urow("mast tip and hub (`fig6_roll30_udc10`)", udc10);
+  bool udc_ok = true;
+  for (const Alt& a : {Alt{"rim vertices 2 and 4", "claim_placement_roll30_udc10_rim24"},
+                       Alt{"hub and antenna tip", "claim_placement_roll30_udc10_tip"}}) {
+    const Case c = run_case(a.scenario, out, log, nullptr, "", false);
+    urow(a.where, c);
+    udc_ok = udc_ok && num(udc10, "final_energy") < num(c, "final_energy") &&
+             num(udc10, "energy_integral") < num(c, "energy_integral");
+  }
+  md << "\nUDC with the thrusters at the mast tip and the hub leaves the least energy: "
+     << (udc_ok ? "yes" : "no") << ". ";
+  return {man_ok, udc_ok};
+}
+
 // Full order against quasi-modal: the table of `scole paper --full-order`.
-void full_order_section(std::ostringstream& md, const std::string& out, std::ostream& log) {
+void full_order_section(std::ostringstream& md, const std::string& out, std::ostream& log,
+                        std::map<std::string, OrderComparison>& done) {
   md << "## Full order against quasi-modal\n\nEach Sec. VII scenario run again with the "
         "full-order plant (`[plant] order = \"full\"`: every DOF of the mesh, the exponential "
         "integrator) and compared with its quasi-modal run (the scenario's modes). The "
@@ -204,7 +338,8 @@ void full_order_section(std::ostringstream& md, const std::string& out, std::ost
   double worst = 0;
   int failed_runs = 0;
   for (const std::string& name : full_order_cases()) {
-    const OrderComparison c = compare_orders(name, out, log);
+    if (!done.count(name)) done.emplace(name, compare_orders(name, out, log));
+    const OrderComparison& c = done.at(name);
     worst = std::max(worst, c.max_rel_diff);
     md << "| " << name << " | " << c.dof << " / " << c.modes << " | " << fmt(c.full.peak_energy)
        << " / " << fmt(c.quasi.peak_energy) << " | " << fmt(c.full.final_energy) << " / "
@@ -318,10 +453,12 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
          << " | " << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
     md << "\n";
   };
+  std::vector<std::string> figures;  // the page's figures, in order
   auto img = [&](const std::string& file, const std::string& alt) {
     md << "![" << alt << "](" << file << ")\n\n";
+    figures.push_back(file);
   };
-  const int stages = po.full_order ? 8 : 7;
+  const int stages = po.full_order ? 9 : 8;
   int stage = 0;
   auto begin = [&](const std::string& what) {
     log << "[" << ++stage << "/" << stages << "] " << what << std::endl;
@@ -362,42 +499,56 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
   {
     // Sec. VII after Fig. 4: the effect of actuator dynamics on the maneuver control, as for
     // the vibration control, grows with the ratio of the mean maneuver rate to the actuators'
-    // decay rate |a|. Figs. 3a-c apply the moment through Eq. 27; the same runs with ideal
-    // actuators (the moment applied as commanded) give the degradation.
+    // decay rate |a|. Each Fig. 3 case is run with its moment through the shuttle's moment
+    // actuators switched at samples (Figs. 3b, c switch continuously, which applies the moment
+    // as commanded and leaves nothing to compare), once through Eq. 27 and once ideally. A lag
+    // of 1/|a| behind a rate theta_dot leaves the attitude theta_dot / |a| behind: at the
+    // switch, where the rate peaks at twice the mean, about 2 x mean rate / |a|.
     md << "### The effect of actuator dynamics on the maneuver\n\nPaper (after Fig. 4): as "
           "for the vibration control, the effect of actuator dynamics on the maneuver grows "
           "with the ratio of the mean angular maneuver velocity to the actuator decay rate. "
-          "Measured: each Fig. 3 case with the moment applied ideally and through Eq. 27 (a = "
-          "-10); the lag leaves the rigid body off its target, which is energy of the "
-          "perturbed motion at the end.\n\n| case | mean rate / abs(a) | final energy, Eq. 27 / "
-          "ideal (ft lbf) | peak energy, Eq. 27 / ideal (ft lbf) | antenna rotation peak x0, "
-          "Eq. 27 / ideal (rad) |\n|---|---|---|---|---|\n";
+          "Measured: each Fig. 3 case with its moment switched at samples through the shuttle's "
+          "moment actuators (Figs. 3b and 3c switch continuously, a moment applied as commanded, "
+          "so both are rerun so), once through Eq. 27 (a = -10) and once ideally. The lag leaves "
+          "the shuttle's attitude behind the maneuver's reference: the peak of that error "
+          "(the rigid-body part of the roll's perturbation, from the rigid-body modal coordinates: the shuttle's own rotation also carries the appendage's vibration) is the degradation; a first-order "
+          "lag behind a rate theta_dot is theta_dot / abs(a), at the switch about 2 x mean rate / "
+          "abs(a).\n\n| case | mean rate / abs(a) (rad) | peak attitude error, Eq. 27 / ideal "
+          "(rad) | its growth over the ideal, / (mean rate / abs(a)) | final energy, Eq. 27 / "
+          "ideal (ft lbf) | peak elastic energy, Eq. 27 / ideal (ft lbf) |\n"
+          "|---|---|---|---|---|---|\n";
     const char* names[] = {"fig3a_roll30_m20", "fig3b_roll180_m20", "fig3c_roll180_m60"};
     std::vector<double> ratio, degradation;
+    auto peak_abs = [](const Case& c, const char*) { return peak_rigid_roll_error(Run(c.dir)); };
     for (int i = 0; i < 3; ++i) {
       Scenario sc = load_scenario(resolve_scenario(names[i]));
+      sc.maneuver.discrete_switching = true;
+      const Case lag =
+          run_case(names[i], out, log, &sc, std::string(names[i]) + "_sampled_eq27", false);
       sc.act_dynamics = false;
-      const Case id = run_case(names[i], out, log, &sc, std::string(names[i]) + "_ideal", false);
-      const double rate = sc.maneuver.angle_rad / num(f3[i], "maneuver_s");
+      const Case id =
+          run_case(names[i], out, log, &sc, std::string(names[i]) + "_sampled_ideal", false);
+      const double rate = sc.maneuver.angle_rad / num(lag, "maneuver_s");
       ratio.push_back(rate / std::abs(sc.act_a_per_s));
-      const double ef = num(f3[i], "final_energy"), ei = num(id, "final_energy");
-      degradation.push_back(ef - ei);
-      md << "| " << names[i] << " | " << fmt(ratio.back()) << " | " << fmt(ef) << " / " << fmt(ei)
-         << " | " << fmt(num(f3[i], "peak_energy")) << " / " << fmt(num(id, "peak_energy"))
-         << " | " << fmt(f3[i].summary["antenna_rotation_peak"]["x0"].get<double>()) << " / "
-         << fmt(id.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
+      const double el = peak_abs(lag, "shuttle_rot_x0_rad"), ei = peak_abs(id, "shuttle_rot_x0_rad");
+      degradation.push_back(el - ei);
+      md << "| " << names[i] << " | " << fmt(ratio.back()) << " | " << fmt(el) << " / " << fmt(ei)
+         << " | " << fmt((el - ei) / ratio.back()) << " | " << fmt(num(lag, "final_energy"))
+         << " / " << fmt(num(id, "final_energy")) << " | "
+         << fmt(num(lag, "peak_energy_elastic")) << " / " << fmt(num(id, "peak_energy_elastic"))
+         << " |\n";
     }
-    // The ordering of the ratios: 3b (20 ft-lb) below 3a below 3c in rate, per case above.
     bool monotone = true;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        if (ratio[static_cast<size_t>(i)] < ratio[static_cast<size_t>(j)] &&
-            !(degradation[static_cast<size_t>(i)] <= degradation[static_cast<size_t>(j)]))
-          monotone = false;
-    md << "\nActuator dynamics degrades the maneuver (final energy above the ideal one) in every "
-          "case, and more as the ratio grows: "
+    for (size_t i = 0; i < 3; ++i)
+      for (size_t j = 0; j < 3; ++j)
+        if (ratio[i] < ratio[j] && !(degradation[i] < degradation[j])) monotone = false;
+    md << "\nActuator dynamics degrades the maneuver (the attitude error above the ideal one) in "
+          "every case, and more as the ratio grows: "
        << verdict(monotone && *std::min_element(degradation.begin(), degradation.end()) > 0)
-       << "\n\n";
+       << " The final energy is not the measure: the lag delays the moment's switching without "
+          "changing its impulse or its first moment, so the maneuver ends at the same angle and "
+          "rate, and the smoother moment excites less vibration than the ideal bang-bang (the "
+          "last columns).\n\n";
   }
   md << "The uncontrolled 180 deg roll at 60 ft-lb: the paper reports deformations exceeding the "
         "small-motion assumption. Measured: antenna rotation relative to the shuttle up to "
@@ -599,6 +750,26 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
   truth_richer_than_design(md, out, log, {{"none", &none}, {"UDC, 10 pairs", &udc},
                                           {"natural, distributed", &nat},
                                           {"projected, collocated", &pco}});
+  std::map<std::string, OrderComparison> orders;  // full order against quasi-modal, by case
+  if (po.full_order) {
+    // The richest truth of all: every DOF of the mesh against the 15-mode design.
+    const std::string pc = "fig7_roll30_projected_collocated";
+    orders.emplace(pc, compare_orders(pc, out, log));
+    const OrderComparison& c = orders.at(pc);
+    md << "At full order (every DOF of the mesh, " << c.dof << ", against the same 15-mode "
+       << "design; the table of full order against quasi-modal below), projected sensing and "
+          "actuating with the 10 collocated pairs ";
+    if (!c.full_failure.empty())
+      md << "does not survive: the run " << c.full_failure << ", the peak energy "
+         << fmt(c.full.peak_energy) << " ft lbf against " << fmt(c.quasi.peak_energy)
+         << " quasi-modal. The same law on the 30-mode plant above stays bounded, so what "
+            "grows is in the modes past the 30th: spillover, the 10 sensors' pseudo-inverse "
+            "estimates of the 15 design modes seeing the unmodeled ones and the projected forces "
+            "feeding them back.\n\n";
+    else
+      md << "runs to the end, final energy " << fmt(c.full.final_energy) << " against "
+         << fmt(c.quasi.final_energy) << " ft lbf quasi-modal.\n\n";
+  }
 
   md << "## Fig. 9: torque on the shuttle about x0 (UDC, 30 deg)\n\nThe command (the maneuver's "
         "moment switched at samples plus the vibration control's) and the actuator's output "
@@ -676,15 +847,44 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
   img("fig12_udc10.png", "Fig. 12, time-lapse, UDC 10");
   img("fig12_udc12.png", "Fig. 12, time-lapse, UDC 12");
 
+  begin("Sec. VIII: mass-matrix distributions, actuator locations");
+  md << verdict(mass_distribution_section(md, out, log, none)) << "\n\n";
+  {
+    const auto [man_ok, udc_ok] = placement_section(md, out, log, none, udc);
+    md << "\n\n- the maneuver: " << verdict(man_ok) << "\n- the vibration control: "
+       << verdict(udc_ok) << "\n\n";
+  }
+
   if (po.full_order) {
     begin("full order against quasi-modal");
-    full_order_section(md, out, log);
+    full_order_section(md, out, log, orders);
   }
   begin("writing paper.md");
-  md << "## Reproduce\n\n    build/bin/scole paper --out " << out
+  md << "## Reproduce\n\n    build/bin/scole paper" << (po.full_order ? " --full-order" : "")
+     << " --out " << out << (po.page.empty() ? "" : " --page " + po.page)
      << "\n\nClaims not reproduced: " << disagreements << ".\n";
   std::ofstream page(out + "/paper.md");
   page << md.str();
+  page.close();
+  if (!po.page.empty()) {
+    // The same page elsewhere, its figures copied into the folder named after it and every
+    // link into that folder.
+    namespace fs = std::filesystem;
+    const fs::path at(po.page);
+    const fs::path dir = at.parent_path() / at.stem();
+    fs::create_directories(dir);
+    std::string text = md.str();
+    for (const std::string& f : figures) {
+      fs::copy_file(fs::path(out) / f, dir / f, fs::copy_options::overwrite_existing);
+      const std::string from = "](" + f + ")", to = "](" + at.stem().string() + "/" + f + ")";
+      for (size_t p = text.find(from); p != std::string::npos; p = text.find(from, p + to.size()))
+        text.replace(p, from.size(), to);
+    }
+    std::ofstream copy(po.page);
+    copy << text;
+    if (!copy) throw std::runtime_error("cannot write " + po.page);
+    log << "written: " << po.page << " (figures in " << dir.string() << ")" << std::endl;
+  }
   log << "written: " << out << "/paper.md (" << disagreements << " claims not reproduced)"
       << std::endl;
   return disagreements;

@@ -445,6 +445,7 @@ void RecordComponent::add(long long k, const PlantOutput& o, const ActuatorStep*
   sha_.update(o.x);
   sha_.update(o.x_dot);
   peak_ = std::max(peak_, o.energy_total);
+  peak_elastic_ = std::max(peak_elastic_, o.energy_elastic);
   if (rows_ > 0) energy_integral_ += 0.5 * (final_ + o.energy_total) * dt;  // trapezoid
   final_ = o.energy_total;
   final_elastic_ = o.energy_elastic;
@@ -481,6 +482,7 @@ nlohmann::json RecordComponent::finish(const nlohmann::json& failure, double wal
   j["final_energy"] = final_;
   j["final_energy_elastic"] = final_elastic_;
   j["peak_energy"] = peak_;
+  j["peak_energy_elastic"] = peak_elastic_;
   j["energy_integral"] = energy_integral_;
   j["effort"] = effort_;
   j["effort_total"] = effort_total_;

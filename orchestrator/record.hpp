@@ -166,7 +166,8 @@ class RecordComponent {
   bool keep_ = false;
   std::vector<double> kept_, kept_meas_;
   Sha256 sha_;
-  double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0;
+  double effort_ = 0, effort_total_ = 0, peak_ = 0, final_ = 0, final_elastic_ = 0,
+         peak_elastic_ = 0;
   // The same efforts split into forces (lbf s) and moments (ft lbf s).
   double effort_f_ = 0, effort_m_ = 0, effort_total_f_ = 0, effort_total_m_ = 0;
   double energy_integral_ = 0;  // int E dt, ft lbf s

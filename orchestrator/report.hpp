@@ -91,6 +91,9 @@ std::vector<std::string> plot_run(const std::string& dir, std::ostream* log = nu
 // measurements disagree with (0 when every finding is reproduced). One line per stage to log.
 struct PaperOptions {
   bool full_order = false;  // also run every case at full order and compare (full_order_cases)
+  // Non-empty: the page is also written there (docs/paper.md), its figures copied into the
+  // folder beside it named after it (docs/paper/) and linked from there.
+  std::string page;
 };
 int paper(const std::string& out_dir, std::ostream& log, const PaperOptions& o = {});
 
@@ -113,6 +116,10 @@ struct OrderComparison {
 };
 OrderComparison compare_orders(const std::string& name, const std::string& out_dir,
                                std::ostream& log, long long steps = 0);
+// The largest rigid-body roll error of a recorded run (rad about x0), from the rigid rotation
+// modes' coordinates: the attitude the maneuver's actuators left behind its reference.
+double peak_rigid_roll_error(const Run& r);
+
 // The Sec. VII scenarios `scole paper --full-order` checks.
 std::vector<std::string> full_order_cases();
 

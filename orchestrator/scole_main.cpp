@@ -86,6 +86,10 @@ int main(int argc, char** argv) {
   bool paper_full = false;
   paper->add_flag("--full-order", paper_full,
                   "also run every case with the full-order plant and tabulate the differences");
+  std::string paper_page;
+  paper->add_option("--page", paper_page,
+                    "also write the page to FILE (docs/paper.md), its figures beside it in FILE's "
+                    "name without .md (docs/paper/)");
   run->add_option("--domain", ro.d.domain, "DDS domain id (default: the first free of 100..149)");
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
   run->add_option("--grant-window", ro.d.grant_window, "steps granted ahead of the record")
@@ -187,7 +191,7 @@ int main(int argc, char** argv) {
     if (*swap) return scole::cli::swap(so, std::cout);
     if (*replay) return scole::cli::replay(rp, std::cout);
     if (*plot) return scole::cli::plot(plot_dir, std::cout);
-    if (*paper) return scole::cli::paper(paper_dir, std::cout, paper_full);
+    if (*paper) return scole::cli::paper(paper_dir, std::cout, paper_full, paper_page);
     if (*pong)
       return scole::distributed::bench_pong(scole::dds::vendor_from_string(pong_dds),
                                             static_cast<std::uint32_t>(pong_domain));

@@ -497,7 +497,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
              ": expected a number in (0, 1e6]");
   }
   if (const toml::table* m = r.table_opt("maneuver")) {
-    r.only(*m, "maneuver", {"axis", "angle_deg", "M_max_ftlb", "switching", "realization"});
+    r.only(*m, "maneuver", {"axis", "angle_deg", "M_max_ftlb", "switching", "realization",
+                            "moment_node", "distribution_mass_error"});
     ManeuverSettings& ms = sc.maneuver;
     ms.enabled = true;
     if (m->get("axis")) {
@@ -518,6 +519,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     if (re == "shuttle") ms.realization = ManeuverRealization::Shuttle;
     else if (re == "distributed") ms.realization = ManeuverRealization::Distributed;
     else r.fail("'maneuver.realization' = \"" + re + "\": expected \"shuttle\" or \"distributed\"");
+    ms.moment_node = r.string_or(*m, "maneuver", "moment_node", "shuttle");
+    if (m->get("moment_node") && ms.realization != ManeuverRealization::Shuttle)
+      r.fail("'maneuver.moment_node' is for 'maneuver.realization' = \"shuttle\" only");
+    ms.distribution_mass_error =
+        r.number_in_or(*m, "maneuver", "distribution_mass_error", 0, 0.99, 0);
+    if (m->get("distribution_mass_error") && ms.realization != ManeuverRealization::Distributed)
+      r.fail("'maneuver.distribution_mass_error' is for 'maneuver.realization' = "
+             "\"distributed\" only");
   }
   bool limits = false;
   if (const toml::table* a = r.table_opt("actuators")) {
@@ -643,14 +652,18 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   if (sc.plant.modes > st.dof())
     r.fail("'plant.modes' = " + std::to_string(sc.plant.modes) + ": the model has only " +
            std::to_string(st.dof()) + " DOF");
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Shuttle)
+    check_node("maneuver.moment_node", sc.maneuver.moment_node);
   if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Shuttle &&
       sc.maneuver.discrete_switching) {
+    const int at = st.node_index(sc.maneuver.moment_node);
     bool has = false;
     for (const auto& a : sc.actuators)
-      if (a.node == "shuttle" && a.dir >= 3) has = true;
+      if (st.node_index(a.node) == at && a.dir >= 3) has = true;
     if (!has)
-      r.fail("'maneuver': discrete switching on the shuttle needs the shuttle's moment "
-             "actuators (actuators.set = shuttle6, scole10 or scole12)");
+      r.fail("'maneuver': discrete switching at '" + sc.maneuver.moment_node +
+             "' ('maneuver.moment_node') needs moment actuators there (actuators.set = "
+             "shuttle6, scole10 or scole12 at the shuttle, or [[actuator]] with dir rx, ry, rz)");
   }
   Roster check_swaps(sc);  // throws naming a [[swap]] that cannot happen
   return sc;

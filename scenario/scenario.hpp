@@ -23,6 +23,12 @@ struct ManeuverSettings {
   double M_max_ftlb = 20;
   bool discrete_switching = true;  // decided at samples (Fig. 3a) or continuous (Fig. 3b, c)
   ManeuverRealization realization = ManeuverRealization::Shuttle;
+  // realization = shuttle: the node whose moment actuators (or, with continuous switching, whose
+  // applied moment) carry the maneuver; the shuttle by default.
+  std::string moment_node = "shuttle";
+  // realization = distributed: the relative error of each node's mass as the Eq. (22)
+  // distribution sees it (+-error, the sign per node from a fixed sequence), 0 = exact.
+  double distribution_mass_error = 0;
 };
 
 struct ActuatorEntry {

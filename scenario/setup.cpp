@@ -6,6 +6,7 @@
 #include <cstring>
 #include <deque>
 #include <iomanip>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -57,6 +58,20 @@ RunSetup make_setup(const Scenario& sc) {
     }
   }
 
+  s.moment_node = st.node_index(sc.maneuver.moment_node);
+  // The distribution's mass error: each node's 6 entries of the Eq. (22) loads scaled by
+  // 1 +- error, the sign from the low bit of a fixed std::mt19937 sequence (the standard defines
+  // its output exactly, so the perturbation is the same everywhere).
+  s.Fa_dist = s.rt.Fa;
+  s.Fcen_dist = s.rt.Fcen;
+  if (sc.maneuver.distribution_mass_error > 0) {
+    std::mt19937 signs(15u);
+    for (int i = 0; i < dof / 6; ++i) {
+      const double f = 1 + ((signs() & 1u) ? 1 : -1) * sc.maneuver.distribution_mass_error;
+      s.Fa_dist.segment<6>(6 * i) *= f;
+      s.Fcen_dist.segment<6>(6 * i) *= f;
+    }
+  }
   s.maneuver_actuators.assign(3, -1);
   for (const auto& e : sc.actuators) {
     ActuatorSpec a;
@@ -69,7 +84,7 @@ RunSetup make_setup(const Scenario& sc) {
     a.saturation = e.limit;
     a.failure = e.failure;
     a.fail_step = e.fail_step;
-    if (a.node == s.shuttle && a.dir >= 3) s.maneuver_actuators[a.dir - 3] =
+    if (a.node == s.moment_node && a.dir >= 3) s.maneuver_actuators[a.dir - 3] =
         static_cast<int>(s.actuators.size());
     s.actuators.push_back(a);
   }
@@ -91,15 +106,16 @@ RunSetup make_setup(const Scenario& sc) {
     s.B(6 * st.node_index(sc.disturbance.node) + sc.disturbance.dir, p) = 1.0;
 
   // The maneuver's applied load: the distributed Eq. (22) forces (equal to the inertial load of
-  // the rigid rotation), or a pure moment at the shuttle equal to that load's resultant about
-  // the centre of mass (continuous switching; so the rigid-body modes see no net load), or
-  // nothing here when the shuttle's actuators apply the moment switched at samples.
+  // the rigid rotation), or a pure moment at the moment node (the shuttle unless
+  // maneuver.moment_node says otherwise) equal to that load's resultant about the centre of
+  // mass (continuous switching; so the rigid-body modes see no net load), or nothing here when
+  // that node's actuators apply the moment switched at samples.
   s.Va = Eigen::VectorXd::Zero(dof);
   s.Vc = Eigen::VectorXd::Zero(dof);
   if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
       !sc.maneuver.discrete_switching) {
-    s.Va = s.rt.Fa;
-    s.Vc = s.rt.Fcen;
+    s.Va = s.Fa_dist;
+    s.Vc = s.Fcen_dist;
   } else if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed) {
     // Switched at samples, the Eq. (22) loads go through the actuators: one at every DOF.
     s.dof_actuator.assign(dof, -1);
@@ -118,8 +134,8 @@ RunSetup make_setup(const Scenario& sc) {
       // Generalized force of the inertial load on the rotation about e_d through c.
       const Eigen::Vector3d e = Eigen::Vector3d::Unit(d);
       const Eigen::VectorXd rot = R.middleCols(3, 3) * e - R.leftCols(3) * e.cross(c);
-      s.Va(6 * s.shuttle + 3 + d) = rot.dot(s.rt.Fa);
-      s.Vc(6 * s.shuttle + 3 + d) = rot.dot(s.rt.Fcen);
+      s.Va(6 * s.moment_node + 3 + d) = rot.dot(s.rt.Fa);
+      s.Vc(6 * s.moment_node + 3 + d) = rot.dot(s.rt.Fcen);
     }
   }
 
@@ -191,7 +207,8 @@ Eigen::VectorXd maneuver_command(const RunSetup& s, long long k) {
     const double wd = s.command.moment_at_step(k) / s.I_axis;
     const double w = s.command.theta_dot(k * s.sc.dt_s());
     for (size_t d = 0; d < s.dof_actuator.size(); ++d)
-      if (s.dof_actuator[d] >= 0) c(s.dof_actuator[d]) = wd * s.rt.Fa(d) + w * w * s.rt.Fcen(d);
+      if (s.dof_actuator[d] >= 0)
+        c(s.dof_actuator[d]) = wd * s.Fa_dist(d) + w * w * s.Fcen_dist(d);
     return c;
   }
   const Eigen::Vector3d m = s.command.moment_at_step(k) * s.command.axis();

@@ -34,7 +34,12 @@ struct RunSetup {
   Eigen::MatrixXd B;         // dof x (actuators + 1): the last column is the disturbance
   Eigen::VectorXd Va, Vc;    // the maneuver's applied load per theta_ddot, theta_dot^2
   DesignModel design;
-  std::vector<int> maneuver_actuators;  // shuttle rx, ry, rz in `actuators`, -1 when absent
+  // The Eq. (22) loads per theta_ddot and theta_dot^2 as the distributed maneuver computes
+  // them: rt.Fa and rt.Fcen with each node's share off by the scenario's
+  // maneuver.distribution_mass_error (equal to them when it is 0).
+  Eigen::VectorXd Fa_dist, Fcen_dist;
+  std::vector<int> maneuver_actuators;  // moment node's rx, ry, rz in `actuators`, -1 if absent
+  int moment_node = 0;                  // maneuver.moment_node (the shuttle by default)
   std::vector<int> dof_actuator;        // distributed maneuver: the actuator at each DOF
   int shuttle = 0, hub = 0;
   double I_axis = 0;         // n^T I_cm n, slug ft^2

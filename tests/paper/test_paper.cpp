@@ -3,6 +3,7 @@
 // the paper, the test asserts the measured outcome and says so.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -134,6 +135,85 @@ TEST(Paper, ActuatorDynamicsInTheLawLowersEnergyAndEffort) {
     last_gap = gap;
   }
   EXPECT_LT(last_gap, 0.05);
+}
+
+TEST(Paper, ActuatorDynamicsDelaysTheManeuverInProportionToTheMeanRateOverA) {
+  // Sec. VII after Fig. 4: the maneuver's moment through the shuttle's actuators switched at
+  // samples, through Eq. 27 (a = -10) and ideally. A first-order lag 1/|a| behind a rate
+  // theta_dot leaves the attitude theta_dot / |a| behind, largest at the switch, where the rate
+  // is twice the mean: the lag's attitude error is about 2 x (mean rate / |a|).
+  std::vector<double> ratio, lag_error;
+  for (const char* name : {"fig3a_roll30_m20", "fig3b_roll180_m20", "fig3c_roll180_m60"}) {
+    double peak[2] = {0, 0};
+    scole::Scenario sc = scole::load_scenario(std::string(SCOLE_SOURCE_DIR) + "/scenarios/" +
+                                              name + ".toml");
+    sc.maneuver.discrete_switching = true;
+    double mean_rate = 0;
+    for (int ideal = 0; ideal < 2; ++ideal) {
+      sc.act_dynamics = ideal == 0;
+      scole::RunOptions o;
+      o.out_dir = ::testing::TempDir() + "/scole_lag_" + name + std::to_string(ideal);
+      o.record_dofs = false;
+      const auto j = scole::run_inprocess(scole::make_setup(sc), o);
+      ASSERT_TRUE(j["failure"].is_null()) << name;
+      mean_rate = sc.maneuver.angle_rad / E(j, "maneuver_s");
+      peak[ideal] = scole::report::peak_rigid_roll_error(scole::report::Run(o.out_dir));
+    }
+    ratio.push_back(mean_rate / std::abs(sc.act_a_per_s));
+    lag_error.push_back(peak[0] - peak[1]);
+    // Within 25 % of 2 x mean rate / |a| (the rate is not constant over the lag's 0.1 s, and
+    // the ideal run's own sampling error is subtracted).
+    EXPECT_NEAR(lag_error.back() / ratio.back(), 2.0, 0.5) << name;
+  }
+  // Ordered as the ratio (3a, then 3b at 20 ft-lb, then 3c at 60 ft-lb).
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t k = 0; k < 3; ++k)
+      if (ratio[i] < ratio[k]) {
+        EXPECT_LT(lag_error[i], lag_error[k]) << i << " " << k;
+      }
+}
+
+TEST(Paper, MassMatrixManeuverDistributionExcitesLittleElasticMotionEvenWithAWrongMass) {
+  // Sec. VIII: the Eq. 22 loads are M times the rigid rotation's acceleration field, so the
+  // exact distribution leaves the elastic modes alone up to the centrifugal part's sampling;
+  // a mass error e adds loads of order e, whose elastic energy grows as e^2. Measured on the
+  // 30 deg roll without vibration control (peak elastic energy, ft lbf).
+  const double shuttle = E(run("fig5_roll30_none"), "peak_energy_elastic");
+  const double exact = E(run("claim_massdist_roll30_distributed_none"), "peak_energy_elastic");
+  const double err10 =
+      E(run("claim_massdist_roll30_distributed_err10_none"), "peak_energy_elastic");
+  EXPECT_LT(exact, err10);
+  EXPECT_LT(err10, shuttle);
+  // Doubling the error: the forced part of the response doubles, its energy grows by 2^2
+  // (the exact distribution's own share is small beside it); 3-5 allows for the interference
+  // of the two.
+  const double err20 = E(run("claim_massdist_roll30_distributed_err10_none",
+                             "distribution_mass_error = 0.1", "distribution_mass_error = 0.2"),
+                         "peak_energy_elastic");
+  EXPECT_GT(err20 / err10, 3.0);
+  EXPECT_LT(err20 / err10, 5.0);
+}
+
+TEST(Paper, TheManeuverMomentExcitesLeastAtTheShuttle) {
+  // Sec. VIII: the points of maximum mass are the best actuator locations for the maneuver.
+  const auto shuttle = run("fig5_roll30_none");
+  for (const char* s :
+       {"claim_placement_roll30_moment_mast_tip_none", "claim_placement_roll30_moment_hub_none"}) {
+    const auto j = run(s);
+    EXPECT_LT(E(shuttle, "peak_energy_elastic"), E(j, "peak_energy_elastic")) << s;
+    EXPECT_LT(E(shuttle, "final_energy_elastic"), E(j, "final_energy_elastic")) << s;
+  }
+}
+
+TEST(Paper, UdcThrustersAtTheMastTipAndHubLeaveTheLeastEnergy) {
+  // Sec. VIII: the points of maximum mass are the best actuator locations for the vibration
+  // control (UDC's force at a pair is its mass times the feedback, Eq. 64).
+  const auto best = run("fig6_roll30_udc10");
+  for (const char* s : {"claim_placement_roll30_udc10_rim24", "claim_placement_roll30_udc10_tip"}) {
+    const auto j = run(s);
+    EXPECT_LT(E(best, "final_energy"), E(j, "final_energy")) << s;
+    EXPECT_LT(E(best, "energy_integral"), E(j, "energy_integral")) << s;
+  }
 }
 
 // ---- The laws in closed loop ---------------------------------------------------------------
