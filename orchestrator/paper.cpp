@@ -545,7 +545,7 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
     md << "\nActuator dynamics degrades the maneuver (the attitude error above the ideal one) in "
           "every case, and more as the ratio grows: "
        << verdict(monotone && *std::min_element(degradation.begin(), degradation.end()) > 0)
-       << " The final energy is not the measure: the lag delays the moment's switching without "
+       << ". The final energy is not the measure: the lag delays the moment's switching without "
           "changing its impulse or its first moment, so the maneuver ends at the same angle and "
           "rate, and the smoother moment excites less vibration than the ideal bang-bang (the "
           "last columns).\n\n";

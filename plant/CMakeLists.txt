@@ -4,6 +4,7 @@
 add_library(scole_plant STATIC
   structure.cpp
   fem.cpp
+  lumped_mass.cpp
   scole_model.cpp
   modes.cpp
   calibrate.cpp

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lumped_mass.hpp"
 #include "scole_model.hpp"
 
 namespace scole {
@@ -150,6 +151,12 @@ RunSetup make_setup(const Scenario& sc) {
   const Eigen::MatrixXd MX = s.fe.M * X;
   dm.omega_rad_s.resize(nm);
   for (int r = 0; r < nm; ++r) dm.omega_rad_s(r) = r < 6 ? 0.0 : std::sqrt(s.ma.lambda(r));
+  // The mass of Eq. (64) at each sensor and actuator: its node's lumped mass (lumped_mass.hpp),
+  // which does not change as the mesh is refined. An actuator at every DOF (the "distributed"
+  // set) realizes Eq. (50) and Eq. (60) exactly with the consistent mass matrix; discrete
+  // actuators get the lumped mass in Eq. (50)'s projection and a diagonal Eq. (60) block, so that
+  // no law's gains depend on the mesh.
+  const bool every_dof = sc.actuator_set == "distributed";
   const int ns = static_cast<int>(s.sensors.size());
   dm.X_sensor.resize(ns, nm);
   dm.MX_sensor.resize(ns, nm);
@@ -159,7 +166,7 @@ RunSetup make_setup(const Scenario& sc) {
     dm.sensors.push_back({s.sensors[i].name, d, static_cast<int>(s.sensors[i].kind)});
     dm.X_sensor.row(i) = X.row(d);
     dm.MX_sensor.row(i) = MX.row(d);
-    dm.m_sensor(i) = s.fe.M(d, d);
+    dm.m_sensor(i) = lumped_node_mass(st, s.sensors[i].node, s.sensors[i].dir);
   }
   dm.X_actuator.resize(p, nm);
   dm.MX_actuator.resize(p, nm);
@@ -169,10 +176,16 @@ RunSetup make_setup(const Scenario& sc) {
     const int d = 6 * s.actuators[i].node + s.actuators[i].dir;
     dm.actuators.push_back({s.actuators[i].name, d, 0});
     dm.X_actuator.row(i) = X.row(d);
-    dm.MX_actuator.row(i) = MX.row(d);
-    dm.m_actuator(i) = s.fe.M(d, d);
-    for (int j = 0; j < p; ++j)
-      dm.M_actuator(i, j) = s.fe.M(d, 6 * s.actuators[j].node + s.actuators[j].dir);
+    dm.m_actuator(i) = lumped_node_mass(st, s.actuators[i].node, s.actuators[i].dir);
+    if (every_dof) {
+      dm.MX_actuator.row(i) = MX.row(d);
+      for (int j = 0; j < p; ++j)
+        dm.M_actuator(i, j) = s.fe.M(d, 6 * s.actuators[j].node + s.actuators[j].dir);
+    } else {
+      dm.MX_actuator.row(i) = dm.m_actuator(i) * X.row(d);
+      dm.M_actuator.row(i).setZero();
+      dm.M_actuator(i, i) = dm.m_actuator(i);
+    }
   }
   dm.act_a_per_s = sc.act_a_per_s;
   dm.act_b = sc.act_b;

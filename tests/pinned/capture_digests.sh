@@ -8,7 +8,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 for f in "$dir"/*.toml; do
   name=$(basename "$f" .toml)
-  "$exe" run "$f" --inprocess --out "$out/$name" >/dev/null
+  "$exe" run "$f" --inprocess --no-plots --out "$out/$name" >/dev/null
   digest=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["digest"])' "$out/$name/summary.json")
   echo "$name $digest"
 done

@@ -7,6 +7,7 @@
 
 #include "calibrate.hpp"
 #include "fem.hpp"
+#include "lumped_mass.hpp"
 #include "modes.hpp"
 #include "scole_model.hpp"
 
@@ -86,6 +87,44 @@ TEST(Model, RigidBodyPropertiesEqualHandComputation) {
   // And the shuttle dominates: 13.85 of about 14.2 slug.
   EXPECT_GT(m, 13.85);
   EXPECT_LT(m, 15.0);
+}
+
+TEST(Model, LumpedNodeMassesAddUpToTheTotalAndDoNotChangeWithTheMesh) {
+  scole::ModelFile mf = shipped();
+  const scole::Structure coarse = scole::build_structure(mf.params);
+  // With one element per member, every member's mass goes half to each end and nowhere else:
+  // the translational lumped masses add up to the structure's mass (to rounding, 1e-12). (On a
+  // finer mesh the joints keep these shares and the mesh nodes inside a member carry their
+  // elements' on top: the joints' masses do not change with the mesh.)
+  scole::ModelFile one = mf;
+  one.params.mast_elements = 1;
+  one.params.antenna_elements_per_tube = 1;
+  const scole::Structure members = scole::build_structure(one.params);
+  double total = 0;
+  for (size_t i = 0; i < members.nodes.size(); ++i)
+    total += scole::lumped_node_mass(members, static_cast<int>(i), 0);
+  const auto mp = scole::mass_properties(scole::assemble(members));
+  EXPECT_NEAR(total, mp.mass_slug, 1e-12 * mp.mass_slug);
+  // At the joints (shuttle, mast tip, hub, rim vertices) the lumped mass is the same at four
+  // times the elements and at one: what the laws give an actuator there does not depend on
+  // the mesh.
+  mf.params.mast_elements *= 4;
+  mf.params.antenna_elements_per_tube *= 4;
+  const scole::Structure fine = scole::build_structure(mf.params);
+  for (const char* n : {"shuttle", "mast_tip", "hub", "antenna_tip", "rim_2"})
+    for (int d = 0; d < 6; ++d)
+      EXPECT_NEAR(scole::lumped_node_mass(fine, fine.node_index(n), d),
+                  scole::lumped_node_mass(coarse, coarse.node_index(n), d), 1e-14)
+          << n << " dir " << d;
+  for (const char* n : {"shuttle", "mast_tip", "hub", "antenna_tip"})
+    EXPECT_NEAR(scole::lumped_node_mass(members, members.node_index(n), 0),
+                scole::lumped_node_mass(coarse, coarse.node_index(n), 0), 1e-14)
+        << n;
+  // The shuttle: its plate and half the mast; its rotations: the plate's inertia alone.
+  const int sh = coarse.node_index("shuttle");
+  EXPECT_GT(scole::lumped_node_mass(coarse, sh, 0), mf.params.shuttle_mass_slug);
+  EXPECT_DOUBLE_EQ(scole::lumped_node_mass(coarse, sh, 3),
+                   coarse.rigid_bodies[0].inertia_cm_slugft2(0, 0));
 }
 
 TEST(Model, MassAndStiffnessSymmetricStiffnessPsdWithSixDimensionalNullSpace) {
@@ -252,12 +291,12 @@ TEST(ModelInput, MissingFileIsNamed) {
 
 }  // namespace
 
-// models/scole_converged.toml is fitted at a converged mesh: within 0.1 % of Table 1 there, its
+// The shipped models/scole.toml is fitted at a converged mesh: within 0.1 % of Table 1 there, its
 // frequencies change by less than 1e-4 at twice the elements, and stay within 0.1 % at two and
 // four times the elements (the sparse solver; it agrees with the dense one to 1e-9).
 TEST(Model, ConvergedModelWithinTenthPercentAtItsMeshAndFiner) {
   const scole::ModelFile mf =
-      scole::load_model_file(std::string(SCOLE_SOURCE_DIR) + "/models/scole_converged.toml");
+      scole::load_model_file(std::string(SCOLE_SOURCE_DIR) + "/models/scole.toml");
   const auto& t = scole::table1_hz();
   const std::vector<double> f0 = scole::elastic_frequencies_hz(mf.params, 10);
   for (int level : {1, 2, 4}) {
