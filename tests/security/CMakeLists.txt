@@ -59,6 +59,13 @@ foreach(vendor cyclone fastdds)
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
+# A secured Fast DDS 2.9 run fails at startup in about one run of three to five, on an idle host
+# too: a node exits on "discovery: ... not matched in 20 s" (presumably a PKI-DH handshake that
+# never completes; not traced). Until that is understood the Fast DDS cases are disabled: ctest
+# lists them as such; remove DISABLED here to run them. docs/security.md says so.
+foreach(case digest outsider denied)
+  set_tests_properties(security.secure.${case}.fastdds PROPERTIES DISABLED TRUE)
+endforeach()
 add_test(NAME security.secure.bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_bad_input.sh $<TARGET_FILE:scole>
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
