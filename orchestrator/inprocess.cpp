@@ -16,19 +16,18 @@
 #include "measurements.hpp"
 #include "pacing.hpp"
 #include "record.hpp"
+#include "buses.hpp"
 #include "roster.hpp"
 #include "sensors/sensors_node.hpp"
 
 namespace scole {
 
-namespace {
-
-// Each in-process run has a bus of its own (domains above the DDS range, never reused within
-// a process), so runs in one process never see each other.
-std::uint32_t next_domain() {
+std::uint32_t new_inprocess_bus() {
   static std::atomic<std::uint32_t> next{1u << 20};
   return next++;
 }
+
+namespace {
 
 // The orchestrator's part in process, with the distributed orchestrator's own Grants and
 // Record: grants ahead of the record, the record in step order, failure, finish.
@@ -159,7 +158,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   lockstep::ProcessOptions base;
   base.scenario_path = s.sc.source_path;
   base.run_id = s.sc.name + "-inprocess";
-  base.domain = next_domain();
+  base.domain = new_inprocess_bus();
   base.vendor = dds::Vendor::InProcess;
   base.steps = s.sc.steps;
   Conductor conductor(s, base, opt);

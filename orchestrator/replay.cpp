@@ -1,7 +1,6 @@
 #include "replay.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "buses.hpp"
 #include "actuators/actuators_node.hpp"
 #include "controllers/controller_node.hpp"
 #include "controllers/maneuver_node.hpp"
@@ -234,12 +234,6 @@ Recorded read_record(const Options& o) {
   return r;
 }
 
-// Each replay has an in-process bus of its own.
-std::uint32_t next_domain() {
-  static std::atomic<std::uint32_t> next{3u << 20};
-  return next++;
-}
-
 // The replayed commands, by instance and step.
 class Commands {
  public:
@@ -292,7 +286,7 @@ lockstep::ProcessOptions replay_options(const Recorded& rec, const Scenario& sc)
   lockstep::ProcessOptions base;
   base.scenario_path = rec.scenario_path;
   base.run_id = sc.name + "-replay";
-  base.domain = next_domain();
+  base.domain = new_inprocess_bus();
   base.vendor = dds::Vendor::InProcess;
   base.steps = sc.steps;
   return base;

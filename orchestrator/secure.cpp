@@ -11,7 +11,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -20,6 +19,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "buses.hpp"
 #include "actuators/actuators_node.hpp"
 #include "controllers/controller_node.hpp"
 #include "controllers/maneuver_node.hpp"
@@ -235,12 +235,6 @@ std::string permissions(const std::string& name, const Access& a, int domain) {
 
 // clang-format on
 
-// In-process buses of their own (far above the DDS range and the in-process runs' buses).
-std::uint32_t next_bus() {
-  static std::atomic<std::uint32_t> next{1u << 24};
-  return next++;
-}
-
 }  // namespace
 
 Mode mode_from_string(const std::string& value, const std::string& what) {
@@ -267,7 +261,7 @@ std::map<std::string, Access> member_ports(const RunSetup& setup) {
   lockstep::ProcessOptions base;
   base.scenario_path = setup.sc.source_path;
   base.run_id = setup.sc.name + "-ports";
-  base.domain = next_bus();
+  base.domain = new_inprocess_bus();
   base.vendor = dds::Vendor::InProcess;
   base.steps = setup.sc.steps;
   std::map<std::string, Access> out;
