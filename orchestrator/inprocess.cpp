@@ -27,6 +27,17 @@ std::uint32_t new_inprocess_bus() {
   return next++;
 }
 
+lockstep::ProcessOptions inprocess_options(const std::string& scenario_path,
+                                           const std::string& run_id, long long steps) {
+  lockstep::ProcessOptions base;
+  base.scenario_path = scenario_path;
+  base.run_id = run_id;
+  base.domain = new_inprocess_bus();
+  base.vendor = dds::Vendor::InProcess;
+  base.steps = steps;
+  return base;
+}
+
 namespace {
 
 // The orchestrator's part in process, with the distributed orchestrator's own Grants and
@@ -155,12 +166,8 @@ class Conductor {
 nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::shared_ptr<const RunSetup> setup(&s, [](const RunSetup*) {});
-  lockstep::ProcessOptions base;
-  base.scenario_path = s.sc.source_path;
-  base.run_id = s.sc.name + "-inprocess";
-  base.domain = new_inprocess_bus();
-  base.vendor = dds::Vendor::InProcess;
-  base.steps = s.sc.steps;
+  const lockstep::ProcessOptions base =
+      inprocess_options(s.sc.source_path, s.sc.name + "-inprocess", s.sc.steps);
   Conductor conductor(s, base, opt);
 
   auto context = [&](const std::string& component, const std::string& name) {

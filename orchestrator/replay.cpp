@@ -283,13 +283,7 @@ void pump_all(Runners& runners) {
 // The options every replayed node starts from: an in-process bus of its own, the record's
 // scenario, the run's steps.
 lockstep::ProcessOptions replay_options(const Recorded& rec, const Scenario& sc) {
-  lockstep::ProcessOptions base;
-  base.scenario_path = rec.scenario_path;
-  base.run_id = sc.name + "-replay";
-  base.domain = new_inprocess_bus();
-  base.vendor = dds::Vendor::InProcess;
-  base.steps = sc.steps;
-  return base;
+  return inprocess_options(rec.scenario_path, sc.name + "-replay", sc.steps);
 }
 
 Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup& setup,

@@ -258,12 +258,8 @@ const char* to_string(Mode m) {
 
 std::map<std::string, Access> member_ports(const RunSetup& setup) {
   const std::shared_ptr<const RunSetup> s(&setup, [](const RunSetup*) {});
-  lockstep::ProcessOptions base;
-  base.scenario_path = setup.sc.source_path;
-  base.run_id = setup.sc.name + "-ports";
-  base.domain = new_inprocess_bus();
-  base.vendor = dds::Vendor::InProcess;
-  base.steps = setup.sc.steps;
+  const lockstep::ProcessOptions base =
+      inprocess_options(setup.sc.source_path, setup.sc.name + "-ports", setup.sc.steps);
   std::map<std::string, Access> out;
   auto take = [&](const std::string& component, const std::string& name, auto make) {
     lockstep::ProcessOptions o = base;

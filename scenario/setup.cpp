@@ -74,11 +74,15 @@ RunSetup make_setup(const Scenario& sc) {
     }
   }
   s.maneuver_actuators.assign(3, -1);
+  // An actuator's or a sensor's name, node and direction, from its scenario entry.
+  auto place = [&](auto& spec, const auto& e) {
+    spec.name = e.name;
+    spec.node = st.node_index(e.node);
+    spec.dir = e.dir;
+  };
   for (const auto& e : sc.actuators) {
     ActuatorSpec a;
-    a.name = e.name;
-    a.node = st.node_index(e.node);
-    a.dir = e.dir;
+    place(a, e);
     a.a_per_s = sc.act_a_per_s;
     a.b = sc.act_b;
     a.ideal = !sc.act_dynamics;
@@ -91,9 +95,7 @@ RunSetup make_setup(const Scenario& sc) {
   }
   for (const auto& e : sc.sensors) {
     SensorSpec k;
-    k.name = e.name;
-    k.node = st.node_index(e.node);
-    k.dir = e.dir;
+    place(k, e);
     k.kind = e.kind;
     k.noise_std = sc.sensor_noise_std;
     k.quantum = sc.sensor_quantum;

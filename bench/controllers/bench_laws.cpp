@@ -38,19 +38,29 @@ const char* kNatInv =
     "actuation = \"inversion\"\n";
 const char* kPole = "type = \"pole_allocation\"\nalpha_per_s = -1.0\nestimation = \"pseudo_inverse\"\n";
 
-BENCHMARK_CAPTURE(Law, udc_decentralized_10, "scole10", "collocated", kUdc);
-BENCHMARK_CAPTURE(Law, udc_decentralized_12, "scole12", "collocated", kUdc);
-BENCHMARK_CAPTURE(Law, udc_centralized_10, "scole10", "collocated", kUdcC);
-BENCHMARK_CAPTURE(Law, udc_centralized_12, "scole12", "collocated", kUdcC);
-BENCHMARK_CAPTURE(Law, natural_projected_10, "scole10", "collocated", kNatProj);
-BENCHMARK_CAPTURE(Law, natural_projected_12, "scole12", "collocated", kNatProj);
-BENCHMARK_CAPTURE(Law, natural_inverted_10, "scole10", "collocated", kNatInv);
-BENCHMARK_CAPTURE(Law, natural_inverted_12, "scole12", "collocated", kNatInv);
-BENCHMARK_CAPTURE(Law, natural_distsense_10, "scole10", "distributed", kNatDist);
-BENCHMARK_CAPTURE(Law, natural_distsense_12, "scole12", "distributed", kNatDist);
-BENCHMARK_CAPTURE(Law, pole_allocation_10, "scole10", "collocated", kPole);
-BENCHMARK_CAPTURE(Law, pole_allocation_12, "scole12", "collocated", kPole);
-BENCHMARK_CAPTURE(Law, natural_distributed_all_dof, "distributed", "distributed", kNatDist);
+struct LawCase {
+  const char* name;
+  const char* sensors;
+  const char* controller;
+};
+const LawCase kLaws[] = {{"udc_decentralized", "collocated", kUdc},
+                         {"udc_centralized", "collocated", kUdcC},
+                         {"natural_projected", "collocated", kNatProj},
+                         {"natural_inverted", "collocated", kNatInv},
+                         {"natural_distsense", "distributed", kNatDist},
+                         {"pole_allocation", "collocated", kPole}};
+
+// Each law with the 10 and the 12 actuator sets, then natural control of every DOF.
+const bool kRegistered = [] {
+  for (const LawCase& l : kLaws)
+    for (const std::string n : {"10", "12"})
+      benchmark::RegisterBenchmark(("Law/" + std::string(l.name) + "_" + n).c_str(), Law,
+                                   "scole" + n, std::string(l.sensors),
+                                   std::string(l.controller));
+  benchmark::RegisterBenchmark("Law/natural_distributed_all_dof", Law, std::string("distributed"),
+                               std::string("distributed"), std::string(kNatDist));
+  return true;
+}();
 
 }  // namespace
 
