@@ -11,6 +11,11 @@ Each case runs `scole run --inprocess --steps 5` (scenarios, options) or `scole 
 
   fuzz_inputs.py --scole build/bin/scole --data . [--cases N] [--seed S] [--workers W]
 
+The runs use the shipped model at a coarse mesh (mast 5 elements, 2 per antenna tube; the
+model cases mutate that copy): the same keys and checks, at about a tenth of the cost of the
+converged mesh, whose eigen-analysis is most of a 5-step run. --mesh shipped keeps the shipped
+mesh.
+
 SCOLE_FUZZ_CASES overrides --cases (a longer run: SCOLE_FUZZ_CASES=20000). The cases are a
 deterministic function of the seed; the same seed gives the same cases in the same order.
 """
@@ -345,6 +350,7 @@ def main():
     ap.add_argument("--seed", type=int, default=16)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=30)
+    ap.add_argument("--mesh", choices=["coarse", "shipped"], default="coarse")
     a = ap.parse_args()
     n = int(os.environ.get("SCOLE_FUZZ_CASES", a.cases))
     rng = random.Random(a.seed)
@@ -358,18 +364,27 @@ def main():
                 scenarios[f[:-5]] = tomllib.load(fh)
     with open(model_path, "rb") as fh:
         model = tomllib.load(fh)
+    reg = tempfile.mkdtemp(prefix="scole-fuzz-reg-")
+    env = dict(os.environ, SCOLE_DATA_DIR=data, SCOLE_RUN_REGISTRY=reg)
+    if a.mesh == "coarse":
+        model["mast"]["elements"] = 5
+        model["antenna"]["elements_per_tube"] = 2
+        model_path = os.path.join(reg, "scole.toml")
+        with open(model_path, "w", encoding="utf-8") as fh:
+            fh.write(dump_toml(model))
+        env["SCOLE_MODEL"] = model_path
     n_model = n // 5
     n_cli = max(40, n // 25)
     cases = scenario_cases(rng, scenarios, model_path, n - n_model - n_cli)
     cases += model_cases(rng, model, n_model)
     cases += cli_cases(rng, n_cli)
-    env = dict(os.environ, SCOLE_DATA_DIR=data, SCOLE_RUN_REGISTRY=tempfile.mkdtemp(prefix="scole-fuzz-reg-"))
     failures = []
     codes = {}
     with ThreadPoolExecutor(max_workers=a.workers) as ex:
         for case, bad in zip(cases, ex.map(lambda c: run_case(c, scole, a.timeout, env), cases)):
             if bad:
                 failures.append((case["what"], bad))
+    shutil.rmtree(reg, ignore_errors=True)
     n_values = sum(len(leaves(d)) for d in scenarios.values()) + len(leaves(model))
     each = n - n_model - n_cli >= n_values - len(leaves(model)) and n_model >= len(leaves(model))
     print("fuzz: %d cases (%d values of %d scenarios and the model%s), seed %d, %d failures" %
