@@ -6,7 +6,11 @@
 // Member 0 starts the laps and times them.
 //
 //   scole-ring --index I --size N --vendor cyclone|fastdds --domain D --dof DOF
-//              --laps L --repeats R --out FILE
+//              --laps L --repeats R --out FILE [--history all|DEPTH] [--dds-profile P]
+//
+// --history DEPTH makes the endpoints KEEP_LAST DEPTH instead of KEEP_ALL (Cyclone DDS 0.10
+// delivers through its shared memory only to KEEP_LAST endpoints); --dds-profile picks the XML
+// configuration in config/ (default loopback; "shm" enables the vendors' shared memory).
 //
 // Every member writes FILE (JSON): its CPU time, context switches and samples from the first
 // timed lap to the stop; member 0 also the time of each repeat of L laps. Exit 0, 1 on a
@@ -55,8 +59,9 @@ constexpr long long kWarmLaps = 200;        // untimed laps before the first rep
 
 struct Options {
   int index = 0, size = 4, domain = 0, dof = 150;
-  std::string vendor = "cyclone", out;
+  std::string vendor = "cyclone", out, profile = "loopback";
   long long laps = 2000, repeats = 5;
+  int depth = 0;  // KEEP_LAST depth; 0: KEEP_ALL
 };
 
 struct Usage {
@@ -221,7 +226,8 @@ struct CycloneRing {
     if (participant < 0) throw std::runtime_error("dds_create_participant failed");
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(5));
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    if (o.depth > 0) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, o.depth);
+    else dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
     dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
     const dds_entity_t tin = dds_create_topic(participant, &scole_PlantState_desc,
                                               topic_of(o.index).c_str(), nullptr, nullptr);
@@ -295,12 +301,14 @@ struct FastRing : fdds::DataReaderListener {
     fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
     wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     wq.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
-    wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    wq.history().kind = o.depth > 0 ? fdds::KEEP_LAST_HISTORY_QOS : fdds::KEEP_ALL_HISTORY_QOS;
+    wq.history().depth = o.depth > 0 ? o.depth : 1;
     wq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     limits(wq.resource_limits());
     fdds::DataReaderQos rq = sub->get_default_datareader_qos();
     rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    rq.history().kind = o.depth > 0 ? fdds::KEEP_LAST_HISTORY_QOS : fdds::KEEP_ALL_HISTORY_QOS;
+    rq.history().depth = o.depth > 0 ? o.depth : 1;
     rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     limits(rq.resource_limits());
     writer = pub->create_datawriter(tout, wq);
@@ -361,12 +369,18 @@ Options parse(int argc, char** argv) {
     else if (a == "--laps") o.laps = std::stoll(v);
     else if (a == "--repeats") o.repeats = std::stoll(v);
     else if (a == "--out") o.out = v;
+    else if (a == "--dds-profile") o.profile = v;
+    else if (a == "--history") {
+      if (v == "all") o.depth = 0;
+      else if ((o.depth = std::atoi(v.c_str())) < 1 || std::to_string(o.depth) != v)
+        throw std::invalid_argument("--history " + v + ": expected all or a depth >= 1");
+    }
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.size < 2 || o.index < 0 || o.index >= o.size || o.laps < 1 || o.repeats < 1 || o.dof < 1 ||
       (o.vendor != "cyclone" && o.vendor != "fastdds") || o.out.empty())
     throw std::invalid_argument("expected 0 <= --index < --size, --size >= 2, --laps, --repeats, "
-                                "--dof >= 1, --vendor cyclone|fastdds and --out FILE");
+                                "--dof >= 1, --vendor cyclone|fastdds, --history all|DEPTH >= 1 and --out FILE");
   return o;
 }
 
@@ -376,7 +390,7 @@ int main(int argc, char** argv) {
   Options o;
   try {
     o = parse(argc, argv);
-    scole::dds::apply_config("loopback");
+    scole::dds::apply_config(o.profile);
   } catch (const std::exception& e) {
     std::cerr << "scole-ring: error: " << e.what() << "\n";
     return 2;
