@@ -328,9 +328,12 @@ nlohmann::json run_distributed(const Options& o) {
     throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
   const std::chrono::milliseconds lease(std::lround(lease_s * 1000));
 
+  // With the lease as the participant's too: a Fast DDS member sees the orchestrator gone when
+  // its participant is dropped (dds::make_participant), a Cyclone member when either the
+  // participant or the grant writer's lease expires.
   auto part =
       dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()),
-                            secured.of(secure::kOrchestrator));
+                            secured.of(secure::kOrchestrator), lease);
   // The members end on their own when the grant writer loses its lease (the orchestrator died
   // or stopped).
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});

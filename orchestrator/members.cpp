@@ -76,21 +76,22 @@ bool StatusBoard::ready(const Member& m) const {
 }
 
 std::string StatusBoard::lease_lost() {
-  // Fast DDS: the writer stays matched, not alive.
+  // Not alive: Cyclone's writer lease; with Fast DDS, the participant dropped at its lease.
   const dds::WriterLiveliness l = reader_->liveliness();
   if (l.not_alive > 0)
     for (const auto& m : members_.list) {
       const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
       if (id != nullptr && *id == l.last && !handled_.count(*id)) return m.name;
     }
-  // A joined member's writers unmatched: its participant's lease expired (Cyclone ends a
-  // remote participant at its lease), or it ended.
+  // A member's writers unmatched: its participant's lease expired (a remote participant is
+  // ended at its lease: the processes' participants have the writers' lease), or it ended.
+  // A process started here that ends deletes its writers first: Faults::check_leases gives
+  // its exit a tenth of the lease to be found by waitpid.
   const auto sources = reader_->matched_sources();
   if (!sources) return "";
   for (const auto& m : members_.list) {
     const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
-    // A process started here that ends is found by waitpid; its writers unmatch first.
-    if (id == nullptr || handled_.count(*id) || !m.joined) continue;
+    if (id == nullptr || handled_.count(*id)) continue;
     // One that said Done or Failed is ending (a retiring controller): its exit tells how.
     const auto* st = find(m.name);
     if (st != nullptr && (st->state == lockstep::Done || st->state == lockstep::Failed)) continue;

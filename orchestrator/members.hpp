@@ -37,8 +37,9 @@ class StatusBoard {
   bool done(const std::string& component) const;
   // The member whose Status writer (the participant bound to it) lost its liveliness lease:
   // not alive by the vendor's liveliness-changed status (the last writer whose liveliness
-  // changed: Fast DDS), or matched and then unmatched (Cyclone ends a participant whose
-  // automatic lease expired; also a process that ends deletes its writers); "" when none.
+  // changed; with Fast DDS, whose participant was dropped at its lease), or matched and then
+  // unmatched (a participant whose lease expired is ended with its endpoints; also a process
+  // that ends deletes its writers); "" when none.
   std::string lease_lost();
   // The member's participant now is no news to lease_lost (its loss was handled).
   void forget(const std::string& member);

@@ -302,9 +302,13 @@ std::string plugin_path(const char* name) {
   return dir + "/lib" + name + ".so";
 }
 
-// The participant QoS of DDS Security (the property names of dds_security_api_defs.h).
-cyclone::Qos security_qos(const Security& sec) {
+// The participant QoS: the lease (Cyclone's participant liveliness QoS is the DDSI
+// participant lease it announces; zero: Discovery/LeaseDuration, 10 s) and DDS Security (the
+// property names of dds_security_api_defs.h).
+cyclone::Qos participant_qos(const Security& sec, std::chrono::nanoseconds lease) {
   cyclone::Qos qos = cyclone::make_qos();
+  if (lease.count() > 0)
+    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, cyclone::to_duration(lease));
   if (!sec.enabled()) return qos;
   const auto set = [&](const char* name, const std::string& value) {
     dds_qset_prop(qos.get(), name, value.c_str());
@@ -329,10 +333,10 @@ cyclone::Qos security_qos(const Security& sec) {
 
 class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
  public:
-  CycloneParticipant(std::uint32_t domain_id, const Security& sec)
+  CycloneParticipant(std::uint32_t domain_id, const Security& sec, std::chrono::nanoseconds lease)
       : ParticipantOf(Vendor::Cyclone, domain_id),
         participant_(std::make_shared<cyclone::Participant>(static_cast<dds_domainid_t>(domain_id),
-                                                            security_qos(sec).get())) {
+                                                            participant_qos(sec, lease).get())) {
     dds_guid_t guid{};
     cyclone::check(dds_get_guid(participant_->get(), &guid), "dds_get_guid(participant)");
     std::memcpy(id_.prefix.data(), guid.v, id_.prefix.size());
@@ -357,8 +361,9 @@ class CycloneParticipant final : public ParticipantOf<CycloneParticipant> {
 }  // namespace
 
 std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id,
-                                                      const Security& security) {
-  return std::make_unique<CycloneParticipant>(domain_id, security);
+                                                      const Security& security,
+                                                      std::chrono::nanoseconds lease) {
+  return std::make_unique<CycloneParticipant>(domain_id, security, lease);
 }
 
 }  // namespace scole::dds

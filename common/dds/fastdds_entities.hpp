@@ -9,6 +9,7 @@
 #include <chrono>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -54,10 +55,15 @@ class Participant {
             check_created(fdds::DomainParticipantFactory::get_instance()->create_participant(
                               domain_id, fdds::PARTICIPANT_QOS_DEFAULT),
                           "create_participant(domain " + std::to_string(domain_id) + ")")) {}
-  // With a QoS of its own (the default profile's plus the DDS Security properties).
-  Participant(fdds::DomainId_t domain_id, const fdds::DomainParticipantQos& qos)
-      : participant_(check_created(
-            fdds::DomainParticipantFactory::get_instance()->create_participant(domain_id, qos),
+  // With a QoS of its own (the default profile's plus the lease and the DDS Security
+  // properties), and `listener` (owned, it outlives the participant; may be null) for the
+  // discovery callbacks only: with StatusMask::none(), no entity's status goes to it.
+  Participant(fdds::DomainId_t domain_id, const fdds::DomainParticipantQos& qos,
+              std::unique_ptr<fdds::DomainParticipantListener> listener = nullptr)
+      : listener_(std::move(listener)),
+        participant_(check_created(
+            fdds::DomainParticipantFactory::get_instance()->create_participant(
+                domain_id, qos, listener_.get(), fdds::StatusMask::none()),
             "create_participant(domain " + std::to_string(domain_id) + ")")) {}
   ~Participant() {
     // Children are gone (each holds a shared_ptr to this); nothing else to delete.
@@ -85,6 +91,7 @@ class Participant {
 
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+  std::unique_ptr<fdds::DomainParticipantListener> listener_;  // declared first: outlives it
   fdds::DomainParticipant* participant_;
   std::mutex mutex_;
   std::map<std::string, std::weak_ptr<Topic>> topics_;

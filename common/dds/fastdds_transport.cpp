@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,7 @@ class MatchedSet {
       Source s;  // the GUID's prefix is the participant's
       std::memcpy(s.prefix.data(), key.data(), s.prefix.size());
       matched_[key] = s;
+      ever_.insert(s);
     } else if (current_count < static_cast<std::int32_t>(matched_.size())) {
       matched_.erase(key);
     }
@@ -90,10 +92,65 @@ class MatchedSet {
     for (const auto& m : matched_) out.push_back(m.second);
     return out;
   }
+  // Whether an endpoint of participant `p` was ever matched, and whether one is now.
+  bool ever(const Source& p) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return ever_.count(p) > 0;
+  }
+  bool now(const Source& p) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& m : matched_)
+      if (m.second == p) return true;
+    return false;
+  }
 
  private:
   mutable std::mutex mutex_;
   std::map<std::array<std::uint8_t, 16>, Source> matched_;
+  std::set<Source> ever_;
+};
+
+// The remote participants Fast DDS dropped because their DDSI participant lease expired
+// (nothing heard from them for as long as they announced: stopped, dead, cut off), in the
+// order dropped; a participant deleted in good order is removed, not dropped, and not here.
+// Fast DDS 2.9 needs it for liveliness: a reader's AUTOMATIC writers are asserted alive by a
+// liveliness message of any remote participant (LivelinessManager::assert_liveliness asserts
+// every writer of the kind; eProsima/Fast-DDS#4373, fixed in 2.14), so one participant's
+// writers never lose their lease while another participant's are alive. The participant lease
+// is tracked per participant (PDP::check_remote_participant_liveliness: last message received
+// from it plus its lease).
+class DroppedParticipants {
+ public:
+  void add(const Source& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dropped_.push_back(p);
+  }
+  // The participants dropped from the `from`-th on; `from` becomes the count so far.
+  std::vector<Source> since(std::size_t& from) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Source> out;
+    if (from < dropped_.size())
+      out.assign(dropped_.begin() + static_cast<std::ptrdiff_t>(from), dropped_.end());
+    from = dropped_.size();
+    return out;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Source> dropped_;
+};
+
+struct ParticipantEvents final : fdds::DomainParticipantListener {
+  explicit ParticipantEvents(std::shared_ptr<DroppedParticipants> d) : dropped(std::move(d)) {}
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    if (info.status != Info::DROPPED_PARTICIPANT) return;
+    Source p;
+    std::memcpy(p.prefix.data(), info.info.m_guid.guidPrefix.value, p.prefix.size());
+    dropped->add(p);
+  }
+  std::shared_ptr<DroppedParticipants> dropped;
 };
 
 struct WriterMatches final : fdds::DataWriterListener {
@@ -194,8 +251,10 @@ class FastDdsReader final : public Reader<T> {
  public:
   using Tr = fastdds::Traits<T>;
   FastDdsReader(std::shared_ptr<fastdds::Subscriber> subscriber,
-                std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o)
-      : reader_(subscriber, std::move(topic), qos(*subscriber, o), &matches_),
+                std::shared_ptr<fastdds::Topic> topic, const EndpointQos& o,
+                std::shared_ptr<const DroppedParticipants> dropped)
+      : dropped_(std::move(dropped)),
+        reader_(subscriber, std::move(topic), qos(*subscriber, o), &matches_),
         matched_(reader_.get()->get_statuscondition(), fdds::StatusMask::subscription_matched()) {}
 
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
@@ -236,16 +295,27 @@ class FastDdsReader final : public Reader<T> {
 
   std::optional<std::vector<Source>> matched_sources() override { return matches_.set.sources(); }
 
+  // The vendor's status, and the participants of matched writers that Fast DDS dropped at
+  // their participant lease (DroppedParticipants: in 2.9 the writers' own lease is not seen
+  // to expire while another participant is alive) as not alive, until matched again. `last`
+  // is whichever changed last, as this reader saw it.
   WriterLiveliness liveliness() override {
     fdds::LivelinessChangedStatus status;
     if (reader_.get()->get_liveliness_changed_status(status) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("Fast DDS get_liveliness_changed_status failed");
+    if (status.alive_count_change != 0 || status.not_alive_count_change != 0 || !last_.known())
+      // The publication handle is the writer's GUID: its prefix is the participant's.
+      for (std::size_t i = 0; i < last_.prefix.size(); ++i)
+        last_.prefix[i] = status.last_publication_handle.value[i];
+    for (const Source& p : dropped_->since(dropped_seen_))
+      if (matches_.set.ever(p)) {
+        lost_.insert(p);
+        last_ = p;
+      }
     WriterLiveliness l{static_cast<std::size_t>(status.alive_count),
-                       static_cast<std::size_t>(status.not_alive_count),
-                       {}};
-    // The publication handle is the writer's GUID: its prefix is the participant's.
-    for (std::size_t i = 0; i < l.last.prefix.size(); ++i)
-      l.last.prefix[i] = status.last_publication_handle.value[i];
+                       static_cast<std::size_t>(status.not_alive_count), last_};
+    for (const Source& p : lost_)
+      if (!matches_.set.now(p)) ++l.not_alive;
     return l;
   }
 
@@ -261,6 +331,10 @@ class FastDdsReader final : public Reader<T> {
     }
     return q;
   }
+  std::shared_ptr<const DroppedParticipants> dropped_;
+  std::size_t dropped_seen_ = 0;
+  std::set<Source> lost_;  // matched participants dropped
+  Source last_;
   ReaderMatches matches_;  // outlives the reader
   fastdds::Reader reader_;
   StatusWaiter matched_;
@@ -268,33 +342,50 @@ class FastDdsReader final : public Reader<T> {
 };
 
 // A participant of the default profile, with the DDS Security properties of the builtin
-// plugins (PropertyPolicy) when `sec` is enabled. Fast DDS reads "file://" URIs (PKIDH.cpp),
-// Cyclone "file:" ones.
-std::shared_ptr<fastdds::Participant> make_secured(std::uint32_t domain_id, const Security& sec) {
-  if (!sec.enabled()) return std::make_shared<fastdds::Participant>(domain_id);
+// plugins (PropertyPolicy) when `sec` is enabled, and `lease` as its DDSI participant lease
+// when not zero; the listener records the participants dropped in `dropped`. Fast DDS reads
+// "file://" URIs (PKIDH.cpp), Cyclone "file:" ones.
+std::shared_ptr<fastdds::Participant> make_participant_of(
+    std::uint32_t domain_id, const Security& sec, std::chrono::nanoseconds lease,
+    const std::shared_ptr<DroppedParticipants>& dropped) {
   fdds::DomainParticipantQos qos =
       fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
-  auto& p = qos.properties().properties();
-  const auto set = [&](const std::string& name, const std::string& value) {
-    p.emplace_back(name, value);
-  };
-  set("dds.sec.auth.plugin", "builtin.PKI-DH");
-  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + sec.identity_ca);
-  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + sec.identity_certificate);
-  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + sec.private_key);
-  set("dds.sec.access.plugin", "builtin.Access-Permissions");
-  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + sec.permissions_ca);
-  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + sec.governance);
-  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + sec.permissions);
-  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-  return std::make_shared<fastdds::Participant>(domain_id, qos);
+  if (lease.count() > 0) {
+    // A remote participant drops this one when it heard nothing from it for `lease`. Any
+    // message asserts it (MessageReceiver), the writers' liveliness messages among them (every
+    // quarter lease), and the announcements, which Fast DDS requires more often than the
+    // lease: every half lease, unless the profile's period (3 s by default) is shorter.
+    auto& d = qos.wire_protocol().builtin.discovery_config;
+    d.leaseDuration = fastdds::to_duration(lease);
+    const auto half = fastdds::to_duration(lease / 2);
+    if (half < d.leaseDuration_announcementperiod) d.leaseDuration_announcementperiod = half;
+  }
+  if (sec.enabled()) {
+    auto& p = qos.properties().properties();
+    const auto set = [&](const std::string& name, const std::string& value) {
+      p.emplace_back(name, value);
+    };
+    set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + sec.identity_ca);
+    set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + sec.identity_certificate);
+    set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + sec.private_key);
+    set("dds.sec.access.plugin", "builtin.Access-Permissions");
+    set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + sec.permissions_ca);
+    set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + sec.governance);
+    set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + sec.permissions);
+    set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
+  return std::make_shared<fastdds::Participant>(domain_id, qos,
+                                                std::make_unique<ParticipantEvents>(dropped));
 }
 
 class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
  public:
-  FastDdsParticipant(std::uint32_t domain_id, const Security& sec)
+  FastDdsParticipant(std::uint32_t domain_id, const Security& sec,
+                     std::chrono::nanoseconds lease)
       : ParticipantOf(Vendor::FastDds, domain_id),
-        participant_(make_secured(domain_id, sec)),
+        dropped_(std::make_shared<DroppedParticipants>()),
+        participant_(make_participant_of(domain_id, sec, lease, dropped_)),
         publisher_(std::make_shared<fastdds::Publisher>(participant_)),
         subscriber_(std::make_shared<fastdds::Subscriber>(participant_)) {
     const auto& prefix = participant_->get()->guid().guidPrefix;
@@ -310,7 +401,7 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
   }
   template <class T>
   std::unique_ptr<Reader<T>> reader_of(const std::string& topic, const EndpointQos& qos) {
-    return std::make_unique<FastDdsReader<T>>(subscriber_, typed_topic<T>(topic), qos);
+    return std::make_unique<FastDdsReader<T>>(subscriber_, typed_topic<T>(topic), qos, dropped_);
   }
 
   template <class T>
@@ -320,6 +411,7 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
     return fastdds::Participant::topic(participant_, name, type.get_type_name());
   }
 
+  std::shared_ptr<DroppedParticipants> dropped_;
   std::shared_ptr<fastdds::Participant> participant_;
   std::shared_ptr<fastdds::Publisher> publisher_;
   std::shared_ptr<fastdds::Subscriber> subscriber_;
@@ -329,8 +421,9 @@ class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
 }  // namespace
 
 std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id,
-                                                      const Security& security) {
-  return std::make_unique<FastDdsParticipant>(domain_id, security);
+                                                      const Security& security,
+                                                      std::chrono::nanoseconds lease) {
+  return std::make_unique<FastDdsParticipant>(domain_id, security, lease);
 }
 
 }  // namespace scole::dds

@@ -102,14 +102,15 @@ void Security::check(const std::string& option) const {
 }
 
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id,
-                                              const Security& security) {
-  if (!security.enabled()) return make_participant(vendor, domain_id);
+                                              const Security& security,
+                                              std::chrono::nanoseconds lease) {
   switch (vendor) {
     case Vendor::Cyclone:
-      return make_cyclone_participant(domain_id, security);
+      return make_cyclone_participant(domain_id, security, lease);
     case Vendor::FastDds:
-      return make_fastdds_participant(domain_id, security);
+      return make_fastdds_participant(domain_id, security, lease);
     case Vendor::InProcess:
+      if (!security.enabled()) return make_inprocess_participant(domain_id);
       break;
   }
   throw std::invalid_argument("DDS Security: the in-process bus has no network to protect");

@@ -109,7 +109,9 @@ struct Source {
 
 // The liveliness of a reader's matched writers (the vendor's liveliness-changed status):
 // how many are alive and how many lost their lease, and the participant of the last whose
-// liveliness changed (alive or lost). A writer deleted or unmatched is in neither count.
+// liveliness changed (alive or lost). A writer deleted or unmatched is in neither count, but
+// with Fast DDS one whose participant was dropped at its participant lease counts as lost
+// (make_participant's lease) until it matches again.
 struct WriterLiveliness {
   std::size_t alive = 0, not_alive = 0;
   Source last;
@@ -265,11 +267,19 @@ struct Security {
 // Vendor::InProcess: an in-memory bus per domain id shared by every participant of this
 // process (no network, no config needed); see common/dds/inprocess_transport.cpp.
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id);
-// The same with DDS Security (`security.enabled()`; else a plain one). Throws std::runtime_error
-// when the vendor refuses the files (a permissions document that does not grant the domain, a
-// certificate the CA did not sign), std::invalid_argument for the in-process bus.
+// The same with DDS Security (`security.enabled()`; else a plain one), and with `lease` (when
+// not zero) as the participant's lease: a remote participant that hears nothing from it for
+// that long drops it, and its endpoints unmatch (the DDSI participant lease; Cyclone's
+// participant liveliness QoS). Zero keeps the vendor's default (Cyclone 10 s, Fast DDS 20 s).
+// A Fast DDS reader's liveliness (Reader::liveliness) needs it: Fast DDS 2.9 sees the writers
+// of a participant lose their own lease only while no other participant's are alive, but
+// drops a participant at its lease; give a process's participant the lease of its writers.
+// The in-process bus has no lease. Throws std::runtime_error when the vendor refuses the
+// files (a permissions document that does not grant the domain, a certificate the CA did not
+// sign), std::invalid_argument for security on the in-process bus.
 std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domain_id,
-                                              const Security& security);
+                                              const Security& security,
+                                              std::chrono::nanoseconds lease = {});
 
 // What this process's Cyclone and Fast DDS endpoints did so far (the in-process bus is not
 // counted): samples written, samples taken, and take() calls (polls included). For the

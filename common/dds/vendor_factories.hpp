@@ -2,6 +2,7 @@
 // dispatches to them; application code calls make_participant().
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -11,9 +12,11 @@
 namespace scole::dds {
 
 std::unique_ptr<Participant> make_cyclone_participant(std::uint32_t domain_id,
-                                                      const Security& security = {});
+                                                      const Security& security = {},
+                                                      std::chrono::nanoseconds lease = {});
 std::unique_ptr<Participant> make_fastdds_participant(std::uint32_t domain_id,
-                                                      const Security& security = {});
+                                                      const Security& security = {},
+                                                      std::chrono::nanoseconds lease = {});
 std::unique_ptr<Participant> make_inprocess_participant(std::uint32_t domain_id);
 
 // The part every vendor's Participant shares: its vendor and domain, and the new_writer /

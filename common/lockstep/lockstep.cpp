@@ -129,11 +129,23 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
   return a;
 }
 
+namespace {
+// A Fast DDS participant's lease is the writers' (dds::make_participant): a Fast DDS reader
+// elsewhere sees the process stopped or gone only by it. A Cyclone member's participant keeps
+// Cyclone's default (10 s): every reader of its writers sees their own lease (only the
+// orchestrator's participant must have a short one, for the Fast DDS members of a mixed run).
+std::chrono::nanoseconds participant_lease(const ProcessOptions& o) {
+  return o.vendor == dds::Vendor::FastDds ? std::chrono::nanoseconds(o.lease)
+                                          : std::chrono::nanoseconds(0);
+}
+}  // namespace
+
 Participant::Participant(const ProcessOptions& o)
     : Participant(
           o, dds::make_participant(
                  o.vendor, o.domain,
-                 o.secure_dir.empty() ? dds::Security{} : dds::Security::in_dir(o.secure_dir))) {}
+                 o.secure_dir.empty() ? dds::Security{} : dds::Security::in_dir(o.secure_dir),
+                 participant_lease(o))) {}
 
 Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),

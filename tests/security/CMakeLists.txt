@@ -17,13 +17,12 @@ foreach(vendor cyclone fastdds)
 endforeach()
 
 # Liveliness leases, forking [[launch]] wrappers, the orchestrator killed, stale registry
-# entries (liveliness_test.sh). Each on a DDS domain of its own (81..90: 241..250 are past the RTPS port mapping, which ends at 232); run them in a
-# network namespace of their own too (unshare -Urn).
-# Fast DDS 2.9 readers do not see an AUTOMATIC writer of one participant lose its lease while
-# another participant's AUTOMATIC writers are alive (eProsima/Fast-DDS#4373, fixed in later
-# releases): the cases whose watching reader is Fast DDS's (stop/joined on fastdds, orphans on
-# fastdds and mixed) are not registered. The orchestrator is Cyclone's in a mixed run, so it
-# sees a stopped Fast DDS member (stop.actuators.mixed).
+# entries (liveliness_test.sh). Each on a DDS domain of its own (81..99: 241..250 are past the
+# RTPS port mapping, which ends at 232); run them in a network namespace of their own too
+# (unshare -Urn). Fast DDS 2.9 readers do not see an AUTOMATIC writer of one participant lose
+# its lease while another participant's AUTOMATIC writers are alive (eProsima/Fast-DDS#4373,
+# fixed in later releases): a Fast DDS reader sees a member or the orchestrator lost when its
+# participant is dropped at its participant lease, which is the writers' (dds::make_participant).
 set(_live_cases
   "stop.plant cyclone 81 stop plant"
   "stop.controller cyclone 82 stop controller"
@@ -32,7 +31,13 @@ set(_live_cases
   "wrapper cyclone 87 wrapper"
   "wrapper fastdds 86 wrapper"
   "orphans cyclone 88 orphans"
-  "stale cyclone 89 stale")
+  "stale cyclone 89 stale"
+  "stop.plant fastdds 91 stop plant"
+  "stop.controller fastdds 92 stop controller"
+  "stop.actuators fastdds 93 stop actuators"
+  "joined fastdds 94 joined"
+  "orphans fastdds 95 orphans"
+  "orphans mixed 96 orphans")
 foreach(c IN LISTS _live_cases)
   string(REPLACE " " ";" c "${c}")
   list(GET c 0 name)

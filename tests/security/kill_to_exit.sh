@@ -5,7 +5,7 @@
 # Usage: kill_to_exit.sh SCOLE SCENARIO VENDOR [SIGNAL] [DOMAIN]. Run it in a network namespace
 # of its own.
 set -uo pipefail
-exe=$1 scenario=$2 vendor=$3 sig=${4:-KILL} domain=${5:-91}
+exe=$1 scenario=$2 vendor=$3 sig=${4:-KILL} domain=${5:-97}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 export SCOLE_RUN_REGISTRY="$out/registry"

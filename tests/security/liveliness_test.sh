@@ -16,7 +16,7 @@
 #                   stays), and `scole swap` to one gives a clear error.
 # Usage: liveliness_test.sh SCOLE SCENARIO_DIR VENDOR DOMAIN DIGESTS CASE [COMPONENT]
 # Run it in a network namespace of its own (unshare -Urn), or on a DDS domain no one else
-# uses (81..90). Every process started here is ended by its PID.
+# uses (81..99). Every process started here is ended by its PID.
 set -uo pipefail
 exe=$1 dir=$2 vendor=$3 domain=$4 pinned=$5 case=$6 comp=${7:-}
 name=fig6_roll30_udc10
