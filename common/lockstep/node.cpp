@@ -160,6 +160,20 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
 
 int Runner::run() {
   try {
+    return run_until_finished();
+  } catch (const std::exception& e) {
+    try {
+      node_.participant().status(Failed, phase_ == Phase::Starting ? -1 : k_, node_.rejected(),
+                                 e.what());
+    } catch (const std::exception&) {
+      // Its writer failed too: the exit says it.
+    }
+    throw;
+  }
+}
+
+int Runner::run_until_finished() {
+  try {
     start(kMatchTimeout);
   } catch (const Finished&) {  // the run ended before this node was ready
     return 0;

@@ -256,7 +256,9 @@ class Runner {
   // waiting up to `timeout`, and tries once more. Returns whether anything came in or was
   // computed.
   bool pump(std::chrono::nanoseconds timeout);
-  // start() and pump() until the run is finished; the exit code of the process.
+  // start() and pump() until the run is finished; the exit code of the process. When either
+  // throws, the node says Failed with the exception's text (while its writers are there: the
+  // orchestrator tells a process that is ending from one that lost its lease) and rethrows.
   int run();
   Phase phase() const { return phase_; }
   long long step() const { return k_; }
@@ -264,6 +266,7 @@ class Runner {
 
  private:
   bool compute_ready();
+  int run_until_finished();
   void done(long long step, const std::string& text = "");
   Node& node_;
   Phase phase_ = Phase::Starting;
