@@ -61,10 +61,10 @@ class Participant {
   Participant(fdds::DomainId_t domain_id, const fdds::DomainParticipantQos& qos,
               std::unique_ptr<fdds::DomainParticipantListener> listener = nullptr)
       : listener_(std::move(listener)),
-        participant_(check_created(
-            fdds::DomainParticipantFactory::get_instance()->create_participant(
-                domain_id, qos, listener_.get(), fdds::StatusMask::none()),
-            "create_participant(domain " + std::to_string(domain_id) + ")")) {}
+        participant_(
+            check_created(fdds::DomainParticipantFactory::get_instance()->create_participant(
+                              domain_id, qos, listener_.get(), fdds::StatusMask::none()),
+                          "create_participant(domain " + std::to_string(domain_id) + ")")) {}
   ~Participant() {
     // Children are gone (each holds a shared_ptr to this); nothing else to delete.
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

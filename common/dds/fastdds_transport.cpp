@@ -115,10 +115,10 @@ class MatchedSet {
 // order dropped; a participant deleted in good order is removed, not dropped, and not here.
 // Fast DDS 2.9 needs it for liveliness: a reader's AUTOMATIC writers are asserted alive by a
 // liveliness message of any remote participant (LivelinessManager::assert_liveliness asserts
-// every writer of the kind; eProsima/Fast-DDS#4373, fixed in 2.14), so one participant's
-// writers never lose their lease while another participant's are alive. The participant lease
-// is tracked per participant (PDP::check_remote_participant_liveliness: last message received
-// from it plus its lease).
+// every writer of the kind; eProsima/Fast-DDS#4373, fixed by PR #4501 in later releases), so
+// one participant's writers never lose their lease while another participant's are alive. The
+// participant lease is tracked per participant (PDP::check_remote_participant_liveliness: the
+// last message received from it plus its lease).
 class DroppedParticipants {
  public:
   void add(const Source& p) {
@@ -142,9 +142,8 @@ class DroppedParticipants {
 
 struct ParticipantEvents final : fdds::DomainParticipantListener {
   explicit ParticipantEvents(std::shared_ptr<DroppedParticipants> d) : dropped(std::move(d)) {}
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  void on_participant_discovery(fdds::DomainParticipant*, Info&& info) override {
     if (info.status != Info::DROPPED_PARTICIPANT) return;
     Source p;
     std::memcpy(p.prefix.data(), info.info.m_guid.guidPrefix.value, p.prefix.size());
@@ -381,8 +380,7 @@ std::shared_ptr<fastdds::Participant> make_participant_of(
 
 class FastDdsParticipant final : public ParticipantOf<FastDdsParticipant> {
  public:
-  FastDdsParticipant(std::uint32_t domain_id, const Security& sec,
-                     std::chrono::nanoseconds lease)
+  FastDdsParticipant(std::uint32_t domain_id, const Security& sec, std::chrono::nanoseconds lease)
       : ParticipantOf(Vendor::FastDds, domain_id),
         dropped_(std::make_shared<DroppedParticipants>()),
         participant_(make_participant_of(domain_id, sec, lease, dropped_)),

@@ -64,10 +64,11 @@ foreach(vendor cyclone fastdds)
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
-# A secured Fast DDS 2.9 run fails at startup in about one run of three to five, on an idle host
-# too: a node exits on "discovery: ... not matched in 20 s" (presumably a PKI-DH handshake that
-# never completes; not traced). Until that is understood the Fast DDS cases are disabled: ctest
-# lists them as such; remove DISABLED here to run them. docs/security.md says so.
+# A secured Fast DDS 2.9 run fails at startup in about one run of four (5 of 20), on an idle
+# host too: a node exits on "discovery: ... not matched in 20 s", because the PKI-DH handshake of
+# one pair of participants never completes (both discovered each other, neither authorized the
+# other; docs/security.md). Until that is fixed the Fast DDS cases are disabled: ctest lists them
+# as such; remove DISABLED here to run them.
 foreach(case digest outsider denied)
   set_tests_properties(security.secure.${case}.fastdds PROPERTIES DISABLED TRUE)
 endforeach()
