@@ -156,7 +156,7 @@ void Participant::check_orchestrator() {
   const dds::WriterLiveliness l = grants_->liveliness();
   // The orchestrator's, or (before its first grant named it) the only grant writer's.
   if (l.not_alive > 0 && (l.alive == 0 || (orchestrator_.known() && l.last == orchestrator_)))
-    throw std::runtime_error("the orchestrator is gone: its grant writer's liveliness lease (" +
+    throw OrchestratorGone("the orchestrator is gone: its grant writer's liveliness lease (" +
                              std::to_string(o_.lease.count()) + " ms) expired");
   // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
   bool unmatched = orchestrator_matched_ && grants_->matched_writers() == 0;
@@ -168,12 +168,13 @@ void Participant::check_orchestrator() {
       orchestrator_listed_ = orchestrator_listed_ || listed;
     }
   if (unmatched)
-    throw std::runtime_error("the orchestrator is gone: its grant writer unmatched (lease " +
+    throw OrchestratorGone("the orchestrator is gone: its grant writer unmatched (lease " +
                              std::to_string(o_.lease.count()) + " ms)");
 }
 
 void Participant::status(State state, long long step, long long rejected,
-                         const std::string& text) {
+                         const std::string& text,
+                         const std::map<dds::Source, long long>& refused) {
   dds::StatusSample s;
   s.run_id = o_.run_id;
   s.component = o_.name.empty() ? o_.component : o_.name;

@@ -74,6 +74,12 @@ inline constexpr std::chrono::milliseconds kWaitReport{500};
 
 // Thrown out of a wait when the orchestrator has finished the run.
 struct Finished {};
+// Thrown by Participant::check_orchestrator: the orchestrator's grant writer lost its lease or
+// unmatched. The run is over and nobody is left to tell: the process ends at once
+// (node_main), its DDS entities undeleted.
+struct OrchestratorGone : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // What every component process is started with (the orchestrator's command line for it).
 struct ProcessOptions {
@@ -280,7 +286,7 @@ class Participant {
 
   // Waits for the finish grant (bounded by give_up_s).
   void await_finish();
-  // Throws std::runtime_error when the orchestrator is gone: its grant writer lost its
+  // Throws OrchestratorGone when the orchestrator is gone: its grant writer lost its
   // liveliness lease, or it was matched and is no longer (checked at most every 20 ms;
   // poll_grants calls it).
   void check_orchestrator();

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
@@ -12,7 +13,9 @@ namespace scole::lockstep {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-constexpr std::chrono::milliseconds kPoll{100};
+// The longest a wait for an input or a grant lasts before the runtime looks again (at the
+// orchestrator's liveliness among others): a lost orchestrator is seen within this of its lease.
+constexpr std::chrono::milliseconds kPoll{20};
 }  // namespace
 
 long long Node::last_step() const { return options().steps - 1; }
@@ -219,7 +222,20 @@ int node_main(const std::string& component, int argc, char** argv,
     std::unique_ptr<Node> node = make(ctx);
     Runner r(*node);
     const long long first = node->first_step();
-    const int rc = r.run();
+    int rc = 0;
+    try {
+      rc = r.run();
+    } catch (const OrchestratorGone& e) {
+      // Nobody is left to tell: the process ends now, within its lease. Deleting the DDS
+      // entities would wait for the dead orchestrator's acknowledgements (Cyclone's writer
+      // linger, for each writer with samples it did not acknowledge), and a normal exit runs
+      // Fast DDS's static teardown, which sleeps 100 ms (RTPSDomain::stopAll); the other
+      // members end on their own lease just as well.
+      std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
+                << std::endl;
+      std::fflush(nullptr);
+      std::_Exit(1);
+    }
     cost::write(o.name.empty() ? component : o.name, component, r.step() - first);
     for (const InputPort* in : node->inputs())
       for (const auto& [from, n] : in->rejected_by())

@@ -116,25 +116,42 @@ wrapper | orphans)
   mapfile -t comps < <(component_pids)
   pids+=("${comps[@]}")
   [ "${#comps[@]}" -ge 5 ] || fail "found ${#comps[@]} component processes, expected 5 or more"
-  t0=$(now)
-  kill -KILL "$rpid"
+  # Kills the orchestrator and times each component's end (its process gone, or a zombie: it
+  # ended, and its parent, the wrapper, died with the orchestrator, so init reaps it, when it
+  # gets to it) to the millisecond; gives up 5 s after the kill.
+  python3 - "$rpid" "${comps[@]}" >"$out/ends" <<'PY'
+import os, signal, sys, time
+rpid, comps = int(sys.argv[1]), [int(p) for p in sys.argv[2:]]
+def ended(p):
+    try:
+        with open(f"/proc/{p}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except FileNotFoundError:
+        return True
+t0 = time.monotonic()
+os.kill(rpid, signal.SIGKILL)
+left = set(comps)
+while left and time.monotonic() - t0 < 5:
+    for p in [p for p in left if ended(p)]:
+        print(p, f"{time.monotonic() - t0:.3f}")
+        left.discard(p)
+    time.sleep(0.002)  # polling other processes' state
+for p in left:
+    print(p, "running")
+PY
   wait "$rpid" 2>/dev/null
-  # Every component must end by itself within the lease (1 s) + margin.
-  left=()
-  for ((i = 0; i < 300; ++i)); do
-    left=()
-    for p in "${comps[@]}"; do kill -0 "$p" 2>/dev/null && left+=("$p"); done
-    [ "${#left[@]}" = 0 ] && break
-    [ "$(echo "$(now) - $t0 > 5" | bc)" = 1 ] && break
-    sleep 0.01  # polling other processes' exit
-  done
-  dt=$(echo "$(now) - $t0" | bc)
-  echo "orphans ($vendor): ${#comps[@]} components, all ended ${dt} s after the orchestrator's SIGKILL; left: ${left[*]:-none}"
-  grep -a "orchestrator is gone\|failed" "$out/log" | head -8
-  [ "${#left[@]}" = 0 ] || fail "still running 5 s after the orchestrator died: ${left[*]}"
-  # The lease (1 s) and Cyclone's lease check, with room for a loaded machine (measured
-  # 2.5-2.7 s under a load average of 10 on 2 cores).
-  [ "$(echo "$dt <= 4.0" | bc)" = 1 ] || fail "the components took $dt s to end"
+  ends=$(awk '{ printf "%s%s", sep, $2; sep = " " }' "$out/ends")
+  last=$(awk '$2 != "running" && $2 > m { m = $2 } END { print m + 0 }' "$out/ends")
+  left=$(awk '$2 == "running" { printf "%s ", $1 }' "$out/ends")
+  echo "orphans ($vendor): ${#comps[@]} components ended ${ends} s after the orchestrator's SIGKILL (last ${last} s); left: ${left:-none}"
+  grep -a "orchestrator is gone" "$out/log"
+  [ -z "$left" ] || fail "still running 5 s after the orchestrator died: $left"
+  # Each ended by itself, on its own finding: the grant writer's lease expired (or unmatched).
+  gone=$(grep -ac "failed: the orchestrator is gone: its grant writer" "$out/log")
+  [ "$gone" -ge "${#comps[@]}" ] || fail "$gone of ${#comps[@]} components say the orchestrator is gone"
+  # The lease (1 s) + 10 % is what it takes (measured 1.02-1.06 s); asserted with room for a
+  # loaded 2-core machine, where a process may wait hundreds of ms to be scheduled.
+  [ "$(echo "$last <= 1.5" | bc)" = 1 ] || fail "the components took $last s to end"
   # Its registry entry was left behind: a swap to the run says it is stale and removes it.
   [ -f "$reg" ] || fail "no registry entry left behind (expected one to clean)"
   "$exe" swap --run "$run_id" --to controller --timeout-s 5 >"$out/swap.log" 2>&1
