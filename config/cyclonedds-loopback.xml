@@ -23,11 +23,13 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
-    <!-- A writer deleted with samples not acknowledged (the finish grant to a member that
-         died) waits this long for them (default 1 s): the whole of a failed run's teardown.
-         Every acknowledgement that matters came long before (the lock-stepped chain). -->
+    <!-- A writer deleted with samples not acknowledged (the finish grant to members killed
+         after a failure) waits this long for them (default 1 s; 100 ms was most of a failed
+         run's teardown). Every acknowledgement that matters came long before (the
+         lock-stepped chain), and the orchestrator of a run that ends well waits for the
+         finish grant's acknowledgements itself when members joined (Grants::finish). -->
     <Internal>
-      <WriterLingerDuration>100 ms</WriterLingerDuration>
+      <WriterLingerDuration>20 ms</WriterLingerDuration>
     </Internal>
   </Domain>
 </CycloneDDS>

@@ -261,7 +261,6 @@ void run_steps(const Options& o, Parts& p) {
                     "interrupted by signal " + std::to_string(SignalGuard::received()));
       break;
     }
-    if (p.faults.check_maneuver()) break;
     p.faults.check_deaths();
     p.faults.check_leases();
     p.faults.check_stall();
@@ -282,6 +281,9 @@ void end_processes(bool ok, Members& members, StatusBoard& status, Processes& pr
     if (!any || Clock::now() > end_deadline) break;
     status.read(10ms);  // a bounded wait on DDS, not a sleep
   }
+  // All at once (SIGKILL), then reaped: a killed process takes a while to go (its memory).
+  for (auto& m : members.list)
+    if (!m.joined) procs.signal_kill(m.child);
   for (auto& m : members.list)
     if (!m.joined) procs.kill(m.child);
 }
@@ -414,6 +416,10 @@ nlohmann::json run_distributed(const Options& o) {
   // End every process: the finish grant, then by PID whatever is still running.
   grants.finish();
   end_processes(!faults.failed(), members, status, procs);
+  // Joined members end on the finish grant: it must reach them before the writer goes.
+  if (!faults.failed() &&
+      std::any_of(members.list.begin(), members.list.end(), [](const Member& m) { return m.joined; }))
+    grants.acknowledged(3s);
   signals.restore();
   registry.remove();
 

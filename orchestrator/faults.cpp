@@ -75,21 +75,6 @@ void Faults::advance_fallback() {
   }
 }
 
-// The maneuver process runs ahead of the chain (up to the grant): when it dies the chain
-// runs on through the commands it wrote, so record on until the actuators wait for the
-// step it did not deliver (or, bounded, the step deadline passes).
-bool Faults::check_maneuver() {
-  if (maneuver_death_.empty()) return false;
-  const long long P = c_.record.plant_step();
-  if ((c_.record.recorded() == P && c_.record.force_step() < P &&
-       c_.status.waiting("actuators", P)) ||
-      Clock::now() - maneuver_dead_at_ > deadline_) {
-    fail("maneuver", P, maneuver_death_);
-    return true;
-  }
-  return false;
-}
-
 void Faults::check_deaths() {
   for (auto& m : c_.members.list) {
     if (m.gone || m.joined || !m.child.running || c_.procs.reap(m.child)) continue;
@@ -129,13 +114,6 @@ void Faults::check_leases() {
 // run fails. Whether the run failed.
 bool Faults::lost(Member& m, const std::string& cause, bool lease) {
   c_.status.forget(m.name);  // its participant's lease is no news from now on
-  if (m.name == "maneuver") {
-    if (maneuver_death_.empty()) {
-      maneuver_death_ = cause;
-      maneuver_dead_at_ = Clock::now();
-    }
-    return false;
-  }
   if (m.controller && !m.joined &&
       (c_.sc.faults.controller != ControllerFaultPolicy::Abort ||
        (!lease && WIFEXITED(m.child.status)))) {
@@ -144,8 +122,16 @@ bool Faults::lost(Member& m, const std::string& cause, bool lease) {
   }
   // The others run on into the step the dead one cannot deliver: take what they (and
   // it, before dying) wrote. One step is in flight at a time: PlantState(P) is out, so
-  // sensors, controllers and actuators work on step P and the plant on P + 1.
-  for (int i = 0; i < 5; ++i) c_.record.drain(20ms);
+  // sensors, controllers and actuators work on step P and the plant on P + 1. The maneuver
+  // process runs ahead of the chain (up to the grant), so the chain could go on through the
+  // commands it wrote; its death is stated at once all the same, at P, as any other's.
+  // What was in flight comes within a wait or two; once a wait brings nothing, nothing more
+  // will (at most 5 waits of 20 ms).
+  for (int i = 0; i < 5; ++i) {
+    const long long P = c_.record.plant_step(), A = c_.record.force_step();
+    c_.record.drain(20ms);
+    if (c_.record.plant_step() == P && c_.record.force_step() == A) break;
+  }
   c_.record.record_complete();  // the failure step is stated against what the record holds
   const long long P = c_.record.plant_step();
   fail(m.name, m.name == "plant" ? P + 1 : P, cause);
@@ -226,7 +212,7 @@ std::string Faults::stalled_in_chain(long long P) const {
 }
 
 void Faults::check_stall() {
-  if (!failure_.is_null() || !maneuver_death_.empty() || holding() ||
+  if (!failure_.is_null() || holding() ||
       Clock::now() - c_.record.last_progress() <= deadline_)
     return;
   // Stalled: the step in flight is P (P + 1 for the plant once ActuatorForce(P) is in).

@@ -5,8 +5,8 @@
 // step it could not deliver. A controller that ends is handled by the scenario's policy
 // (faults.controller): abort; restart (up to max_restarts, ready within restart_timeout_s);
 // or fallback (the standby takes over at the step the dead one did not command, once the
-// chain is held there). The maneuver process runs ahead of the chain: its death is reported
-// once the actuators wait for the step it did not deliver.
+// chain is held there). The maneuver process runs ahead of the chain; its death is stated
+// as soon as it is found (waitpid, its lease, its writers unmatched), at the step in flight.
 #pragma once
 
 #include <chrono>
@@ -48,8 +48,6 @@ class Faults {
   // What the members reported: Failed; restarted controllers back (or not in time); the
   // fallback taking over once the chain is held.
   void check_reports();
-  // The maneuver process's death, once it is due (see above); true if it failed the run.
-  bool check_maneuver();
   // Members that ended: a controller by the policy, any other fails the run.
   void check_deaths();
   // Members whose liveliness lease expired (stopped, hung, dead on another host, a joined
@@ -77,8 +75,6 @@ class Faults {
   nlohmann::json restarts_ = nlohmann::json::array();
   std::optional<Fallback> fallback_;
   std::map<std::string, std::chrono::steady_clock::time_point> lost_since_;  // lease_lost, local
-  std::string maneuver_death_;  // how the maneuver process ended, while the chain runs on
-  std::chrono::steady_clock::time_point maneuver_dead_at_{};
 };
 
 }  // namespace scole::distributed

@@ -62,6 +62,14 @@ void Grants::finish() noexcept {
   }
 }
 
+bool Grants::acknowledged(std::chrono::nanoseconds timeout) noexcept {
+  try {
+    return w_->wait_for_acknowledgments(timeout);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 Record::Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
                std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
                std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,

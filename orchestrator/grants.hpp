@@ -52,6 +52,9 @@ class Grants {
   // Once the record is half way into the window: grants up to recorded + window, written.
   void follow(long long recorded);
   void finish() noexcept;  // the finish grant; a failed write is ignored
+  // Waits (up to `timeout`) until every reader acknowledged the grants: a joined member,
+  // which the orchestrator does not wait for, has its finish grant before the writer goes.
+  bool acknowledged(std::chrono::nanoseconds timeout) noexcept;
   // Real-time pacing: grants no further than `allowed` (the last step whose wall-clock slot
   // has begun). limit() before the first write; follow_paced() as the record advances, written
   // whenever a further step may go. Whether it granted.

@@ -134,10 +134,14 @@ bool Processes::reap(Child& c, bool block) {
   return c.running;
 }
 
-void Processes::kill(Child& c) {
+void Processes::signal_kill(const Child& c) {
   if (!c.running) return;
   ::kill(-c.pid, SIGKILL);  // its group: the processes a wrapper forked too
   ::kill(c.pid, SIGKILL);
+}
+
+void Processes::kill(Child& c) {
+  signal_kill(c);
   reap(c, true);
 }
 

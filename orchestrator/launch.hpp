@@ -68,6 +68,8 @@ class Processes {
   bool reap(Child& c, bool block = false);
   // SIGKILL and reap, if it still runs.
   void kill(Child& c);
+  // SIGKILL (its process group too), if it still runs; not reaped.
+  void signal_kill(const Child& c);
 
  private:
   std::set<pid_t> running_;

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,10 @@ std::string existing_file(const std::filesystem::path& path, const std::string& 
   }
   return std::filesystem::absolute(path).lexically_normal().string();
 }
+
+// The Fast DDS profiles file apply_config chose, and the one loaded into the factory.
+std::mutex g_fastdds_mutex;
+std::string g_fastdds_file, g_fastdds_loaded;
 
 void set_env(const char* name, const std::string& value) {
   if (::setenv(name, value.c_str(), 1) != 0) {
@@ -48,14 +53,21 @@ AppliedConfig apply_config(const std::string& profile, const std::string& config
 
   set_env("CYCLONEDDS_URI", "file://" + applied.cyclone_file);
   set_env("FASTRTPS_DEFAULT_PROFILES_FILE", applied.fastdds_file);
+  std::lock_guard<std::mutex> lock(g_fastdds_mutex);
+  g_fastdds_file = applied.fastdds_file;
+  return applied;
+}
 
+void load_fastdds_profiles() {
+  std::lock_guard<std::mutex> lock(g_fastdds_mutex);
+  if (g_fastdds_file.empty() || g_fastdds_file == g_fastdds_loaded) return;
   using eprosima::fastdds::dds::DomainParticipantFactory;
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
-  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(applied.fastdds_file) !=
+  if (DomainParticipantFactory::get_instance()->load_XML_profiles_file(g_fastdds_file) !=
       ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("Fast DDS rejected the XML profiles file " + applied.fastdds_file);
+    throw std::runtime_error("Fast DDS rejected the XML profiles file " + g_fastdds_file);
   }
-  return applied;
+  g_fastdds_loaded = g_fastdds_file;
 }
 
 }  // namespace scole::dds

@@ -24,13 +24,19 @@ struct AppliedConfig {
 // - sets CYCLONEDDS_URI to file://<config_dir>/cyclonedds-<profile>.xml (read by Cyclone when
 //   the process's first participant of a domain is created; inherited by child processes);
 // - sets FASTRTPS_DEFAULT_PROFILES_FILE to <config_dir>/fastdds-<profile>.xml (for child
-//   processes) and loads it into this process's DomainParticipantFactory, which makes its
-//   default participant and data-writer profiles the defaults.
+//   processes); the first Fast DDS participant of the process loads it into the
+//   DomainParticipantFactory (load_fastdds_profiles), which makes its default participant and
+//   data-writer profiles the defaults.
 // Call it once, early in main and before any participant exists; calling it again with the
-// same profile is harmless. Throws std::invalid_argument naming the file if one is missing,
-// and std::runtime_error if Fast DDS rejects its file.
+// same profile is harmless. Throws std::invalid_argument naming the file if one is missing.
 AppliedConfig apply_config(const std::string& profile = "loopback");
 // The same from the XML files in `dir` (a run's own configuration, named in its registry entry).
 AppliedConfig apply_config(const std::string& profile, const std::string& dir);
+
+// Loads the Fast DDS profiles file of the last apply_config into the DomainParticipantFactory
+// (once; nothing before apply_config). make_participant calls it before a Fast DDS participant:
+// a process without one never makes the factory, whose static teardown sleeps 100 ms at exit
+// (Fast DDS 2.9 RTPSDomain::stopAll). Throws std::runtime_error if Fast DDS rejects the file.
+void load_fastdds_profiles();
 
 }  // namespace scole::dds

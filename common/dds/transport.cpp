@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "dds/config.hpp"
 #include "dds/vendor_factories.hpp"
 
 namespace scole::dds {
@@ -108,6 +109,7 @@ std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domai
     case Vendor::Cyclone:
       return make_cyclone_participant(domain_id, security);
     case Vendor::FastDds:
+      load_fastdds_profiles();
       return make_fastdds_participant(domain_id, security);
     case Vendor::InProcess:
       break;
@@ -120,6 +122,7 @@ std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domai
     case Vendor::Cyclone:
       return make_cyclone_participant(domain_id);
     case Vendor::FastDds:
+      load_fastdds_profiles();
       return make_fastdds_participant(domain_id);
     case Vendor::InProcess:
       return make_inprocess_participant(domain_id);

@@ -35,6 +35,7 @@ TEST(DdsConfig, LoopbackProfileSetsBothVendorsEnvironment) {
 // of 3 s stalls KEEP_ALL writers towards Cyclone readers.
 TEST(DdsConfig, FastDdsDefaultWriterHeartbeatIsFiveMilliseconds) {
   apply_config("loopback");
+  load_fastdds_profiles();  // as make_participant does
   auto participant = std::make_shared<fastdds::Participant>(kDomain);
   fastdds::Publisher publisher(participant);
   const fdds::DataWriterQos qos =
@@ -48,6 +49,7 @@ TEST(DdsConfig, FastDdsDefaultWriterHeartbeatIsFiveMilliseconds) {
 // writers (100 samples of 600 doubles: 43 ms instead of 7 ms).
 TEST(DdsConfig, FastDdsDefaultReaderAcknowledgesHeartbeatsAtOnce) {
   apply_config("loopback");
+  load_fastdds_profiles();  // as make_participant does
   auto participant = std::make_shared<fastdds::Participant>(kDomain);
   fastdds::Subscriber subscriber(participant);
   const fdds::DataReaderQos qos = fastdds::reliable_keep_all_reader_qos(subscriber);
