@@ -68,10 +68,14 @@ nlohmann::json summary_extra(const SummaryInputs& in) {
   extra["swaps_refused"] = in.swaps_refused;
   extra["controller_faults"] = in.controller_faults;
   extra["shadow_rows"] = in.shadow_rows;
-  nlohmann::json refused = nlohmann::json::object();
+  // What the nodes refused (their last Status) and what the orchestrator's readers refused.
+  std::map<std::string, long long> by;
+  for (const auto& [name, s] : in.status.all())
+    for (std::size_t i = 0; i < s.refused_from.size() && i < s.refused_count.size(); ++i)
+      by[s.refused_from[i]] += s.refused_count[i];
   if (in.ids)
-    for (const auto& [from, n] : in.ids->rejected_by()) refused[from.hex()] = n;
-  extra["refused_by"] = refused;
+    for (const auto& [from, n] : in.ids->rejected_by()) by[from.hex()] += n;
+  extra["refused_by"] = by.empty() ? nlohmann::json::object() : nlohmann::json(by);
   extra["processes"] = processes(in);
   return extra;
 }

@@ -1,7 +1,8 @@
 // What a distributed run adds to summary.json beside the record's own keys: plant, controller,
 // transport, rejected, run_id, dds_domain, lockstep_s, steps_per_s, grant_window, swaps,
-// swaps_refused, controller_faults, shadow_rows, refused_by (the samples of outsiders or of
-// the wrong member that the orchestrator's readers refused, by participant) and processes (component, pid, vendor,
+// swaps_refused, controller_faults, shadow_rows, refused_by (the input samples of outsiders or of
+// the wrong member that the nodes (their last Status) and the orchestrator's readers refused,
+// by participant) and processes (component, pid, vendor,
 // peak_rss_kb, cpu_s, exit), the orchestrator first.
 #pragma once
 

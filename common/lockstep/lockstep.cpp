@@ -185,6 +185,10 @@ void Participant::status(State state, long long step, long long rejected,
   s.ready = state != Starting;
   s.rejected = rejected;
   s.token = o_.token;
+  for (const auto& [from, n] : refused) {
+    s.refused_from.push_back(from.hex());
+    s.refused_count.push_back(n);
+  }
   status_->write(s);
 }
 
@@ -252,7 +256,7 @@ void Participant::await_finish() {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     for (;;) {
-      poll_grants(std::chrono::milliseconds(100));
+      poll_grants(std::chrono::milliseconds(20));
       if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
         return;
     }

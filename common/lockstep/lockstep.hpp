@@ -275,8 +275,10 @@ class Participant {
   // Waits for the grant reader and the status writer to match the orchestrator; false on
   // timeout.
   bool wait_matched(std::chrono::nanoseconds timeout);
-  // Writes the status (ready, state, step, rejected, text).
-  void status(State state, long long step, long long rejected, const std::string& text = "");
+  // Writes the status (ready, state, step, rejected, text; `refused`: the input samples refused
+  // as not the member's so far, by the participant that wrote them).
+  void status(State state, long long step, long long rejected, const std::string& text = "",
+              const std::map<dds::Source, long long>& refused = {});
   // Reads grants (waiting up to `timeout`); throws Finished when the run is over.
   void poll_grants(std::chrono::nanoseconds timeout);
   long long granted() const { return granted_; }

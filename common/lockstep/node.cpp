@@ -38,6 +38,13 @@ long long Node::rejected() const {
   return n;
 }
 
+std::map<dds::Source, long long> Node::rejected_by() const {
+  std::map<dds::Source, long long> n;
+  for (const InputPort* in : inputs_)
+    for (const auto& [from, k] : in->rejected_by()) n[from] += k;
+  return n;
+}
+
 void Node::add_input(std::unique_ptr<InputPort> port, const std::string& topic,
                      std::size_t peers, bool required) {
   inputs_.push_back(port.get());
@@ -94,7 +101,7 @@ void Runner::start(std::chrono::nanoseconds timeout) {
 }
 
 void Runner::done(long long step, const std::string& text) {
-  node_.participant().status(Done, step, node_.rejected(), text);
+  node_.participant().status(Done, step, node_.rejected(), text, node_.rejected_by());
   phase_ = Phase::Done;
 }
 
@@ -113,10 +120,12 @@ bool Runner::compute_ready() {
     if (r == Step::Next) {
       ++k_;
     } else if (r == Step::Fail) {
-      ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause());
+      ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause(),
+                node_.rejected_by());
       phase_ = Phase::Done;
     } else {
-      ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason());
+      ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason(),
+                node_.rejected_by());
       phase_ = Phase::Finished;
     }
   }
@@ -194,7 +203,8 @@ int Runner::run() {
     if (!reported && now - t0 > kWaitReport && (granted || !node_.has_inputs())) {
       const std::string what = granted ? "the input" : "the grant";
       ls.status(Waiting, k_, node_.rejected(),
-                "waiting for " + what + " of step " + std::to_string(k_) + node_.waiting_detail(k_));
+                "waiting for " + what + " of step " + std::to_string(k_) + node_.waiting_detail(k_),
+                node_.rejected_by());
       reported = true;
     }
     if (!got && now - last_input > give_up)

@@ -34,6 +34,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,6 +108,9 @@ class Node {
   virtual std::string waiting_detail(long long) const { return ""; }
   // Input samples rejected so far (default: the sum over the input ports).
   virtual long long rejected() const;
+  // Of those, the ones refused as not the member's, by the participant that wrote them (the
+  // sum over the input ports).
+  std::map<dds::Source, long long> rejected_by() const;
   // The law's or node's name reported with Ready (default: empty).
   virtual std::string ready_text() const { return ""; }
 

@@ -14,7 +14,8 @@
 //              and to end.
 //   --blind    writes a Command (controller "udc10") and an ActuatorForce for every step of the
 //              run, 10 values each, without having seen any (what an outsider that sees nothing
-//              can still try), then forges what it sees as --forge does.
+//              can still try), once its writers matched a reader of the run or after 1 s,
+//              then forges what it sees as --forge does.
 // With --identity DIR it joins under the DDS Security files of DIR (a member's folder of a
 // secured run, or one made for the test; --identity-of NAME: the run's own folder of member
 // NAME); without, it has none (unauthenticated). An endpoint
@@ -231,6 +232,11 @@ int main(int argc, char** argv) {
   long long seen = 0, written = 0;
   long long cmd_from = 0, force_from = 0;  // the next step to forge from
   long long blind_from = 0;                // the next step to write blind
+  // Blind writes begin once a writer matched a reader of the run (what it writes before goes
+  // nowhere, but for the last sample of each instance, which a durable writer keeps for the
+  // readers that match later), or 1 s after the writers were made (one that matches none,
+  // being unauthenticated, writes all the same).
+  const auto t_writers = Clock::now();
   while (std::filesystem::exists(reg) && Clock::now() - t0 < limit) {
     cmds.clear();
     forces.clear();
@@ -256,7 +262,9 @@ int main(int argc, char** argv) {
     if (!w_cmd && !w_force) continue;
     try {
       // Blind: a batch of steps a pass, written whether or not anyone matched.
-      for (long long k = blind_from; mode == "--blind" && k < steps && k < blind_from + 50; ++k) {
+      const bool blind = mode == "--blind" && (matched_cmd > 0 || matched_force > 0 ||
+                                               Clock::now() - t_writers > 1s);
+      for (long long k = blind_from; blind && k < steps && k < blind_from + 50; ++k) {
         if (w_cmd) {
           w_cmd->write(dds::CommandSample{run_id, "udc10", k, std::vector<double>(10, 1.0)});
           ++written;
@@ -273,7 +281,7 @@ int main(int argc, char** argv) {
           ++written;
         }
       }
-      if (mode == "--blind") blind_from = std::min(steps, blind_from + 50);
+      if (blind) blind_from = std::min(steps, blind_from + 50);
       // Every step not forged yet, ahead of the real samples (a forgery that arrives first
       // must not take the step's place), then the step just seen once more.
       for (auto& c : cmds) {

@@ -7,7 +7,8 @@
 #             nothing, match no reader, and no node may see one of its samples (rejected 0);
 #   denied:   an outsider under the controller's own identity writes ActuatorForce, which the
 #             controller's permissions do not grant: the writer must be refused (its creation
-#             fails), and its Commands (granted) are refused by the binding of inputs.
+#             fails), and its Commands (granted) reach the actuators and are refused by the
+#             binding of inputs, counted against its participant in summary.json refused_by.
 # Usage: secure_test.sh SCOLE OUTSIDER SCENARIO_DIR NAME VENDOR CASE DIGESTS
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
@@ -80,8 +81,15 @@ if case != "digest":
               all(v == 0 for v in o["matched_max"].values()) and s["rejected"] == 0 and
               not s.get("refused_by"))
     else:
+        # Its Commands reach the actuators (the controller may write Command) and are refused
+        # by the binding of inputs (another participant than the controller's), counted by
+        # source: refused_by names it, and it alone.
+        refused = s.get("refused_by") or {}
+        print(f"refused from the outsider's participant: {refused.get(o['participant'], 0)}")
         ok = (o["authenticated"] and "scole/actuator_force" in o["refused_writers"] and
-              "scole/command" not in o["refused_writers"] and o["forged"] > 0)
+              "scole/command" not in o["refused_writers"] and o["forged"] > 0 and
+              o["matched_max"]["command"] > 0 and refused.get(o["participant"], 0) > 0 and
+              set(refused) == {o["participant"]} and s["rejected"] >= refused[o["participant"]])
 print("PASS" if ok else "FAIL")
 sys.exit(0 if ok else 1)
 PY
