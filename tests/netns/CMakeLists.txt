@@ -9,6 +9,8 @@
 #                             templates; fig6 and fig6 per node, Cyclone and mixed; each
 #                             digest equal to the in-process run's
 # Both are RUN_SERIAL: they share the domains.
+# netns_kill_to_exit.sh (not a test: a measurement for docs/security.md) times kill -9 of a
+# component in another host to the run's exit, launched or joined; run it by hand, as root.
 
 add_test(NAME netns.dds_probe
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_probe_test.sh
