@@ -9,7 +9,8 @@
 #                   (sh -c '{exe} {args}; true'): the run is ready and ends with the pinned
 #                   digest;
 #   orphans         the same wrappers; the orchestrator is killed (SIGKILL) mid-run: every
-#                   component process ends on its own within the lease + margin; then
+#                   component process ends on its own, saying that the grant writer is gone,
+#                   within the lease + 10 % (asserted with room for a loaded machine); then
 #                   `scole swap` to the dead run says its entry is stale and removes it;
 #   stale           registry entries of a dead pid, of a pid used again, and of an entry not
 #                   renewed within its lease are removed by the next `scole run` (a fresh one
