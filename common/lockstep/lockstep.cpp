@@ -168,7 +168,7 @@ void Participant::check_orchestrator() {
   const dds::WriterLiveliness l = grants_->liveliness();
   // The orchestrator's, or (before its first grant named it) the only grant writer's.
   if (l.not_alive > 0 && (l.alive == 0 || (orchestrator_.known() && l.last == orchestrator_)))
-    throw std::runtime_error("the orchestrator is gone: its grant writer's liveliness lease (" +
+    throw OrchestratorGone("the orchestrator is gone: its grant writer's liveliness lease (" +
                              std::to_string(o_.lease.count()) + " ms) expired");
   // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
   bool unmatched = orchestrator_matched_ && grants_->matched_writers() == 0;
@@ -180,12 +180,13 @@ void Participant::check_orchestrator() {
       orchestrator_listed_ = orchestrator_listed_ || listed;
     }
   if (unmatched)
-    throw std::runtime_error("the orchestrator is gone: its grant writer unmatched (lease " +
+    throw OrchestratorGone("the orchestrator is gone: its grant writer unmatched (lease " +
                              std::to_string(o_.lease.count()) + " ms)");
 }
 
 void Participant::status(State state, long long step, long long rejected,
-                         const std::string& text) {
+                         const std::string& text,
+                         const std::map<dds::Source, long long>& refused) {
   dds::StatusSample s;
   s.run_id = o_.run_id;
   s.component = o_.name.empty() ? o_.component : o_.name;
@@ -196,6 +197,10 @@ void Participant::status(State state, long long step, long long rejected,
   s.ready = state != Starting;
   s.rejected = rejected;
   s.token = o_.token;
+  for (const auto& [from, n] : refused) {
+    s.refused_from.push_back(from.hex());
+    s.refused_count.push_back(n);
+  }
   status_->write(s);
 }
 
@@ -263,7 +268,7 @@ void Participant::await_finish() {
   const auto t0 = std::chrono::steady_clock::now();
   try {
     for (;;) {
-      poll_grants(std::chrono::milliseconds(100));
+      poll_grants(std::chrono::milliseconds(20));
       if (std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(o_.give_up_s))
         return;
     }

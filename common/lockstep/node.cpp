@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 
@@ -12,7 +13,9 @@ namespace scole::lockstep {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-constexpr std::chrono::milliseconds kPoll{100};
+// The longest a wait for an input or a grant lasts before the runtime looks again (at the
+// orchestrator's liveliness among others): a lost orchestrator is seen within this of its lease.
+constexpr std::chrono::milliseconds kPoll{20};
 }  // namespace
 
 long long Node::last_step() const { return options().steps - 1; }
@@ -32,6 +35,13 @@ InputPort* Node::blocking_input(long long k) {
 long long Node::rejected() const {
   long long n = 0;
   for (const InputPort* in : inputs_) n += in->rejected();
+  return n;
+}
+
+std::map<dds::Source, long long> Node::rejected_by() const {
+  std::map<dds::Source, long long> n;
+  for (const InputPort* in : inputs_)
+    for (const auto& [from, k] : in->rejected_by()) n[from] += k;
   return n;
 }
 
@@ -91,7 +101,7 @@ void Runner::start(std::chrono::nanoseconds timeout) {
 }
 
 void Runner::done(long long step, const std::string& text) {
-  node_.participant().status(Done, step, node_.rejected(), text);
+  node_.participant().status(Done, step, node_.rejected(), text, node_.rejected_by());
   phase_ = Phase::Done;
 }
 
@@ -110,10 +120,12 @@ bool Runner::compute_ready() {
     if (r == Step::Next) {
       ++k_;
     } else if (r == Step::Fail) {
-      ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause());
+      ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause(),
+                node_.rejected_by());
       phase_ = Phase::Done;
     } else {
-      ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason());
+      ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason(),
+                node_.rejected_by());
       phase_ = Phase::Finished;
     }
   }
@@ -205,7 +217,8 @@ int Runner::run_until_finished() {
     if (!reported && now - t0 > kWaitReport && (granted || !node_.has_inputs())) {
       const std::string what = granted ? "the input" : "the grant";
       ls.status(Waiting, k_, node_.rejected(),
-                "waiting for " + what + " of step " + std::to_string(k_) + node_.waiting_detail(k_));
+                "waiting for " + what + " of step " + std::to_string(k_) + node_.waiting_detail(k_),
+                node_.rejected_by());
       reported = true;
     }
     if (!got && now - last_input > give_up)
@@ -233,7 +246,20 @@ int node_main(const std::string& component, int argc, char** argv,
     std::unique_ptr<Node> node = make(ctx);
     Runner r(*node);
     const long long first = node->first_step();
-    const int rc = r.run();
+    int rc = 0;
+    try {
+      rc = r.run();
+    } catch (const OrchestratorGone& e) {
+      // Nobody is left to tell: the process ends now, within its lease. Deleting the DDS
+      // entities would wait for the dead orchestrator's acknowledgements (Cyclone's writer
+      // linger, for each writer with samples it did not acknowledge), and a normal exit runs
+      // Fast DDS's static teardown, which sleeps 100 ms (RTPSDomain::stopAll); the other
+      // members end on their own lease just as well.
+      std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
+                << std::endl;
+      std::fflush(nullptr);
+      std::_Exit(1);
+    }
     cost::write(o.name.empty() ? component : o.name, component, r.step() - first);
     for (const InputPort* in : node->inputs())
       for (const auto& [from, n] : in->rejected_by())
