@@ -228,6 +228,16 @@ int Runner::run_until_finished() {
   return 0;
 }
 
+namespace {
+// One line on stderr in one write, so that the lines of members sharing a log do not mix.
+void say_failed(const std::string& component, const char* what) {
+  const std::string line =
+      "scole-" + component + " (pid " + std::to_string(::getpid()) + "): failed: " + what + "\n";
+  std::cerr.write(line.data(), static_cast<std::streamsize>(line.size()));
+  std::cerr.flush();
+}
+}  // namespace
+
 int node_main(const std::string& component, int argc, char** argv,
               const std::function<std::unique_ptr<Node>(NodeContext&)>& make) {
   ProcessOptions o;
@@ -255,8 +265,7 @@ int node_main(const std::string& component, int argc, char** argv,
       // linger, for each writer with samples it did not acknowledge), and a normal exit runs
       // Fast DDS's static teardown, which sleeps 100 ms (RTPSDomain::stopAll); the other
       // members end on their own lease just as well.
-      std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
-                << std::endl;
+      say_failed(component, e.what());
       std::fflush(nullptr);
       std::_Exit(1);
     }
@@ -268,8 +277,7 @@ int node_main(const std::string& component, int argc, char** argv,
                   << " (not the member meant to write them)\n";
     return rc;
   } catch (const std::exception& e) {
-    std::cerr << "scole-" << component << " (pid " << ::getpid() << "): failed: " << e.what()
-              << "\n";
+    say_failed(component, e.what());
     return 1;
   }
 }

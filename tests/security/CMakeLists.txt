@@ -1,7 +1,8 @@
 # Outsiders on a run's DDS domain (docs/security.md): forged inputs are refused and counted,
 # and an outside reader stopped or killed mid-run does not hold the run; the digest is the
-# pinned one either way. Distributed runs: run them each in a network namespace of their own
-# (unshare -Urn), serially.
+# pinned one either way. Each run takes a free DDS domain of its own (scole run's default), so
+# two may run at once; the early attack's fixed domain (85) is locked. By hand, run them in a
+# network namespace of their own (unshare -Urn).
 add_executable(scole-outsider outsider_main.cpp)
 target_link_libraries(scole-outsider PRIVATE scole_lockstep scole_paths nlohmann_json::nlohmann_json)
 
@@ -11,10 +12,12 @@ foreach(vendor cyclone fastdds)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outsider_test.sh $<TARGET_FILE:scole>
               $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
               ${vendor} ${attack} ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt)
-    set_tests_properties(security.${attack}.${vendor} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+    set_tests_properties(security.${attack}.${vendor} PROPERTIES TIMEOUT 180
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
+set_tests_properties(security.early.cyclone security.early.fastdds PROPERTIES
+  RESOURCE_LOCK scole_dds_domain_85)
 
 # Liveliness leases, forking [[launch]] wrappers, the orchestrator killed, stale registry
 # entries (liveliness_test.sh). Each on a DDS domain of its own (81..99: 241..250 are past the
@@ -60,7 +63,7 @@ foreach(vendor cyclone fastdds)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh $<TARGET_FILE:scole>
               $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
               ${vendor} ${case} ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt)
-    set_tests_properties(security.secure.${case}.${vendor} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+    set_tests_properties(security.secure.${case}.${vendor} PROPERTIES TIMEOUT 180
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
