@@ -347,8 +347,13 @@ class FastDdsReader final : public Reader<T> {
 std::shared_ptr<fastdds::Participant> make_participant_of(
     std::uint32_t domain_id, const Security& sec, std::chrono::nanoseconds lease,
     const std::shared_ptr<DroppedParticipants>& dropped) {
-  fdds::DomainParticipantQos qos =
-      fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  // The default QoS is the profile's (config/fastdds-*.xml) only once the factory has loaded
+  // its profiles, which create_participant would do too late for a QoS passed to it: before,
+  // it is Fast DDS's built-in default (every interface, shared memory, multicast discovery).
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("Fast DDS: cannot load the XML profiles");
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   if (lease.count() > 0) {
     // A remote participant drops this one when it heard nothing from it for `lease`. Any
     // message asserts it (MessageReceiver), the writers' liveliness messages among them (every
