@@ -67,14 +67,6 @@ foreach(vendor cyclone fastdds)
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
 endforeach()
-# A secured Fast DDS 2.9 run fails at startup in about one run of four (5 of 20), on an idle
-# host too: a node exits on "discovery: ... not matched in 20 s", because the PKI-DH handshake of
-# one pair of participants never completes (both discovered each other, neither authorized the
-# other; docs/security.md). Until that is fixed the Fast DDS cases are disabled: ctest lists them
-# as such; remove DISABLED here to run them.
-foreach(case digest outsider denied)
-  set_tests_properties(security.secure.${case}.fastdds PROPERTIES DISABLED TRUE)
-endforeach()
 add_test(NAME security.secure.bad_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_bad_input.sh $<TARGET_FILE:scole>
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
