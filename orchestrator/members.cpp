@@ -23,7 +23,16 @@ void StatusBoard::read(std::chrono::nanoseconds timeout) {
     consider(sample, from);
   }
   for (std::size_t i = 0; i < buf_.size(); ++i)
-    if (buf_[i].run_id == run_id_) consider(buf_[i], from_[i]);
+    if (buf_[i].run_id == run_id_ && refusals_well_formed(buf_[i])) consider(buf_[i], from_[i]);
+}
+
+// A Status's refusals name one count for each participant, none negative; a Status that does
+// not is malformed and is not taken (the summary adds these counts up).
+bool StatusBoard::refusals_well_formed(const dds::StatusSample& s) {
+  if (s.refused_from.size() != s.refused_count.size()) return false;
+  for (const long long n : s.refused_count)
+    if (n < 0) return false;
+  return true;
 }
 
 void StatusBoard::consider(const dds::StatusSample& s, const dds::Source& from) {

@@ -57,6 +57,7 @@ class StatusBoard {
   static constexpr std::size_t kMaxPending = 64;
   std::map<std::string, std::pair<dds::StatusSample, dds::Source>> pending_;
   void consider(const dds::StatusSample& s, const dds::Source& from);
+  static bool refusals_well_formed(const dds::StatusSample& s);
   const Members& members_;
   Identities& ids_;
   std::map<std::string, dds::Source>
