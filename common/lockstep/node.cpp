@@ -270,11 +270,10 @@ int node_main(const std::string& component, int argc, char** argv,
       std::_Exit(1);
     }
     cost::write(o.name.empty() ? component : o.name, component, r.step() - first);
-    for (const InputPort* in : node->inputs())
-      for (const auto& [from, n] : in->rejected_by())
-        std::cerr << "scole-" << component << ": refused " << n
-                  << " input samples written by participant " << from.hex()
-                  << " (not the member meant to write them)\n";
+    for (const auto& [from, n] : node->rejected_by())
+      std::cerr << "scole-" << component << ": refused " << n
+                << " input samples written by participant " << from.hex()
+                << " (not the member meant to write them)\n";
     return rc;
   } catch (const std::exception& e) {
     say_failed(component, e.what());
