@@ -84,7 +84,10 @@ void Faults::check_deaths() {
 
 void Faults::check_leases() {
   const std::string name = c_.status.lease_lost();
-  if (name.empty()) return;
+  if (name.empty()) {
+    lost_since_.clear();
+    return;
+  }
   const int at = c_.members.index(name);
   if (at < 0) return;
   Member& m = c_.members.list[static_cast<std::size_t>(at)];
@@ -114,6 +117,12 @@ void Faults::check_leases() {
 // run fails. Whether the run failed.
 bool Faults::lost(Member& m, const std::string& cause, bool lease) {
   c_.status.forget(m.name);  // its participant's lease is no news from now on
+  // A controller with no step left to drive (retired by a swap, or a shadow) ends, however.
+  const long long k0 = std::max<long long>(c_.record.recorded(), 0);
+  if (m.controller && !c_.roster.active_from(m.inst.def, k0)) {
+    controller_ended(m, cause);
+    return !failure_.is_null();
+  }
   if (m.controller && !m.joined &&
       (c_.sc.faults.controller != ControllerFaultPolicy::Abort ||
        (!lease && WIFEXITED(m.child.status)))) {
@@ -150,7 +159,7 @@ void Faults::controller_ended(Member& m, const std::string& cause) {
   const bool retires = c_.roster.retires_after(def, k0);
   if ((clean && (said_done || retires)) || !active_now) {
     // Retired after a swap, or finished; or a shadow or standby ended (nothing depends on it).
-    c_.members.finished.push_back(m.child);
+    if (!m.joined) c_.members.finished.push_back(m.child);
     m.gone = true;
     return;
   }

@@ -86,11 +86,16 @@ bool StatusBoard::ready(const Member& m) const {
 
 std::string StatusBoard::lease_lost() {
   // Not alive: Cyclone's writer lease; with Fast DDS, the participant dropped at its lease.
+  // One that said Done or Failed is ending (a retiring controller): its exit tells how.
+  auto ending = [&](const Member& m) {
+    const auto* st = find(m.name);
+    return st != nullptr && (st->state == lockstep::Done || st->state == lockstep::Failed);
+  };
   const dds::WriterLiveliness l = reader_->liveliness();
   if (l.not_alive > 0)
     for (const auto& m : members_.list) {
       const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
-      if (id != nullptr && *id == l.last && !handled_.count(*id)) return m.name;
+      if (id != nullptr && *id == l.last && !handled_.count(*id) && !ending(m)) return m.name;
     }
   // A member's writers unmatched: its participant's lease expired (a remote participant is
   // ended at its lease: the processes' participants have the writers' lease), or it ended.
@@ -100,10 +105,7 @@ std::string StatusBoard::lease_lost() {
   if (!sources) return "";
   for (const auto& m : members_.list) {
     const dds::Source* id = m.gone ? nullptr : ids_.of(m.name);
-    if (id == nullptr || handled_.count(*id)) continue;
-    // One that said Done or Failed is ending (a retiring controller): its exit tells how.
-    const auto* st = find(m.name);
-    if (st != nullptr && (st->state == lockstep::Done || st->state == lockstep::Failed)) continue;
+    if (id == nullptr || handled_.count(*id) || ending(m)) continue;
     const bool matched = std::find(sources->begin(), sources->end(), *id) != sources->end();
     auto seen = matched_.find(m.name);
     if (matched) {

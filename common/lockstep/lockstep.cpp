@@ -204,6 +204,10 @@ void Participant::status(State state, long long step, long long rejected,
   status_->write(s);
 }
 
+bool Participant::status_delivered(std::chrono::nanoseconds timeout) {
+  return status_->wait_for_acknowledgments(timeout);
+}
+
 void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   grant_buf_.clear();
   grant_from_.clear();

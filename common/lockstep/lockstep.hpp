@@ -279,6 +279,10 @@ class Participant {
   // as not the member's so far, by the participant that wrote them).
   void status(State state, long long step, long long rejected, const std::string& text = "",
               const std::map<dds::Source, long long>& refused = {});
+  // Waits up to `timeout` for the orchestrator to acknowledge every status written: a process
+  // that ends right after its last one deletes the writer, and a reliable sample not yet
+  // acknowledged then may never arrive. False on timeout.
+  bool status_delivered(std::chrono::nanoseconds timeout);
   // Reads grants (waiting up to `timeout`); throws Finished when the run is over.
   void poll_grants(std::chrono::nanoseconds timeout);
   long long granted() const { return granted_; }

@@ -16,6 +16,8 @@ using Clock = std::chrono::steady_clock;
 // The longest a wait for an input or a grant lasts before the runtime looks again (at the
 // orchestrator's liveliness among others): a lost orchestrator is seen within this of its lease.
 constexpr std::chrono::milliseconds kPoll{20};
+// The longest a retiring node waits for the orchestrator to acknowledge its Done.
+constexpr std::chrono::milliseconds kRetireFlush{500};
 }  // namespace
 
 long long Node::last_step() const { return options().steps - 1; }
@@ -126,6 +128,9 @@ bool Runner::compute_ready() {
     } else {
       ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason(),
                 node_.rejected_by());
+      // It ends now: its Done must reach the orchestrator first, or its writers' going is
+      // taken for a lost lease (bounded: the orchestrator may be gone).
+      ls.status_delivered(kRetireFlush);
       phase_ = Phase::Finished;
     }
   }
@@ -176,7 +181,7 @@ int Runner::run() {
   } catch (const std::exception& e) {
     try {
       node_.participant().status(Failed, phase_ == Phase::Starting ? -1 : k_, node_.rejected(),
-                                 e.what());
+                                 e.what(), node_.rejected_by());
     } catch (const std::exception&) {
       // Its writer failed too: the exit says it.
     }
