@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -220,6 +221,7 @@ nlohmann::json ring_run(const std::vector<dds::Vendor>& vendors, int domain, int
 nlohmann::json cost_table(const std::string& dir) {
   nlohmann::json rows = nlohmann::json::array();
   double cpu = 0, sw = 0, wr = 0, tk = 0;
+  std::map<std::string, double> split_all;
   std::error_code ec;
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) files.push_back(e.path());
@@ -234,8 +236,23 @@ nlohmann::json cost_table(const std::string& dir) {
     }
     const double n = std::max(1.0, c["steps"].get<double>());
     const double s = (c["voluntary_switches"].get<double>() + c["involuntary_switches"].get<double>()) / n;
+    // The CPU split: the main thread's compute, writes, takes and the rest (the runtime), and
+    // the other threads (DDS's own). Older files have no split.
+    nlohmann::json split;
+    if (c.contains("main_thread_cpu_us")) {
+      const double all = c["cpu_us"].get<double>(), main = c["main_thread_cpu_us"].get<double>();
+      const double comp = c["compute_cpu_us"].get<double>(), w = c["write_cpu_us"].get<double>(),
+                   t = c["take_cpu_us"].get<double>();
+      split = {{"compute", comp / n},
+               {"write", w / n},
+               {"take", t / n},
+               {"runtime", std::max(0.0, main - comp - w - t) / n},
+               {"other_threads", std::max(0.0, all - main) / n}};
+      for (const auto& [k, v] : split.items()) split_all[k] += v.get<double>();
+    }
     rows.push_back({{"process", c["name"]},
                     {"cpu_us_per_step", c["cpu_us"].get<double>() / n},
+                    {"cpu_split_us_per_step", split},
                     {"switches_per_step", s},
                     {"involuntary_per_step", c["involuntary_switches"].get<double>() / n},
                     {"written_per_step", c["written"].get<double>() / n},
@@ -249,7 +266,8 @@ nlohmann::json cost_table(const std::string& dir) {
   }
   return {{"processes", rows},
           {"total", {{"cpu_us_per_step", cpu}, {"switches_per_step", sw},
-                     {"written_per_step", wr}, {"taken_per_step", tk}}}};
+                     {"written_per_step", wr}, {"taken_per_step", tk},
+                     {"cpu_split_us_per_step", split_all}}}};
 }
 
 nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds, int domain,
@@ -377,18 +395,22 @@ nlohmann::json bench(const BenchConfig& c) {
   // process (of the run with the median speed).
   const std::string cost_dir = "/tmp/scole-bench-cost-" + std::to_string(::getpid());
   auto cost_run = [&](const std::string& scenario, const std::string& v, int domain,
-                      const std::string& secure) {
+                      const std::string& secure, bool split = false) {
     std::error_code ec;
     std::filesystem::remove_all(cost_dir, ec);
     std::filesystem::create_directories(cost_dir, ec);
     ::setenv("SCOLE_COST_DIR", cost_dir.c_str(), 1);
+    if (split) ::setenv("SCOLE_COST_SPLIT", "1", 1);
     nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "", secure);
     ::unsetenv("SCOLE_COST_DIR");
+    ::unsetenv("SCOLE_COST_SPLIT");
     r["cost"] = cost_table(cost_dir);
     std::filesystem::remove_all(cost_dir, ec);
     return r;
   };
-  // The runs of one vendor combination: speeds, and the median run.
+  // The runs of one vendor combination: speeds, and the median run. One more run, not timed,
+  // splits each process's CPU (lockstep/cost.hpp: the clock reads slow it by a few %): its
+  // table goes with the median run's, as "cost_split".
   auto repeated = [&](const std::string& scenario, const std::string& v, int domain,
                       const std::string& secure = "none") {
     std::vector<nlohmann::json> runs;
@@ -403,7 +425,13 @@ nlohmann::json bench(const BenchConfig& c) {
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return us[a] < us[b]; });
     std::vector<double> sps;
     for (double u : us) sps.push_back(u > 0 ? 1e6 / u : 0.0);
-    return std::make_tuple(runs[order[order.size() / 2]], spread(us), spread(sps), runs);
+    nlohmann::json median = runs[order[order.size() / 2]];
+    if (secure == "none") {
+      const nlohmann::json s = cost_run(scenario, v, domain, secure, true);
+      median["cost_split"] = s["cost"];
+      median["cost_split"]["steps_per_s"] = s["steps_per_s"];
+    }
+    return std::make_tuple(median, spread(us), spread(sps), runs);
   };
   nlohmann::json ls;
   int d = c.domain + 1;
@@ -412,8 +440,11 @@ nlohmann::json bench(const BenchConfig& c) {
         std::to_string(c.steps) + " steps");
     const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++);
     const double bound = rt[v]["bound_us_per_step"].get<double>();
+    // Each process's own peak since its exec (its cost file's VmHWM): the summary's figure is
+    // wait4's ru_maxrss, which for a process smaller than the orchestrator at the fork is the
+    // orchestrator's size then (this bench process's, here).
     nlohmann::json rss;
-    for (const auto& p : r["processes"]) rss[p["component"].get<std::string>()] = p["peak_rss_kb"];
+    for (const auto& p : r["cost"]["processes"]) rss[p["process"].get<std::string>()] = p["peak_rss_kb"];
     bool equal = true;
     nlohmann::json failures = nlohmann::json::array();
     for (const auto& x : runs) {
@@ -429,7 +460,8 @@ nlohmann::json bench(const BenchConfig& c) {
              {"digest_equal_inprocess", equal},
              {"failure", failures.empty() ? nlohmann::json() : failures},
              {"peak_rss_kb", rss},
-             {"cost", r["cost"]}};
+             {"cost", r["cost"]},
+             {"cost_split", r.value("cost_split", nlohmann::json())}};
     for (int n : {4, 5}) {
       const double ring = ring_median(v, n);
       if (ring > 0) ls[v]["ratio_to_ring" + std::to_string(n)] = med / ring;
@@ -501,6 +533,7 @@ nlohmann::json bench(const BenchConfig& c) {
                      {"digest_equal_inprocess", equal},
                      {"failure", r["failure"]},
                      {"cost", r["cost"]},
+                     {"cost_split", r.value("cost_split", nlohmann::json())},
                      {"target_steps_per_s", 2500}};
     if (c.ring) {
       const nlohmann::json ring = ring_run(std::vector<dds::Vendor>(static_cast<size_t>(nproc), C),

@@ -541,9 +541,38 @@ void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
         << "       " << std::setw(8) << fixed(num(t, "written_per_step"), 2) << std::setw(8)
         << fixed(num(t, "taken_per_step"), 2) << "\n";
   };
+  auto split = [&](const std::string& what, const nlohmann::json& c) {
+    if (!c.is_object() || !c.contains("processes")) return;
+    const auto& t = c["total"];
+    // Where each process's CPU goes: its main thread's compute, writes, takes and runtime,
+    // and its other threads (DDS's receive and event threads).
+    static const char* kParts[] = {"compute", "write", "take", "runtime", "other_threads"};
+    err << "bench: CPU us of a step split, " << what << " (a run of its own, "
+        << fixed(num(c, "steps_per_s"), 0) << " steps/s; compute, write, take, runtime: the"
+        << " main thread; other threads; all)\n";
+    auto split_row = [&](const std::string& name, const nlohmann::json& s) {
+      if (!s.is_object() || s.empty()) return;
+      err << "  " << std::left << std::setw(16) << name << std::right;
+      double all = 0;
+      for (const char* k : kParts) {
+        err << std::setw(8) << fixed(num(s, k), 1);
+        all += num(s, k);
+      }
+      err << std::setw(8) << fixed(all, 1) << "\n";
+    };
+    for (const auto& p : c["processes"])
+      split_row(p["process"].get<std::string>(), p.value("cpu_split_us_per_step", nlohmann::json()));
+    split_row("all", t.value("cpu_split_us_per_step", nlohmann::json()));
+  };
   if (j.contains("lockstep"))
-    for (const auto& [v, r] : j["lockstep"].items()) cost("lockstep over " + v + " (median run)", r["cost"]);
-  if (j.contains("per_node")) cost("12 per-node controllers (median run)", j["per_node"]["cost"]);
+    for (const auto& [v, r] : j["lockstep"].items()) {
+      cost("lockstep over " + v + " (median run)", r["cost"]);
+      split("lockstep over " + v, r.value("cost_split", nlohmann::json()));
+    }
+  if (j.contains("per_node")) {
+    cost("12 per-node controllers (median run)", j["per_node"]["cost"]);
+    split("12 per-node controllers", j["per_node"].value("cost_split", nlohmann::json()));
+  }
   if (j.contains("ring"))
     for (const auto& [v, by_n] : j["ring"].items())
       for (const auto& [n, r] : by_n.items()) {

@@ -3,7 +3,9 @@
 // swaps_refused, controller_faults, shadow_rows, refused_by (the input samples of outsiders or of
 // the wrong member that the nodes (their last Status) and the orchestrator's readers refused,
 // by participant) and processes (component, pid, vendor,
-// peak_rss_kb, cpu_s, exit), the orchestrator first.
+// peak_rss_kb, cpu_s, exit), the orchestrator first. peak_rss_kb is wait4's ru_maxrss, which
+// Linux keeps across exec: a process that stays smaller than the orchestrator was when it
+// forked it reports that size (its own peak since exec is in its cost file: lockstep/cost.hpp).
 #pragma once
 
 #include <map>

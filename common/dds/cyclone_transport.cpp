@@ -76,6 +76,7 @@ class CycloneWriter final : public Writer<T> {
   }
 
   void write(const T& sample) override {
+    const detail::IoSpan span(detail::IoSpan::Write);
     typename Tr::Wire wire{};
     typename Tr::Lending lending;
     Tr::to_wire(sample, wire, lending);
@@ -178,6 +179,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
 
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
                         std::chrono::nanoseconds timeout) override {
+    const detail::IoSpan span(detail::IoSpan::Take);
     if (data_waitset_.wait(timeout) == 0) {
       detail::count_take(0);
       return 0;

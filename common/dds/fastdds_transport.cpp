@@ -194,6 +194,7 @@ class FastDdsWriter final : public Writer<T> {
         matched_(writer_.get()->get_statuscondition(), fdds::StatusMask::publication_matched()) {}
 
   void write(const T& sample) override {
+    const detail::IoSpan span(detail::IoSpan::Write);
     Tr::to_wire(sample, wire_);
     if (!writer_.get()->write(&wire_)) {
       throw std::runtime_error("Fast DDS DataWriter::write(" +
@@ -258,6 +259,7 @@ class FastDdsReader final : public Reader<T> {
 
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
                         std::chrono::nanoseconds timeout) override {
+    const detail::IoSpan span(detail::IoSpan::Take);
     if (reader_.get()->get_unread_count() == 0 &&
         !reader_.get()->wait_for_unread_message(fastdds::to_duration(timeout))) {
       detail::count_take(0);

@@ -1,6 +1,7 @@
 // Vendor-neutral parts of the transport facade.
 #include "dds/transport.hpp"
 
+#include <time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -41,13 +42,35 @@ Vendor vendor_from_string(std::string_view name) {
 
 namespace {
 std::atomic<long long> g_written{0}, g_taken{0}, g_take_calls{0};
+std::atomic<long long> g_write_ns{0}, g_take_ns{0};
+std::atomic<bool> g_time_io{false};
 }  // namespace
 
 IoCounts io_counts() {
   return {g_written.load(std::memory_order_relaxed), g_taken.load(std::memory_order_relaxed),
-          g_take_calls.load(std::memory_order_relaxed)};
+          g_take_calls.load(std::memory_order_relaxed),
+          1e-3 * static_cast<double>(g_write_ns.load(std::memory_order_relaxed)),
+          1e-3 * static_cast<double>(g_take_ns.load(std::memory_order_relaxed))};
 }
+
+void time_io(bool on) { g_time_io.store(on, std::memory_order_relaxed); }
+
+double thread_cpu_us() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+
 namespace detail {
+IoSpan::IoSpan(Kind kind) : kind_(kind) {
+  if (g_time_io.load(std::memory_order_relaxed)) t0_ = thread_cpu_us();
+}
+IoSpan::~IoSpan() {
+  if (t0_ < 0) return;
+  const auto ns = static_cast<long long>(1e3 * (thread_cpu_us() - t0_));
+  (kind_ == Write ? g_write_ns : g_take_ns).fetch_add(ns, std::memory_order_relaxed);
+}
+
 void count_write() { g_written.fetch_add(1, std::memory_order_relaxed); }
 void count_take(std::size_t samples) {
   g_take_calls.fetch_add(1, std::memory_order_relaxed);

@@ -283,14 +283,34 @@ std::unique_ptr<Participant> make_participant(Vendor vendor, std::uint32_t domai
 
 // What this process's Cyclone and Fast DDS endpoints did so far (the in-process bus is not
 // counted): samples written, samples taken, and take() calls (polls included). For the
-// per-step cost table of `scole bench`.
+// per-step cost table of `scole bench`. Once time_io(true), also the CPU time the calling
+// threads spent inside write() and take() (CLOCK_THREAD_CPUTIME_ID: a take's wait costs only
+// its wake-up), in microseconds.
 struct IoCounts {
   long long written = 0, taken = 0, take_calls = 0;
+  double write_cpu_us = 0, take_cpu_us = 0;
 };
 IoCounts io_counts();
+void time_io(bool on);
+// The calling thread's CPU time so far, in microseconds.
+double thread_cpu_us();
 namespace detail {
 void count_write();
 void count_take(std::size_t samples);
+// Adds the calling thread's CPU time from its construction to its end to the writes' (or the
+// takes') sum, when time_io is on.
+class IoSpan {
+ public:
+  enum Kind { Write, Take };
+  explicit IoSpan(Kind kind);
+  ~IoSpan();
+  IoSpan(const IoSpan&) = delete;
+  IoSpan& operator=(const IoSpan&) = delete;
+
+ private:
+  Kind kind_;
+  double t0_ = -1;
+};
 }  // namespace detail
 
 namespace detail {

@@ -117,7 +117,10 @@ bool Runner::compute_ready() {
       break;
     }
     if (ls.granted() < node_.grant_needed(k_) || !node_.ready_for(k_)) break;
-    const Step r = node_.compute(k_);
+    const Step r = [&] {
+      const cost::Compute span;
+      return node_.compute(k_);
+    }();
     any = true;
     if (r == Step::Next) {
       ++k_;

@@ -1,6 +1,6 @@
 # Multi-process tests of the distributed run: `scole run` starts the component processes.
-# Every test uses its own DDS domain (200..227 and 230, listed in distributed_test.cpp;
-# 230: a record that cannot be written), a ctest
+# Every test uses its own DDS domain (200..227, 230 and 78, listed in distributed_test.cpp;
+# 230: a record that cannot be written; 78: the cost files), a ctest
 # timeout, and kills every process it started by PID.
 add_executable(orchestrator_distributed_test distributed_test.cpp)
 target_link_libraries(orchestrator_distributed_test PRIVATE nlohmann_json::nlohmann_json

@@ -4,7 +4,8 @@
 // ends every process it started and leaves no registry entry. `scole run` is started as a process;
 // every process a test starts is killed by its PID when the test ends. DDS domains used (one per
 // test): 200-227 and 230 (228-229: the netns tests), 72-73 (the measurements and commands
-// recorded by a distributed run against the in-process run's), 58 (the bench's bare ring).
+// recorded by a distributed run against the in-process run's), 58 (the bench's bare ring), 78
+// (the cost files).
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -431,6 +432,59 @@ TEST(Ring, ThreeMembersLapOverEachVendorCombination) {
         for (const auto& us : j["us_per_lap"]) EXPECT_GT(us.get<double>(), 0.0);
       } else {
         EXPECT_FALSE(j.contains("us_per_lap"));
+      }
+    }
+  }
+}
+
+// The per-step cost files of a run (lockstep/cost.hpp) over each vendor: one per process,
+// and with SCOLE_COST_SPLIT=1 the split of each process's CPU, which adds up (the main
+// thread's compute, writes and takes within its CPU, the main thread within the process's).
+// Without SCOLE_COST_SPLIT, no split. DDS domain 78.
+TEST(Cost, SplitOfEachProcessAddsUp) {
+  for (const bool split : {true, false}) {
+    const std::string dir = out_dir(std::string("cost-") + (split ? "split" : "plain"));
+    const std::string costs = dir + "-cost";
+    std::filesystem::remove_all(costs);
+    std::filesystem::create_directories(costs);
+    ::setenv("SCOLE_COST_DIR", costs.c_str(), 1);
+    if (split) ::setenv("SCOLE_COST_SPLIT", "1", 1);
+    auto [rc, j] = run("fig6_roll30_udc10", dir, {"--dds", "cyclone", "--domain", "78", "--steps", "300"});
+    ::unsetenv("SCOLE_COST_DIR");
+    ::unsetenv("SCOLE_COST_SPLIT");
+    ASSERT_EQ(rc, 0);
+    std::map<std::string, nlohmann::json> by_name;
+    for (const auto& e : std::filesystem::directory_iterator(costs)) {
+      std::ifstream f(e.path());
+      const nlohmann::json c = nlohmann::json::parse(f);
+      by_name[c["name"].get<std::string>()] = c;
+    }
+    for (const char* name : {"orchestrator", "plant", "sensors", "controller", "actuators", "maneuver"})
+      ASSERT_EQ(by_name.count(name), 1u) << name;
+    for (const auto& [name, c] : by_name) {
+      EXPECT_GT(c["steps"].get<long long>(), 0) << name;
+      EXPECT_GT(c["cpu_us"].get<double>(), 0.0) << name;
+      if (!split) {
+        EXPECT_FALSE(c.contains("main_thread_cpu_us")) << name;
+        continue;
+      }
+      const double all = c["cpu_us"].get<double>(), main = c["main_thread_cpu_us"].get<double>();
+      const double compute = c["compute_cpu_us"].get<double>(), write = c["write_cpu_us"].get<double>(),
+                   take = c["take_cpu_us"].get<double>();
+      EXPECT_GT(main, 0.0) << name;
+      EXPECT_LE(main, all + 1000.0) << name;  // getrusage counts in us, and ticks
+      EXPECT_GE(compute, 0.0) << name;
+      EXPECT_GE(write, 0.0) << name;
+      EXPECT_GE(take, 0.0) << name;
+      EXPECT_LE(compute + write + take, main + 1.0) << name;
+      if (name == "orchestrator") {
+        EXPECT_EQ(compute, 0.0);  // it computes no step
+        EXPECT_GT(take, 0.0);     // the recorder takes every chain sample
+      } else {
+        EXPECT_GT(write, 0.0) << name;  // a sample a step
+      }
+      if (name == "plant") {
+        EXPECT_GT(compute, 0.0);  // the dynamics
       }
     }
   }
