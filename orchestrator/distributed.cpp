@@ -33,6 +33,41 @@ namespace scole::distributed {
 
 namespace {
 
+// Cyclone sends a sample to its readers' participants one after the other, in the order of
+// their locators (a writer's address set is ordered by locator: on one host, by port, so by
+// participant index). The orchestrator's participant is created first and so took index 0:
+// every chain sample went to the recorder before it went to the next process of the chain.
+// The orchestrator takes the highest index that the profile's discovery probes instead
+// (MaxAutoParticipantIndex - 1, 59 with config/cyclonedds-*.xml); the members keep `auto`.
+// Nothing without a MaxAutoParticipantIndex in the profile, or if that index is taken (then
+// the automatic one). Measured: fig6 over Cyclone 1.07x the steps/s (docs/performance.md).
+std::unique_ptr<dds::Participant> make_orchestrator_participant(
+    dds::Vendor vendor, std::uint32_t domain, const dds::Security& sec,
+    std::chrono::milliseconds lease) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  int index = -1;
+  if (vendor == dds::Vendor::Cyclone && uri != nullptr && std::string(uri).rfind("file://", 0) == 0) {
+    std::ifstream in(std::string(uri).substr(7));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string tag = "<MaxAutoParticipantIndex>";
+    const auto at = text.find(tag);
+    if (at != std::string::npos) index = std::atoi(text.c_str() + at + tag.size()) - 1;
+  }
+  if (index < 1) return dds::make_participant(vendor, domain, sec, lease);
+  const std::string saved = uri;
+  ::setenv("CYCLONEDDS_URI",
+           (saved + ",<Discovery><ParticipantIndex>" + std::to_string(index) +
+            "</ParticipantIndex></Discovery>").c_str(), 1);
+  std::unique_ptr<dds::Participant> p;
+  try {
+    p = dds::make_participant(vendor, domain, sec, lease);
+  } catch (const std::exception&) {
+    // The index is taken on this host and domain: the automatic one, as every member.
+  }
+  ::setenv("CYCLONEDDS_URI", saved.c_str(), 1);  // the members started from here: auto
+  return p ? std::move(p) : dds::make_participant(vendor, domain, sec, lease);
+}
+
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -333,9 +368,9 @@ nlohmann::json run_distributed(const Options& o) {
   // With the lease as the participant's too: a Fast DDS member sees the orchestrator gone when
   // its participant is dropped (dds::make_participant), a Cyclone member when either the
   // participant or the grant writer's lease expires.
-  auto part =
-      dds::make_participant(vendors.at("orchestrator"), static_cast<uint32_t>(domain.domain()),
-                            secured.of(secure::kOrchestrator), lease);
+  auto part = make_orchestrator_participant(vendors.at("orchestrator"),
+                                           static_cast<uint32_t>(domain.domain()),
+                                           secured.of(secure::kOrchestrator), lease);
   // The members end on their own when the grant writer loses its lease (the orchestrator died
   // or stopped).
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});

@@ -110,6 +110,9 @@ pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& a
     // A process group of its own: what a [[launch]] wrapper forks on this host is ended with it.
     ::setpgid(0, 0);
     ::signal(SIGINT, SIG_IGN);  // a terminal's ^C reaches the orchestrator, which ends us
+    // Nothing of the orchestrator's but stdin, stdout and stderr: its DDS sockets (not
+    // close-on-exec) would stay bound in every member, and its record files stay open there.
+    ::close_range(3, ~0U, 0);
     ::execv(exe.c_str(), argv.data());
     ::_exit(127);
   }
