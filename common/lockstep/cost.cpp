@@ -85,16 +85,16 @@ void write(const std::string& name, const std::string& component, long long step
   if (dir == nullptr || dir[0] == '\0' || !g_begin.set) return;
   end();
   nlohmann::json j{{"name", name},
-                         {"component", component},
-                         {"pid", ::getpid()},
-                         {"steps", steps},
-                         {"cpu_us", g_end.cpu_us - g_begin.cpu_us},
-                         {"voluntary_switches", g_end.voluntary - g_begin.voluntary},
-                         {"involuntary_switches", g_end.involuntary - g_begin.involuntary},
-                         {"written", g_end.io.written - g_begin.io.written},
-                         {"taken", g_end.io.taken - g_begin.io.taken},
-                         {"take_calls", g_end.io.take_calls - g_begin.io.take_calls},
-                         {"peak_rss_kb", peak_rss_kb()}};
+                   {"component", component},
+                   {"pid", ::getpid()},
+                   {"steps", steps},
+                   {"cpu_us", g_end.cpu_us - g_begin.cpu_us},
+                   {"voluntary_switches", g_end.voluntary - g_begin.voluntary},
+                   {"involuntary_switches", g_end.involuntary - g_begin.involuntary},
+                   {"written", g_end.io.written - g_begin.io.written},
+                   {"taken", g_end.io.taken - g_begin.io.taken},
+                   {"take_calls", g_end.io.take_calls - g_begin.io.take_calls},
+                   {"peak_rss_kb", peak_rss_kb()}};
   if (g_on.load(std::memory_order_relaxed)) {
     j["main_thread_cpu_us"] = g_end.main_cpu_us - g_begin.main_cpu_us;
     j["compute_cpu_us"] = g_end.compute_us - g_begin.compute_us;
