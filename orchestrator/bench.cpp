@@ -284,12 +284,6 @@ nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds,
   return run_distributed(o);
 }
 
-long peak_of(const nlohmann::json& run, const std::string& component) {
-  for (const auto& p : run["processes"])
-    if (p["component"] == component) return p["peak_rss_kb"].get<long>();
-  return 0;
-}
-
 }  // namespace
 
 int bench_pong(dds::Vendor vendor, std::uint32_t domain) {
@@ -613,17 +607,28 @@ nlohmann::json bench(const BenchConfig& c) {
   // Streaming: a 100,000-step run needs no more memory than a 1,000-step one (within 10 %).
   if (c.memory) {
     say("memory: 1,000 and 100,000 steps, peak RSS");
-    // Each run is a `scole run` process of its own, so the orchestrator's peak RSS is its own.
+    // Each run is a `scole run` process of its own. Each process's peak is its own since its
+    // exec, from its cost file (VmHWM): the summary's is wait4's ru_maxrss, kept across exec,
+    // so a process smaller than its parent at the fork (this bench process, the orchestrator)
+    // would report the parent's size in both runs and hide its own growth.
     const std::string dir = "/tmp/scole-bench-" + std::to_string(::getpid());
     std::error_code ec;
     const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     auto run_child = [&](long long steps, int domain, const std::string& out) {
-      const std::string cmd = "'" + exe + "' run '" + c.scenario_path + "' --steps " +
-                              std::to_string(steps) + " --domain " + std::to_string(domain) +
-                              " --no-dofs --out '" + out + "' > /dev/null";
+      const std::string costs = out + "-cost";
+      std::filesystem::create_directories(costs, ec);
+      const std::string cmd = "SCOLE_COST_DIR='" + costs + "' '" + exe + "' run '" +
+                              c.scenario_path + "' --steps " + std::to_string(steps) +
+                              " --domain " + std::to_string(domain) + " --no-dofs --out '" + out +
+                              "' > /dev/null";
       if (std::system(cmd.c_str()) != 0) throw std::runtime_error("bench: failed: " + cmd);
       std::ifstream f(out + "/summary.json");
-      return nlohmann::json::parse(f);
+      nlohmann::json run = nlohmann::json::parse(f);
+      run["peak_rss_kb"] = nlohmann::json::object();
+      const nlohmann::json table = cost_table(costs);
+      for (const auto& p : table["processes"])
+        run["peak_rss_kb"][p["process"].get<std::string>()] = p["peak_rss_kb"];
+      return run;
     };
     const nlohmann::json small = run_child(1000, c.domain + 1, dir + "/small");
     const nlohmann::json big = run_child(100000, c.domain + 2, dir + "/big");
@@ -632,7 +637,7 @@ nlohmann::json bench(const BenchConfig& c) {
     bool ok = small["failure"].is_null() && big["failure"].is_null();
     for (const char* comp :
          {"orchestrator", "plant", "sensors", "controller", "maneuver", "actuators"}) {
-      const long a = peak_of(small, comp), b = peak_of(big, comp);
+      const long a = small["peak_rss_kb"].value(comp, 0L), b = big["peak_rss_kb"].value(comp, 0L);
       m[comp] = {{"peak_rss_kb_1000", a}, {"peak_rss_kb_100000", b},
                  {"ratio", a > 0 ? static_cast<double>(b) / a : 0.0}};
       if (a <= 0 || b > 1.1 * a) ok = false;
