@@ -83,7 +83,8 @@ ActuatorsNode::ActuatorsNode(lockstep::NodeContext& c, std::shared_ptr<const Run
   using namespace lockstep;
   const Scenario& sc = s_->sc;
   const size_t p = s_->actuators.size();
-  force_ = output<dds::ActuatorForceSample>(kTopicActuatorForce, 2);  // plant, recorder
+  force_ = output<dds::ActuatorForceSample>(kTopicActuatorForce, 1);  // plant
+  record(force_, kTopicRecordActuatorForce);                           // the recorder, in batches
   cmds_ = input_port(std::make_unique<CommandInbox>(
                          participant().dds().make_reader<dds::CommandSample>(kTopicCommand, {true}),
                          sc, run_id(), &participant()),

@@ -285,6 +285,7 @@ int run(const RunOptions& o, std::ostream& out) {
     ro.out_dir = dir;
     ro.record_dofs = !o.no_dofs;
     ro.grant_window = o.d.grant_window;
+    ro.record_batch = o.d.record_batch;
     ro.record = record;
     ro.realtime = o.realtime;
     j = run_inprocess(setup, ro);

@@ -18,6 +18,7 @@
 #include "launch.hpp"
 #include "lockstep/cost.hpp"
 #include "lockstep/lockstep.hpp"
+#include "lockstep/record_batch.hpp"
 #include "measurements.hpp"
 #include "members.hpp"
 #include "pacing.hpp"
@@ -345,6 +346,9 @@ nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
   const auto vendors = vendors_for(o.dds);
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
+  if (o.record_batch < 1 || o.record_batch > lockstep::kRecordBatchMax)
+    throw std::invalid_argument("--record-batch " + std::to_string(o.record_batch) +
+                                ": expected 1.." + std::to_string(lockstep::kRecordBatchMax));
   const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
   const Scenario sc = load_for_run(scenario_path, o.steps);
   const RunSetup setup = make_setup(sc);
@@ -376,8 +380,8 @@ nlohmann::json run_distributed(const Options& o) {
   auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});
   // Requesting the lease: Fast DDS tracks the writers' liveliness only then.
   auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true, 0, lease});
-  auto r_state = part->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState);
-  auto r_force = part->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
+  auto r_state = part->make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordPlantState);
+  auto r_force = part->make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordActuatorForce);
   auto r_shadow = part->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand);
   auto r_swap = part->make_reader<dds::SwapRequestSample>(lockstep::kTopicSwapRequest);
   auto w_reply =
@@ -389,7 +393,7 @@ nlohmann::json run_distributed(const Options& o) {
   Members members = startup_members(sc);
   const Launcher launcher(sc,
                           {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window, lease, secured.root()},
+                           o.grant_window, o.record_batch, lease, secured.root()},
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
@@ -433,6 +437,7 @@ nlohmann::json run_distributed(const Options& o) {
                   {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
                   {"data_dir", data_dir()},
                   {"grant_window", o.grant_window},
+                  {"record_batch", o.record_batch},
                   {"secure_dir", secured.root()}});
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",

@@ -45,6 +45,8 @@ struct Options {
   long long grant_window = 64;          // steps granted ahead of the record (bounds
                                         // every writer's unacknowledged history)
   double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
+  int record_batch = 8;                 // steps of a recorded output a member sends the
+                                        // recorder at once (lockstep/record_batch.hpp)
   int record_batch_us = 2000;           // pause before taking more samples while the grants
                                         // are more than a quarter window ahead (0: never);
                                         // 2000 rather than 300: a third fewer recorder CPU

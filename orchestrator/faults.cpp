@@ -134,16 +134,20 @@ bool Faults::lost(Member& m, const std::string& cause, bool lease) {
   // sensors, controllers and actuators work on step P and the plant on P + 1. The maneuver
   // process runs ahead of the chain (up to the grant), so the chain could go on through the
   // commands it wrote; its death is stated at once all the same, at P, as any other's.
-  // What was in flight comes within a wait or two; once a wait brings nothing, nothing more
-  // will (at most 5 waits of 20 ms).
+  // What was in flight comes within a wait or two (the survivors write what they hold for
+  // the record once their input has not come for a few ms: lockstep/record_batch.hpp); once
+  // a wait after the first brings nothing, nothing more will (at most 5 waits of 20 ms).
   for (int i = 0; i < 5; ++i) {
     const long long P = c_.record.plant_step(), A = c_.record.force_step();
     c_.record.drain(20ms);
-    if (c_.record.plant_step() == P && c_.record.force_step() == A) break;
+    if (i > 0 && c_.record.plant_step() == P && c_.record.force_step() == A) break;
   }
-  c_.record.record_complete();  // the failure step is stated against what the record holds
-  const long long P = c_.record.plant_step();
-  fail(m.name, m.name == "plant" ? P + 1 : P, cause);
+  // The failure step is stated against what the record holds: steps 0..K are recorded, so
+  // the plant did not deliver PlantState(K + 1), any other member its output of step K (what
+  // the dead one computed but had not yet sent to the recorder is lost with it).
+  c_.record.record_complete();
+  const long long K = c_.record.recorded();
+  fail(m.name, m.name == "plant" ? K + 1 : K, cause);
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "lockstep/lockstep.hpp"
+#include "lockstep/record_batch.hpp"
 #include "actuators/actuator_samples.hpp"
 #include "plant/plant_samples.hpp"
 #include "record.hpp"
@@ -70,8 +71,8 @@ bool Grants::acknowledged(std::chrono::nanoseconds timeout) noexcept {
   }
 }
 
-Record::Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
-               std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
+Record::Record(std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_state,
+               std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_force,
                std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
                const RunSetup& setup, RecordComponent& recorder, std::string run_id,
                std::string out_dir, Identities& ids)
@@ -97,40 +98,44 @@ bool Record::wait_for_writers(size_t controllers, std::chrono::nanoseconds timeo
 
 void Record::drain(std::chrono::nanoseconds timeout) {
   const long long steps = sc_.steps, last = steps - 1;
-  sbuf_.clear();
-  fbuf_.clear();
+  sbatch_.clear();
+  fbatch_.clear();
   shbuf_.clear();
   // Only the plant's states, the actuators' forces and a controller's own shadow commands
   // count: any other writer's are dropped (Identities counts them).
   from_.clear();
-  r_state_->take_from(sbuf_, &from_, timeout);
-  for (std::size_t i = 0; i < sbuf_.size(); ++i)
-    if (!ids_.vet("plant", from_[i])) sbuf_[i].run_id.clear();
+  r_state_->take_from(sbatch_, &from_, timeout);
+  for (std::size_t i = 0; i < sbatch_.size(); ++i)
+    if (!ids_.vet("plant", from_[i])) sbatch_[i].run_id.clear();
   from_.clear();
-  r_force_->take_from(fbuf_, &from_, 0ns);
-  for (std::size_t i = 0; i < fbuf_.size(); ++i)
-    if (!ids_.vet("actuators", from_[i])) fbuf_[i].run_id.clear();
+  r_force_->take_from(fbatch_, &from_, 0ns);
+  for (std::size_t i = 0; i < fbatch_.size(); ++i)
+    if (!ids_.vet("actuators", from_[i])) fbatch_[i].run_id.clear();
   from_.clear();
   r_shadow_->take_from(shbuf_, &from_, 0ns);
   for (std::size_t i = 0; i < shbuf_.size(); ++i)
     if (!ids_.vet(shbuf_[i].controller, from_[i])) shbuf_[i].run_id.clear();
-  // A duplicate step keeps the first sample (as the node runtime's inboxes do). The storage
-  // of every sample taken goes back to its reader.
-  for (auto& s : sbuf_) {
-    if (s.run_id == run_id_ && s.step > recorded_ && s.step <= steps && !states_.has(s.step) &&
-        check_plant_state(s, dof_).empty()) {
-      P_ = std::max<long long>(P_, s.step);
-      states_.put(s.step, s);
-    }
-    r_state_->give_back(std::move(s));
+  // A duplicate step keeps the first sample (as the node runtime's inboxes do); a malformed
+  // batch gives nothing. The storage of every batch taken goes back to its reader.
+  for (auto& b : sbatch_) {
+    if (b.run_id == run_id_ && lockstep::unpack(b, sbuf_).empty())
+      for (auto& s : sbuf_)
+        if (s.step > recorded_ && s.step <= steps && !states_.has(s.step) &&
+            check_plant_state(s, dof_).empty()) {
+          P_ = std::max<long long>(P_, s.step);
+          states_.put(s.step, s);
+        }
+    r_state_->give_back(std::move(b));
   }
-  for (auto& f : fbuf_) {
-    if (f.run_id == run_id_ && f.step >= recorded_ && f.step <= last && !forces_.has(f.step) &&
-        check_actuator_force(f, p_).empty()) {
-      A_ = std::max<long long>(A_, f.step);
-      forces_.put(f.step, f);
-    }
-    r_force_->give_back(std::move(f));
+  for (auto& b : fbatch_) {
+    if (b.run_id == run_id_ && lockstep::unpack(b, fbuf_).empty())
+      for (auto& f : fbuf_)
+        if (f.step >= recorded_ && f.step <= last && !forces_.has(f.step) &&
+            check_actuator_force(f, p_).empty()) {
+          A_ = std::max<long long>(A_, f.step);
+          forces_.put(f.step, f);
+        }
+    r_force_->give_back(std::move(b));
   }
   for (auto& c : shbuf_)
     if (c.run_id == run_id_ && c.step >= recorded_ && c.step <= last &&

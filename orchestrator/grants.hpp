@@ -71,8 +71,10 @@ class Grants {
 
 class Record {
  public:
-  Record(std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state,
-         std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force,
+  // r_state, r_force: the RecordBatches of the plant's states and the actuators' forces
+  // (lockstep/record_batch.hpp).
+  Record(std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_state,
+         std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_force,
          std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow, const Scenario& sc,
          const RunSetup& setup, RecordComponent& recorder, std::string run_id, std::string out_dir,
          Identities& ids);
@@ -91,8 +93,8 @@ class Record {
   RecordComponent& recorder() { return recorder_; }
 
  private:
-  std::unique_ptr<dds::Reader<dds::PlantStateSample>> r_state_;
-  std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> r_force_;
+  std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_state_;
+  std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_force_;
   std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow_;
   Identities& ids_;  // a sample counts only from the member meant to write it
   std::vector<dds::Source> from_;
@@ -104,7 +106,8 @@ class Record {
   long long P_ = -1, A_ = -1, recorded_ = -1;
   lockstep::StepMap<dds::PlantStateSample> states_;
   lockstep::StepMap<dds::ActuatorForceSample> forces_;
-  std::vector<dds::PlantStateSample> sbuf_;
+  std::vector<dds::RecordBatchSample> sbatch_, fbatch_;
+  std::vector<dds::PlantStateSample> sbuf_;  // a batch's samples
   std::vector<dds::ActuatorForceSample> fbuf_;
   std::vector<dds::CommandSample> shbuf_;
   // Shadow commands, written beside the applied feedback of the same step once it is known.

@@ -52,8 +52,8 @@ class Conductor {
         recorder_(s, opt.out_dir, opt.record_dofs, opt.record),
         grants_(part_->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), o.run_id,
                 s.sc.dt_ns, s.sc.steps - 1, checked_window(opt.grant_window)),
-        record_(part_->make_reader<dds::PlantStateSample>(lockstep::kTopicPlantState),
-                part_->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce),
+        record_(part_->make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordPlantState),
+                part_->make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordActuatorForce),
                 part_->make_reader<dds::CommandSample>(lockstep::kTopicShadowCommand), s.sc, s,
                 recorder_, o.run_id, opt.out_dir, ids_) {
     grants_.set_swaps(Roster(s.sc));
@@ -166,8 +166,13 @@ class Conductor {
 nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::shared_ptr<const RunSetup> setup(&s, [](const RunSetup*) {});
-  const lockstep::ProcessOptions base =
+  lockstep::ProcessOptions base =
       inprocess_options(s.sc.source_path, s.sc.name + "-inprocess", s.sc.steps);
+  base.grant_window = opt.grant_window;
+  if (opt.record_batch < 1 || opt.record_batch > lockstep::kRecordBatchMax)
+    throw std::invalid_argument("--record-batch " + std::to_string(opt.record_batch) +
+                                ": expected 1.." + std::to_string(lockstep::kRecordBatchMax));
+  base.record_batch = opt.record_batch;
   Conductor conductor(s, base, opt);
 
   auto context = [&](const std::string& component, const std::string& name) {

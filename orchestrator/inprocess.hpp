@@ -21,6 +21,7 @@ struct RunOptions {
   std::string out_dir;      // record.csv and summary.json are written there
   bool record_dofs = true;  // every node DOF displacement in record.csv (time-lapse plots)
   long long grant_window = 64;  // steps granted ahead of the record
+  int record_batch = 8;         // steps a recorded output's batch holds (record_batch.hpp)
   RecordFormat record = RecordFormat::Csv;  // record.csv, record.h5 or both
   bool measurements = true;
   double realtime = 0;  // > 0: steps granted no faster than wall time x realtime (pacing.hpp)  // record the measurements the controllers saw

@@ -178,6 +178,7 @@ void Launcher::start(Member& m) const {
   po.steps = sc_.steps;
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
+  po.record_batch = cfg_.record_batch;
   po.lease = cfg_.lease;
   if (!cfg_.secure_dir.empty()) po.secure_dir = cfg_.secure_dir + "/" + m.name;
   m.child = Child{};

@@ -105,6 +105,7 @@ struct LaunchConfig {
   int domain = 0;
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()
   long long grant_window = 64;                 // sizes the components' writer histories
+  int record_batch = 8;                        // steps a recorded output's batch holds
   std::chrono::milliseconds lease{1000};       // every member's liveliness lease
   std::string secure_dir;                      // a secured run's secure/ (each member gets
                                                // its own folder in it); empty: none

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "lockstep/lockstep.hpp"
+#include "lockstep/record_batch.hpp"
 #include "identities.hpp"
 #include "roster.hpp"
 
@@ -26,7 +27,7 @@ MeasurementTap::MeasurementTap(dds::Participant& part, const RunSetup& s, std::s
     if (read[static_cast<size_t>(i)]) channels_read_.push_back(i);
   // The sensors node writes the measurement when the scenario has a controller.
   if (!s.sc.controllers.empty())
-    reader_ = part.make_reader<dds::MeasurementSample>(lockstep::kTopicMeasurement, {true});
+    reader_ = part.make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordMeasurement);
 }
 
 bool MeasurementTap::wait_for_writers(std::chrono::nanoseconds timeout) {
@@ -40,20 +41,24 @@ bool MeasurementTap::drain(RecordComponent& recorder) {
   buf_.clear();
   from_.clear();
   if (reader_->take_from(buf_, &from_, std::chrono::nanoseconds(0)) == 0) return false;
-  // A durable topic repeats the step in flight to a late reader: a step recorded already is
-  // dropped, one ahead of the next waits for it.
+  // A step recorded already is dropped, one ahead of the next waits for it; a malformed
+  // batch gives nothing.
   for (std::size_t j = 0; j < buf_.size(); ++j) {
-    auto& m = buf_[j];
-    if ((ids_ == nullptr || ids_->vet("sensors", from_[j])) && m.run_id == run_id_ &&
-        m.step >= next_ && m.step <= last_ && m.values.size() == static_cast<size_t>(channels_) &&
-        !pending_.count(m.step)) {
-      Eigen::VectorXd& y =
-          pending_.emplace(m.step, Eigen::VectorXd::Constant(
-                                       channels_, std::numeric_limits<double>::quiet_NaN()))
-              .first->second;
-      for (int c : channels_read_) y(c) = m.values[static_cast<size_t>(c)];
+    auto& b = buf_[j];
+    if ((ids_ == nullptr || ids_->vet("sensors", from_[j])) && b.run_id == run_id_ &&
+        lockstep::unpack(b, samples_).empty()) {
+      for (const auto& m : samples_) {
+        if (m.step < next_ || m.step > last_ ||
+            m.values.size() != static_cast<size_t>(channels_) || pending_.count(m.step))
+          continue;
+        Eigen::VectorXd& y =
+            pending_.emplace(m.step, Eigen::VectorXd::Constant(
+                                         channels_, std::numeric_limits<double>::quiet_NaN()))
+                .first->second;
+        for (int c : channels_read_) y(c) = m.values[static_cast<size_t>(c)];
+      }
     }
-    reader_->give_back(std::move(m));
+    reader_->give_back(std::move(b));
   }
   while (!pending_.empty() && pending_.begin()->first == next_) {
     recorder.add_measurement(next_, pending_.begin()->second);

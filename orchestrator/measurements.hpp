@@ -1,9 +1,9 @@
-// The measurements the controllers saw, for the record: the recorder reads the measurement the
-// sensors node writes (every channel of step k, the sample every controller instance reads)
-// and hands each step, in step order, to RecordComponent::add_measurement, with NaN for a
-// channel no controller reads.
+// The measurements the controllers saw, for the record: the recorder reads the measurements the
+// sensors node writes (every channel of step k, the sample every controller instance reads),
+// in batches (lockstep/record_batch.hpp), and hands each step, in step order, to
+// RecordComponent::add_measurement, with NaN for a channel no controller reads.
 //
-//   in   scole/measurement   Measurement(k)   when the scenario has a controller
+//   in   scole/record/measurement   RecordBatch of Measurement   when the scenario has a controller
 #pragma once
 
 #include <Eigen/Dense>
@@ -33,13 +33,14 @@ class MeasurementTap {
   bool wait_for_writers(std::chrono::nanoseconds timeout);
 
  private:
-  std::unique_ptr<dds::Reader<dds::MeasurementSample>> reader_;  // null: no controller
+  std::unique_ptr<dds::Reader<dds::RecordBatchSample>> reader_;  // null: no controller
   std::vector<int> channels_read_;  // the channels some controller reads, recorded
   std::string run_id_;
   int channels_;
   long long last_;  // the last step measured
   std::map<long long, Eigen::VectorXd> pending_;  // taken steps not recorded yet
-  std::vector<dds::MeasurementSample> buf_;
+  std::vector<dds::RecordBatchSample> buf_;
+  std::vector<dds::MeasurementSample> samples_;
   std::vector<dds::Source> from_;
   distributed::Identities* ids_ = nullptr;
   long long next_ = 0;

@@ -300,13 +300,14 @@ Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup&
                              base.run_id, sc.dt_ns, sc.steps - 1, sc.steps);
   grants.set_swaps(roster);
   // The actuators wait for a writer per controller instance started with the run, and write
-  // to two readers (the plant and the recorder).
+  // to the plant and, in batches, to the recorder.
   const std::vector<ControllerInstance> insts = all_instances(sc);
   std::vector<std::unique_ptr<dds::Writer<dds::CommandSample>>> cmd;
   for (size_t i = 0; i < startup_instances(sc).size(); ++i)
     cmd.push_back(bus->make_writer<dds::CommandSample>(lockstep::kTopicCommand, {true}));
   auto forces = bus->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
-  auto forces2 = bus->make_reader<dds::ActuatorForceSample>(lockstep::kTopicActuatorForce);
+  auto recorded =
+      bus->make_reader<dds::RecordBatchSample>(lockstep::kTopicRecordActuatorForce);
   auto context = [&](const std::string& c) {
     lockstep::ProcessOptions po = base;
     po.component = po.name = c;

@@ -7,7 +7,10 @@
 //
 //   scole-ring --index I --size N --vendor cyclone|fastdds --domain D --dof DOF
 //              --laps L --repeats R --out FILE [--history all|DEPTH] [--dds-profile P]
+//              [--forward callback|main]
 //
+// --forward main (Fast DDS): the listener hands each sample's step to the main thread, which
+// writes it, as the Cyclone ring must: what a thread hand-off per hop costs.
 // --history DEPTH makes the endpoints KEEP_LAST DEPTH instead of KEEP_ALL (Cyclone DDS 0.10
 // delivers through its shared memory only to KEEP_LAST endpoints); --dds-profile picks the XML
 // configuration in config/ (default loopback; "shm" enables the vendors' shared memory).
@@ -62,6 +65,7 @@ struct Options {
   std::string vendor = "cyclone", out, profile = "loopback";
   long long laps = 2000, repeats = 5;
   int depth = 0;  // KEEP_LAST depth; 0: KEEP_ALL
+  std::string forward = "callback";  // Fast DDS: write from the listener, or hand to main
 };
 
 struct Usage {
@@ -276,8 +280,33 @@ struct FastRing : fdds::DataReaderListener {
       if (!info.valid_data) continue;
       const long long next = member.on_sample(sample.step());
       if (next == Member::kDrop) continue;
+      if (handoff) {
+        std::lock_guard<std::mutex> l(qm);
+        q.push_back(next);
+        qcv.notify_one();
+        continue;
+      }
       sample.step(next);
       writer->write(&sample);
+    }
+  }
+  bool handoff = false;  // --forward main
+  std::mutex qm;
+  std::condition_variable qcv;
+  std::vector<long long> q;
+  void forward_loop(scole::PlantState& s) {
+    for (;;) {
+      std::vector<long long> steps;
+      {
+        std::unique_lock<std::mutex> l(qm);
+        qcv.wait(l, [&] { return !q.empty(); });
+        steps.swap(q);
+      }
+      for (long long k : steps) {
+        s.step(k);
+        writer->write(&s);
+        if (k == kStop) return;
+      }
     }
   }
 
@@ -287,7 +316,7 @@ struct FastRing : fdds::DataReaderListener {
     r.max_samples = r.max_instances * r.max_samples_per_instance;
   }
 
-  FastRing(const Options& o, Member& m) : member(m) {
+  FastRing(const Options& o, Member& m) : member(m), handoff(o.forward == "main") {
     auto* f = fdds::DomainParticipantFactory::get_instance();
     participant = f->create_participant(static_cast<fdds::DomainId_t>(o.domain), fdds::PARTICIPANT_QOS_DEFAULT);
     if (participant == nullptr) throw std::runtime_error("Fast DDS create_participant failed");
@@ -350,6 +379,8 @@ void run(const Options& o, Member& m, Ring& ring, Sample& s) {
   }
   if constexpr (std::is_same_v<Ring, CycloneRing>) {
     ring.forward_loop(s, m);
+  } else {
+    if (ring.handoff) ring.forward_loop(s);
   }
   m.wait_done(std::chrono::seconds(600));
   ring.flush();
@@ -370,6 +401,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--repeats") o.repeats = std::stoll(v);
     else if (a == "--out") o.out = v;
     else if (a == "--dds-profile") o.profile = v;
+    else if (a == "--forward") {
+      if (v != "callback" && v != "main")
+        throw std::invalid_argument("--forward " + v + ": expected callback or main");
+      o.forward = v;
+    }
     else if (a == "--history") {
       if (v == "all") o.depth = 0;
       else if ((o.depth = std::atoi(v.c_str())) < 1 || std::to_string(o.depth) != v)

@@ -94,6 +94,10 @@ int main(int argc, char** argv) {
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
   run->add_option("--grant-window", ro.d.grant_window, "steps granted ahead of the record")
       ->check(CLI::Range(1LL, 1000000LL));
+  run->add_option("--record-batch", ro.d.record_batch,
+                  "steps of the plant's states, the forces and the measurements each member "
+                  "sends the recorder at once (default 8; the record is the same)")
+      ->check(CLI::Range(1, 1024));
   run->add_option("--step-deadline-s", ro.d.step_deadline_s,
                   "a step not recorded within this time is a stall")
       ->check(CLI::Range(0.05, 3600.0));

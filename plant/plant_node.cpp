@@ -46,7 +46,8 @@ PlantNode::PlantNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> s
   using namespace lockstep;
   const int p = static_cast<int>(s_->actuators.size());
   //                                       topic                 peers durable
-  state_ = output<dds::PlantStateSample>(kTopicPlantState, 2);  // sensors, recorder
+  state_ = output<dds::PlantStateSample>(kTopicPlantState, 1);  // sensors
+  record(state_, kTopicRecordPlantState);                        // the recorder, in batches
   design_ = output<dds::DesignModelSampleData>(kTopicDesign, 1, true);  // controller(s)
   forces_ = input<dds::ActuatorForceSample>(kTopicActuatorForce, 1, false,
                                             [p](const dds::ActuatorForceSample& f) {

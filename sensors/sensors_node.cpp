@@ -24,8 +24,10 @@ SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetu
   const Scenario& sc = s_->sc;
   // One measurement of every channel a step, read by every controller instance: a per-node
   // one picks its collocated channels from it.
-  if (!sc.controllers.empty())
+  if (!sc.controllers.empty()) {
     out_ = output<dds::MeasurementSample>(kTopicMeasurement, startup_instances(sc).size(), true);
+    record(out_, kTopicRecordMeasurement);  // the recorder, in batches
+  }
   const int dof = s_->fe.dof();
   states_ = input<dds::PlantStateSample>(
       kTopicPlantState, 1, false,

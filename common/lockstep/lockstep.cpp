@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "lockstep/record_batch.hpp"
 #include "paths/paths.hpp"
 
 namespace scole::lockstep {
@@ -45,6 +46,10 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
     o.grant_window = j.value("grant_window", o.grant_window);
+    o.record_batch = j.value("record_batch", o.record_batch);
+    if (o.record_batch < 1 || o.record_batch > kRecordBatchMax)
+      throw std::invalid_argument("record_batch " + std::to_string(o.record_batch) +
+                                  ": expected 1.." + std::to_string(kRecordBatchMax));
     o.lease = std::chrono::milliseconds(j.value("lease_ms", o.lease.count()));
     secure_root = j.value("secure_dir", std::string());
   } catch (const std::exception& e) {
@@ -89,6 +94,13 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
       o.grant_window = parse_int(key, v);
       if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
     }
+    else if (key == "--record-batch") {
+      const long long n = parse_int(key, v);
+      if (n < 1 || n > kRecordBatchMax)
+        throw std::invalid_argument("--record-batch " + v + ": expected 1.." +
+                                    std::to_string(kRecordBatchMax));
+      o.record_batch = static_cast<int>(n);
+    }
     else if (key == "--lease-ms") {
       o.lease = std::chrono::milliseconds(parse_int(key, v));
       if (o.lease < kLeaseMin || o.lease > kLeaseMax)
@@ -123,6 +135,7 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
       "--dds-profile",  o.dds_profile,
       "--instance",     o.name.empty() ? o.component : o.name,
       "--grant-window", std::to_string(o.grant_window),
+      "--record-batch", std::to_string(o.record_batch),
       "--lease-ms",     std::to_string(o.lease.count()),
       "--token",        o.token};
   if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});
@@ -261,10 +274,11 @@ std::optional<std::size_t> Participant::count_members(
 }
 
 std::string writer_of(const std::string& topic) {
-  if (topic == kTopicPlantState || topic == kTopicDesign) return "plant";
-  if (topic.rfind(kTopicMeasurement, 0) == 0) return "sensors";
+  if (topic == kTopicPlantState || topic == kTopicDesign || topic == kTopicRecordPlantState)
+    return "plant";
+  if (topic.rfind(kTopicMeasurement, 0) == 0 || topic == kTopicRecordMeasurement) return "sensors";
   if (topic == kTopicManeuverCommand) return "maneuver";
-  if (topic == kTopicActuatorForce) return "actuators";
+  if (topic == kTopicActuatorForce || topic == kTopicRecordActuatorForce) return "actuators";
   return "";
 }
 

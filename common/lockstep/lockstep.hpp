@@ -55,6 +55,11 @@ inline constexpr const char* kTopicDesign = "scole/design_model";
 inline constexpr const char* kTopicShadowCommand = "scole/shadow_command";
 inline constexpr const char* kTopicSwapRequest = "scole/swap_request";
 inline constexpr const char* kTopicSwapReply = "scole/swap_reply";
+// What the recorder takes: a recorded output's samples in batches (RecordBatch), from the
+// member that writes the output (record_batch.hpp).
+inline constexpr const char* kTopicRecordPlantState = "scole/record/plant_state";
+inline constexpr const char* kTopicRecordActuatorForce = "scole/record/actuator_force";
+inline constexpr const char* kTopicRecordMeasurement = "scole/record/measurement";
 // The member meant to write a topic's samples (its name in the run); "" for the topics whose
 // writer a sample names itself (Command, shadow Command: its `controller` key) or that no
 // member writes (swap requests).
@@ -97,6 +102,8 @@ struct ProcessOptions {
   std::string data_dir;       // --join: the run's data directory (models), unless
                               // SCOLE_DATA_DIR is set
   long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
+  // The steps a recorded output's batch to the recorder holds at most (record_batch.hpp).
+  int record_batch = 8;
   // The liveliness lease of every writer of the process (dds::EndpointQos::lease): the
   // orchestrator states the member lost this long after it died or stopped; and the process
   // ends on its own when the orchestrator's grant writer loses its own lease (or unmatches).
@@ -109,11 +116,18 @@ struct ProcessOptions {
                                 // (dds::Security::in_dir); empty: none (--join: the run's
                                 // secure/<instance>)
 };
+// The steps of a recorded output's batch: --record-batch, and at most a quarter of the grant
+// window, so that the record (which the grants follow) keeps well up with the chain.
+inline int record_batch_steps(const ProcessOptions& o) {
+  return static_cast<int>(std::max<long long>(
+      1, std::min<long long>(o.record_batch, o.grant_window / 4)));
+}
 // The lease's bounds (--lease-ms, 'run.lease_s'): long enough for the middleware to assert
 // it under load, short enough to be a failure detector.
 inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
-// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]; or --join
+// [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]
+// [--grant-window N] [--record-batch N]; or --join
 // RUN_ID [--instance NAME] [...]: the run id, domain, vendor, profile, scenario and steps from
 // the run's registry entry; throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);

@@ -18,6 +18,9 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::milliseconds kPoll{20};
 // The longest a retiring node waits for the orchestrator to acknowledge its Done.
 constexpr std::chrono::milliseconds kRetireFlush{500};
+// An input that has not come within this: the node writes its recorded outputs' batches
+// before it waits on (so a chain that stopped has its record up to where it stopped).
+constexpr std::chrono::milliseconds kRecordIdle{5};
 }  // namespace
 
 long long Node::last_step() const { return options().steps - 1; }
@@ -103,6 +106,7 @@ void Runner::start(std::chrono::nanoseconds timeout) {
 }
 
 void Runner::done(long long step, const std::string& text) {
+  node_.flush_records();
   node_.participant().status(Done, step, node_.rejected(), text, node_.rejected_by());
   phase_ = Phase::Done;
 }
@@ -125,10 +129,12 @@ bool Runner::compute_ready() {
     if (r == Step::Next) {
       ++k_;
     } else if (r == Step::Fail) {
+      node_.flush_records();
       ls.status(Failed, node_.fail_step(), node_.rejected(), node_.fail_cause(),
                 node_.rejected_by());
       phase_ = Phase::Done;
     } else {
+      node_.flush_records();
       ls.status(Done, node_.fail_step(), node_.rejected(), node_.retire_reason(),
                 node_.rejected_by());
       // It ends now: its Done must reach the orchestrator first, or its writers' going is
@@ -152,13 +158,23 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
     if (phase_ != Phase::Stepping) return progress;
     bool got;
     if (ls.granted() < node_.grant_needed(k_)) {
+      // The grants follow the record: what the node holds for it goes before it waits.
+      node_.flush_records();
       const long long before = ls.granted();
       const int version = ls.swaps_version();
       ls.poll_grants(timeout);
       got = ls.granted() != before || ls.swaps_version() != version;
     } else {
       InputPort* in = node_.blocking_input(k_);
-      got = in != nullptr && in->poll(timeout);
+      if (in != nullptr && timeout > kRecordIdle) {
+        got = in->poll(kRecordIdle);
+        if (!got) {
+          node_.flush_records();
+          got = in->poll(timeout - kRecordIdle);
+        }
+      } else {
+        got = in != nullptr && in->poll(timeout);
+      }
       if (!got) {
         const int version = ls.swaps_version(), members = ls.roster_version();
         ls.poll_grants(in != nullptr ? std::chrono::nanoseconds(0) : timeout);
@@ -182,6 +198,10 @@ int Runner::run() {
   try {
     return run_until_finished();
   } catch (const std::exception& e) {
+    try {
+      node_.flush_records();
+    } catch (const std::exception&) {
+    }
     try {
       node_.participant().status(Failed, phase_ == Phase::Starting ? -1 : k_, node_.rejected(),
                                  e.what(), node_.rejected_by());

@@ -41,16 +41,24 @@
 #include <vector>
 
 #include "lockstep/lockstep.hpp"
+#include "lockstep/record_batch.hpp"
 
 namespace scole::lockstep {
 
-// A typed output port: one writer and the readers it must match before the node is ready.
+// A typed output port: one writer and the readers it must match before the node is ready;
+// when the recorder keeps the output (Node::record), every sample written also goes into its
+// batch.
 template <class T>
 class Output {
  public:
   Output(std::unique_ptr<dds::Writer<T>> w, std::string topic, std::size_t peers)
       : w_(std::move(w)), topic_(std::move(topic)), peers_(peers) {}
-  void write(const T& sample) { w_->write(sample); }
+  void write(const T& sample) {
+    w_->write(sample);
+    if constexpr (Recorded<T>::available)
+      if (record_) record_->add(sample);
+  }
+  void set_record(RecordOut<T>* r) { record_ = r; }
   dds::Writer<T>& writer() { return *w_; }
   const std::string& topic() const { return topic_; }
   std::size_t peers() const { return peers_; }
@@ -59,6 +67,7 @@ class Output {
   std::unique_ptr<dds::Writer<T>> w_;
   std::string topic_;
   std::size_t peers_;
+  RecordOut<T>* record_ = nullptr;
 };
 
 // What compute(k) tells the runtime.
@@ -169,6 +178,20 @@ class Node {
     outputs_.push_back(std::shared_ptr<void>(std::move(out)));
     return p;
   }
+  // The recorder keeps `out`: its samples also go to the recorder in batches of consecutive
+  // steps on `record_topic` (record_batch.hpp), whose reader (the orchestrator's) must match
+  // before the node is ready. The runtime writes a batch when it is full and whenever the
+  // node would wait or ends.
+  template <class T>
+  void record(Output<T>* out, const std::string& record_topic) {
+    const dds::EndpointQos qos{false, history_depth(options().grant_window), options().lease};
+    auto r = std::make_shared<RecordOut<T>>(
+        participant().dds().template make_writer<dds::RecordBatchSample>(record_topic, qos),
+        record_topic, run_id(), record_batch_steps(options()));
+    out->set_record(r.get());
+    matchers_.push_back(std::make_unique<RecordPort>(&r->writer(), record_topic));
+    records_.push_back(std::move(r));
+  }
   // The last step an input sample may carry: the run's last step (scenario steps - 1).
   static constexpr long long kLastOfRun = -2;
   // The run's step count from the scenario when the command line did not give one (--steps):
@@ -213,6 +236,18 @@ class Node {
     std::string name() const override { return out->topic(); }
     Output<T>* out;
   };
+  struct RecordPort : AnyPort {
+    RecordPort(dds::Writer<dds::RecordBatchSample>* w, std::string t) : writer(w), topic(std::move(t)) {}
+    bool matched(std::chrono::nanoseconds t) override { return writer->wait_for_readers(1, t); }
+    // The recorder's reader: the orchestrator's.
+    std::optional<std::size_t> members(const Participant& ls) override {
+      return ls.count_members(writer->matched_sources(), "", true);
+    }
+    std::size_t peers() const override { return 1; }
+    std::string name() const override { return topic; }
+    dds::Writer<dds::RecordBatchSample>* writer;
+    std::string topic;
+  };
   template <class T>
   struct ReaderPort : AnyPort {
     ReaderPort(std::unique_ptr<dds::Reader<T>> r, std::string t, std::size_t n)
@@ -237,8 +272,14 @@ class Node {
   void add_input(std::unique_ptr<InputPort> port, const std::string& topic, std::size_t peers,
                  bool required);
 
+  // Writes every recorded output's batch that holds samples.
+  void flush_records() {
+    for (auto& r : records_) r->flush();
+  }
+
   NodeContext& ctx_;
   std::vector<std::shared_ptr<void>> outputs_;          // the Output<T>s
+  std::vector<std::shared_ptr<AnyRecordOut>> records_;  // their batches (record())
   std::vector<std::unique_ptr<AnyPort>> matchers_;      // outputs and plain readers, in order
   std::vector<InputEntry> input_entries_;
   std::vector<InputPort*> inputs_, required_;

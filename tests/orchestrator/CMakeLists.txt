@@ -23,6 +23,10 @@ add_executable(orchestrator_inbox_test inbox_test.cpp)
 target_link_libraries(orchestrator_inbox_test PRIVATE scole_lockstep GTest::gtest_main)
 gtest_discover_tests(orchestrator_inbox_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
 
+add_executable(orchestrator_record_batch_test record_batch_test.cpp)
+target_link_libraries(orchestrator_record_batch_test PRIVATE scole_lockstep GTest::gtest_main)
+gtest_discover_tests(orchestrator_record_batch_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
+
 # The controller roster, the controller keys of a scenario and in-process swaps (one process).
 add_executable(orchestrator_roster_test roster_test.cpp)
 target_link_libraries(orchestrator_roster_test PRIVATE scole_sim GTest::gtest_main)
