@@ -2,7 +2,9 @@
 // the run by its registry entry (as `--join` does), then:
 //   --forge    copies every Command and ActuatorForce it sees, with the same run id, lengths
 //              and finite values, changed (x 1000 + 1), for that step and for every step up to
-//              the end of the run, and writes the copies as fast as it can;
+//              the end of the run, and writes the copies as fast as it can; and for every
+//              PlantState it sees, record batches of the 128 states after it, their
+//              displacements changed so (the recorder's digest would show one taken);
 //   --listen   a RELIABLE KEEP_ALL reader of every data topic that takes what arrives;
 //              with --stop-after N it stops itself (SIGSTOP) once it has taken N samples, with
 //              --die-after N it kills itself (SIGKILL): the outside reader, stopped or dead
@@ -38,6 +40,7 @@
 #include "dds/config.hpp"
 #include "dds/transport.hpp"
 #include "lockstep/lockstep.hpp"
+#include "lockstep/record_batch.hpp"
 #include "paths/paths.hpp"
 
 namespace {
@@ -204,6 +207,7 @@ int main(int argc, char** argv) {
       ls::kTopicMeasurement, refused);
   std::unique_ptr<dds::Writer<dds::CommandSample>> w_cmd;
   std::unique_ptr<dds::Writer<dds::ActuatorForceSample>> w_force;
+  std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w_record;
   std::vector<std::string> refused_writers;
   if (mode != "--listen") {
     w_cmd =
@@ -212,6 +216,9 @@ int main(int argc, char** argv) {
     w_force = try_make(
         [&] { return part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
         ls::kTopicActuatorForce, refused_writers);
+    w_record = try_make(
+        [&] { return part->make_writer<dds::RecordBatchSample>(ls::kTopicRecordPlantState); },
+        ls::kTopicRecordPlantState, refused_writers);
   }
   // What the run's readers of those topics matched (an unauthenticated writer matches none).
   // The most readers of the run each writer matched (its own reader of the topic aside).
@@ -230,7 +237,7 @@ int main(int argc, char** argv) {
   std::vector<dds::PlantStateSample> states;
   std::vector<dds::MeasurementSample> meas;
   long long seen = 0, written = 0;
-  long long cmd_from = 0, force_from = 0;  // the next step to forge from
+  long long cmd_from = 0, force_from = 0, state_from = 0;  // the next step to forge from
   long long blind_from = 0;                // the next step to write blind
   // Blind writes begin once a writer matched a reader of the run (what it writes before goes
   // nowhere, but for the last sample of each instance, which a durable writer keeps for the
@@ -259,7 +266,7 @@ int main(int argc, char** argv) {
       std::cout << nlohmann::json{{"mode", "killed"}, {"seen", seen}}.dump() << std::endl;
       ::raise(SIGKILL);
     }
-    if (!w_cmd && !w_force) continue;
+    if (!w_cmd && !w_force && !w_record) continue;
     try {
       // Blind: a batch of steps a pass, written whether or not anyone matched.
       const bool blind = mode == "--blind" && (matched_cmd > 0 || matched_force > 0 ||
@@ -303,6 +310,24 @@ int main(int argc, char** argv) {
           ++written;
         }
         force_from = std::max<long long>(force_from, a.step + 128);
+      }
+      // Record batches of two states each (within one datagram), ahead of the plant's own.
+      for (auto& s : states) {
+        if (s.run_id != run_id || !w_record || mode != "--forge") continue;
+        for (long long k = std::max<long long>(state_from, s.step + 1); k <= steps && k < s.step + 129;
+             k += 2) {
+          dds::RecordBatchSample b;
+          b.run_id = run_id;
+          for (long long j = k; j < k + 2 && j <= steps; ++j) {
+            dds::PlantStateSample f = s;
+            f.step = j;
+            for (double& v : f.x) v = v * 1000 + 1;
+            ls::append(b, f);
+          }
+          w_record->write(b);
+          ++written;
+        }
+        state_from = std::max<long long>(state_from, s.step + 129);
       }
     } catch (const std::exception& e) {
       std::cerr << "scole-outsider: " << e.what() << "\n";
