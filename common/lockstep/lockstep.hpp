@@ -70,6 +70,14 @@ std::string writer_of(const std::string& topic);
 inline int history_depth(long long window) {
   return static_cast<int>(std::min<long long>(2 * window + 16, 100000));
 }
+// The history depth of a member's record-batch writers (record_batch.hpp): a batch the
+// recorder has not received holds the record, and so the grants, back: at most W steps, so at
+// most W batches, are written after it before the chain stops, and W + 16 keep it for its
+// repair. Less than history_depth: a Cyclone writer keeps its last `depth` samples, and a
+// batch is up to 48 KiB (fig6's plant: 55.6 MB with history_depth, measured).
+inline int record_history_depth(long long window) {
+  return static_cast<int>(std::min<long long>(window + 16, 100000));
+}
 
 // StatusSample::state codes.
 // Waiting: the input of `step` has not come for kWaitReport (tells the orchestrator which

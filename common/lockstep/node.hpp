@@ -184,7 +184,8 @@ class Node {
   // node would wait or ends.
   template <class T>
   void record(Output<T>* out, const std::string& record_topic) {
-    const dds::EndpointQos qos{false, history_depth(options().grant_window), options().lease};
+    const dds::EndpointQos qos{false, record_history_depth(options().grant_window),
+                               options().lease};
     auto r = std::make_shared<RecordOut<T>>(
         participant().dds().template make_writer<dds::RecordBatchSample>(record_topic, qos),
         record_topic, run_id(), record_batch_steps(options()));

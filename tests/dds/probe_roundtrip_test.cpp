@@ -1,5 +1,10 @@
 // One process, two participants: a Probe writer of one vendor and a reader of the same or the
-// other vendor. 100 samples of 600 doubles must arrive bit for bit and in order.
+// other vendor. Once a first probe got through, 100 samples of 600 doubles must arrive bit for
+// bit and in order. A Cyclone reader drops what a writer sent before the reader had the
+// writer's first heartbeat (ros2/rmw_cyclonedds#367; seen here: 73 of 100 from a Fast DDS
+// writer written right after both sides matched, on a loaded machine), so the writer first
+// sends sync probes (negative steps) until one arrives, as a lockstep member's first write
+// waits for the ready handshake and the first grant.
 // Each case runs in its own DDS domain (150..153; the in-process bus 179) with its own topic
 // and run_id.
 #include <gtest/gtest.h>
@@ -62,6 +67,12 @@ TEST_P(ProbeRoundtrip, EverySampleArrivesExactlyAndInOrder) {
   ASSERT_TRUE(writer->wait_for_readers(1, kDiscoveryTimeout)) << "writer never matched the reader";
   ASSERT_TRUE(reader->wait_for_writers(1, kDiscoveryTimeout)) << "reader never matched the writer";
   const double discovery_ms = ms_since(t0);
+  std::vector<ProbeSample> sync;
+  for (std::int64_t attempt = 1; sync.empty(); ++attempt) {
+    ASSERT_TRUE(Clock::now() - t0 < kDiscoveryTimeout) << "no sync probe arrived";
+    writer->write(test::make_probe_sample(run_id, -attempt, kValues));
+    reader->take(sync, 100ms);
+  }
 
   std::vector<ProbeSample> sent;
   for (std::int64_t k = 0; k < kSamples; ++k) {
@@ -76,6 +87,8 @@ TEST_P(ProbeRoundtrip, EverySampleArrivesExactlyAndInOrder) {
   const auto deadline = Clock::now() + kDataTimeout;
   while (received.size() < sent.size() && Clock::now() < deadline) {
     reader->take(received, deadline - Clock::now());
+    // Sync probes still in flight (a later one than the first to arrive) are not counted.
+    while (!received.empty() && received.front().step < 0) received.erase(received.begin());
   }
   const double transfer_ms = ms_since(t1);
   EXPECT_TRUE(writer->wait_for_acknowledgments(10s));
