@@ -180,6 +180,36 @@ bool wait_until(F reached, std::chrono::seconds limit) {
 
 std::string topic_of(int i) { return "ring/" + std::to_string(i); }
 
+// The steps a listener hands to the main thread, which writes them (until the stop token).
+class Handoff {
+ public:
+  void push(long long step) {
+    const std::lock_guard<std::mutex> l(m_);
+    q_.push_back(step);
+    cv_.notify_one();
+  }
+  template <class Write>
+  void forward(Write write) {
+    for (;;) {
+      std::vector<long long> steps;
+      {
+        std::unique_lock<std::mutex> l(m_);
+        cv_.wait(l, [&] { return !q_.empty(); });
+        steps.swap(q_);
+      }
+      for (long long k : steps) {
+        write(k);
+        if (k == kStop) return;
+      }
+    }
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<long long> q_;
+};
+
 // ---- Cyclone DDS ----
 struct CycloneRing {
   Member& member;
@@ -199,29 +229,15 @@ struct CycloneRing {
       const long long next = self->member.on_sample(self->in.step);
       if (next == Member::kDrop) continue;
       self->in.step = next;
-      std::lock_guard<std::mutex> l(self->qm);
-      self->q.push_back(next);
-      self->qcv.notify_one();
+      self->handoff.push(next);
     }
   }
-  std::mutex qm;
-  std::condition_variable qcv;
-  std::vector<long long> q;
-  void forward_loop(scole_PlantState& s, Member& m) {
-    for (;;) {
-      std::vector<long long> steps;
-      {
-        std::unique_lock<std::mutex> l(qm);
-        qcv.wait(l, [&] { return !q.empty(); });
-        steps.swap(q);
-      }
-      for (long long k : steps) {
-        s.step = k;
-        dds_write(writer, &s);
-        if (k == kStop) return;
-      }
-      (void)m;
-    }
+  Handoff handoff;
+  void forward_loop(scole_PlantState& s) {
+    handoff.forward([&](long long k) {
+      s.step = k;
+      dds_write(writer, &s);
+    });
   }
   scole_PlantState in{};
 
@@ -280,34 +296,21 @@ struct FastRing : fdds::DataReaderListener {
       if (!info.valid_data) continue;
       const long long next = member.on_sample(sample.step());
       if (next == Member::kDrop) continue;
-      if (handoff) {
-        std::lock_guard<std::mutex> l(qm);
-        q.push_back(next);
-        qcv.notify_one();
+      if (handoff_on) {
+        handoff.push(next);
         continue;
       }
       sample.step(next);
       writer->write(&sample);
     }
   }
-  bool handoff = false;  // --forward main
-  std::mutex qm;
-  std::condition_variable qcv;
-  std::vector<long long> q;
+  bool handoff_on = false;  // --forward main
+  Handoff handoff;
   void forward_loop(scole::PlantState& s) {
-    for (;;) {
-      std::vector<long long> steps;
-      {
-        std::unique_lock<std::mutex> l(qm);
-        qcv.wait(l, [&] { return !q.empty(); });
-        steps.swap(q);
-      }
-      for (long long k : steps) {
-        s.step(k);
-        writer->write(&s);
-        if (k == kStop) return;
-      }
-    }
+    handoff.forward([&](long long k) {
+      s.step(k);
+      writer->write(&s);
+    });
   }
 
   static void limits(fdds::ResourceLimitsQosPolicy& r) {
@@ -316,7 +319,7 @@ struct FastRing : fdds::DataReaderListener {
     r.max_samples = r.max_instances * r.max_samples_per_instance;
   }
 
-  FastRing(const Options& o, Member& m) : member(m), handoff(o.forward == "main") {
+  FastRing(const Options& o, Member& m) : member(m), handoff_on(o.forward == "main") {
     auto* f = fdds::DomainParticipantFactory::get_instance();
     participant = f->create_participant(static_cast<fdds::DomainId_t>(o.domain), fdds::PARTICIPANT_QOS_DEFAULT);
     if (participant == nullptr) throw std::runtime_error("Fast DDS create_participant failed");
@@ -378,9 +381,9 @@ void run(const Options& o, Member& m, Ring& ring, Sample& s) {
     }
   }
   if constexpr (std::is_same_v<Ring, CycloneRing>) {
-    ring.forward_loop(s, m);
+    ring.forward_loop(s);
   } else {
-    if (ring.handoff) ring.forward_loop(s);
+    if (ring.handoff_on) ring.forward_loop(s);
   }
   m.wait_done(std::chrono::seconds(600));
   ring.flush();
