@@ -346,9 +346,7 @@ nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
   const auto vendors = vendors_for(o.dds);
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
-  if (o.record_batch < 1 || o.record_batch > lockstep::kRecordBatchMax)
-    throw std::invalid_argument("--record-batch " + std::to_string(o.record_batch) +
-                                ": expected 1.." + std::to_string(lockstep::kRecordBatchMax));
+  lockstep::checked_record_batch(o.record_batch, "--record-batch");
   const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
   const Scenario sc = load_for_run(scenario_path, o.steps);
   const RunSetup setup = make_setup(sc);

@@ -169,10 +169,7 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
   lockstep::ProcessOptions base =
       inprocess_options(s.sc.source_path, s.sc.name + "-inprocess", s.sc.steps);
   base.grant_window = opt.grant_window;
-  if (opt.record_batch < 1 || opt.record_batch > lockstep::kRecordBatchMax)
-    throw std::invalid_argument("--record-batch " + std::to_string(opt.record_batch) +
-                                ": expected 1.." + std::to_string(lockstep::kRecordBatchMax));
-  base.record_batch = opt.record_batch;
+  base.record_batch = lockstep::checked_record_batch(opt.record_batch, "--record-batch");
   Conductor conductor(s, base, opt);
 
   auto context = [&](const std::string& component, const std::string& name) {

@@ -46,10 +46,8 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
     o.grant_window = j.value("grant_window", o.grant_window);
-    o.record_batch = j.value("record_batch", o.record_batch);
-    if (o.record_batch < 1 || o.record_batch > kRecordBatchMax)
-      throw std::invalid_argument("record_batch " + std::to_string(o.record_batch) +
-                                  ": expected 1.." + std::to_string(kRecordBatchMax));
+    o.record_batch = checked_record_batch(
+        j.value("record_batch", static_cast<long long>(o.record_batch)), "record_batch");
     o.lease = std::chrono::milliseconds(j.value("lease_ms", o.lease.count()));
     secure_root = j.value("secure_dir", std::string());
   } catch (const std::exception& e) {
@@ -94,13 +92,8 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
       o.grant_window = parse_int(key, v);
       if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
     }
-    else if (key == "--record-batch") {
-      const long long n = parse_int(key, v);
-      if (n < 1 || n > kRecordBatchMax)
-        throw std::invalid_argument("--record-batch " + v + ": expected 1.." +
-                                    std::to_string(kRecordBatchMax));
-      o.record_batch = static_cast<int>(n);
-    }
+    else if (key == "--record-batch")
+      o.record_batch = checked_record_batch(parse_int(key, v), key);
     else if (key == "--lease-ms") {
       o.lease = std::chrono::milliseconds(parse_int(key, v));
       if (o.lease < kLeaseMin || o.lease > kLeaseMax)

@@ -174,7 +174,7 @@ class Node {
     auto out = std::make_unique<Output<T>>(participant().dds().template make_writer<T>(topic, qos),
                                            topic, peers);
     Output<T>* p = out.get();
-    matchers_.push_back(std::make_unique<Port<T>>(out.get()));
+    matchers_.push_back(std::make_unique<Port<Output<T>>>(out.get()));
     outputs_.push_back(std::shared_ptr<void>(std::move(out)));
     return p;
   }
@@ -190,7 +190,7 @@ class Node {
         participant().dds().template make_writer<dds::RecordBatchSample>(record_topic, qos),
         record_topic, run_id(), record_batch_steps(options()));
     out->set_record(r.get());
-    matchers_.push_back(std::make_unique<RecordPort>(&r->writer(), record_topic));
+    matchers_.push_back(std::make_unique<Port<AnyRecordOut>>(r.get()));
     records_.push_back(std::move(r));
   }
   // The last step an input sample may carry: the run's last step (scenario steps - 1).
@@ -223,9 +223,10 @@ class Node {
     virtual std::size_t peers() const = 0;
     virtual std::string name() const = 0;
   };
-  template <class T>
+  // A writer's port: an Output<T>, or a recorded output's batch writer (AnyRecordOut).
+  template <class W>
   struct Port : AnyPort {
-    explicit Port(Output<T>* o) : out(o) {}
+    explicit Port(W* o) : out(o) {}
     bool matched(std::chrono::nanoseconds t) override {
       return out->writer().wait_for_readers(out->peers(), t);
     }
@@ -235,19 +236,7 @@ class Node {
     }
     std::size_t peers() const override { return out->peers(); }
     std::string name() const override { return out->topic(); }
-    Output<T>* out;
-  };
-  struct RecordPort : AnyPort {
-    RecordPort(dds::Writer<dds::RecordBatchSample>* w, std::string t) : writer(w), topic(std::move(t)) {}
-    bool matched(std::chrono::nanoseconds t) override { return writer->wait_for_readers(1, t); }
-    // The recorder's reader: the orchestrator's.
-    std::optional<std::size_t> members(const Participant& ls) override {
-      return ls.count_members(writer->matched_sources(), "", true);
-    }
-    std::size_t peers() const override { return 1; }
-    std::string name() const override { return topic; }
-    dds::Writer<dds::RecordBatchSample>* writer;
-    std::string topic;
+    W* out;
   };
   template <class T>
   struct ReaderPort : AnyPort {

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,15 @@ inline constexpr std::int32_t kRecordBatchMax = 1024;
 // maneuver (64.5 KB) never reached a Cyclone reader. A single sample larger than this goes
 // alone, as it does on its chain topic.
 inline constexpr std::size_t kRecordBatchDoubles = 6144;
+
+// `n` as the steps of a recorded output's batch (--record-batch, 'record_batch' of a run's
+// registry entry); std::invalid_argument naming `what` when out of 1..kRecordBatchMax.
+inline int checked_record_batch(long long n, const std::string& what) {
+  if (n < 1 || n > kRecordBatchMax)
+    throw std::invalid_argument(what + " " + std::to_string(n) + ": expected 1.." +
+                                std::to_string(kRecordBatchMax));
+  return static_cast<int>(n);
+}
 
 // The members of a recorded type after run_id and step, in the one order both directions use:
 // io(s, f) calls f on each (a double, or a vector of doubles). `available`: whether T can be.
@@ -149,10 +159,23 @@ std::string unpack(const dds::RecordBatchSample& b, std::vector<T>& out) {
   return "";
 }
 
+// What the node runtime needs of a batch writer of any recorded type: its writer (its reader
+// is the recorder's: one to match), its topic, and flush().
 class AnyRecordOut {
  public:
+  AnyRecordOut(std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w, std::string topic)
+      : w_(std::move(w)), topic_(std::move(topic)) {}
   virtual ~AnyRecordOut() = default;
   virtual void flush() = 0;
+  dds::Writer<dds::RecordBatchSample>& writer() { return *w_; }
+  const std::string& topic() const { return topic_; }
+  std::size_t peers() const { return 1; }
+
+ protected:
+  std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w_;
+
+ private:
+  std::string topic_;
 };
 
 // A recorded output's batch writer: add() each sample as it is written to the chain; flush()
@@ -164,7 +187,7 @@ class RecordOut : public AnyRecordOut {
  public:
   RecordOut(std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w, std::string topic,
             std::string run_id, int max_count)
-      : w_(std::move(w)), topic_(std::move(topic)), max_(max_count < 1 ? 1 : max_count) {
+      : AnyRecordOut(std::move(w), std::move(topic)), max_(max_count < 1 ? 1 : max_count) {
     b_.run_id = std::move(run_id);
   }
   void add(const T& s) {
@@ -184,12 +207,8 @@ class RecordOut : public AnyRecordOut {
     b_.data.clear();
   }
   std::int32_t held() const { return b_.count; }
-  dds::Writer<dds::RecordBatchSample>& writer() { return *w_; }
-  const std::string& topic() const { return topic_; }
 
  private:
-  std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w_;
-  std::string topic_;
   int max_;
   dds::RecordBatchSample b_;
 };
