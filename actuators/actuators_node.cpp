@@ -77,7 +77,9 @@ void CommandInbox::consume(long long k) {
 }
 
 ActuatorsNode::ActuatorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
-    : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)),
+    : Node(c),
+      s_(setup ? setup
+               : load_setup(c.options.scenario_path, c.options.steps, SetupParts::Placement)),
       roster_(s_->sc), instances_(all_instances(s_->sc)), actuators_(*s_) {
   set_run_steps(s_->sc.steps);
   using namespace lockstep;

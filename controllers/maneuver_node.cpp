@@ -5,7 +5,9 @@
 namespace scole {
 
 ManeuverNode::ManeuverNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
-    : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)) {
+    : Node(c),
+      s_(setup ? setup
+               : load_setup(c.options.scenario_path, c.options.steps, SetupParts::Placement)) {
   set_run_steps(s_->sc.steps);
   out_ = output<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand, 1);  // actuators
   m_.run_id = run_id();

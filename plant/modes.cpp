@@ -282,14 +282,24 @@ SparseFEModel to_sparse(const FEModel& fe) {
 
 }  // namespace
 
-ModalAnalysis modal_analysis(const FEModel& fe, int n_modes, const ModalOptions& opt) {
+namespace {
+// Whether modal_analysis(fe, n_modes, opt) takes the sparse solver; n_modes as it clamps it.
+bool takes_sparse(const FEModel& fe, int& n_modes, const ModalOptions& opt) {
   const int n = fe.dof();
   if (n_modes < 0 || n_modes > n) n_modes = n;
-  const bool sparse =
-      opt.solver == EigenSolver::Sparse ||
-      (opt.solver == EigenSolver::Auto && n > opt.dense_max_dof && n_modes < n);
-  if (sparse) return sparse_analysis(to_sparse(fe), n_modes, opt);
+  return opt.solver == EigenSolver::Sparse ||
+         (opt.solver == EigenSolver::Auto && n > opt.dense_max_dof && n_modes < n);
+}
+}  // namespace
+
+ModalAnalysis modal_analysis(const FEModel& fe, int n_modes, const ModalOptions& opt) {
+  if (takes_sparse(fe, n_modes, opt)) return sparse_analysis(to_sparse(fe), n_modes, opt);
   return dense_analysis(fe, n_modes);
+}
+
+MassProperties modal_mass_properties(const FEModel& fe, int n_modes, const ModalOptions& opt) {
+  if (takes_sparse(fe, n_modes, opt)) return mass_properties(to_sparse(fe));
+  return mass_properties(fe);
 }
 
 ModalAnalysis modal_analysis(const SparseFEModel& fe, int n_modes, const ModalOptions& opt) {

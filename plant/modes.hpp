@@ -52,6 +52,9 @@ struct ModalOptions {
 // n_modes < 0: all (dense). Throws std::runtime_error if the model does not have exactly six
 // rigid-body modes (a mechanism, or a structure that is not free-free).
 ModalAnalysis modal_analysis(const FEModel& fe, int n_modes = -1, const ModalOptions& opt = {});
+// modal_analysis(fe, n_modes, opt).mass, bit for bit, without the eigen-analysis.
+MassProperties modal_mass_properties(const FEModel& fe, int n_modes = -1,
+                                     const ModalOptions& opt = {});
 // The lowest n_modes (rigid ones included) with the sparse solver; 7 <= n_modes <= dof - 1.
 ModalAnalysis modal_analysis(const SparseFEModel& fe, int n_modes, const ModalOptions& opt = {});
 // modal_analysis of the model read from `model_path`, every result finite; a failure is bad

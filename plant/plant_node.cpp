@@ -6,6 +6,8 @@
 namespace scole {
 
 std::unique_ptr<Plant> make_plant(const RunSetup& s) {
+  if (s.parts != SetupParts::Full)
+    throw std::logic_error("the plant needs a full setup (make_setup with SetupParts::Full)");
   ReferenceMotion ref = ReferenceMotion::rest();
   if (s.sc.maneuver.enabled) {
     const Maneuver m = s.reference;

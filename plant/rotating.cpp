@@ -155,17 +155,20 @@ GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vect
 }
 
 RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
-                             const Eigen::Vector3d& centre_ft) {
+                             const Eigen::Vector3d& centre_ft, RotatingParts parts) {
+  const bool matrices = parts == RotatingParts::All;
   const Structure& s = fe.structure;
   const int n = fe.dof();
   RotatingTerms rt;
   rt.axis = axis.normalized();
   rt.centre_ft = centre_ft;
   const Eigen::Matrix3d nx = skew(rt.axis), nxx = nx * nx;
-  rt.G1 = Eigen::MatrixXd::Zero(n, n);
-  rt.Kc1 = Eigen::MatrixXd::Zero(n, n);
-  rt.Kns1 = Eigen::MatrixXd::Zero(n, n);
-  rt.M_translational = Eigen::MatrixXd::Zero(n, n);
+  if (matrices) {
+    rt.G1 = Eigen::MatrixXd::Zero(n, n);
+    rt.Kc1 = Eigen::MatrixXd::Zero(n, n);
+    rt.Kns1 = Eigen::MatrixXd::Zero(n, n);
+    rt.M_translational = Eigen::MatrixXd::Zero(n, n);
+  }
   rt.Fa = Eigen::VectorXd::Zero(n);
   rt.Fcen = Eigen::VectorXd::Zero(n);
 
@@ -182,10 +185,12 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
       const Eigen::Matrix<double, 3, 12> N = element_shape(p1, p2, gx[q]);
       const double w = gw[q] * L * rhoA;
       const Eigen::Vector3d r = p1 + gx[q] * (p2 - p1) - centre_ft;
-      mt += w * N.transpose() * N;
-      g += w * 2.0 * N.transpose() * nx * N;
-      kc += w * N.transpose() * nxx * N;
-      kn += w * N.transpose() * nx * N;
+      if (matrices) {
+        mt += w * N.transpose() * N;
+        g += w * 2.0 * N.transpose() * nx * N;
+        kc += w * N.transpose() * nxx * N;
+        kn += w * N.transpose() * nx * N;
+      }
       fa += w * N.transpose() * (nx * r);
       fc += w * N.transpose() * (nxx * r);
     }
@@ -193,7 +198,7 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
     for (int a = 0; a < 2; ++a) {
       rt.Fa.segment<6>(idx[a]) += fa.segment<6>(6 * a);
       rt.Fcen.segment<6>(idx[a]) += fc.segment<6>(6 * a);
-      for (int b = 0; b < 2; ++b) {
+      for (int b = 0; matrices && b < 2; ++b) {
         rt.M_translational.block<6, 6>(idx[a], idx[b]) += mt.block<6, 6>(6 * a, 6 * b);
         rt.G1.block<6, 6>(idx[a], idx[b]) += g.block<6, 6>(6 * a, 6 * b);
         rt.Kc1.block<6, 6>(idx[a], idx[b]) += kc.block<6, 6>(6 * a, 6 * b);
@@ -204,10 +209,12 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
   auto add_point = [&](int node, double m) {
     const int o = 6 * node;
     const Eigen::Vector3d r = s.nodes[node].p_ft - centre_ft;
-    rt.M_translational.block<3, 3>(o, o) += m * Eigen::Matrix3d::Identity();
-    rt.G1.block<3, 3>(o, o) += 2.0 * m * nx;
-    rt.Kc1.block<3, 3>(o, o) += m * nxx;
-    rt.Kns1.block<3, 3>(o, o) += m * nx;
+    if (matrices) {
+      rt.M_translational.block<3, 3>(o, o) += m * Eigen::Matrix3d::Identity();
+      rt.G1.block<3, 3>(o, o) += 2.0 * m * nx;
+      rt.Kc1.block<3, 3>(o, o) += m * nxx;
+      rt.Kns1.block<3, 3>(o, o) += m * nx;
+    }
     rt.Fa.segment<3>(o) += m * nx * r;
     rt.Fcen.segment<3>(o) += m * nxx * r;
   };
@@ -221,12 +228,15 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
     // Linearized Euler equation in the rotating frame, omega1 = beta' + omega0 x beta:
     // J beta'' + (J w~ + w~ J - (J w)~) beta' + (J w'~ + w~ J w~ - (J w)~ w~) beta
     //   = M1 - (J w' + w x J w).
-    rt.G1.block<3, 3>(o, o) += J * nx + nx * J - Jnx;
-    rt.Kc1.block<3, 3>(o, o) += nx * J * nx - Jnx * nx;
-    rt.Kns1.block<3, 3>(o, o) += J * nx;
+    if (matrices) {
+      rt.G1.block<3, 3>(o, o) += J * nx + nx * J - Jnx;
+      rt.Kc1.block<3, 3>(o, o) += nx * J * nx - Jnx * nx;
+      rt.Kns1.block<3, 3>(o, o) += J * nx;
+    }
     rt.Fa.segment<3>(o) += J * rt.axis;
     rt.Fcen.segment<3>(o) += nx * (J * rt.axis);
   }
+  if (!matrices) return rt;
   // The rigid rotations about the centre of mass obey the linearized Euler equations.
   const Eigen::MatrixXd Q = rigid_rotations(s, centre_ft), MQ = fe.M * Q;
   const Eigen::Matrix3d Jsys = Q.transpose() * MQ, Jinv = Jsys.inverse();

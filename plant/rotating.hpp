@@ -62,8 +62,12 @@ GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vect
 // The six entries of P = e e^T in the basis order.
 Eigen::Matrix<double, 6, 1> dyad_entries(const Eigen::Vector3d& e);
 
+// Loads: Fa and Fcen alone (the matrices are left empty), the same values bit for bit; what
+// the maneuver's loads need without four dof x dof matrices.
+enum class RotatingParts { All, Loads };
 RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
-                             const Eigen::Vector3d& centre_ft);
+                             const Eigen::Vector3d& centre_ft,
+                             RotatingParts parts = RotatingParts::All);
 
 // 3 x 12 matrix: global displacement of the centreline at xi = s / L in [0, 1] from the
 // element's 12 global DOF.

@@ -15,22 +15,28 @@
 
 namespace scole {
 
-std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps) {
-  return std::make_shared<const RunSetup>(make_setup(load_for_run(path, steps)));
+std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps,
+                                           SetupParts parts) {
+  return std::make_shared<const RunSetup>(make_setup(load_for_run(path, steps), parts));
 }
 
-RunSetup make_setup(const Scenario& sc) {
+RunSetup make_setup(const Scenario& sc, SetupParts parts) {
+  const bool full = parts == SetupParts::Full;
   RunSetup s;
+  s.parts = parts;
   s.sc = sc;
   const ModelFile mf = load_model_file(sc.model_path);
   s.fe = assemble(build_structure(mf.params));
-  s.ma = model_modal_analysis(s.fe, sc.model_path);
+  if (full)
+    s.ma = model_modal_analysis(s.fe, sc.model_path);
+  else
+    s.ma.mass = modal_mass_properties(s.fe);  // the same, without the modes
   const Structure& st = s.fe.structure;
   const int dof = s.fe.dof();
   s.shuttle = st.node_index("shuttle");
   s.hub = st.node_index("hub");
   const Eigen::Vector3d n = sc.maneuver.axis.normalized();
-  s.rt = rotating_terms(s.fe, n, s.ma.mass.cm_ft);
+  s.rt = rotating_terms(s.fe, n, s.ma.mass.cm_ft, full ? RotatingParts::All : RotatingParts::Loads);
   s.I_axis = n.dot(s.ma.mass.inertia_cm_slugft2 * n);
 
   if (sc.maneuver.enabled) {
@@ -103,6 +109,21 @@ RunSetup make_setup(const Scenario& sc) {
     s.sensors.push_back(k);
   }
   const int p = static_cast<int>(s.actuators.size());
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
+      sc.maneuver.discrete_switching) {
+    // Switched at samples, the Eq. (22) loads go through the actuators: one at every DOF.
+    s.dof_actuator.assign(dof, -1);
+    for (size_t i = 0; i < s.actuators.size(); ++i)
+      s.dof_actuator[6 * s.actuators[i].node + s.actuators[i].dir] = static_cast<int>(i);
+    for (int d = 0; d < dof; ++d)
+      if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
+        throw std::invalid_argument(
+            sc.source_path +
+            ": 'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
+            "at every DOF (actuators.set = \"distributed\")");
+  }
+  if (!full) return s;
+
   s.B = Eigen::MatrixXd::Zero(dof, p + 1);
   s.B.leftCols(p) = actuator_matrix(dof, s.actuators);
   if (sc.disturbance.enabled)
@@ -119,17 +140,6 @@ RunSetup make_setup(const Scenario& sc) {
       !sc.maneuver.discrete_switching) {
     s.Va = s.Fa_dist;
     s.Vc = s.Fcen_dist;
-  } else if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed) {
-    // Switched at samples, the Eq. (22) loads go through the actuators: one at every DOF.
-    s.dof_actuator.assign(dof, -1);
-    for (size_t i = 0; i < s.actuators.size(); ++i)
-      s.dof_actuator[6 * s.actuators[i].node + s.actuators[i].dir] = static_cast<int>(i);
-    for (int d = 0; d < dof; ++d)
-      if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
-        throw std::invalid_argument(
-            sc.source_path +
-            ": 'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
-            "at every DOF (actuators.set = \"distributed\")");
   } else if (sc.maneuver.enabled && !sc.maneuver.discrete_switching) {
     const Eigen::MatrixXd R = rigid_body_modes(st);  // about the origin
     const Eigen::Vector3d& c = s.ma.mass.cm_ft;

@@ -22,7 +22,17 @@
 
 namespace scole {
 
+// What a setup holds. Full: everything below. Placement: what the sensors, actuators and
+// maneuver nodes use, and no more: the scenario, the FE model (its structure, M and K), the
+// mass properties (ma.mass alone: no modes), the maneuver and its Eq. (22) loads (rt.Fa,
+// rt.Fcen: no rotating-frame matrices), the actuator and sensor specs and the maneuver's
+// actuators; no input matrix B, Va, Vc, Xr, MXr or design model. Every value it has is the one
+// Full gives, bit for bit. A process that needs no modes does not build them: on the
+// mesh-converged model the modes and the rotating-frame matrices are five dof x dof matrices.
+enum class SetupParts { Full, Placement };
+
 struct RunSetup {
+  SetupParts parts = SetupParts::Full;
   Scenario sc;
   FEModel fe;
   ModalAnalysis ma;
@@ -47,9 +57,10 @@ struct RunSetup {
 };
 
 // Throws std::invalid_argument naming what is wrong.
-RunSetup make_setup(const Scenario& sc);
-// make_setup(load_for_run(path, steps)), shared by the parts of one node.
-std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps);
+RunSetup make_setup(const Scenario& sc, SetupParts parts = SetupParts::Full);
+// make_setup(load_for_run(path, steps), parts), shared by the parts of one node.
+std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long steps,
+                                           SetupParts parts = SetupParts::Full);
 // The true value of each sensor channel from the plant's output.
 Eigen::VectorXd sensor_truth(const RunSetup& s, const PlantOutput& o);
 // The same from the displacements, velocities and accelerations of every DOF.

@@ -17,7 +17,9 @@ Eigen::VectorXd SensorComponent::measure(long long k, const dds::PlantStateSampl
 }
 
 SensorsNode::SensorsNode(lockstep::NodeContext& c, std::shared_ptr<const RunSetup> setup)
-    : Node(c), s_(setup ? setup : load_setup(c.options.scenario_path, c.options.steps)),
+    : Node(c),
+      s_(setup ? setup
+               : load_setup(c.options.scenario_path, c.options.steps, SetupParts::Placement)),
       sensors_(*s_) {
   set_run_steps(s_->sc.steps);
   using namespace lockstep;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "scenario.hpp"
 #include "inprocess.hpp"
 #include "setup.hpp"
+#include "plant/plant_node.hpp"
 
 namespace {
 
@@ -234,3 +236,74 @@ TEST(ScenarioInput, UnknownScenarioNameIsNamed) {
 }
 
 }  // namespace
+
+namespace {
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+}  // namespace
+
+// The sensors, actuators and maneuver nodes build a Placement setup: every value it has must
+// be the Full one bit for bit (they and the plant must agree to the last bit, or the digests of
+// a distributed run leave the in-process one's), and it holds no modes.
+TEST(Setup, PlacementHoldsFullsValuesBitForBitAndNoModes) {
+  for (const char* name : {"fig6_roll30_udc10", "fig7_roll30_natural_distributed",
+                           "claim_massdist_roll30_distributed_err10_none",
+                           "fig12_roll180_udc12_pernode", "fig4a_impulse_r05"}) {
+    SCOPED_TRACE(name);
+    const scole::Scenario sc = parse(scenario_text(name));
+    const scole::RunSetup f = scole::make_setup(sc);
+    const scole::RunSetup p = scole::make_setup(sc, scole::SetupParts::Placement);
+    EXPECT_EQ(f.parts, scole::SetupParts::Full);
+    EXPECT_EQ(p.parts, scole::SetupParts::Placement);
+    EXPECT_TRUE(same_bits(p.fe.M, f.fe.M));
+    EXPECT_TRUE(same_bits(p.fe.K, f.fe.K));
+    EXPECT_EQ(p.fe.dof(), f.fe.dof());
+    EXPECT_TRUE(same_bits(p.ma.mass.inertia_cm_slugft2, f.ma.mass.inertia_cm_slugft2));
+    EXPECT_TRUE(same_bits(p.ma.mass.cm_ft, f.ma.mass.cm_ft));
+    EXPECT_EQ(std::memcmp(&p.ma.mass.mass_slug, &f.ma.mass.mass_slug, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&p.I_axis, &f.I_axis, sizeof(double)), 0);
+    EXPECT_TRUE(same_bits(p.rt.Fa, f.rt.Fa));
+    EXPECT_TRUE(same_bits(p.rt.Fcen, f.rt.Fcen));
+    EXPECT_TRUE(same_bits(p.Fa_dist, f.Fa_dist));
+    EXPECT_TRUE(same_bits(p.Fcen_dist, f.Fcen_dist));
+    EXPECT_EQ(p.dof_actuator, f.dof_actuator);
+    EXPECT_EQ(p.maneuver_actuators, f.maneuver_actuators);
+    EXPECT_EQ(p.moment_node, f.moment_node);
+    EXPECT_EQ(p.shuttle, f.shuttle);
+    EXPECT_EQ(p.hub, f.hub);
+    ASSERT_EQ(p.actuators.size(), f.actuators.size());
+    for (size_t i = 0; i < p.actuators.size(); ++i) {
+      EXPECT_EQ(p.actuators[i].node, f.actuators[i].node);
+      EXPECT_EQ(p.actuators[i].dir, f.actuators[i].dir);
+      EXPECT_EQ(p.actuators[i].name, f.actuators[i].name);
+    }
+    ASSERT_EQ(p.sensors.size(), f.sensors.size());
+    for (size_t i = 0; i < p.sensors.size(); ++i) {
+      EXPECT_EQ(p.sensors[i].node, f.sensors[i].node);
+      EXPECT_EQ(p.sensors[i].dir, f.sensors[i].dir);
+      EXPECT_EQ(p.sensors[i].kind, f.sensors[i].kind);
+    }
+    const double dt = sc.dt_s();
+    for (long long k = 0; k < sc.steps; k += 7) {
+      EXPECT_TRUE(same_bits(scole::maneuver_command(p, k), scole::maneuver_command(f, k))) << k;
+      const double a = p.command.theta_dot(k * dt), b = f.command.theta_dot(k * dt);
+      EXPECT_EQ(std::memcmp(&a, &b, sizeof(double)), 0) << k;
+    }
+    // What only the full setup has.
+    EXPECT_EQ(p.ma.X.size(), 0);
+    EXPECT_EQ(p.rt.G1.size(), 0);
+    EXPECT_EQ(p.rt.Kc1.size(), 0);
+    EXPECT_EQ(p.rt.M_translational.size(), 0);
+    EXPECT_EQ(p.B.size(), 0);
+    EXPECT_GT(f.ma.X.size(), 0);
+    EXPECT_GT(f.rt.G1.size(), 0);
+  }
+}
+
+TEST(Setup, ThePlantRefusesAPlacementSetup) {
+  const scole::RunSetup p =
+      scole::make_setup(parse(scenario_text("fig6_roll30_udc10")), scole::SetupParts::Placement);
+  EXPECT_THROW(scole::make_plant(p), std::logic_error);
+}
