@@ -32,6 +32,9 @@
 
 namespace scole::distributed {
 
+static_assert(lockstep::kMaxSteps == kMaxScenarioSteps,
+              "a member's --steps bound is the scenario's");
+
 namespace {
 
 // Cyclone sends a sample to its readers' participants one after the other, in the order of

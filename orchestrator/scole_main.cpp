@@ -7,6 +7,7 @@
 #include "bench.hpp"
 #include "commands.hpp"
 #include "record.hpp"
+#include "lockstep/lockstep.hpp"
 #include "paths/paths.hpp"
 
 int main(int argc, char** argv) {
@@ -93,7 +94,7 @@ int main(int argc, char** argv) {
   run->add_option("--domain", ro.d.domain, "DDS domain id (default: the first free of 100..149)");
   run->add_option("--steps", ro.steps, "number of steps (default: the scenario's)");
   run->add_option("--grant-window", ro.d.grant_window, "steps granted ahead of the record")
-      ->check(CLI::Range(1LL, 1000000LL));
+      ->check(CLI::Range(1LL, scole::lockstep::kMaxGrantWindow));
   run->add_option("--record-batch", ro.d.record_batch,
                   "steps of the plant's states, the forces and the measurements each member "
                   "sends the recorder at once (default 8; the record is the same)")
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
   swap->add_option("--at-step", so.request.at_step, "earliest takeover step (default: the next possible)")
       ->check(CLI::Range(0LL, 100000000LL));
   swap->add_option("--domain", so.request.domain, "DDS domain of the run (default: from the run registry)")
-      ->check(CLI::Range(0, 230));
+      ->check(CLI::Range(0LL, scole::lockstep::kMaxDomain));
   swap->add_option("--dds", so.request.dds, "DDS vendor of this request: cyclone or fastdds");
   swap->add_option("--dds-profile", so.request.dds_profile, "DDS configuration (default: the run's)");
   swap->add_option("--timeout-s", so.request.timeout_s, "give up waiting after this")

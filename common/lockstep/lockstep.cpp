@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,38 @@ long long parse_int(const std::string& key, const std::string& v) {
   }
   throw std::invalid_argument(key + " " + v + ": expected an integer");
 }
+
+// An integer within lo..hi, named `key` in the message.
+long long in_range(const std::string& key, long long x, long long lo, long long hi) {
+  if (x < lo || x > hi)
+    throw std::invalid_argument(key + (key[0] == '\'' ? " = " : " ") + std::to_string(x) +
+                                ": expected " + std::to_string(lo) + ".." + std::to_string(hi));
+  return x;
+}
+
+// --steps: -1 (the scenario's) or 1..kMaxSteps.
+long long checked_steps(const std::string& key, long long x) {
+  if (x == -1) return x;
+  if (x < 1 || x > kMaxSteps)
+    throw std::invalid_argument(key + (key[0] == '\'' ? " = " : " ") + std::to_string(x) +
+                                ": expected -1 (the scenario's) or 1.." +
+                                std::to_string(kMaxSteps));
+  return x;
+}
+
+// The integer entry `key` of a registry file; `fallback` when it is absent. A fraction, a
+// string or a number beyond a long long is refused naming the key (nlohmann's value() would
+// convert 1.5 to 1 and 1e20 to whatever the cast gives).
+long long registry_int(const nlohmann::json& j, const std::string& key, long long fallback) {
+  const auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (it->is_number_unsigned() &&
+      it->get<unsigned long long>() > static_cast<unsigned long long>(LLONG_MAX))
+    throw std::invalid_argument("'" + key + "' = " + it->dump() + ": expected an integer");
+  if (!it->is_number_integer())
+    throw std::invalid_argument("'" + key + "' = " + it->dump() + ": expected an integer");
+  return it->get<long long>();
+}
 }  // namespace
 
 namespace {
@@ -38,22 +71,32 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
   try {
     j = nlohmann::json::parse(f);
     o.run_id = j.at("run_id").get<std::string>();
-    o.domain = j.at("domain").get<std::uint32_t>();
+    if (!j.contains("domain")) throw std::invalid_argument("'domain' is missing");
+    o.domain = static_cast<std::uint32_t>(
+        in_range("'domain'", registry_int(j, "domain", 0), 0, kMaxDomain));
     o.vendor = dds::vendor_from_string(j.at("dds").get<std::string>());
     o.dds_profile = j.value("dds_profile", o.dds_profile);
     o.scenario_path = j.at("scenario").get<std::string>();
-    o.steps = j.value("steps", o.steps);
+    o.steps = checked_steps("'steps'", registry_int(j, "steps", o.steps));
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
-    o.grant_window = j.value("grant_window", o.grant_window);
-    o.record_batch = checked_record_batch(
-        j.value("record_batch", static_cast<long long>(o.record_batch)), "record_batch");
-    o.lease = std::chrono::milliseconds(j.value("lease_ms", o.lease.count()));
+    o.grant_window = in_range("'grant_window'", registry_int(j, "grant_window", o.grant_window),
+                              1, kMaxGrantWindow);
+    o.record_batch = checked_record_batch(registry_int(j, "record_batch", o.record_batch),
+                                          "'record_batch'");
+    o.lease = std::chrono::milliseconds(in_range("'lease_ms'",
+                                                 registry_int(j, "lease_ms", o.lease.count()),
+                                                 kLeaseMin.count(), kLeaseMax.count()));
     secure_root = j.value("secure_dir", std::string());
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }
-  const int pid = j.value("pid", 0);
+  long long pid = 0;
+  try {
+    pid = in_range("'pid'", registry_int(j, "pid", 0), 0, INT_MAX);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
+  }
   if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH)
     throw std::invalid_argument("--join " + id + ": the run is over: its orchestrator (pid " +
                                 std::to_string(pid) + ") is gone (" + path +
@@ -78,29 +121,22 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     if (key == "--scenario") o.scenario_path = v;
     else if (key == "--run-id") o.run_id = v;
     else if (key == "--domain") {
-      const long long d = parse_int(key, v);
-      if (d < 0 || d > 230) throw std::invalid_argument("--domain " + v + ": expected 0..230");
-      o.domain = static_cast<std::uint32_t>(d);
+      o.domain = static_cast<std::uint32_t>(in_range(key, parse_int(key, v), 0, kMaxDomain));
       have_domain = true;
     } else if (key == "--dds") o.vendor = dds::vendor_from_string(v);
-    else if (key == "--steps") o.steps = parse_int(key, v);
+    else if (key == "--steps") o.steps = checked_steps(key, parse_int(key, v));
     else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
     else if (key == "--dds-profile") o.dds_profile = v;
     else if (key == "--instance") o.name = v;
     else if (key == "--secure") o.secure_dir = v;
-    else if (key == "--grant-window") {
-      o.grant_window = parse_int(key, v);
-      if (o.grant_window < 1) throw std::invalid_argument("--grant-window " + v + ": expected >= 1");
-    }
+    else if (key == "--grant-window")
+      o.grant_window = in_range(key, parse_int(key, v), 1, kMaxGrantWindow);
     else if (key == "--record-batch")
       o.record_batch = checked_record_batch(parse_int(key, v), key);
-    else if (key == "--lease-ms") {
-      o.lease = std::chrono::milliseconds(parse_int(key, v));
-      if (o.lease < kLeaseMin || o.lease > kLeaseMax)
-        throw std::invalid_argument("--lease-ms " + v + ": expected " +
-                                    std::to_string(kLeaseMin.count()) + ".." +
-                                    std::to_string(kLeaseMax.count()));
-    } else if (key == "--token") o.token = v;
+    else if (key == "--lease-ms")
+      o.lease = std::chrono::milliseconds(
+          in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
+    else if (key == "--token") o.token = v;
     else if (key == "--join") continue;
     else throw std::invalid_argument("unknown option " + key);
   }

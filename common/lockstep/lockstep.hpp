@@ -133,6 +133,10 @@ inline int record_batch_steps(const ProcessOptions& o) {
 // The lease's bounds (--lease-ms, 'run.lease_s'): long enough for the middleware to assert
 // it under load, short enough to be a failure detector.
 inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
+// The bounds of a member's --domain, --grant-window and --steps (and of a registry entry's
+// domain, grant_window, steps). kMaxSteps is the scenario's bound (kMaxScenarioSteps,
+// scenario/scenario.hpp; the orchestrator asserts they agree).
+inline constexpr long long kMaxDomain = 230, kMaxGrantWindow = 1000000, kMaxSteps = 100000000;
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]
 // [--grant-window N] [--record-batch N]; or --join

@@ -33,8 +33,8 @@ inline constexpr std::size_t kRecordBatchDoubles = 6144;
 // registry entry); std::invalid_argument naming `what` when out of 1..kRecordBatchMax.
 inline int checked_record_batch(long long n, const std::string& what) {
   if (n < 1 || n > kRecordBatchMax)
-    throw std::invalid_argument(what + " " + std::to_string(n) + ": expected 1.." +
-                                std::to_string(kRecordBatchMax));
+    throw std::invalid_argument(what + (what[0] == '\'' ? " = " : " ") + std::to_string(n) +
+                                ": expected 1.." + std::to_string(kRecordBatchMax));
   return static_cast<int>(n);
 }
 

@@ -23,6 +23,11 @@ add_executable(orchestrator_inbox_test inbox_test.cpp)
 target_link_libraries(orchestrator_inbox_test PRIVATE scole_lockstep GTest::gtest_main)
 gtest_discover_tests(orchestrator_inbox_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
 
+add_executable(orchestrator_process_options_test process_options_test.cpp)
+target_link_libraries(orchestrator_process_options_test
+                      PRIVATE scole_lockstep nlohmann_json::nlohmann_json GTest::gtest_main)
+gtest_discover_tests(orchestrator_process_options_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
+
 add_executable(orchestrator_record_batch_test record_batch_test.cpp)
 target_link_libraries(orchestrator_record_batch_test PRIVATE scole_lockstep GTest::gtest_main)
 gtest_discover_tests(orchestrator_record_batch_test TEST_PREFIX "lockstep." PROPERTIES TIMEOUT 30)
