@@ -2,7 +2,8 @@
 // and sensor specs, the input matrices and the design model the controllers are built from.
 // Every node builds its part from it (the plant node its Plant, the sensors node its SensorBank
 // on sensor_truth, the actuators node its ActuatorBank, the maneuver node maneuver_command);
-// no DDS here. Everything here is deterministic.
+// a process of its own builds only the parts it uses (SetupParts); no DDS here. Everything here
+// is deterministic.
 #pragma once
 
 #include <Eigen/Dense>
