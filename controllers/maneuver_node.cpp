@@ -9,7 +9,6 @@ ManeuverNode::ManeuverNode(lockstep::NodeContext& c, std::shared_ptr<const RunSe
       s_(setup ? setup
                : load_setup(c.options.scenario_path, c.options.steps, SetupParts::Placement)) {
   set_run_steps(s_->sc.steps);
-  run_off_chain();  // no input but the grants: it runs up to a grant window ahead
   out_ = output<dds::ManeuverCommandSample>(lockstep::kTopicManeuverCommand, 1);  // actuators
   m_.run_id = run_id();
 }

@@ -8,11 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <thread>
 
 #include "dds/config.hpp"
 #include "faults.hpp"
@@ -349,7 +347,6 @@ std::map<std::string, dds::Vendor> vendors_for(const std::string& dds) {
 
 nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
-  const std::vector<long> threads_before = lockstep::thread_ids();  // the caller's, and others'
   const auto vendors = vendors_for(o.dds);
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
   lockstep::checked_record_batch(o.record_batch, "--record-batch");
@@ -397,8 +394,7 @@ nlohmann::json run_distributed(const Options& o) {
   Members members = startup_members(sc);
   const Launcher launcher(sc,
                           {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window, o.record_batch, o.background_nice, lease,
-                           secured.root()},
+                           o.grant_window, o.record_batch, lease, secured.root()},
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
@@ -422,6 +418,7 @@ nlohmann::json run_distributed(const Options& o) {
   }
 
   const auto t_run0 = Clock::now();
+  lockstep::cost::begin();
   grants.set_swaps(roster);
   Pacer pacer(o.realtime, sc.dt_ns);
   if (pacer.enabled()) {
@@ -442,7 +439,6 @@ nlohmann::json run_distributed(const Options& o) {
                   {"data_dir", data_dir()},
                   {"grant_window", o.grant_window},
                   {"record_batch", o.record_batch},
-                  {"background_nice", o.background_nice},
                   {"secure_dir", secured.root()}});
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
@@ -453,24 +449,8 @@ nlohmann::json run_distributed(const Options& o) {
                  std::move(r_swap), std::move(w_reply));
   Parts parts{sc,  roster, members, status,       grants, record,
               ids, swaps,  faults,  measurements, pacer,  registry};
-  // The recording runs off the chain (the grants follow it within the window), on a thread of
-  // the run's, below the members with every other thread this run started (DDS's, the record
-  // writers'), but procs' own, which starts the members (a swapped-in or restarted one too) at
-  // the priority they run at. The caller's thread keeps its priority: it outlives the run.
-  std::exception_ptr loop_failed;
-  std::thread loop([&] {
-    try {
-      lockstep::lower_thread_priority(lockstep::threads_since(threads_before, {procs.spawner_id()}),
-                                      o.background_nice);
-      lockstep::cost::begin();
-      run_steps(o, parts);
-      lockstep::cost::end();
-    } catch (...) {
-      loop_failed = std::current_exception();
-    }
-  });
-  loop.join();
-  if (loop_failed) std::rethrow_exception(loop_failed);
+  run_steps(o, parts);
+  lockstep::cost::end();
   lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
   const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
   record.write_shadow(sc.steps, nullptr);

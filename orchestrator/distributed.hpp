@@ -47,9 +47,6 @@ struct Options {
   double step_deadline_s = 2.0;         // no step recorded for this long: the run stalled
   int record_batch = 8;                 // steps of a recorded output a member sends the
                                         // recorder at once (lockstep/record_batch.hpp)
-  int background_nice = 10;             // how much lower the work off the chain runs: the
-                                        // orchestrator's recording thread and the maneuver's
-                                        // (lockstep::lower_thread_priority; 0: not lower)
   int record_batch_us = 2000;           // pause before taking more samples while the grants
                                         // are more than a quarter window ahead (0: never);
                                         // 2000 rather than 300: a third fewer recorder CPU

@@ -1,7 +1,6 @@
 #include "launch.hpp"
 
 #include <poll.h>
-#include <pthread.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -13,7 +12,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <random>
 #include <stdexcept>
 
@@ -80,24 +78,6 @@ void SignalGuard::restore() {
 
 int SignalGuard::received() { return g_signal; }
 
-Processes::Processes()
-    : spawner_([this] {
-        std::unique_lock<std::mutex> lock(spawn_mutex_);
-        spawner_id_ = lockstep::this_thread_id();
-        spawn_cv_.notify_all();
-        for (;;) {
-          spawn_cv_.wait(lock, [this] { return spawn_stop_ || spawn_job_; });
-          if (spawn_stop_) return;
-          spawn_job_();
-          spawn_job_ = nullptr;
-          spawn_cv_.notify_all();
-        }
-      }) {
-  ::pthread_setname_np(spawner_.native_handle(), "spawn");
-  std::unique_lock<std::mutex> lock(spawn_mutex_);
-  spawn_cv_.wait(lock, [this] { return spawner_id_ != 0; });
-}
-
 Processes::~Processes() {
   for (pid_t pid : running_) {
     ::kill(-pid, SIGTERM);
@@ -112,35 +92,9 @@ Processes::~Processes() {
     while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
     }
   }
-  {
-    std::lock_guard<std::mutex> lock(spawn_mutex_);
-    spawn_stop_ = true;
-  }
-  spawn_cv_.notify_all();
-  spawner_.join();
 }
 
 pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& args) {
-  pid_t pid = -1;
-  std::exception_ptr failed;
-  std::unique_lock<std::mutex> lock(spawn_mutex_);
-  spawn_cv_.wait(lock, [this] { return !spawn_job_; });
-  bool done = false;
-  spawn_job_ = [&] {
-    try {
-      pid = fork_exec(exe, args);
-    } catch (...) {
-      failed = std::current_exception();
-    }
-    done = true;
-  };
-  spawn_cv_.notify_all();
-  spawn_cv_.wait(lock, [&] { return done; });
-  if (failed) std::rethrow_exception(failed);
-  return pid;
-}
-
-pid_t Processes::fork_exec(const std::string& exe, const std::vector<std::string>& args) {
   std::vector<std::string> storage{exe};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -225,7 +179,6 @@ void Launcher::start(Member& m) const {
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
   po.record_batch = cfg_.record_batch;
-  po.background_nice = cfg_.background_nice;
   po.lease = cfg_.lease;
   if (!cfg_.secure_dir.empty()) po.secure_dir = cfg_.secure_dir + "/" + m.name;
   m.child = Child{};

@@ -11,12 +11,8 @@
 #include <sys/types.h>
 
 #include <chrono>
-#include <condition_variable>
-#include <functional>
 #include <map>
-#include <mutex>
 #include <set>
-#include <thread>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,7 +57,7 @@ class SignalGuard {
 
 class Processes {
  public:
-  Processes();
+  Processes() = default;
   ~Processes();  // SIGTERM, then SIGKILL, every child not reaped yet; reaps each
   Processes(const Processes&) = delete;
   Processes& operator=(const Processes&) = delete;
@@ -74,22 +70,9 @@ class Processes {
   void kill(Child& c);
   // SIGKILL (its process group too), if it still runs; not reaped.
   void signal_kill(const Child& c);
-  // The thread id of the thread that forks the children.
-  long spawner_id() const { return spawner_id_; }
 
  private:
-  pid_t fork_exec(const std::string& exe, const std::vector<std::string>& args);
   std::set<pid_t> running_;
-  // Children are forked on a thread of this object's own, started with it (so at the
-  // priority of the thread that made it): a child takes the priority of the thread that forks
-  // it, and the orchestrator's thread lowers its own for the lockstep (--background-nice). It
-  // lives until every child is ended: a child's parent-death signal follows the forking thread.
-  std::mutex spawn_mutex_;
-  std::condition_variable spawn_cv_;
-  std::function<void()> spawn_job_;
-  bool spawn_stop_ = false;
-  long spawner_id_ = 0;
-  std::thread spawner_;
 };
 
 // A member of the run: a component process the orchestrator expects status from.
@@ -123,7 +106,6 @@ struct LaunchConfig {
   std::map<std::string, dds::Vendor> vendors;  // vendors_for()
   long long grant_window = 64;                 // sizes the components' writer histories
   int record_batch = 8;                        // steps a recorded output's batch holds
-  int background_nice = 10;                    // a node off the chain: how much lower it runs
   std::chrono::milliseconds lease{1000};       // every member's liveliness lease
   std::string secure_dir;                      // a secured run's secure/ (each member gets
                                                // its own folder in it); empty: none

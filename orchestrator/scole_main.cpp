@@ -99,11 +99,6 @@ int main(int argc, char** argv) {
                   "steps of the plant's states, the forces and the measurements each member "
                   "sends the recorder at once (default 8; the record is the same)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--background-nice", ro.d.background_nice,
-                  "how much lower (nice) the work off the lock-stepped chain runs: the "
-                  "orchestrator's recording thread and the maneuver's (default 10; 0: as the "
-                  "members on the chain)")
-      ->check(CLI::Range(0, scole::lockstep::kMaxNice));
   run->add_option("--step-deadline-s", ro.d.step_deadline_s,
                   "a step not recorded within this time is a stall")
       ->check(CLI::Range(0.05, 3600.0));

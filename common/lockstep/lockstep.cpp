@@ -1,15 +1,12 @@
 #include "lockstep/lockstep.hpp"
 
 #include <signal.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -87,8 +84,6 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
                               1, kMaxGrantWindow);
     o.record_batch = checked_record_batch(registry_int(j, "record_batch", o.record_batch),
                                           "'record_batch'");
-    o.background_nice = static_cast<int>(in_range(
-        "'background_nice'", registry_int(j, "background_nice", o.background_nice), 0, kMaxNice));
     o.lease = std::chrono::milliseconds(in_range("'lease_ms'",
                                                  registry_int(j, "lease_ms", o.lease.count()),
                                                  kLeaseMin.count(), kLeaseMax.count()));
@@ -138,8 +133,6 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
       o.grant_window = in_range(key, parse_int(key, v), 1, kMaxGrantWindow);
     else if (key == "--record-batch")
       o.record_batch = checked_record_batch(parse_int(key, v), key);
-    else if (key == "--background-nice")
-      o.background_nice = static_cast<int>(in_range(key, parse_int(key, v), 0, kMaxNice));
     else if (key == "--lease-ms")
       o.lease = std::chrono::milliseconds(
           in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
@@ -160,43 +153,6 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
   return o;
 }
 
-long this_thread_id() { return static_cast<long>(::syscall(SYS_gettid)); }
-
-std::vector<long> thread_ids() {
-  std::vector<long> ids;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task", ec)) {
-    try {
-      ids.push_back(std::stol(e.path().filename().string()));
-    } catch (const std::exception&) {
-    }
-  }
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
-std::vector<long> threads_since(const std::vector<long>& before, const std::vector<long>& keep) {
-  std::vector<long> fresh;
-  for (long tid : thread_ids())
-    if (std::find(before.begin(), before.end(), tid) == before.end() &&
-        std::find(keep.begin(), keep.end(), tid) == keep.end())
-      fresh.push_back(tid);
-  return fresh;
-}
-
-int lower_thread_priority(const std::vector<long>& tids, int nice) {
-  if (nice <= 0) return 0;
-  int lowered = 0;
-  for (long tid : tids) {
-    errno = 0;
-    const int now = ::getpriority(PRIO_PROCESS, static_cast<id_t>(tid));
-    if (now == -1 && errno != 0) continue;  // it ended meanwhile
-    const int want = std::min(now + nice, kMaxNice);
-    if (want != now && ::setpriority(PRIO_PROCESS, static_cast<id_t>(tid), want) == 0) ++lowered;
-  }
-  return lowered;
-}
-
 std::vector<std::string> process_arguments(const ProcessOptions& o) {
   std::vector<std::string> a = {
       "--scenario",     o.scenario_path,
@@ -209,7 +165,6 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
       "--instance",     o.name.empty() ? o.component : o.name,
       "--grant-window", std::to_string(o.grant_window),
       "--record-batch", std::to_string(o.record_batch),
-      "--background-nice", std::to_string(o.background_nice),
       "--lease-ms",     std::to_string(o.lease.count()),
       "--token",        o.token};
   if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});

@@ -112,9 +112,6 @@ struct ProcessOptions {
   long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
   // The steps a recorded output's batch to the recorder holds at most (record_batch.hpp).
   int record_batch = 8;
-  // How much lower than the members' on the chain a node off it runs its thread (nice, 0..19;
-  // Node::off_chain, lower_thread_priority; 0: the same).
-  int background_nice = 10;
   // The liveliness lease of every writer of the process (dds::EndpointQos::lease): the
   // orchestrator states the member lost this long after it died or stopped; and the process
   // ends on its own when the orchestrator's grant writer loses its own lease (or unmatches).
@@ -140,27 +137,9 @@ inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // domain, grant_window, steps). kMaxSteps is the scenario's bound (kMaxScenarioSteps,
 // scenario/scenario.hpp; the orchestrator asserts they agree).
 inline constexpr long long kMaxDomain = 230, kMaxGrantWindow = 1000000, kMaxSteps = 100000000;
-// The bound of --background-nice (a nice value's).
-inline constexpr int kMaxNice = 19;
-// Lowers the scheduling priority of the threads `tids` of this process by `nice` (setpriority
-// of each thread id, at most to nice 19); the threads and processes they start from then on
-// inherit it. Work off the lock-stepped chain (the recorder, the maneuver: they run ahead of
-// it within the grant window) then no longer preempts a member the chain waits for when one of
-// its threads wakes (its DDS receive thread, for a sample it does not need at once), and takes
-// a core when the chain leaves one. A thread at nice 10 still gets the CPU promptly when it
-// wakes from a wait, so leases and status go on as before. Raising it back takes a privilege:
-// a thread that will start members, or that outlives the work (a caller's), must not be in
-// `tids`. Returns how many threads it lowered (a thread that ended meanwhile is skipped).
-int lower_thread_priority(const std::vector<long>& tids, int nice);
-// The ids of this process's threads now (/proc/self/task).
-std::vector<long> thread_ids();
-// The ids in `now` that are not in `before` nor in `keep`.
-std::vector<long> threads_since(const std::vector<long>& before, const std::vector<long>& keep);
-// The calling thread's id (gettid).
-long this_thread_id();
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]
-// [--grant-window N] [--record-batch N] [--background-nice N]; or --join
+// [--grant-window N] [--record-batch N]; or --join
 // RUN_ID [--instance NAME] [...]: the run id, domain, vendor, profile, scenario and steps from
 // the run's registry entry; throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);

@@ -282,8 +282,6 @@ int node_main(const std::string& component, int argc, char** argv,
   try {
     NodeContext ctx(o);
     std::unique_ptr<Node> node = make(ctx);
-    // Every thread of the process: it is the node's own (node_main is its main).
-    if (node->off_chain()) lower_thread_priority(thread_ids(), o.background_nice);
     Runner r(*node);
     const long long first = node->first_step();
     int rc = 0;

@@ -132,11 +132,6 @@ class Node {
   const std::string& run_id() const { return ctx_.options.run_id; }
   bool has_inputs() const { return !inputs_.empty(); }
   const std::vector<InputPort*>& inputs() const { return inputs_; }
-  // Whether the node works off the lock-stepped chain: its outputs are waited for within the
-  // grant window, not at every step (the maneuver: no input but the grants). As a process of
-  // its own, it then runs --background-nice below the members on the chain
-  // (lower_thread_priority), so that it takes a core only when the chain leaves one.
-  bool off_chain() const { return off_chain_; }
 
  protected:
   explicit Node(NodeContext& ctx) : ctx_(ctx) {}
@@ -205,8 +200,6 @@ class Node {
   void set_run_steps(long long steps) {
     if (ctx_.options.steps < 0) ctx_.options.steps = steps;
   }
-  // Declares the node off the chain (off_chain()).
-  void run_off_chain() { off_chain_ = true; }
   // For compute(): report a failure at `step`, or a retirement.
   Step fail(long long step, std::string cause) {
     fail_step_ = step;
@@ -281,7 +274,6 @@ class Node {
   std::vector<InputEntry> input_entries_;
   std::vector<InputPort*> inputs_, required_;
   long long fail_step_ = -1;
-  bool off_chain_ = false;
   std::string fail_cause_, retire_reason_;
 };
 
