@@ -26,22 +26,16 @@ long long parse_int(const std::string& key, const std::string& v) {
   throw std::invalid_argument(key + " " + v + ": expected an integer");
 }
 
-// An integer within lo..hi, named `key` in the message.
-long long in_range(const std::string& key, long long x, long long lo, long long hi) {
-  if (x < lo || x > hi)
-    throw std::invalid_argument(key + (key[0] == '\'' ? " = " : " ") + std::to_string(x) +
-                                ": expected " + std::to_string(lo) + ".." + std::to_string(hi));
-  return x;
+// "--key X", or "'key' = X" for a registry entry's key.
+std::string named(const std::string& key, long long x) {
+  return key + (key[0] == '\'' ? " = " : " ") + std::to_string(x);
 }
 
 // --steps: -1 (the scenario's) or 1..kMaxSteps.
 long long checked_steps(const std::string& key, long long x) {
-  if (x == -1) return x;
-  if (x < 1 || x > kMaxSteps)
-    throw std::invalid_argument(key + (key[0] == '\'' ? " = " : " ") + std::to_string(x) +
-                                ": expected -1 (the scenario's) or 1.." +
-                                std::to_string(kMaxSteps));
-  return x;
+  if (x == -1 || (x >= 1 && x <= kMaxSteps)) return x;
+  throw std::invalid_argument(named(key, x) + ": expected -1 (the scenario's) or 1.." +
+                              std::to_string(kMaxSteps));
 }
 
 // The integer entry `key` of a registry file; `fallback` when it is absent. A fraction, a
@@ -59,6 +53,13 @@ long long registry_int(const nlohmann::json& j, const std::string& key, long lon
 }
 }  // namespace
 
+long long checked_in_range(const std::string& what, long long x, long long lo, long long hi) {
+  if (x < lo || x > hi)
+    throw std::invalid_argument(named(what, x) + ": expected " + std::to_string(lo) + ".." +
+                                std::to_string(hi));
+  return x;
+}
+
 namespace {
 // --join RUN_ID: what the run's registry entry says (run id, domain, vendor, profile, scenario,
 // steps); options given on the command line win.
@@ -68,32 +69,28 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
   std::ifstream f(path);
   if (!f) throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
   nlohmann::json j;
+  long long pid = 0;
   try {
     j = nlohmann::json::parse(f);
     o.run_id = j.at("run_id").get<std::string>();
     if (!j.contains("domain")) throw std::invalid_argument("'domain' is missing");
     o.domain = static_cast<std::uint32_t>(
-        in_range("'domain'", registry_int(j, "domain", 0), 0, kMaxDomain));
+        checked_in_range("'domain'", registry_int(j, "domain", 0), 0, kMaxDomain));
     o.vendor = dds::vendor_from_string(j.at("dds").get<std::string>());
     o.dds_profile = j.value("dds_profile", o.dds_profile);
     o.scenario_path = j.at("scenario").get<std::string>();
     o.steps = checked_steps("'steps'", registry_int(j, "steps", o.steps));
     o.config_dir = j.value("config_dir", std::string());
     o.data_dir = j.value("data_dir", std::string());
-    o.grant_window = in_range("'grant_window'", registry_int(j, "grant_window", o.grant_window),
-                              1, kMaxGrantWindow);
+    o.grant_window = checked_in_range(
+        "'grant_window'", registry_int(j, "grant_window", o.grant_window), 1, kMaxGrantWindow);
     o.record_batch = checked_record_batch(registry_int(j, "record_batch", o.record_batch),
                                           "'record_batch'");
-    o.lease = std::chrono::milliseconds(in_range("'lease_ms'",
-                                                 registry_int(j, "lease_ms", o.lease.count()),
-                                                 kLeaseMin.count(), kLeaseMax.count()));
+    o.lease = std::chrono::milliseconds(checked_in_range(
+        "'lease_ms'", registry_int(j, "lease_ms", o.lease.count()), kLeaseMin.count(),
+        kLeaseMax.count()));
     secure_root = j.value("secure_dir", std::string());
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
-  }
-  long long pid = 0;
-  try {
-    pid = in_range("'pid'", registry_int(j, "pid", 0), 0, INT_MAX);
+    pid = checked_in_range("'pid'", registry_int(j, "pid", 0), 0, INT_MAX);
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
   }
@@ -121,7 +118,8 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     if (key == "--scenario") o.scenario_path = v;
     else if (key == "--run-id") o.run_id = v;
     else if (key == "--domain") {
-      o.domain = static_cast<std::uint32_t>(in_range(key, parse_int(key, v), 0, kMaxDomain));
+      o.domain =
+          static_cast<std::uint32_t>(checked_in_range(key, parse_int(key, v), 0, kMaxDomain));
       have_domain = true;
     } else if (key == "--dds") o.vendor = dds::vendor_from_string(v);
     else if (key == "--steps") o.steps = checked_steps(key, parse_int(key, v));
@@ -130,12 +128,12 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--instance") o.name = v;
     else if (key == "--secure") o.secure_dir = v;
     else if (key == "--grant-window")
-      o.grant_window = in_range(key, parse_int(key, v), 1, kMaxGrantWindow);
+      o.grant_window = checked_in_range(key, parse_int(key, v), 1, kMaxGrantWindow);
     else if (key == "--record-batch")
       o.record_batch = checked_record_batch(parse_int(key, v), key);
     else if (key == "--lease-ms")
       o.lease = std::chrono::milliseconds(
-          in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
+          checked_in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
     else if (key == "--token") o.token = v;
     else if (key == "--join") continue;
     else throw std::invalid_argument("unknown option " + key);

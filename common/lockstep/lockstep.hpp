@@ -137,6 +137,9 @@ inline constexpr std::chrono::milliseconds kLeaseMin{100}, kLeaseMax{60000};
 // domain, grant_window, steps). kMaxSteps is the scenario's bound (kMaxScenarioSteps,
 // scenario/scenario.hpp; the orchestrator asserts they agree).
 inline constexpr long long kMaxDomain = 230, kMaxGrantWindow = 1000000, kMaxSteps = 100000000;
+// x when lo <= x <= hi; else std::invalid_argument "WHAT X: expected LO..HI" ("'key' = X: ..."
+// when `what` is a registry entry's quoted key): the check of every bounded integer option.
+long long checked_in_range(const std::string& what, long long x, long long lo, long long hi);
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]
 // [--grant-window N] [--record-batch N]; or --join

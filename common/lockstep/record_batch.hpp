@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dds/transport.hpp"
+#include "lockstep/lockstep.hpp"
 
 namespace scole::lockstep {
 
@@ -32,10 +33,7 @@ inline constexpr std::size_t kRecordBatchDoubles = 6144;
 // `n` as the steps of a recorded output's batch (--record-batch, 'record_batch' of a run's
 // registry entry); std::invalid_argument naming `what` when out of 1..kRecordBatchMax.
 inline int checked_record_batch(long long n, const std::string& what) {
-  if (n < 1 || n > kRecordBatchMax)
-    throw std::invalid_argument(what + (what[0] == '\'' ? " = " : " ") + std::to_string(n) +
-                                ": expected 1.." + std::to_string(kRecordBatchMax));
-  return static_cast<int>(n);
+  return static_cast<int>(checked_in_range(what, n, 1, kRecordBatchMax));
 }
 
 // The members of a recorded type after run_id and step, in the one order both directions use:
