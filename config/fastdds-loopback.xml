@@ -7,8 +7,16 @@
   - Discovery: unicast metatraffic locator and initial peer 127.0.0.1. Initial peers are
     probed for participant ids 0..maxInitialPeersRange-1 (default 4): 60, like Cyclone's
     MaxAutoParticipantIndex, since both vendors share one port range per domain.
-  - Default writer profile: heartbeat period 5 ms. The Fast DDS default of 3 s delays
-    acknowledgements to a Cyclone reader by 3 s and stalls a KEEP_ALL writer.
+  - Default writer profile: heartbeat period 50 ms and NACK suppression 5 ms.
+    - The Fast DDS default period of 3 s delays acknowledgements to a Cyclone reader by 3 s
+      and stalls a KEEP_ALL writer; the 5 ms period used before woke every process's
+      event thread about once a step for heartbeats and their acknowledgements.
+    - The default NACK suppression of 0 arms a timer on the event thread at every write, for
+      each matched reader (it turns the sample from "underway" to "unacknowledged"); 5 ms
+      serves the writes of 5 ms with one.
+    - fig6 over Fast DDS, 3000 steps: 1,863-1,953 steps/s before, 2,218-2,473 after; the bare
+      4-ring 190 -> 138 us a lap (docs/performance.md). A lost sample is repaired at the next
+      heartbeat: within 55 ms.
   - Default reader profile: acknowledge heartbeats at once. The 5 ms default
     heartbeatResponseDelay throttles a Cyclone writer (its unacknowledged-data window opens
     only as acknowledgements come in): 100 samples of 600 doubles Cyclone -> Fast DDS took
@@ -63,8 +71,12 @@
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>5000000</nanosec>
+          <nanosec>50000000</nanosec>
         </heartbeatPeriod>
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </nackSupressionDuration>
       </times>
     </data_writer>
 

@@ -31,9 +31,10 @@ TEST(DdsConfig, LoopbackProfileSetsBothVendorsEnvironment) {
   EXPECT_NO_THROW(apply_config("loopback"));
 }
 
-// The heartbeat period must come from the XML default writer profile: Fast DDS's own default
-// of 3 s stalls KEEP_ALL writers towards Cyclone readers.
-TEST(DdsConfig, FastDdsDefaultWriterHeartbeatIsFiveMilliseconds) {
+// The heartbeat period and the NACK suppression must come from the XML default writer
+// profile: Fast DDS's own period of 3 s stalls KEEP_ALL writers towards Cyclone readers, and its
+// suppression of 0 wakes the event thread at every write.
+TEST(DdsConfig, FastDdsDefaultWriterHeartbeatAndNackSuppressionAreTheProfiles) {
   apply_config("loopback");
   load_fastdds_profiles();  // as make_participant does
   auto participant = std::make_shared<fastdds::Participant>(kDomain);
@@ -42,7 +43,10 @@ TEST(DdsConfig, FastDdsDefaultWriterHeartbeatIsFiveMilliseconds) {
       fastdds::reliable_keep_all_writer_qos(publisher, std::chrono::seconds(1));
   const auto& hb = qos.reliable_writer_qos().times.heartbeatPeriod;
   EXPECT_EQ(hb.seconds, 0);
-  EXPECT_EQ(hb.nanosec, 5000000u);
+  EXPECT_EQ(hb.nanosec, 50000000u);
+  const auto& ns = qos.reliable_writer_qos().times.nackSupressionDuration;
+  EXPECT_EQ(ns.seconds, 0);
+  EXPECT_EQ(ns.nanosec, 5000000u);
 }
 
 // Fast DDS readers must acknowledge at once: the default 5 ms response delay throttles Cyclone
