@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -405,11 +406,14 @@ nlohmann::json bench(const BenchConfig& c) {
   // The runs of one vendor combination: speeds, and the median run. One more run, not timed,
   // splits each process's CPU (lockstep/cost.hpp: the clock reads slow it by a few %): its
   // table goes with the median run's, as "cost_split".
+  // `before`, if given, runs just before each timed run (the paired ring below).
   auto repeated = [&](const std::string& scenario, const std::string& v, int domain,
-                      const std::string& secure = "none") {
+                      const std::string& secure = "none",
+                      const std::function<void()>& before = {}) {
     std::vector<nlohmann::json> runs;
     std::vector<double> us;
     for (int i = 0; i < std::max(1, c.repeats); ++i) {
+      if (before) before();
       runs.push_back(cost_run(scenario, v, domain, secure));
       const double sps = runs.back()["steps_per_s"].get<double>();
       us.push_back(sps > 0 ? 1e6 / sps : 0.0);
@@ -432,7 +436,20 @@ nlohmann::json bench(const BenchConfig& c) {
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
     say(std::string("lockstep over ") + v + ", " + std::to_string(c.repeats) + " x " +
         std::to_string(c.steps) + " steps");
-    const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++);
+    // The ring of 4 once more just before each timed lockstep run: a ratio of two runs a few
+    // seconds apart, which the machine's drift over the minutes between the rings above and
+    // this run does not move. The median of at least 3 segments, as above: a ring's first
+    // timed segment is a few % slower than the next ones.
+    std::vector<double> paired_ring;
+    std::function<void()> ring_before;
+    if (c.ring)
+      ring_before = [&] {
+        const nlohmann::json pr =
+            ring_run(ring_vendors(v, 4), c.domain, dof, c.ring_laps, std::max(3, c.repeats));
+        paired_ring.push_back(pr.contains("us_per_lap") ? pr["us_per_lap"]["median"].get<double>()
+                                                        : 0.0);
+      };
+    const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++, "none", ring_before);
     const double bound = rt[v]["bound_us_per_step"].get<double>();
     // Each process's own peak since its exec (its cost file's VmHWM): the summary's figure is
     // wait4's ru_maxrss, which for a process smaller than the orchestrator at the fork is the
@@ -459,6 +476,22 @@ nlohmann::json bench(const BenchConfig& c) {
     for (int n : {4, 5}) {
       const double ring = ring_median(v, n);
       if (ring > 0) ls[v]["ratio_to_ring" + std::to_string(n)] = med / ring;
+    }
+    if (!paired_ring.empty()) {
+      const std::vector<double> all_us = us["all"].get<std::vector<double>>();
+      std::vector<double> ratios;
+      bool complete = paired_ring.size() == all_us.size();
+      for (size_t i = 0; complete && i < all_us.size(); ++i) {
+        complete = paired_ring[i] > 0 && all_us[i] > 0;
+        if (complete) ratios.push_back(all_us[i] / paired_ring[i]);
+      }
+      if (complete) {
+        const nlohmann::json rs = spread(ratios);
+        ls[v]["paired_ring4"] = {{"ring_us_per_lap", spread(paired_ring)}, {"ratio", rs}};
+        ls[v]["ratio_to_ring4_paired"] = rs["median"];
+      } else {
+        ls[v]["paired_ring4"] = {{"failure", "a paired ring or lockstep run gave no time"}};
+      }
     }
     done(std::to_string(static_cast<long long>(sps_spread["median"].get<double>())) +
          " steps/s (median; " + std::to_string(static_cast<long long>(sps_spread["min"].get<double>())) +

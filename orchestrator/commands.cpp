@@ -454,9 +454,17 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
   row("lockstep steps/s, Cyclone", cy, ">= 6000", cy >= 6000);
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
     const double limit = std::string(v) == "cyclone" ? 1.5 : 2.0;
+    // The target is judged on the ring run just before each lockstep run (paired), when there
+    // is one; the ratio to the rings measured first is shown beside it.
+    const double rp = get(j, {"lockstep", v, "ratio_to_ring4_paired"});
     const double r = get(j, {"lockstep", v, "ratio_to_ring4"});
-    row(std::string("step time / bare 4-process ring, ") + v, r,
-        "<= " + std::string(std::string(v) == "cyclone" ? "1.5" : "2"), r <= limit);
+    const std::string bound = "<= " + std::string(std::string(v) == "cyclone" ? "1.5" : "2");
+    if (!std::isnan(rp)) {
+      row(std::string("step time / 4-ring just before, ") + v, rp, bound, rp <= limit);
+      row(std::string("step time / 4-ring of the rings, ") + v, r, "(info)", true);
+    } else {
+      row(std::string("step time / bare 4-process ring, ") + v, r, bound, r <= limit);
+    }
     const double b = get(j, {"lockstep", v, "ratio_to_bound"});
     row(std::string("step time / 4 one-way latencies, ") + v, b, "(info)", true);
     const bool eq = j["lockstep"][v].value("digest_equal_inprocess", false);
@@ -512,7 +520,15 @@ void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
   if (j.contains("lockstep"))
     for (const auto& [v, r] : j["lockstep"].items())
       spread_row("lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
-                 r["us_per_step"], ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5"));
+                 r["us_per_step"],
+                 ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5") +
+                     (r.contains("paired_ring4") && r["paired_ring4"].contains("ratio")
+                          ? "  x" + fixed(num(r["paired_ring4"]["ratio"], "min"), 2) + "-" +
+                                fixed(num(r["paired_ring4"]["ratio"], "max"), 2) +
+                                " ring4 just before (" +
+                                fixed(num(r["paired_ring4"]["ring_us_per_lap"], "median"), 0) +
+                                " us)"
+                          : std::string()));
   if (j.contains("secure"))
     for (const auto& [v, r] : j["secure"].items()) {
       nlohmann::json us;  // steps/s spread as us per step (min and max swap)
