@@ -91,8 +91,7 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
   lam_k_ = ma.lambda.head(n_modes_);
   for (int r = 0; r < 6; ++r) lam_k_(r) = 0.0;  // rigid-body modes: exactly zero frequency
   Xr_ = ma.X.leftCols(6);
-  M_full_ = fe.M;
-  K_full_ = fe.K;
+  M_full_ = fe.M;  // u = X^T M x (set_state); the stiffness is K_ where the output needs it
   modal_full_ = opt.order == PlantOrder::Full &&
                 opt.full_integrator == FullOrderIntegrator::Exponential;
   if (modal_full_) {
@@ -463,7 +462,7 @@ void Plant::output(PlantOutput& o) const {
     o.energy_total = 0.5 * (qd.squaredNorm() + lam_diag_.dot(q.cwiseProduct(q)));
     o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
   } else {
-    o.energy_total = 0.5 * o.x_dot.dot(M_full_ * o.x_dot) + 0.5 * o.x.dot(K_full_ * o.x);
+    o.energy_total = 0.5 * o.x_dot.dot(M_full_ * o.x_dot) + 0.5 * o.x.dot(K_ * o.x);  // K_ = fe.K
     o.energy_elastic = o.energy_total - 0.5 * o.u_dot.head(6).squaredNorm();
   }
 }

@@ -153,7 +153,7 @@ class Plant {
   std::vector<std::unique_ptr<PhiSet>> phi_;
   mutable Eigen::VectorXd etd_n_[4], etd_s_[3];
   // For outputs.
-  Eigen::MatrixXd M_full_, K_full_, Xk_, Xr_;  // Xr_: rigid-body modes (dof x 6)
+  Eigen::MatrixXd M_full_, Xk_, Xr_;  // Xr_: rigid-body modes (dof x 6)
   Eigen::VectorXd lam_k_;
   ReferenceMotion ref_;
   double t_ = 0;
