@@ -218,6 +218,11 @@ nlohmann::json ring_run(const std::vector<dds::Vendor>& vendors, int domain, int
   return j;
 }
 
+// A ring run's median microseconds a lap (ring_run), 0 when it gave none.
+double ring_us(const nlohmann::json& ring) {
+  return ring.contains("us_per_lap") ? ring["us_per_lap"]["median"].get<double>() : 0.0;
+}
+
 // The per-process cost table of one lockstep run from the files in `dir` (lockstep/cost.hpp).
 nlohmann::json cost_table(const std::string& dir) {
   nlohmann::json rows = nlohmann::json::array();
@@ -372,18 +377,15 @@ nlohmann::json bench(const BenchConfig& c) {
         const nlohmann::json r = ring_run(ring_vendors(v, n), c.domain, dof, c.ring_laps, c.repeats);
         rings[v][std::to_string(n)] = r;
         done(std::string(v) + ", " + std::to_string(n) + " processes: " +
-             (r.contains("us_per_lap") ? std::to_string(static_cast<int>(r["us_per_lap"]["median"].get<double>())) +
-                                             " us a lap (median)"
-                                       : r.value("failure", std::string("failed"))));
+             (ring_us(r) > 0 ? std::to_string(static_cast<int>(ring_us(r))) + " us a lap (median)"
+                             : r.value("failure", std::string("failed"))));
       }
     }
     j["ring"] = rings;
   }
   auto ring_median = [&](const std::string& v, int n) {
-    if (!rings.contains(v) || !rings[v].contains(std::to_string(n)) ||
-        !rings[v][std::to_string(n)].contains("us_per_lap"))
-      return 0.0;
-    return rings[v][std::to_string(n)]["us_per_lap"]["median"].get<double>();
+    if (!rings.contains(v) || !rings[v].contains(std::to_string(n))) return 0.0;
+    return ring_us(rings[v][std::to_string(n)]);
   };
 
   // Lockstep over each vendor combination, `repeats` runs each, with the cost of a step per
@@ -444,10 +446,8 @@ nlohmann::json bench(const BenchConfig& c) {
     std::function<void()> ring_before;
     if (c.ring)
       ring_before = [&] {
-        const nlohmann::json pr =
-            ring_run(ring_vendors(v, 4), c.domain, dof, c.ring_laps, std::max(3, c.repeats));
-        paired_ring.push_back(pr.contains("us_per_lap") ? pr["us_per_lap"]["median"].get<double>()
-                                                        : 0.0);
+        paired_ring.push_back(ring_us(
+            ring_run(ring_vendors(v, 4), c.domain, dof, c.ring_laps, std::max(3, c.repeats))));
       };
     const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++, "none", ring_before);
     const double bound = rt[v]["bound_us_per_step"].get<double>();
@@ -479,13 +479,12 @@ nlohmann::json bench(const BenchConfig& c) {
     }
     if (!paired_ring.empty()) {
       const std::vector<double> all_us = us["all"].get<std::vector<double>>();
-      std::vector<double> ratios;
-      bool complete = paired_ring.size() == all_us.size();
-      for (size_t i = 0; complete && i < all_us.size(); ++i) {
-        complete = paired_ring[i] > 0 && all_us[i] > 0;
-        if (complete) ratios.push_back(all_us[i] / paired_ring[i]);
-      }
-      if (complete) {
+      auto positive = [](const std::vector<double>& x) {
+        return std::all_of(x.begin(), x.end(), [](double u) { return u > 0; });
+      };
+      if (paired_ring.size() == all_us.size() && positive(paired_ring) && positive(all_us)) {
+        std::vector<double> ratios;
+        for (size_t i = 0; i < all_us.size(); ++i) ratios.push_back(all_us[i] / paired_ring[i]);
         const nlohmann::json rs = spread(ratios);
         ls[v]["paired_ring4"] = {{"ring_us_per_lap", spread(paired_ring)}, {"ratio", rs}};
         ls[v]["ratio_to_ring4_paired"] = rs["median"];
@@ -566,9 +565,9 @@ nlohmann::json bench(const BenchConfig& c) {
       const nlohmann::json ring = ring_run(std::vector<dds::Vendor>(static_cast<size_t>(nproc), C),
                                            c.domain, dof, c.ring_laps, c.repeats);
       j["ring"]["cyclone"][std::to_string(nproc)] = ring;
-      if (ring.contains("us_per_lap") && ring["us_per_lap"]["median"].get<double>() > 0)
+      if (ring_us(ring) > 0)
         j["per_node"]["ratio_to_ring" + std::to_string(nproc)] =
-            us["median"].get<double>() / ring["us_per_lap"]["median"].get<double>();
+            us["median"].get<double>() / ring_us(ring);
       j["per_node"]["ring_processes"] = nproc;
     }
     done(std::to_string(static_cast<long long>(sps)) + " steps/s");

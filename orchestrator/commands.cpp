@@ -517,18 +517,17 @@ void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
   auto ratio = [&](const nlohmann::json& x, const std::string& k) {
     return x.contains(k) ? "  x" + fixed(x[k].get<double>(), 2) + " " + k.substr(9) : std::string();
   };
+  // The min-max of a lockstep run's ratios to the ring of 4 run just before each of its runs.
+  auto paired = [&](const nlohmann::json& x) {
+    if (!x.contains("paired_ring4") || !x["paired_ring4"].contains("ratio")) return std::string();
+    const nlohmann::json& p = x["paired_ring4"];
+    return "  x" + fixed(num(p["ratio"], "min"), 2) + "-" + fixed(num(p["ratio"], "max"), 2) +
+           " ring4 just before (" + fixed(num(p["ring_us_per_lap"], "median"), 0) + " us)";
+  };
   if (j.contains("lockstep"))
     for (const auto& [v, r] : j["lockstep"].items())
       spread_row("lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
-                 r["us_per_step"],
-                 ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5") +
-                     (r.contains("paired_ring4") && r["paired_ring4"].contains("ratio")
-                          ? "  x" + fixed(num(r["paired_ring4"]["ratio"], "min"), 2) + "-" +
-                                fixed(num(r["paired_ring4"]["ratio"], "max"), 2) +
-                                " ring4 just before (" +
-                                fixed(num(r["paired_ring4"]["ring_us_per_lap"], "median"), 0) +
-                                " us)"
-                          : std::string()));
+                 r["us_per_step"], ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5") + paired(r));
   if (j.contains("secure"))
     for (const auto& [v, r] : j["secure"].items()) {
       nlohmann::json us;  // steps/s spread as us per step (min and max swap)
