@@ -40,7 +40,7 @@ gtest_discover_tests(dds_generated_types_test TEST_PREFIX "dds." PROPERTIES TIME
 
 # This test inspects a Fast DDS QoS, so it sees the vendor RAII header; application code never.
 add_executable(dds_config_test config_test.cpp)
-target_link_libraries(dds_config_test PRIVATE scole_dds scole_idl_fastdds GTest::gtest_main)
+target_link_libraries(dds_config_test PRIVATE scole_dds scole_lockstep scole_idl_fastdds GTest::gtest_main)
 gtest_discover_tests(dds_config_test TEST_PREFIX "dds." NO_PRETTY_VALUES
   PROPERTIES ${scole_dds_test_properties})
 

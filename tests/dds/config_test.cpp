@@ -6,11 +6,15 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "dds/fastdds_entities.hpp"
+#include "lockstep/record_batch.hpp"
 
 namespace scole::dds {
 namespace {
@@ -60,6 +64,47 @@ TEST(DdsConfig, FastDdsDefaultReaderAcknowledgesHeartbeatsAtOnce) {
   const auto& delay = qos.reliable_reader_qos().times.heartbeatResponseDelay;
   EXPECT_EQ(delay.seconds, 0);
   EXPECT_EQ(delay.nanosec, 0u);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The bytes of Cyclone element <name>value B|KiB|MiB</name> in `xml`, or -1 when absent.
+long long cyclone_bytes(const std::string& xml, const std::string& name) {
+  const std::regex element("<" + name + ">\\s*([0-9]+)\\s*(B|KiB|MiB)\\s*</" + name + ">");
+  std::smatch m;
+  if (!std::regex_search(xml, m, element)) return -1;
+  const long long unit = m[2] == "B" ? 1 : m[2] == "KiB" ? 1024 : 1024 * 1024;
+  return std::stoll(m[1]) * unit;
+}
+
+// On loopback, a Cyclone sample up to a full record batch goes in one datagram, unfragmented,
+// and the receive buffers' chunks are 1 MiB (with unfragmented 16 KB samples and the default
+// 128 KiB, a bare ring ran at half its speed: docs/performance.md). The profile for several
+// hosts keeps Cyclone's defaults (1344-byte fragments in 14720-byte datagrams), which a
+// network of 1500-byte frames carries with less IP fragmentation.
+TEST(DdsConfig, CycloneLoopbackSendsARecordBatchUnfragmented) {
+  const std::string xml = read_file(apply_config("loopback").cyclone_file);
+  const long long message = cyclone_bytes(xml, "MaxMessageSize");
+  const long long fragment = cyclone_bytes(xml, "FragmentSize");
+  const long long chunk = cyclone_bytes(xml, "ReceiveBufferChunkSize");
+  // The batch's doubles, plus its header fields and the CDR encapsulation (well under 1 KiB).
+  const long long batch = static_cast<long long>(lockstep::kRecordBatchDoubles * sizeof(double));
+  EXPECT_GE(fragment, batch + 1024) << "FragmentSize";
+  // The RTPS header and the DATA_FRAG submessage's fit beside a fragment, and a datagram in
+  // one UDP payload (65,507 bytes over IPv4).
+  EXPECT_GE(message, fragment + 256) << "MaxMessageSize";
+  EXPECT_LE(message, 65507) << "MaxMessageSize";
+  EXPECT_GE(chunk, 1024 * 1024) << "ReceiveBufferChunkSize";
+
+  const std::string peers = read_file(config_dir() + "/cyclonedds-unicast-peers.xml.in");
+  ASSERT_FALSE(peers.empty());
+  EXPECT_EQ(cyclone_bytes(peers, "MaxMessageSize"), -1);
+  EXPECT_EQ(cyclone_bytes(peers, "FragmentSize"), -1);
 }
 
 TEST(DdsConfig, ConfigDirComesFromEnvironmentWhenSet) {
