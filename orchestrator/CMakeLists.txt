@@ -28,6 +28,7 @@ endif()
 # the benchmark, over the DDS facade and the lock-stepped participant.
 add_library(scole_distributed STATIC
   launch.cpp      # the run's child processes (spawn, reap, end) and the signal guard
+  affinity.cpp    # --pin-chain: the chain on one CPU, the rest on the others
   registry.cpp    # the run registry entry and the DDS domain lock
   members.cpp     # the members and their Status
   swaps.cpp       # live swap requests

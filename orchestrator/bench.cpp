@@ -8,19 +8,20 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "actuators/actuator_samples.hpp"
+#include "affinity.hpp"
 #include "dds/config.hpp"
 #include "distributed.hpp"
-#include "lockstep/lockstep.hpp"
-#include "actuators/actuator_samples.hpp"
-#include "plant/plant_samples.hpp"
 #include "inprocess.hpp"
+#include "lockstep/lockstep.hpp"
+#include "plant/plant_samples.hpp"
 #include "setup.hpp"
 
 namespace scole::distributed {
@@ -147,7 +148,7 @@ bool reap(std::vector<pid_t>& pids, std::chrono::seconds limit) {
 // second and microseconds per lap over `repeats` timed segments of `laps` laps, and each
 // member's cost per lap.
 nlohmann::json ring_run(const std::vector<dds::Vendor>& vendors, int domain, int dof,
-                        long long laps, int repeats) {
+                        long long laps, int repeats, const ChainAffinity& pin) {
   const std::string exe = std::filesystem::path(self_exe()).parent_path().string() + "/scole-ring";
   if (::access(exe.c_str(), X_OK) != 0) return {{"failure", exe + " not found"}};
   const std::string dir = "/tmp/scole-bench-ring-" + std::to_string(::getpid());
@@ -172,6 +173,8 @@ nlohmann::json ring_run(const std::vector<dds::Vendor>& vendors, int domain, int
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
+      // A ring is a chain: with --pin-chain, every member on the chain's CPU.
+      if (pin.enabled() && ::sched_setaffinity(0, sizeof pin.chain, &pin.chain) != 0) ::_exit(125);
       ::execv(exe.c_str(), argv.data());
       ::_exit(127);
     }
@@ -277,9 +280,10 @@ nlohmann::json cost_table(const std::string& dir) {
 }
 
 nlohmann::json lockstep_run(const std::string& scenario, const std::string& dds, int domain,
-                            long long steps, const std::string& out_dir,
+                            long long steps, const std::string& out_dir, int pin_chain,
                             const std::string& secure = "none") {
   Options o;
+  o.pin_chain = pin_chain;
   o.secure = secure;
   o.scenario_path = scenario;
   o.steps = steps;
@@ -309,6 +313,7 @@ int bench_pong(dds::Vendor vendor, std::uint32_t domain) {
 }
 
 nlohmann::json bench(const BenchConfig& c) {
+  const ChainAffinity pin = chain_affinity(c.pin_chain);  // refused before anything runs
   dds::apply_config("loopback");
   const Scenario sc = load_for_run(c.scenario_path, c.steps);
   const RunSetup setup = make_setup(sc);
@@ -316,6 +321,7 @@ nlohmann::json bench(const BenchConfig& c) {
   j["scenario"] = sc.name;
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
+  j["pin_chain"] = pin.enabled() ? nlohmann::json(pin.cpu) : nlohmann::json();
   const int stages =
       5 + c.ring + c.per_node + c.swap + c.memory + 2 * c.secure;  // in process, round trips, 3 vendors
   int stage = 0;
@@ -326,6 +332,10 @@ nlohmann::json bench(const BenchConfig& c) {
     if (c.progress) *c.progress << "      " << what << std::endl;
   };
 
+  if (c.progress && pin.enabled())
+    *c.progress << "bench: --pin-chain " << pin.cpu << ": every ring member and the chain of every "
+                << "lockstep run on CPU " << pin.cpu << ", the orchestrator and maneuver on "
+                << cpu_list(pin.rest) << std::endl;
   // In-process.
   say("in process, " + std::to_string(c.steps) + " steps of " + sc.name);
   {
@@ -374,7 +384,8 @@ nlohmann::json bench(const BenchConfig& c) {
     say("bare rings of 4 and 5 processes: cyclone, fastdds, mixed");
     for (const char* v : {"cyclone", "fastdds", "mixed"}) {
       for (int n : {4, 5}) {
-        const nlohmann::json r = ring_run(ring_vendors(v, n), c.domain, dof, c.ring_laps, c.repeats);
+        const nlohmann::json r =
+            ring_run(ring_vendors(v, n), c.domain, dof, c.ring_laps, c.repeats, pin);
         rings[v][std::to_string(n)] = r;
         done(std::string(v) + ", " + std::to_string(n) + " processes: " +
              (ring_us(r) > 0 ? std::to_string(static_cast<int>(ring_us(r))) + " us a lap (median)"
@@ -398,7 +409,7 @@ nlohmann::json bench(const BenchConfig& c) {
     std::filesystem::create_directories(cost_dir, ec);
     ::setenv("SCOLE_COST_DIR", cost_dir.c_str(), 1);
     if (split) ::setenv("SCOLE_COST_SPLIT", "1", 1);
-    nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "", secure);
+    nlohmann::json r = lockstep_run(scenario, v, domain, c.steps, "", c.pin_chain, secure);
     ::unsetenv("SCOLE_COST_DIR");
     ::unsetenv("SCOLE_COST_SPLIT");
     r["cost"] = cost_table(cost_dir);
@@ -447,7 +458,7 @@ nlohmann::json bench(const BenchConfig& c) {
     if (c.ring)
       ring_before = [&] {
         paired_ring.push_back(ring_us(
-            ring_run(ring_vendors(v, 4), c.domain, dof, c.ring_laps, std::max(3, c.repeats))));
+            ring_run(ring_vendors(v, 4), c.domain, dof, c.ring_laps, std::max(3, c.repeats), pin)));
       };
     const auto [r, us, sps_spread, runs] = repeated(c.scenario_path, v, d++, "none", ring_before);
     const double bound = rt[v]["bound_us_per_step"].get<double>();
@@ -563,7 +574,7 @@ nlohmann::json bench(const BenchConfig& c) {
                      {"target_steps_per_s", 2500}};
     if (c.ring) {
       const nlohmann::json ring = ring_run(std::vector<dds::Vendor>(static_cast<size_t>(nproc), C),
-                                           c.domain, dof, c.ring_laps, c.repeats);
+                                           c.domain, dof, c.ring_laps, c.repeats, pin);
       j["ring"]["cyclone"][std::to_string(nproc)] = ring;
       if (ring_us(ring) > 0)
         j["per_node"]["ratio_to_ring" + std::to_string(nproc)] =
@@ -594,7 +605,9 @@ nlohmann::json bench(const BenchConfig& c) {
     const long long steps = std::max<long long>(c.steps, 20000);
     const std::string cmd = "'" + exe + "' run '" + scen + "' --steps " + std::to_string(steps) +
                             " --domain " + std::to_string(c.domain + 5) + " --run-id " + run_id +
-                            " --no-dofs --no-plots --out '" + dir + "/out' > '" + dir + "/log' 2>&1";
+                            (pin.enabled() ? " --pin-chain " + std::to_string(pin.cpu) : "") +
+                            " --no-dofs --no-plots --out '" + dir + "/out' > '" + dir +
+                            "/log' 2>&1";
     std::thread child([&]() { (void)std::system(cmd.c_str()); });
     const std::string reg = registry_dir() + "/" + run_id + ".json";
     const auto t0 = Clock::now();
@@ -651,8 +664,9 @@ nlohmann::json bench(const BenchConfig& c) {
       std::filesystem::create_directories(costs, ec);
       const std::string cmd = "SCOLE_COST_DIR='" + costs + "' '" + exe + "' run '" +
                               c.scenario_path + "' --steps " + std::to_string(steps) +
-                              " --domain " + std::to_string(domain) + " --no-dofs --out '" + out +
-                              "' > /dev/null";
+                              " --domain " + std::to_string(domain) +
+                              (pin.enabled() ? " --pin-chain " + std::to_string(pin.cpu) : "") +
+                              " --no-dofs --out '" + out + "' > /dev/null";
       if (std::system(cmd.c_str()) != 0) throw std::runtime_error("bench: failed: " + cmd);
       std::ifstream f(out + "/summary.json");
       nlohmann::json run = nlohmann::json::parse(f);

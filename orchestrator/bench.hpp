@@ -33,6 +33,8 @@ struct BenchConfig {
   bool secure = true;    // the Cyclone and Fast DDS lockstep runs again with DDS Security
   int repeats = 3;       // lockstep runs per vendor combination; timed segments of each ring
   long long ring_laps = 2000;  // laps per timed ring segment
+  int pin_chain = -1;  // --pin-chain CPU of every lockstep run (affinity.hpp), the ring members
+                       // on that CPU too; -1: none
   std::ostream* progress = nullptr;  // one line per stage and its result, when given
 };
 

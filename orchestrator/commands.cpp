@@ -237,7 +237,7 @@ void check_run_options(const RunOptions& o) {
                                 ": expected a number in [0.05, 3600]");
   if (o.inprocess)
     for (const char* opt : {"--run-id", "--dds-profile", "--dds", "--domain", "--step-deadline-s",
-                            "--record-batch-us", "--lease-s", "--secure"})
+                            "--record-batch-us", "--lease-s", "--secure", "--pin-chain"})
       if (given(o, opt))
         throw std::invalid_argument(std::string(opt) +
                                     ": a distributed run's option; an in-process run has no "
@@ -629,6 +629,7 @@ int bench(const BenchOptions& o, std::ostream& out) {
   c.ring = o.ring;
   c.secure = o.secure;
   c.repeats = o.repeats;
+  c.pin_chain = o.pin_chain;
   // Progress and the verdicts go to stderr; stdout carries the JSON alone, for machines.
   c.progress = &std::cerr;
   const nlohmann::json j = distributed::bench(c);

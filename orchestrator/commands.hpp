@@ -98,6 +98,7 @@ struct BenchOptions {
   bool ring = true;               // the bare DDS rings (scole-ring), the transport's floor
   bool secure = true;             // the lockstep runs with DDS Security against plain
   int repeats = 3;                // lockstep runs per vendor combination, ring segments
+  int pin_chain = -1;             // every run's chain (and every ring member) on this CPU
 };
 int bench(const BenchOptions& o, std::ostream& out);
 

@@ -348,6 +348,7 @@ std::map<std::string, dds::Vendor> vendors_for(const std::string& dds) {
 nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
   const auto vendors = vendors_for(o.dds);
+  const ChainAffinity affinity = chain_affinity(o.pin_chain);
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
   lockstep::checked_record_batch(o.record_batch, "--record-batch");
   const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
@@ -365,6 +366,9 @@ nlohmann::json run_distributed(const Options& o) {
   const std::string run_id = make_run_id(o, sc);
   const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;
+  // The orchestrator (and every thread it makes from now on: its DDS participant's) off the
+  // chain's CPU, until the run is over.
+  const ProcessBinding bound(affinity);
   const double lease_s = o.lease_s > 0 ? o.lease_s : sc.faults.lease_s;
   if (!(lease_s >= 0.1 && lease_s <= 60))
     throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
@@ -394,7 +398,7 @@ nlohmann::json run_distributed(const Options& o) {
   Members members = startup_members(sc);
   const Launcher launcher(sc,
                           {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window, o.record_batch, lease, secured.root()},
+                           o.grant_window, o.record_batch, lease, secured.root(), affinity},
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
@@ -475,6 +479,8 @@ nlohmann::json run_distributed(const Options& o) {
   extra_m["measurement_rows"] = measurements.recorded() + 1;
   if (pacer.enabled()) extra_m["realtime"] = pacer.summary();
   if (mode != secure::Mode::None) extra_m["secure"] = secure::to_string(mode);
+  if (affinity.enabled())
+    extra_m["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra_m);
 }

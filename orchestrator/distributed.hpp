@@ -61,6 +61,8 @@ struct Options {
                                         // 0: the scenario's faults.lease_s (1 s)
   std::string secure;                   // DDS Security: none, sign or encrypt (secure.hpp);
                                         // empty: the scenario's (scenario.secure)
+  int pin_chain = -1;                   // the CPU of the chain's processes, the rest on the
+                                        // others (affinity.hpp); -1: none
 };
 
 // Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):

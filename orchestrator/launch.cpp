@@ -94,7 +94,8 @@ Processes::~Processes() {
   }
 }
 
-pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& args) {
+pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& args,
+                       const cpu_set_t* cpus) {
   std::vector<std::string> storage{exe};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -113,6 +114,7 @@ pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& a
     // Nothing of the orchestrator's but stdin, stdout and stderr: its DDS sockets (not
     // close-on-exec) would stay bound in every member, and its record files stay open there.
     ::close_range(3, ~0U, 0);
+    if (cpus != nullptr && ::sched_setaffinity(0, sizeof *cpus, cpus) != 0) ::_exit(125);
     ::execv(exe.c_str(), argv.data());
     ::_exit(127);
   }
@@ -190,6 +192,14 @@ void Launcher::start(Member& m) const {
     m.joined = true;
     return;
   }
+  // The maneuver has no input but the grants and runs ahead of the chain: off it. Per-node
+  // controllers work side by side, each on one actuator's measurement: on every CPU.
+  const cpu_set_t* cpus = nullptr;
+  if (cfg_.affinity.enabled())
+    cpus = m.component == "maneuver"         ? &cfg_.affinity.rest
+           : m.controller && m.inst.per_node ? &cfg_.affinity.all
+                                             : &cfg_.affinity.chain;
+  if (cpus != nullptr) m.child.cpus = cpu_list(*cpus);
   // Unique to this start of this member (a restart gets a new one): its Status says which
   // process it is, whatever its pid (a wrapper may fork).
   static std::random_device entropy;
@@ -205,9 +215,9 @@ void Launcher::start(Member& m) const {
     cmd = replace_all(cmd, "{component}", m.name);
     cmd = replace_all(cmd, "{run_id}", cfg_.run_id);
     cmd = replace_all(cmd, "{domain}", std::to_string(cfg_.domain));
-    m.child.pid = procs_.spawn("/bin/sh", {"-c", "exec " + cmd});
+    m.child.pid = procs_.spawn("/bin/sh", {"-c", "exec " + cmd}, cpus);
   } else {
-    m.child.pid = procs_.spawn(exe, args);
+    m.child.pid = procs_.spawn(exe, args, cpus);
   }
   m.child.running = true;
 }

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "affinity.hpp"
 #include "dds/transport.hpp"
 #include "roster.hpp"
 #include "scenario.hpp"
@@ -33,6 +34,7 @@ struct Child {
   int status = 0;
   long peak_rss_kb = 0;
   double cpu_s = 0;  // user + system
+  std::string cpus;  // the CPUs it was bound to (cpu_list); empty: not bound
 };
 
 // "killed by signal N" or "exited with status N" for a reaped child.
@@ -62,8 +64,11 @@ class Processes {
   Processes(const Processes&) = delete;
   Processes& operator=(const Processes&) = delete;
 
-  // Starts exe with args; the child dies with the orchestrator and ignores SIGINT.
-  pid_t spawn(const std::string& exe, const std::vector<std::string>& args);
+  // Starts exe with args; the child dies with the orchestrator and ignores SIGINT. With
+  // `cpus`, it runs on those CPUs only (set before exec: every thread it makes inherits them;
+  // exit 125 if the kernel refuses them).
+  pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
+              const cpu_set_t* cpus = nullptr);
   // Reaps `c` if it has exited; returns whether it is still running.
   bool reap(Child& c, bool block = false);
   // SIGKILL and reap, if it still runs.
@@ -109,6 +114,8 @@ struct LaunchConfig {
   std::chrono::milliseconds lease{1000};       // every member's liveliness lease
   std::string secure_dir;                      // a secured run's secure/ (each member gets
                                                // its own folder in it); empty: none
+  ChainAffinity affinity;                      // --pin-chain: the chain members on its CPU,
+                                               // the maneuver on the rest
 };
 
 // Starts a member: as the scenario's [[launch]] entry for it says (a command template, or

@@ -1,4 +1,6 @@
 // `scole`: the front end. Parses the command line and calls scole::cli.
+#include <sched.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -6,9 +8,9 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
-#include "record.hpp"
 #include "lockstep/lockstep.hpp"
 #include "paths/paths.hpp"
+#include "record.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"scole: co-simulation of the SCOLE flexible spacecraft (Meirovitch & Quinn)"};
@@ -118,6 +120,11 @@ int main(int argc, char** argv) {
                   "encrypted) or none (default: the scenario's 'scenario.secure')")
       ->expected(0, 1)
       ->default_str("sign");
+  run->add_option("--pin-chain", ro.d.pin_chain,
+                  "run the plant, sensors, controllers and actuators on this CPU, and the "
+                  "orchestrator and maneuver on the others (for a run alone on a small machine; "
+                  "default: no pinning)")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   run->add_option("--run-id", ro.d.run_id,
                   "the run's id (default: <scenario>-<pid>-<ms>); scole swap and joining "
                   "components name the run by it");
@@ -158,6 +165,10 @@ int main(int argc, char** argv) {
       "skip the lockstep runs with DDS Security (--secure) against plain");
   bench->add_option("--repeats", bo.repeats, "lockstep runs per vendor combination (spread)")
       ->check(CLI::Range(1, 50));
+  bench
+      ->add_option("--pin-chain", bo.pin_chain,
+                   "every lockstep run with --pin-chain CPU, and every ring member on that CPU")
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
 
   std::string pong_dds = "cyclone";
   int pong_domain = 0;

@@ -37,13 +37,15 @@ nlohmann::json processes(const SummaryInputs& in) {
   std::vector<Child> all = in.members.finished;
   for (const auto& m : in.members.list)
     if (!m.gone && !m.joined) all.push_back(m.child);
-  for (const auto& c : all)
+  for (const auto& c : all) {
     procs.push_back({{"component", c.name},
                      {"pid", c.pid},
                      {"vendor", dds::to_string(c.vendor)},
                      {"peak_rss_kb", c.peak_rss_kb},
                      {"cpu_s", c.cpu_s},
                      {"exit", WIFEXITED(c.status) ? WEXITSTATUS(c.status) : -WTERMSIG(c.status)}});
+    if (!c.cpus.empty()) procs.back()["cpus"] = c.cpus;  // --pin-chain
+  }
   return procs;
 }
 

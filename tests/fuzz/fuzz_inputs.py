@@ -307,6 +307,7 @@ def cli_cases(rng, n):
         ("--dds", ["bogus", "cyclone"]),
         ("--domain", ["-5", "999", "x", "240"]),
         ("--record-batch-us", ["-1", "x", "5"]),
+        ("--pin-chain", ["-1", "x", "99999", "0", "1023", ""]),
         ("--bogus-option", ["1"]),
     ]
     fixed = [
@@ -321,7 +322,7 @@ def cli_cases(rng, n):
         (["calibrate", "--out", "{work}/c.toml", "--max-iter", "0"], "--max-iter"),
         (["calibrate", "--model", "/dev/zero", "--out", "{work}/c.toml"], "/dev/zero"),
         (["calibrate"], "--out"), (["bench", "--steps", "1"], "--steps"),
-        (["bench", "--domain", "999"], "--domain"), (["plot", "{work}/nonexistent"], "{work}/nonexistent"),
+        (["bench", "--domain", "999"], "--domain"), (["bench", "--pin-chain", "-1"], "--pin-chain"), (["plot", "{work}/nonexistent"], "{work}/nonexistent"),
         (["modes", "--count", "100001"], "--count"), (["modes", "--json", "--count", "3"], None),
         (["run", "fig5_roll30_none", "--inprocess", "--steps", "5", "--out", "/dev/null/x"], None),
         (["run", "fig5_roll30_none", "--inprocess", "--steps", "5", "--no-dofs", "--no-plots",

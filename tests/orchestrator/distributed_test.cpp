@@ -3,12 +3,13 @@
 // (the maneuver process too); bad samples rejected; a run whose record cannot be written
 // ends every process it started and leaves no registry entry. `scole run` is started as a process;
 // every process a test starts is killed by its PID when the test ends. DDS domains used (one per
-// test): 200-227 and 230 (228-229: the netns tests), 72-73 (the measurements and commands
-// recorded by a distributed run against the in-process run's), 58 (the bench's bare ring), 78
-// (the cost files).
+// test): 200-227 and 230 (228-229: the netns tests), 79 (--pin-chain), 72-73 (the measurements and
+// commands recorded by a distributed run against the in-process run's), 58 (the bench's bare ring),
+// 78 (the cost files).
 #include <dirent.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -349,6 +351,76 @@ TEST(Distributed, ManeuverProcessInSummary) {
   EXPECT_EQ(vendor.size(), 6u);
   EXPECT_EQ(vendor["maneuver"], "fastdds");
   EXPECT_EQ(vendor["plant"], "cyclone");
+}
+
+// The CPUs of a kernel CPU list ("0", "1-3", "0,2-3").
+std::set<int> cpu_set_of(const std::string& list) {
+  std::set<int> out;
+  std::stringstream in(list);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    const auto dash = part.find('-');
+    const int a = std::stoi(part.substr(0, dash));
+    const int b = dash == std::string::npos ? a : std::stoi(part.substr(dash + 1));
+    for (int i = a; i <= b; ++i) out.insert(i);
+  }
+  return out;
+}
+
+// --pin-chain 0: the plant and the controller run on CPU 0 only, the maneuver on every other CPU
+// this test may use, as each one's /proc/self/status says (a [[launch]] wrapper writes it, then
+// execs the component); the digest is the in-process run's.
+TEST(Distributed, PinChainBindsTheChainToItsCpuAndTheRestElsewhere) {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(::sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  if (CPU_COUNT(&allowed) < 2 || !CPU_ISSET(0, &allowed)) GTEST_SKIP() << "needs CPU 0 and another";
+  std::set<int> rest;
+  for (int i = 1; i < CPU_SETSIZE; ++i)
+    if (CPU_ISSET(i, &allowed)) rest.insert(i);
+  const std::string scenario = "fig6_roll30_udc10";
+  const std::string ref = inprocess_digest(scenario);
+  ASSERT_FALSE(ref.empty());
+  const std::string dir = out_dir("pin-chain");
+  std::filesystem::create_directories(dir);
+  {
+    std::ifstream in(std::string(SCOLE_SOURCE_DIR) + "/scenarios/" + scenario + ".toml");
+    std::ofstream out(dir + "/" + scenario + ".toml");
+    out << in.rdbuf()
+        << "\n[[launch]]\ncomponents = [\"plant\", \"maneuver\", \"controllers\"]\n"
+           "command = \"sh -c 'grep Cpus_allowed_list /proc/self/status > "
+        << dir << "/{component}.cpus; exec \\\"$0\\\" \\\"$@\\\"' {exe} {args}\"\n";
+  }
+  auto [rc, j] =
+      run(dir + "/" + scenario + ".toml", dir + "/out", {"--pin-chain", "0", "--domain", "79"});
+  ASSERT_EQ(rc, 0);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["digest"], ref);
+  auto cpus_of = [&](const std::string& name) {
+    std::ifstream f(dir + "/" + name + ".cpus");
+    std::string key, list;
+    f >> key >> list;
+    EXPECT_EQ(key, "Cpus_allowed_list:") << name;
+    return cpu_set_of(list);
+  };
+  EXPECT_EQ(cpus_of("plant"), std::set<int>{0});
+  EXPECT_EQ(cpus_of("maneuver"), rest);
+  int controllers = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() != ".cpus" || f == "plant.cpus" || f == "maneuver.cpus") continue;
+    EXPECT_EQ(cpus_of(e.path().stem().string()), std::set<int>{0}) << f;
+    ++controllers;
+  }
+  EXPECT_EQ(controllers, 1);
+  ASSERT_TRUE(j["pin_chain"].is_object());
+  EXPECT_EQ(j["pin_chain"]["chain"], "0");
+  EXPECT_EQ(cpu_set_of(j["pin_chain"]["rest"]), rest);
+  for (const auto& p : j["processes"]) {
+    if (p["component"] == "orchestrator") continue;
+    EXPECT_EQ(cpu_set_of(p["cpus"]), p["component"] == "maneuver" ? rest : std::set<int>{0})
+        << p.dump();
+  }
 }
 
 TEST(Distributed, BadOptionRefusedBeforeStart) {
