@@ -536,9 +536,11 @@ nlohmann::json bench(const BenchConfig& c) {
     }
     j["secure"] = sec;
   }
-  j["targets"] = {{"cyclone_ratio_to_ring4", 1.5}, {"fastdds_ratio_to_ring4", 2.0},
-                  {"mixed_ratio_to_ring4", 2.0}, {"per_node_12_steps_per_s", 2500},
-                  {"per_node_ratio_to_ring17", 1.5}, {"swap_latency_ms", 100}};
+  // The goals the verdicts (scole bench's last table) are judged against.
+  j["targets"] = {{"cyclone_steps_per_s", 6000},     {"cyclone_ratio_to_ring4", 1.5},
+                  {"fastdds_ratio_to_ring4", 2.0},   {"mixed_ratio_to_ring4", 2.0},
+                  {"per_node_12_steps_per_s", 2500}, {"per_node_ratio_to_ring17", 1.5},
+                  {"swap_latency_ms", 100}};
 
   // Twelve per-node controller processes (UDC Eq. 64, one process per actuator).
   if (c.per_node) {

@@ -450,15 +450,23 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
         << std::right << (std::isnan(v) ? "n/a" : ok ? "pass" : "FAIL") << "\n";
   };
   err << "bench: measured against the targets (medians of the repeats)\n";
+  // The limits are the JSON's own (bench.cpp's "targets").
+  auto target = [&](const std::string& key) { return get(j, {"targets", key.c_str()}); };
+  auto shown = [](const char* relation, double limit) {
+    std::ostringstream os;
+    os << relation << " " << limit;
+    return os.str();
+  };
   const double cy = get(j, {"lockstep", "cyclone", "steps_per_s", "median"});
-  row("lockstep steps/s, Cyclone", cy, ">= 6000", cy >= 6000);
+  const double cy_min = target("cyclone_steps_per_s");
+  row("lockstep steps/s, Cyclone", cy, shown(">=", cy_min), cy >= cy_min);
   for (const char* v : {"cyclone", "fastdds", "mixed"}) {
-    const double limit = std::string(v) == "cyclone" ? 1.5 : 2.0;
+    const double limit = target(std::string(v) + "_ratio_to_ring4");
     // The target is judged on the ring run just before each lockstep run (paired), when there
     // is one; the ratio to the rings measured first is shown beside it.
     const double rp = get(j, {"lockstep", v, "ratio_to_ring4_paired"});
     const double r = get(j, {"lockstep", v, "ratio_to_ring4"});
-    const std::string bound = "<= " + std::string(std::string(v) == "cyclone" ? "1.5" : "2");
+    const std::string bound = shown("<=", limit);
     if (!std::isnan(rp)) {
       row(std::string("step time / 4-ring just before, ") + v, rp, bound, rp <= limit);
       row(std::string("step time / 4-ring of the rings, ") + v, r, "(info)", true);
@@ -472,16 +480,20 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
   }
   if (j.contains("per_node")) {
     const double p = get(j, {"per_node", "steps_per_s", "median"});
-    row("steps/s with 12 per-node controllers", p, ">= 2500", p >= 2500);
+    const double p_min = target("per_node_12_steps_per_s");
+    row("steps/s with 12 per-node controllers", p, shown(">=", p_min), p >= p_min);
     const int n = j["per_node"].value("ring_processes", 17);
     const double r = get(j, {"per_node", ("ratio_to_ring" + std::to_string(n)).c_str()});
-    row("per-node step time / bare " + std::to_string(n) + "-process ring", r, "<= 1.5", r <= 1.5);
+    const double r_max = target("per_node_ratio_to_ring17");
+    row("per-node step time / bare " + std::to_string(n) + "-process ring", r, shown("<=", r_max),
+        r <= r_max);
   }
   if (j.contains("swap_latency")) {
     const double a = get(j, {"swap_latency", "to_running_standby", "takeover_ms"});
     const double b = get(j, {"swap_latency", "to_standby_started_on_request", "takeover_ms"});
-    row("swap to a running standby (ms)", a, "<= 100", a >= 0 && a <= 100);
-    row("swap to a standby started on request (ms)", b, "<= 100", b >= 0 && b <= 100);
+    const double ms = target("swap_latency_ms");
+    row("swap to a running standby (ms)", a, shown("<=", ms), a >= 0 && a <= ms);
+    row("swap to a standby started on request (ms)", b, shown("<=", ms), b >= 0 && b <= ms);
   }
   if (j.contains("memory")) {
     const bool ok = j["memory"].value("within_10_percent", false);
