@@ -49,19 +49,14 @@ void bind_process(const cpu_set_t& set) {
     throw std::runtime_error("cannot bind to CPU " + cpu_list(set) + ": " + refused);
 }
 
-ProcessBinding::ProcessBinding(const ChainAffinity& a) {
-  if (!a.enabled()) return;
-  CPU_ZERO(&before_);
-  if (::sched_getaffinity(0, sizeof before_, &before_) != 0)
-    throw std::runtime_error(std::string("sched_getaffinity: ") + std::strerror(errno));
-  bind_process(a.rest);
-  bound_ = true;
+ProcessBinding::ProcessBinding(const ChainAffinity& a) : a_(a) {
+  if (a_.enabled()) bind_process(a_.rest);
 }
 
 ProcessBinding::~ProcessBinding() {
-  if (!bound_) return;
+  if (!a_.enabled()) return;
   try {
-    bind_process(before_);
+    bind_process(a_.all);
   } catch (const std::exception&) {
     // A destructor does not throw; the threads keep the rest's CPUs.
   }

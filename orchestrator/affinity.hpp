@@ -31,18 +31,18 @@ ChainAffinity chain_affinity(int cpu);
 // thread the kernel refused.
 void bind_process(const cpu_set_t& set);
 
-// Binds this process's threads to `set` (bind_process) for its lifetime, and gives them back
-// the CPUs they had when it goes (best effort: a thread made since keeps `set`).
+// Binds this process's threads to `a.rest` (bind_process) for its lifetime, and gives them
+// back `a.all` (the CPUs the process could use when `a` was made) when it goes, best effort.
+// Nothing when !a.enabled().
 class ProcessBinding {
  public:
-  explicit ProcessBinding(const ChainAffinity& a);  // nothing when !a.enabled()
+  explicit ProcessBinding(const ChainAffinity& a);
   ~ProcessBinding();
   ProcessBinding(const ProcessBinding&) = delete;
   ProcessBinding& operator=(const ProcessBinding&) = delete;
 
  private:
-  bool bound_ = false;
-  cpu_set_t before_{};
+  const ChainAffinity a_;
 };
 
 // The CPUs of `set` as the kernel lists them ("0", "0-1", "0,2-3").

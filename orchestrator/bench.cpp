@@ -322,6 +322,8 @@ nlohmann::json bench(const BenchConfig& c) {
   j["steps"] = c.steps;
   j["machine_cores"] = ::sysconf(_SC_NPROCESSORS_ONLN);
   j["pin_chain"] = pin.enabled() ? nlohmann::json(pin.cpu) : nlohmann::json();
+  // The same, for a `scole run` this bench starts as a command.
+  const std::string pin_option = pin.enabled() ? " --pin-chain " + std::to_string(pin.cpu) : "";
   const int stages =
       5 + c.ring + c.per_node + c.swap + c.memory + 2 * c.secure;  // in process, round trips, 3 vendors
   int stage = 0;
@@ -607,8 +609,7 @@ nlohmann::json bench(const BenchConfig& c) {
     const long long steps = std::max<long long>(c.steps, 20000);
     const std::string cmd = "'" + exe + "' run '" + scen + "' --steps " + std::to_string(steps) +
                             " --domain " + std::to_string(c.domain + 5) + " --run-id " + run_id +
-                            (pin.enabled() ? " --pin-chain " + std::to_string(pin.cpu) : "") +
-                            " --no-dofs --no-plots --out '" + dir + "/out' > '" + dir +
+                            pin_option + " --no-dofs --no-plots --out '" + dir + "/out' > '" + dir +
                             "/log' 2>&1";
     std::thread child([&]() { (void)std::system(cmd.c_str()); });
     const std::string reg = registry_dir() + "/" + run_id + ".json";
@@ -666,8 +667,7 @@ nlohmann::json bench(const BenchConfig& c) {
       std::filesystem::create_directories(costs, ec);
       const std::string cmd = "SCOLE_COST_DIR='" + costs + "' '" + exe + "' run '" +
                               c.scenario_path + "' --steps " + std::to_string(steps) +
-                              " --domain " + std::to_string(domain) +
-                              (pin.enabled() ? " --pin-chain " + std::to_string(pin.cpu) : "") +
+                              " --domain " + std::to_string(domain) + pin_option +
                               " --no-dofs --out '" + out + "' > /dev/null";
       if (std::system(cmd.c_str()) != 0) throw std::runtime_error("bench: failed: " + cmd);
       std::ifstream f(out + "/summary.json");
