@@ -1,17 +1,7 @@
-# actuators: first-order actuator dynamics (Eq. 27), saturation, failures (no DDS); the
-# ActuatorForce sample; the actuators node and its process.
+# actuators: first-order actuator dynamics (Eq. 27), saturation, failures (no DDS). The
+# actuators node and the ActuatorForce sample are in nodes/actuators.
 add_library(scole_actuators STATIC
   actuator.cpp
 )
-target_include_directories(scole_actuators PUBLIC $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
+target_link_libraries(scole_actuators PUBLIC scole_includes)
 target_link_libraries(scole_actuators PUBLIC Eigen3::Eigen)
-
-add_library(scole_actuator_samples STATIC actuator_samples.cpp)
-target_link_libraries(scole_actuator_samples PUBLIC scole_lockstep scole_actuators)
-
-add_library(scole_actuators_node STATIC actuators_node.cpp)
-target_link_libraries(scole_actuators_node
-  PUBLIC scole_lockstep scole_scenario scole_actuator_samples)
-
-add_executable(scole-actuators main.cpp)
-target_link_libraries(scole-actuators PRIVATE scole_actuators_node)

@@ -13,43 +13,26 @@ foreach(d scenarios models config idl)
 endforeach()
 
 set(scole_sdk_libraries
-  scole_paths scole_toml scole_idl_samples scole_idl_cyclone scole_idl_fastdds scole_dds
-  scole_lockstep scole_plant scole_dynamics scole_plant_samples scole_plant_node
+  scole_includes scole_paths scole_toml scole_idl_samples scole_idl_cyclone scole_idl_fastdds
+  scole_dds scole_lockstep scole_plant scole_dynamics scole_plant_samples scole_plant_node
   scole_actuators scole_actuator_samples scole_actuators_node scole_sensors
-  scole_sensors_node scole_controllers scole_controller_node scole_maneuver_node
-  scole_scenario)
-
-# Installed headers keep the source layout under include/scole; these are the roots the
-# sources include from.
-add_library(scole_install_includes INTERFACE)
-target_include_directories(scole_install_includes INTERFACE
-  $<INSTALL_INTERFACE:include/scole> $<INSTALL_INTERFACE:include/scole/common>
-  $<INSTALL_INTERFACE:include/scole/plant> $<INSTALL_INTERFACE:include/scole/scenario>
-  $<INSTALL_INTERFACE:include/scole/generated>)
-foreach(t IN LISTS scole_sdk_libraries)
-  get_target_property(type ${t} TYPE)
-  if(type STREQUAL "INTERFACE_LIBRARY")
-    target_link_libraries(${t} INTERFACE scole_install_includes)
-  else()
-    target_link_libraries(${t} PUBLIC scole_install_includes)
-  endif()
-endforeach()
+  scole_sensors_node scole_controllers scole_controller_node scole_maneuver
+  scole_maneuver_node scole_scenario)
 
 install(TARGETS scole scole-plant scole-sensors scole-actuators scole-controller scole-maneuver
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS ${scole_sdk_libraries} scole_install_includes EXPORT scoleTargets
+install(TARGETS ${scole_sdk_libraries} EXPORT scoleTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(d plant sensors actuators controllers scenario)
+# Installed headers keep the source layout under include/scole, the one include root: an
+# installed header includes "scenario/setup.hpp" as the sources do. Every folder of an SDK
+# library installs its headers, and the headers they include (common/text).
+foreach(d plant sensors actuators controllers maneuver scenario nodes common)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${d}/ DESTINATION include/scole/${d}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()
-foreach(d lockstep dds toml paths)
-  install(DIRECTORY ${CMAKE_SOURCE_DIR}/common/${d}/ DESTINATION include/scole/common/${d}
-          FILES_MATCHING PATTERN "*.hpp")
-endforeach()
-install(DIRECTORY ${CMAKE_BINARY_DIR}/idl/gen_samples/ DESTINATION include/scole/generated
-        FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY ${CMAKE_BINARY_DIR}/gen/idl/ DESTINATION include/scole/idl
+        FILES_MATCHING PATTERN "samples.hpp")
 foreach(d scenarios models config)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${d}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/scole/${d})
 endforeach()

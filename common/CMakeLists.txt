@@ -6,5 +6,4 @@ add_subdirectory(lockstep)
 # scole_toml: the generic TOML reader (keys with their file and path in every error) that the
 # model file and the scenario file are read with.
 add_library(scole_toml INTERFACE)
-target_include_directories(scole_toml INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(scole_toml INTERFACE tomlplusplus::tomlplusplus)
+target_link_libraries(scole_toml INTERFACE scole_includes tomlplusplus::tomlplusplus)

@@ -21,12 +21,12 @@ struct DesignModel {
     int kind = 0;  // sensors: 0 displacement, 1 velocity, 2 acceleration; actuators: 0
   };
   std::vector<Channel> sensors, actuators;
-  Eigen::VectorXd omega_rad_s;  // the design's modes (rigid-body modes first, 0)
-  Eigen::MatrixXd X_sensor;     // mode rows at the sensor channels' DOF (channels x modes)
-  Eigen::MatrixXd MX_sensor;    // rows of M X at those DOF (modal filter, Eq. 51)
-  Eigen::MatrixXd X_actuator;   // mode rows at the actuators' DOF (actuators x modes)
-  Eigen::MatrixXd MX_actuator;  // rows of M X at those DOF (projection, Eq. 50)
-  Eigen::MatrixXd M_actuator;   // the mass matrix block at the actuators' DOF (Eq. 60)
+  Eigen::VectorXd omega_rad_s;           // the design's modes (rigid-body modes first, 0)
+  Eigen::MatrixXd X_sensor;              // mode rows at the sensor channels' DOF (channels x modes)
+  Eigen::MatrixXd MX_sensor;             // rows of M X at those DOF (modal filter, Eq. 51)
+  Eigen::MatrixXd X_actuator;            // mode rows at the actuators' DOF (actuators x modes)
+  Eigen::MatrixXd MX_actuator;           // rows of M X at those DOF (projection, Eq. 50)
+  Eigen::MatrixXd M_actuator;            // the mass matrix block at the actuators' DOF (Eq. 60)
   Eigen::VectorXd m_sensor, m_actuator;  // diagonal mass entries (Eq. 64)
   double act_a_per_s = -10, act_b = 1;   // Eq. (27)
   double dt_s = 0.01;

@@ -1,15 +1,15 @@
-#include "laws.hpp"
+#include "controllers/laws.hpp"
 
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <vector>
 
-#include "control_laws.hpp"
 #include "common/text/number.hpp"
-#include "modal_estimation.hpp"
+#include "controllers/control_laws.hpp"
+#include "controllers/modal_estimation.hpp"
 
 namespace scole {
 
@@ -46,9 +46,11 @@ std::string word(const ControllerParams& p, const std::string& key, const std::s
 void only(const ControllerParams& p, std::initializer_list<const char*> keys) {
   std::set<std::string> ok(keys.begin(), keys.end());
   for (const auto& [k, v] : p.numbers)
-    if (!ok.count(k)) throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
+    if (!ok.count(k))
+      throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
   for (const auto& [k, v] : p.words)
-    if (!ok.count(k)) throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
+    if (!ok.count(k))
+      throw std::invalid_argument("unknown key '" + p.key + "." + k + "' for " + p.type);
 }
 
 // The sensor channels of one kind (0 displacement, 1 velocity, 2 acceleration).
@@ -98,9 +100,8 @@ class ModalController : public Controller {
                                       std::to_string(r + 1) + ": " + e.what());
         }
         if (!finite_gains(gains_[r]))
-          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) +
-                                      ": the gains of mode " + std::to_string(r + 1) +
-                                      " are not finite");
+          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": the gains of mode " +
+                                      std::to_string(r + 1) + " are not finite");
       } else {  // pole_allocation
         const double alpha = num(p, "alpha_per_s", -1.0), gamma = num(p, "gamma_per_s", a);
         const double beta = w > 0 ? w : num(p, "beta_rigid_per_s", 1.0);
@@ -128,8 +129,8 @@ class ModalController : public Controller {
     if (with_dynamics_ && acc_.empty())
       throw std::invalid_argument("'" + p.key + ".type' = \"" + p.type +
                                   "\" with actuator dynamics needs acceleration sensors "
-                                  "('sensors.set', [[sensor]]; or '" + p.key +
-                                  ".actuator_dynamics' = 0)");
+                                  "('sensors.set', [[sensor]]; or '" +
+                                  p.key + ".actuator_dynamics' = 0)");
     const std::string est = word(p, "estimation", "modal_filter");
     auto rows = [](const Eigen::MatrixXd& A, const std::vector<int>& idx, int cols) {
       Eigen::MatrixXd B(idx.size(), cols);
@@ -179,8 +180,8 @@ class ModalController : public Controller {
     };
     const Eigen::VectorXd u = est_[0] * pick(disp_);
     const Eigen::VectorXd ud = est_[1] * pick(vel_);
-    const Eigen::VectorXd udd = acc_.empty() ? Eigen::VectorXd::Zero(u.size())
-                                             : Eigen::VectorXd(est_[2] * pick(acc_));
+    const Eigen::VectorXd udd =
+        acc_.empty() ? Eigen::VectorXd::Zero(u.size()) : Eigen::VectorXd(est_[2] * pick(acc_));
     Eigen::VectorXd fc(u.size());
     for (int r = 0; r < u.size(); ++r)
       fc(r) = modal_command(gains_[r], u(r), ud(r), with_dynamics_ ? udd(r) : 0.0);  // Eq. 43
@@ -207,12 +208,11 @@ class UdcController : public Controller {
       throw std::invalid_argument(given(p, {"alpha_per_s", "R"}, d) + ": " + e.what());
     }
     if (!finite_gains(g_))
-      throw std::invalid_argument(given(p, {"alpha_per_s", "R"}, d) +
-                                  ": the gains are not finite");
+      throw std::invalid_argument(given(p, {"alpha_per_s", "R"}, d) + ": the gains are not finite");
     ch_ = collocated(d);
     M_ = decentralized ? Eigen::MatrixXd(d.m_actuator.asDiagonal()) : d.M_actuator;
-    name_ = std::string(decentralized ? "udc_decentralized" : "udc") + "(alpha=" +
-            std::to_string(alpha) + ")";
+    name_ = std::string(decentralized ? "udc_decentralized" : "udc") +
+            "(alpha=" + std::to_string(alpha) + ")";
   }
   std::string name() const override { return name_; }
   Eigen::VectorXd command(long long, const Eigen::VectorXd& y) override {
@@ -285,9 +285,10 @@ std::vector<std::array<int, 3>> collocated_channels(const DesignModel& d) {
         ch[d.sensors[i].kind] = static_cast<int>(i);
     for (int k = 0; k < 3; ++k)
       if (ch[k] < 0)
-        throw std::invalid_argument("uniform damping control needs displacement, velocity and "
-                                    "acceleration sensors collocated with actuator '" +
-                                    a.name + "' (sensors.set = \"collocated\")");
+        throw std::invalid_argument(
+            "uniform damping control needs displacement, velocity and "
+            "acceleration sensors collocated with actuator '" +
+            a.name + "' (sensors.set = \"collocated\")");
     out.push_back(ch);
   }
   return out;
@@ -309,7 +310,8 @@ DesignModel sub_design(const DesignModel& d, const std::vector<int>& sensors,
   for (Eigen::Index i = 0; i < ns; ++i) {
     const int c = sensors[static_cast<size_t>(i)];
     if (c < 0 || c >= static_cast<int>(d.sensors.size()))
-      throw std::invalid_argument("sub_design: sensor channel " + std::to_string(c) + " out of range");
+      throw std::invalid_argument("sub_design: sensor channel " + std::to_string(c) +
+                                  " out of range");
     s.sensors.push_back(d.sensors[static_cast<size_t>(c)]);
     s.X_sensor.row(i) = d.X_sensor.row(c);
     s.MX_sensor.row(i) = d.MX_sensor.row(c);
@@ -348,7 +350,8 @@ double udc_alpha(const DesignModel& d, const ControllerParams& p) {
 
 std::unique_ptr<Controller> make_law(const DesignModel& d, const ControllerParams& p) {
   if (p.type == "natural") {
-    only(p, {"R", "q", "q_rigid", "modes_controlled", "actuator_dynamics", "estimation", "actuation"});
+    only(p,
+         {"R", "q", "q_rigid", "modes_controlled", "actuator_dynamics", "estimation", "actuation"});
     return std::make_unique<ModalController>(d, p);
   }
   if (p.type == "pole_allocation") {

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "controller.hpp"
+#include "controllers/controller.hpp"
 
 namespace scole {
 
@@ -38,13 +38,13 @@ enum class LawParamKind { Real, Integer, Flag, Word };
 struct LawParam {
   std::string key;
   LawParamKind kind = LawParamKind::Real;
-  double lo = 0, hi = 0;            // Real, Integer: the range
+  double lo = 0, hi = 0;  // Real, Integer: the range
   bool lo_open = false, hi_open = false;
-  std::vector<std::string> words;   // Word: the values allowed
+  std::vector<std::string> words;  // Word: the values allowed
   bool admits(double v) const {
     return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
-  std::string range() const;        // "(0, 1e+12]"
+  std::string range() const;  // "(0, 1e+12]"
 };
 // The law types the project builds ("none" included, with no parameter), in order.
 const std::vector<std::string>& law_types();

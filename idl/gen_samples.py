@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Generates the transport facade's sample structs and both vendors' conversions from the IDL.
 
-    gen_samples.py --idl idl/scole.idl --out-dir BUILD/idl/gen_samples
+    gen_samples.py --idl idl/scole.idl --out-dir BUILD/gen
 
-writes, under OUT_DIR/dds/generated/:
+writes, under OUT_DIR/idl/ (included as "idl/samples.hpp"):
   samples.hpp         the mirror structs in namespace scole::dds (IDL `Foo` -> `FooSample`, an
                       IDL name already ending in `Sample` -> `...SampleData`), key_of() per
                       type and the X-macro list SCOLE_DDS_SAMPLE_TYPES
@@ -376,9 +376,9 @@ def gen_cyclone(structs, idl_name, header):
     preamble = [
         "// to_wire lends the sample's storage to the C struct (dds_write serializes before it",
         "// returns); Lending holds the char* arrays of string sequences meanwhile. from_wire copies.",
-        '#include "dds/cyclone_wire.hpp"',
-        '#include "dds/generated/samples.hpp"',
-        '#include "scole_idl/cyclone/%s.h"' % header,
+        '#include "common/dds/cyclone_wire.hpp"',
+        '#include "idl/samples.hpp"',
+        '#include "idl/cyclone/%s.h"' % header,
     ]
     return traits_file(structs, idl_name, "Cyclone DDS conversions of the sample structs",
                        preamble, "scole::dds::cyclone", cyclone_traits)
@@ -386,9 +386,9 @@ def gen_cyclone(structs, idl_name, header):
 
 def gen_fastdds(structs, idl_name, header):
     preamble = [
-        '#include "dds/generated/samples.hpp"',
-        '#include "scole_idl/fastdds/%s.h"' % header,
-        '#include "scole_idl/fastdds/%sPubSubTypes.h"' % header,
+        '#include "idl/samples.hpp"',
+        '#include "idl/fastdds/%s.h"' % header,
+        '#include "idl/fastdds/%sPubSubTypes.h"' % header,
     ]
     return traits_file(structs, idl_name,
                        "Fast DDS conversions of the sample structs (copies both ways)",
@@ -421,7 +421,7 @@ def main():
     except IdlError as e:
         print("%s:%d: %s" % (idl_name, e.line, e.message), file=sys.stderr)
         return 1
-    out_dir = os.path.join(args.out_dir, "dds", "generated")
+    out_dir = os.path.join(args.out_dir, "idl")
     os.makedirs(out_dir, exist_ok=True)
     write(os.path.join(out_dir, "samples.hpp"), gen_samples(structs, idl_name))
     write(os.path.join(out_dir, "cyclone_traits.hpp"), gen_cyclone(structs, idl_name, header))

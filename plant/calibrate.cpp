@@ -1,11 +1,11 @@
-#include "calibrate.hpp"
+#include "plant/calibrate.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 
-#include "fem.hpp"
-#include "modes.hpp"
+#include "plant/fem.hpp"
+#include "plant/modes.hpp"
 
 namespace scole {
 
@@ -28,8 +28,7 @@ Vec to_unconstrained(const ScoleParams& p) {
     return logit(y);
   };
   auto positive = [](double v, const std::string& key) {
-    if (!(v > 0))
-      throw std::invalid_argument("calibration start: '" + key + "' must be positive");
+    if (!(v > 0)) throw std::invalid_argument("calibration start: '" + key + "' must be positive");
     return std::log(v);
   };
   s(0) = std::log(p.mast_section.outer_diameter_ft);
@@ -61,9 +60,11 @@ ScoleParams from_unconstrained(ScoleParams p, const Vec& s) {
 
 const std::vector<std::string>& calibration_keys() {
   static const std::vector<std::string> k = {
-      "mast.outer_diameter_ft",   "mast.wall_ft",          "antenna.outer_diameter_ft",
-      "antenna.wall_ft",          "joints.mast_tip_mass_slug", "joints.hub_mass_slug",
-      "shuttle.plate_length_x_ft", "shuttle.plate_width_y_ft", "antenna.orientation_deg"};
+      "mast.outer_diameter_ft",    "mast.wall_ft",
+      "antenna.outer_diameter_ft", "antenna.wall_ft",
+      "joints.mast_tip_mass_slug", "joints.hub_mass_slug",
+      "shuttle.plate_length_x_ft", "shuttle.plate_width_y_ft",
+      "antenna.orientation_deg"};
   return k;
 }
 
@@ -93,8 +94,8 @@ std::vector<double> elastic_frequencies_hz(const ScoleParams& p, int count) {
 CalibrationResult calibrate(const ModelFile& start, const CalibrationOptions& opt) {
   const ScoleParams& p0 = start.params;
   validate(p0);
-  const std::vector<double> target = p0.target_elastic_hz.empty() ? table1_hz()
-                                                                  : p0.target_elastic_hz;
+  const std::vector<double> target =
+      p0.target_elastic_hz.empty() ? table1_hz() : p0.target_elastic_hz;
   const int nt = static_cast<int>(target.size());
   if (nt < 1) throw std::invalid_argument("targets.elastic_hz: no target frequency");
   const double t_aim = opt.roll_time_bound_s - opt.roll_time_margin_s;
@@ -106,7 +107,7 @@ CalibrationResult calibrate(const ModelFile& start, const CalibrationOptions& op
     r.resize(nt + 1);
     for (int i = 0; i < nt; ++i) r(i) = (ma.freq_hz(6 + i) - target[i]) / target[i];
     const double T = 2.0 * std::sqrt(opt.roll_angle_rad * ma.mass.inertia_cm_slugft2(0, 0) /
-                                      opt.roll_M_max_ftlb);
+                                     opt.roll_M_max_ftlb);
     r(nt) = T > t_aim ? (T - t_aim) : 0.0;
     if (t_roll) *t_roll = T;
   };

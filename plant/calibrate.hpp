@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "scole_model.hpp"
+#include "plant/scole_model.hpp"
 
 namespace scole {
 

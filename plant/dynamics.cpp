@@ -1,4 +1,4 @@
-#include "dynamics.hpp"
+#include "plant/dynamics.hpp"
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -7,9 +7,9 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
 #include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace scole {
 
@@ -92,8 +92,8 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
   for (int r = 0; r < 6; ++r) lam_k_(r) = 0.0;  // rigid-body modes: exactly zero frequency
   Xr_ = ma.X.leftCols(6);
   M_full_ = fe.M;  // u = X^T M x (set_state); the stiffness is K_ where the output needs it
-  modal_full_ = opt.order == PlantOrder::Full &&
-                opt.full_integrator == FullOrderIntegrator::Exponential;
+  modal_full_ =
+      opt.order == PlantOrder::Full && opt.full_integrator == FullOrderIntegrator::Exponential;
   if (modal_full_) {
     if (!(opt.exponential_max_step_s > 0) || !std::isfinite(opt.exponential_max_step_s))
       throw std::invalid_argument("plant: the exponential integrator's step must be positive");
@@ -126,8 +126,8 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
     G1_ = Xk_.transpose() * rt.G1 * Xk_;
     Kc1_ = Xk_.transpose() * rt.Kc1 * Xk_;
     Kns1_ = Xk_.transpose() * rt.Kns1 * Xk_;
-    B_ = Xk_.transpose() * B;          // Eq. (26)
-    Fa_ = Xk_.transpose() * Wa;        // Eq. (24f)
+    B_ = Xk_.transpose() * B;    // Eq. (26)
+    Fa_ = Xk_.transpose() * Wa;  // Eq. (24f)
     Fcen_ = Xk_.transpose() * Wc;
   } else {
     nq_ = n_dof_;
@@ -247,10 +247,14 @@ void Plant::accel(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
     f.noalias() -= w2 * GGFI_;
     f.noalias() -= w2 * (GGKI_ * q);
   }
-  if (identity_mass_) f.noalias() -= lam_diag_.cwiseProduct(q);
-  else f.noalias() -= K_ * q;
-  if (identity_mass_) qdd = f;
-  else qdd.noalias() = Minv_ * f;
+  if (identity_mass_)
+    f.noalias() -= lam_diag_.cwiseProduct(q);
+  else
+    f.noalias() -= K_ * q;
+  if (identity_mass_)
+    qdd = f;
+  else
+    qdd.noalias() = Minv_ * f;
 }
 
 int Plant::rhs(double t, const double* y, double* ydot) const {
@@ -362,8 +366,10 @@ const Eigen::MatrixXd& Plant::exact_input(double a) const {
   Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n2 + p, n2 + p);
   Z.topLeftCorner(nq_, nq_).setZero();
   Z.block(0, nq_, nq_, nq_).setIdentity();
-  if (identity_mass_) Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
-  else Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
+  if (identity_mass_)
+    Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
+  else
+    Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
   Z.block(nq_, n2, nq_, p) = identity_mass_ ? B_ : Eigen::MatrixXd(Minv_ * B_);
   Z.bottomRightCorner(p, p) = a * Eigen::MatrixXd::Identity(p, p);
   const Eigen::MatrixXd E = (Z * exact_dt_).exp();
@@ -378,8 +384,10 @@ void Plant::advance_exact(const ForceProfile& pr) {
     G_exp_.clear();
     Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(n2 + 2 * p, n2 + 2 * p);
     Z.block(0, nq_, nq_, nq_).setIdentity();
-    if (identity_mass_) Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
-    else Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
+    if (identity_mass_)
+      Z.block(nq_, 0, nq_, nq_) = -Eigen::MatrixXd(K_);
+    else
+      Z.block(nq_, 0, nq_, nq_) = -(Minv_ * K_);
     Z.block(nq_, n2 + p, nq_, p) = identity_mass_ ? B_ : Eigen::MatrixXd(Minv_ * B_);
     Z.block(n2 + p, n2, p, p).setIdentity();
     const Eigen::MatrixXd E = (Z * exact_dt_).exp();
@@ -473,8 +481,8 @@ void Plant::output(PlantOutput& o) const {
 // phi_3], ...] (phi_k(z) = (e^z - sum_{j<k} z^j / j!) / z^k), the same at h / 2 for the stages.
 struct Plant::PhiSet {
   double h = 0;
-  Eigen::MatrixXd E, Eh;  // n x 4: e^{hA_r}, e^{hA_r/2} row-major (11, 12, 21, 22)
-  Eigen::MatrixXd ph;     // n x 2: phi_1(hA_r/2) e_2
+  Eigen::MatrixXd E, Eh;       // n x 4: e^{hA_r}, e^{hA_r/2} row-major (11, 12, 21, 22)
+  Eigen::MatrixXd ph;          // n x 2: phi_1(hA_r/2) e_2
   Eigen::MatrixXd f1, f2, f3;  // n x 2: Cox-Matthews weights times e_2
 };
 
@@ -591,7 +599,8 @@ void Plant::advance_exponential(const ForceProfile& pr) {
   double t0 = t_;
   for (double t1 : cuts) {
     const double len = t1 - t0;
-    const int m = std::max(1, static_cast<int>(std::ceil(len / opt_.exponential_max_step_s - 1e-9)));
+    const int m =
+        std::max(1, static_cast<int>(std::ceil(len / opt_.exponential_max_step_s - 1e-9)));
     const double h = len / m;
     for (int i = 0; i < m; ++i) {
       const double ts = t0 + i * h;

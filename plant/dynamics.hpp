@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "actuators/actuator.hpp"
-#include "fem.hpp"
-#include "modes.hpp"
-#include "rotating.hpp"
+#include "plant/fem.hpp"
+#include "plant/modes.hpp"
+#include "plant/rotating.hpp"
 
 namespace scole {
 
@@ -48,9 +48,9 @@ enum class FullOrderIntegrator { Exponential, Cvode };
 
 struct PlantOptions {
   PlantOrder order = PlantOrder::QuasiModal;
-  int modes = 15;          // premaneuver modes kept, rigid-body modes included (quasi-modal)
-  double rtol = 1e-8;      // CVODE relative tolerance
-  double atol = 1e-10;     // CVODE absolute tolerance (ft, rad, ft/s, rad/s)
+  int modes = 15;       // premaneuver modes kept, rigid-body modes included (quasi-modal)
+  double rtol = 1e-8;   // CVODE relative tolerance
+  double atol = 1e-10;  // CVODE absolute tolerance (ft, rad, ft/s, rad/s)
   long max_internal_steps = 200000;  // per sample interval
   // Integrator: BDF with a dense Jacobian (stiff) or Adams with fixed-point iteration. The
   // full-order plant is stiff (modes up to ~1e4 Hz) and always uses BDF; the quasi-modal one

@@ -1,4 +1,4 @@
-#include "fem.hpp"
+#include "plant/fem.hpp"
 
 #include <cmath>
 
@@ -10,20 +10,41 @@ Mat12 beam_stiffness_local(const Material& mat, const TubeSection& s, double L) 
   const double E = mat.E_lbf_per_ft2, G = mat.G_lbf_per_ft2;
   const double A = s.area_ft2(), I = s.I_ft4(), J = s.J_ft4();
   Mat12 k = Mat12::Zero();
-  auto put = [&](int i, int j, double v) { k(i, j) += v; if (i != j) k(j, i) += v; };
+  auto put = [&](int i, int j, double v) {
+    k(i, j) += v;
+    if (i != j) k(j, i) += v;
+  };
   // Axial and torsion.
   const double ea = E * A / L, gj = G * J / L;
-  put(0, 0, ea); put(6, 6, ea); put(0, 6, -ea);
-  put(3, 3, gj); put(9, 9, gj); put(3, 9, -gj);
+  put(0, 0, ea);
+  put(6, 6, ea);
+  put(0, 6, -ea);
+  put(3, 3, gj);
+  put(9, 9, gj);
+  put(3, 9, -gj);
   // Bending in the local x-y plane: v (1, 7), theta_z (5, 11).
   const double b = E * I / (L * L * L);
-  put(1, 1, 12 * b); put(7, 7, 12 * b); put(1, 7, -12 * b);
-  put(1, 5, 6 * L * b); put(1, 11, 6 * L * b); put(7, 5, -6 * L * b); put(7, 11, -6 * L * b);
-  put(5, 5, 4 * L * L * b); put(11, 11, 4 * L * L * b); put(5, 11, 2 * L * L * b);
+  put(1, 1, 12 * b);
+  put(7, 7, 12 * b);
+  put(1, 7, -12 * b);
+  put(1, 5, 6 * L * b);
+  put(1, 11, 6 * L * b);
+  put(7, 5, -6 * L * b);
+  put(7, 11, -6 * L * b);
+  put(5, 5, 4 * L * L * b);
+  put(11, 11, 4 * L * L * b);
+  put(5, 11, 2 * L * L * b);
   // Bending in the local x-z plane: w (2, 8), theta_y (4, 10); theta_y = -dw/dx.
-  put(2, 2, 12 * b); put(8, 8, 12 * b); put(2, 8, -12 * b);
-  put(2, 4, -6 * L * b); put(2, 10, -6 * L * b); put(8, 4, 6 * L * b); put(8, 10, 6 * L * b);
-  put(4, 4, 4 * L * L * b); put(10, 10, 4 * L * L * b); put(4, 10, 2 * L * L * b);
+  put(2, 2, 12 * b);
+  put(8, 8, 12 * b);
+  put(2, 8, -12 * b);
+  put(2, 4, -6 * L * b);
+  put(2, 10, -6 * L * b);
+  put(8, 4, 6 * L * b);
+  put(8, 10, 6 * L * b);
+  put(4, 4, 4 * L * L * b);
+  put(10, 10, 4 * L * L * b);
+  put(4, 10, 2 * L * L * b);
   return k;
 }
 
@@ -31,26 +52,47 @@ Mat12 beam_mass_local(const Material& mat, const TubeSection& s, double L) {
   const double m = mat.rho_slug_per_ft3 * s.area_ft2() * L;
   const double jt = mat.rho_slug_per_ft3 * s.J_ft4() * L;  // polar mass moment of the element
   Mat12 k = Mat12::Zero();
-  auto put = [&](int i, int j, double v) { k(i, j) += v; if (i != j) k(j, i) += v; };
-  put(0, 0, m / 3); put(6, 6, m / 3); put(0, 6, m / 6);
-  put(3, 3, jt / 3); put(9, 9, jt / 3); put(3, 9, jt / 6);
+  auto put = [&](int i, int j, double v) {
+    k(i, j) += v;
+    if (i != j) k(j, i) += v;
+  };
+  put(0, 0, m / 3);
+  put(6, 6, m / 3);
+  put(0, 6, m / 6);
+  put(3, 3, jt / 3);
+  put(9, 9, jt / 3);
+  put(3, 9, jt / 6);
   const double c = m / 420;
   // x-y plane: v, theta_z.
-  put(1, 1, 156 * c); put(7, 7, 156 * c); put(1, 7, 54 * c);
-  put(1, 5, 22 * L * c); put(1, 11, -13 * L * c); put(7, 5, 13 * L * c); put(7, 11, -22 * L * c);
-  put(5, 5, 4 * L * L * c); put(11, 11, 4 * L * L * c); put(5, 11, -3 * L * L * c);
+  put(1, 1, 156 * c);
+  put(7, 7, 156 * c);
+  put(1, 7, 54 * c);
+  put(1, 5, 22 * L * c);
+  put(1, 11, -13 * L * c);
+  put(7, 5, 13 * L * c);
+  put(7, 11, -22 * L * c);
+  put(5, 5, 4 * L * L * c);
+  put(11, 11, 4 * L * L * c);
+  put(5, 11, -3 * L * L * c);
   // x-z plane: w, theta_y (opposite sign of the coupling terms).
-  put(2, 2, 156 * c); put(8, 8, 156 * c); put(2, 8, 54 * c);
-  put(2, 4, -22 * L * c); put(2, 10, 13 * L * c); put(8, 4, -13 * L * c); put(8, 10, 22 * L * c);
-  put(4, 4, 4 * L * L * c); put(10, 10, 4 * L * L * c); put(4, 10, -3 * L * L * c);
+  put(2, 2, 156 * c);
+  put(8, 8, 156 * c);
+  put(2, 8, 54 * c);
+  put(2, 4, -22 * L * c);
+  put(2, 10, 13 * L * c);
+  put(8, 4, -13 * L * c);
+  put(8, 10, 22 * L * c);
+  put(4, 4, 4 * L * L * c);
+  put(10, 10, 4 * L * L * c);
+  put(4, 10, -3 * L * L * c);
   return k;
 }
 
 Eigen::Matrix3d element_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2) {
   const Eigen::Vector3d ex = (p2 - p1).normalized();
   // Any perpendicular pair serves for a tube (axisymmetric section); pick a stable reference.
-  Eigen::Vector3d ref = std::abs(ex.z()) < 0.9 ? Eigen::Vector3d::UnitZ()
-                                               : Eigen::Vector3d::UnitX();
+  Eigen::Vector3d ref =
+      std::abs(ex.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d ey = ref.cross(ex).normalized();
   const Eigen::Vector3d ez = ex.cross(ey);
   Eigen::Matrix3d R;
@@ -109,7 +151,8 @@ FEModel assemble(const Structure& s) {
   fe.K = Eigen::MatrixXd::Zero(n, n);
   for_each_contribution(
       s,
-      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k, const Eigen::Matrix<double, 6, 6>& m) {
+      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k,
+          const Eigen::Matrix<double, 6, 6>& m) {
         fe.K.block<6, 6>(i, j) += k;
         fe.M.block<6, 6>(i, j) += m;
       },
@@ -137,7 +180,8 @@ SparseFEModel assemble_sparse(const Structure& s) {
   };
   for_each_contribution(
       s,
-      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k, const Eigen::Matrix<double, 6, 6>& m) {
+      [&](int i, int j, const Eigen::Matrix<double, 6, 6>& k,
+          const Eigen::Matrix<double, 6, 6>& m) {
         put(kt, i, j, k);
         put(mt, i, j, m);
       },

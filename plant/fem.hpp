@@ -8,15 +8,14 @@
 #include <Eigen/SparseCore>
 
 #include "actuators/actuator.hpp"
-
-#include "structure.hpp"
+#include "plant/structure.hpp"
 
 namespace scole {
 
 struct MassProperties {
   double mass_slug = 0;
   Eigen::Vector3d cm_ft = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia_cm_slugft2 = Eigen::Matrix3d::Zero();  // about the centre of mass
+  Eigen::Matrix3d inertia_cm_slugft2 = Eigen::Matrix3d::Zero();      // about the centre of mass
   Eigen::Matrix3d inertia_origin_slugft2 = Eigen::Matrix3d::Zero();  // about the x0y0z0 origin
 };
 
@@ -40,8 +39,7 @@ struct SparseFEModel {
 // [u1 v1 w1 tx1 ty1 tz1 u2 v2 w2 tx2 ty2 tz2].
 Eigen::Matrix<double, 12, 12> beam_stiffness_local(const Material& mat, const TubeSection& s,
                                                    double L);
-Eigen::Matrix<double, 12, 12> beam_mass_local(const Material& mat, const TubeSection& s,
-                                              double L);
+Eigen::Matrix<double, 12, 12> beam_mass_local(const Material& mat, const TubeSection& s, double L);
 // Rotation whose rows are the element's local axes expressed in x0y0z0.
 Eigen::Matrix3d element_frame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2);
 

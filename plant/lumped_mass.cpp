@@ -1,4 +1,4 @@
-#include "lumped_mass.hpp"
+#include "plant/lumped_mass.hpp"
 
 #include <map>
 #include <stdexcept>
@@ -38,8 +38,10 @@ double lumped_node_mass(const Structure& s, int node, int dir) {
     }
   }
   for (const auto& [base, mc] : member) {
-    if (mc.second == 1) m += 0.5 * mc.first;              // the member ends here
-    else if (mc.second > 1) m += 0.5 * at_node.at(base);  // a mesh node inside it
+    if (mc.second == 1)
+      m += 0.5 * mc.first;  // the member ends here
+    else if (mc.second > 1)
+      m += 0.5 * at_node.at(base);  // a mesh node inside it
   }
   return m;
 }

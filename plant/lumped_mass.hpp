@@ -2,7 +2,7 @@
 // projected actuation give an actuator or a sensor at the node.
 #pragma once
 
-#include "structure.hpp"
+#include "plant/structure.hpp"
 
 namespace scole {
 

@@ -1,8 +1,9 @@
-#include "modes.hpp"
+#include "plant/modes.hpp"
 
-#include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
+
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -19,7 +20,7 @@ constexpr double kNullSpaceTol = 1e-9;     // |K r| against |K| |r|, entry by en
 using SpMat = Eigen::SparseMatrix<double>;
 
 const char* rigid_name(int k) {
-  static const char* n[6] = {"translation x0", "translation y0", "translation z0",
+  static const char* n[6] = {"translation x0",    "translation y0",    "translation z0",
                              "rotation about x0", "rotation about y0", "rotation about z0"};
   return n[k];
 }
@@ -118,15 +119,14 @@ ModalAnalysis dense_analysis(const FEModel& fe, int n_modes) {
   const Eigen::VectorXd share = (MXr.transpose() * V).colwise().squaredNorm().transpose();
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return share(a) > share(b); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return share(a) > share(b); });
   std::vector<int> rigid(order.begin(), order.begin() + 6);
   std::sort(rigid.begin(), rigid.end());
   for (int k : rigid)
     if (!(share(k) > 0.5))
-      throw std::runtime_error(
-          "the dense eigen-solver cannot separate the rigid-body modes at " + std::to_string(n) +
-          " DOF (round-off of the largest eigenvalue): use the sparse solver");
+      throw std::runtime_error("the dense eigen-solver cannot separate the rigid-body modes at " +
+                               std::to_string(n) +
+                               " DOF (round-off of the largest eigenvalue): use the sparse solver");
   std::vector<int> elastic;
   for (int k = 0; k < n; ++k)
     if (!std::binary_search(rigid.begin(), rigid.end(), k)) elastic.push_back(k);
@@ -136,8 +136,7 @@ ModalAnalysis dense_analysis(const FEModel& fe, int n_modes) {
   const int nr = std::min(6, n_modes);
   r.X.leftCols(nr) = Xr.leftCols(nr);
   for (int k = 0; k < nr; ++k) r.lambda(k) = ev(rigid[k]);
-  for (int k = 6; k < n_modes; ++k)
-    put_elastic(r, k, V.col(elastic[k - 6]), fe.M, fe.K, Xr, MXr);
+  for (int k = 6; k < n_modes; ++k) put_elastic(r, k, V.col(elastic[k - 6]), fe.M, fe.K, Xr, MXr);
   check_mechanisms(r);
   finish(r);
   return r;
@@ -232,9 +231,8 @@ ModalAnalysis sparse_analysis(const SparseFEModel& fe, int n_modes, const ModalO
     std::sort(idx.begin(), idx.end(), [&](int a, int b) { return lam[a] < lam[b]; });
     const int top = std::min<int>(want, static_cast<int>(idx.size())) - 1;
     const double hi = lam[idx[top]];
-    const double cut = top + 1 < static_cast<int>(idx.size())
-                           ? 0.5 * (hi + lam[idx[top + 1]])
-                           : hi * (1 + 1e-6) + 1e-12;
+    const double cut = top + 1 < static_cast<int>(idx.size()) ? 0.5 * (hi + lam[idx[top + 1]])
+                                                              : hi * (1 + 1e-6) + 1e-12;
     int below = 0;
     for (double l : lam) below += l < cut;
     const int sturm = count_below(fe.K, fe.M, cut) - 6;

@@ -18,14 +18,14 @@
 
 #include <Eigen/Dense>
 
-#include "fem.hpp"
+#include "plant/fem.hpp"
 
 namespace scole {
 
 struct ModalAnalysis {
-  Eigen::VectorXd lambda;    // w^2 per column of X (rad^2/s^2); rigid ones as the solver found
-  Eigen::VectorXd freq_hz;   // sign(lambda) sqrt(|lambda|) / 2 pi
-  Eigen::MatrixXd X;         // dof x n_modes
+  Eigen::VectorXd lambda;   // w^2 per column of X (rad^2/s^2); rigid ones as the solver found
+  Eigen::VectorXd freq_hz;  // sign(lambda) sqrt(|lambda|) / 2 pi
+  Eigen::MatrixXd X;        // dof x n_modes
   int n_rigid = 6;
   MassProperties mass;
   Eigen::Matrix3d principal_axes;  // columns, of the inertia about the centre of mass
@@ -35,7 +35,7 @@ struct ModalAnalysis {
 };
 
 enum class EigenSolver {
-  Auto,    // dense up to ModalOptions::dense_max_dof or when every mode is asked for, else sparse
+  Auto,  // dense up to ModalOptions::dense_max_dof or when every mode is asked for, else sparse
   Dense,
   Sparse,
 };

@@ -1,4 +1,4 @@
-#include "rotating.hpp"
+#include "plant/rotating.hpp"
 
 #include <cmath>
 
@@ -47,8 +47,14 @@ Eigen::Matrix<double, 3, 12> element_shape(const Eigen::Vector3d& p1, const Eige
   N(0, 0) = 1 - xi;
   N(0, 6) = xi;
   // v with theta_z = dv/dx; w with theta_y = -dw/dx (as in beam_stiffness_local).
-  N(1, 1) = h1; N(1, 5) = L * h2; N(1, 7) = h3; N(1, 11) = L * h4;
-  N(2, 2) = h1; N(2, 4) = -L * h2; N(2, 8) = h3; N(2, 10) = -L * h4;
+  N(1, 1) = h1;
+  N(1, 5) = L * h2;
+  N(1, 7) = h3;
+  N(1, 11) = L * h4;
+  N(2, 2) = h1;
+  N(2, 4) = -L * h2;
+  N(2, 8) = h3;
+  N(2, 10) = -L * h4;
   Eigen::Matrix<double, 12, 12> T = Eigen::Matrix<double, 12, 12>::Zero();
   for (int b = 0; b < 4; ++b) T.block<3, 3>(3 * b, 3 * b) = R;
   return R.transpose() * N * T;
@@ -97,7 +103,8 @@ GravityGradientBasis gravity_gradient_basis(const FEModel& fe, const Eigen::Vect
         const Eigen::Matrix<double, 12, 1> f = w * N.transpose() * (E(j) * r);
         for (int a = 0; a < 2; ++a) {
           g.F[j].segment<6>(idx[a]) += f.segment<6>(6 * a);
-          for (int b = 0; b < 2; ++b) g.K[j].block<6, 6>(idx[a], idx[b]) += k.block<6, 6>(6 * a, 6 * b);
+          for (int b = 0; b < 2; ++b)
+            g.K[j].block<6, 6>(idx[a], idx[b]) += k.block<6, 6>(6 * a, 6 * b);
         }
       }
     }
@@ -178,9 +185,13 @@ RotatingTerms rotating_terms(const FEModel& fe, const Eigen::Vector3d& axis,
     const double L = (p2 - p1).norm();
     const double rhoA = s.materials.at(e.material).rho_slug_per_ft3 * e.section.area_ft2();
     Eigen::Matrix<double, 12, 12> mt, g, kc, kn;
-    mt.setZero(); g.setZero(); kc.setZero(); kn.setZero();
+    mt.setZero();
+    g.setZero();
+    kc.setZero();
+    kn.setZero();
     Eigen::Matrix<double, 12, 1> fa, fc;
-    fa.setZero(); fc.setZero();
+    fa.setZero();
+    fc.setZero();
     for (int q = 0; q < 4; ++q) {
       const Eigen::Matrix<double, 3, 12> N = element_shape(p1, p2, gx[q]);
       const double w = gw[q] * L * rhoA;

@@ -34,12 +34,12 @@
 
 #include <Eigen/Dense>
 
-#include "fem.hpp"
+#include "plant/fem.hpp"
 
 namespace scole {
 
 struct RotatingTerms {
-  Eigen::Vector3d axis;    // n, unit
+  Eigen::Vector3d axis;       // n, unit
   Eigen::Vector3d centre_ft;  // c
   Eigen::MatrixXd G1, Kc1, Kns1;
   Eigen::VectorXd Fa, Fcen;

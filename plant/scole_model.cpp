@@ -1,4 +1,4 @@
-#include "scole_model.hpp"
+#include "plant/scole_model.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,9 +7,9 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include "paths/paths.hpp"
-#include "toml/toml_reader.hpp"
 
+#include "common/paths/paths.hpp"
+#include "common/toml/toml_reader.hpp"
 
 namespace scole {
 
@@ -32,9 +32,8 @@ void require_in(const std::string& key, double v, double lo, double hi) {
 }  // namespace
 
 const std::vector<double>& table1_hz() {
-  static const std::vector<double> t = {0.95626111, 1.02205468, 2.85798288, 4.12238565,
-                                        7.13573328, 11.8067296, 14.4703039, 29.3765971,
-                                        31.8650183, 35.5681068};
+  static const std::vector<double> t = {0.95626111, 1.02205468, 2.85798288, 4.12238565, 7.13573328,
+                                        11.8067296, 14.4703039, 29.3765971, 31.8650183, 35.5681068};
   return t;
 }
 
@@ -56,8 +55,8 @@ void validate(const ScoleParams& p) {
   }
   auto known = [&](const std::string& key, const std::string& mat) {
     if (!p.materials.count(mat))
-      throw std::invalid_argument("'" + key + "' = \"" + mat + "\": unknown material (no [materials." +
-                                  mat + "])");
+      throw std::invalid_argument("'" + key + "' = \"" + mat +
+                                  "\": unknown material (no [materials." + mat + "])");
   };
   known("shuttle.material", p.shuttle_material);
   known("mast.material", p.mast_material);
@@ -122,8 +121,9 @@ Structure build_structure(const ScoleParams& p) {
   plate.node = shuttle;
   plate.mass_slug = p.shuttle_mass_slug;
   const double m = p.shuttle_mass_slug;
-  plate.inertia_cm_slugft2 = Eigen::Vector3d(m * (b * b + t * t) / 12, m * (a * a + t * t) / 12,
-                                             m * (a * a + b * b) / 12).asDiagonal();
+  plate.inertia_cm_slugft2 =
+      Eigen::Vector3d(m * (b * b + t * t) / 12, m * (a * a + t * t) / 12, m * (a * a + b * b) / 12)
+          .asDiagonal();
   s.rigid_bodies.push_back(plate);
 
   // Antenna geometry in the plane z0 = L.
@@ -141,23 +141,25 @@ Structure build_structure(const ScoleParams& p) {
   const double th0 = std::atan2(rim0_dir.y(), rim0_dir.x());
   std::vector<Eigen::Vector3d> rim_p(6);
   for (int j = 0; j < 6; ++j)
-    rim_p[j] = hub_p + r * Eigen::Vector3d(std::cos(th0 + j * kPi / 3),
-                                           std::sin(th0 + j * kPi / 3), 0);
+    rim_p[j] =
+        hub_p + r * Eigen::Vector3d(std::cos(th0 + j * kPi / 3), std::sin(th0 + j * kPi / 3), 0);
   if (p.mast_joint == MastJoint::Rim) rim_p[0] = top;  // exact, not through trigonometry
 
   // Mast nodes, then the joint node it ends on.
   int hub = -1;
   std::vector<int> rim(6, -1);
   const int joint = add_node(p.mast_joint == MastJoint::Rim ? "rim_0" : "hub", top);
-  if (p.mast_joint == MastJoint::Rim) rim[0] = joint; else hub = joint;
+  if (p.mast_joint == MastJoint::Rim)
+    rim[0] = joint;
+  else
+    hub = joint;
   add_tube("mast", shuttle, joint, p.mast_elements, p.mast_section, p.mast_material);
   if (hub < 0) hub = add_node("hub", hub_p);
   for (int j = 0; j < 6; ++j)
     if (rim[j] < 0) rim[j] = add_node("rim_" + std::to_string(j), rim_p[j]);
   const int ne = p.antenna_elements_per_tube;
   for (int j = 0; j < 6; ++j)
-    add_tube("spoke_" + std::to_string(j), hub, rim[j], ne, p.antenna_section,
-             p.antenna_material);
+    add_tube("spoke_" + std::to_string(j), hub, rim[j], ne, p.antenna_section, p.antenna_material);
   for (int j = 0; j < 6; ++j)
     add_tube("rimtube_" + std::to_string(j), rim[j], rim[(j + 1) % 6], ne, p.antenna_section,
              p.antenna_material);
@@ -219,7 +221,6 @@ Structure build_structure(const ScoleParams& p) {
 // ---------------------------------------------------------------------------------------------
 // TOML model file.
 
-
 ModelFile parse_model_text(const std::string& text, const std::string& source_name) {
   toml::table root;
   try {
@@ -233,7 +234,7 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   Reader r(root, source_name);
   for (const auto& [k, v] : root) {
     static const std::set<std::string> top = {
-        "model",   "materials", "shuttle",     "mast",       "antenna",    "joints",
+        "model",   "materials",   "shuttle",    "mast",       "antenna",   "joints",
         "targets", "calibration", "extra_node", "extra_tube", "extra_mass"};
     if (!top.count(std::string(k.str())))
       r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
@@ -274,18 +275,22 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   p.mast_elements = static_cast<int>(r.integer_in(ma, "mast", "elements", 1, kMaxTubeElements));
 
   const toml::table& an = r.table("antenna");
-  r.only(an, "antenna", {"material", "tube_length_ft", "outer_diameter_ft", "wall_ft",
-                         "elements_per_tube", "mast_joint", "orientation_deg"});
+  r.only(an, "antenna",
+         {"material", "tube_length_ft", "outer_diameter_ft", "wall_ft", "elements_per_tube",
+          "mast_joint", "orientation_deg"});
   p.antenna_material = r.string(an, "antenna", "material");
   p.antenna_tube_length_ft = r.number(an, "antenna", "tube_length_ft");
   p.antenna_section.outer_diameter_ft = r.number(an, "antenna", "outer_diameter_ft");
   p.antenna_section.wall_ft = r.number(an, "antenna", "wall_ft");
-  p.antenna_elements_per_tube = static_cast<int>(
-      r.integer_in(an, "antenna", "elements_per_tube", 1, kMaxAntennaElements));
+  p.antenna_elements_per_tube =
+      static_cast<int>(r.integer_in(an, "antenna", "elements_per_tube", 1, kMaxAntennaElements));
   const std::string joint = r.string(an, "antenna", "mast_joint");
-  if (joint == "rim") p.mast_joint = MastJoint::Rim;
-  else if (joint == "hub") p.mast_joint = MastJoint::Hub;
-  else r.fail("'antenna.mast_joint' = \"" + joint + "\": expected \"rim\" or \"hub\"");
+  if (joint == "rim")
+    p.mast_joint = MastJoint::Rim;
+  else if (joint == "hub")
+    p.mast_joint = MastJoint::Hub;
+  else
+    r.fail("'antenna.mast_joint' = \"" + joint + "\": expected \"rim\" or \"hub\"");
   p.orientation_deg = r.number(an, "antenna", "orientation_deg");
 
   const toml::table& jo = r.table("joints");
@@ -306,8 +311,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     const toml::node* n = root.get(key);
     if (!n) return;
     const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) r.fail(std::string("'") + key +
-                                                   "' must be an array of tables [[" + key + "]]");
+    if (!arr || !arr->is_array_of_tables())
+      r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
     for (size_t i = 0; i < arr->size(); ++i)
       fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
   };
@@ -338,9 +343,10 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
 
   if (r.has("calibration")) {
     const toml::table& ca = r.table("calibration");
-    r.only(ca, "calibration", {"method", "fitted", "residual_rel", "max_abs_rel_err",
-                               "roll_180deg_time_s", "roll_time_bound_s", "iterations", "date",
-                               "mesh_change_rel", "refined_max_abs_rel_err"});
+    r.only(
+        ca, "calibration",
+        {"method", "fitted", "residual_rel", "max_abs_rel_err", "roll_180deg_time_s",
+         "roll_time_bound_s", "iterations", "date", "mesh_change_rel", "refined_max_abs_rel_err"});
     Calibration c;
     c.method = r.string(ca, "calibration", "method");
     if (ca.get("fitted")) c.fitted = r.strings(ca, "calibration", "fitted");
@@ -348,7 +354,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     c.max_abs_rel_err = r.number(ca, "calibration", "max_abs_rel_err");
     c.roll_180deg_time_s = r.number(ca, "calibration", "roll_180deg_time_s");
     c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
-    c.iterations = static_cast<int>(r.integer_in(ca, "calibration", "iterations", 0, 1'000'000'000));
+    c.iterations =
+        static_cast<int>(r.integer_in(ca, "calibration", "iterations", 0, 1'000'000'000));
     if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
     if (ca.get("mesh_change_rel"))
       c.mesh_change_rel = r.number(ca, "calibration", "mesh_change_rel");
@@ -401,8 +408,8 @@ std::string model_to_toml(const ModelFile& m) {
     o << "\n[materials." << name << "]\nE_lbf_per_ft2 = " << mat.E_lbf_per_ft2
       << "\nG_lbf_per_ft2 = " << mat.G_lbf_per_ft2
       << "\nrho_slug_per_ft3 = " << mat.rho_slug_per_ft3 << "\n";
-  o << "\n[shuttle]\nmaterial = " << q(p.shuttle_material) << "\nmass_slug = "
-    << p.shuttle_mass_slug << "\nplate_length_x_ft = " << p.plate_length_x_ft
+  o << "\n[shuttle]\nmaterial = " << q(p.shuttle_material)
+    << "\nmass_slug = " << p.shuttle_mass_slug << "\nplate_length_x_ft = " << p.plate_length_x_ft
     << "\nplate_width_y_ft = " << p.plate_width_y_ft << "\n";
   o << "\n[mast]\nmaterial = " << q(p.mast_material) << "\nlength_ft = " << p.mast_length_ft
     << "\nouter_diameter_ft = " << p.mast_section.outer_diameter_ft
@@ -411,8 +418,8 @@ std::string model_to_toml(const ModelFile& m) {
     << "\ntube_length_ft = " << p.antenna_tube_length_ft
     << "\nouter_diameter_ft = " << p.antenna_section.outer_diameter_ft
     << "\nwall_ft = " << p.antenna_section.wall_ft
-    << "\nelements_per_tube = " << p.antenna_elements_per_tube << "\nmast_joint = "
-    << q(p.mast_joint == MastJoint::Rim ? "rim" : "hub")
+    << "\nelements_per_tube = " << p.antenna_elements_per_tube
+    << "\nmast_joint = " << q(p.mast_joint == MastJoint::Rim ? "rim" : "hub")
     << "\norientation_deg = " << p.orientation_deg << "\n";
   o << "\n[joints]\nmast_tip_mass_slug = " << p.joint_mass_mast_tip_slug
     << "\nhub_mass_slug = " << p.joint_mass_hub_slug << "\n";
@@ -432,8 +439,8 @@ std::string model_to_toml(const ModelFile& m) {
     const Calibration& c = *m.calibration;
     o << "\n[calibration]\nmethod = " << q(c.method) << "\nfitted = [";
     for (size_t i = 0; i < c.fitted.size(); ++i) o << (i ? ", " : "") << q(c.fitted[i]);
-    o << "]\nresidual_rel = " << arr(c.residual_rel) << "\nmax_abs_rel_err = "
-      << c.max_abs_rel_err << "\nroll_180deg_time_s = " << c.roll_180deg_time_s
+    o << "]\nresidual_rel = " << arr(c.residual_rel) << "\nmax_abs_rel_err = " << c.max_abs_rel_err
+      << "\nroll_180deg_time_s = " << c.roll_180deg_time_s
       << "\nroll_time_bound_s = " << c.roll_time_bound_s << "\niterations = " << c.iterations
       << "\n";
     if (c.mesh_change_rel >= 0)

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "structure.hpp"
+#include "plant/structure.hpp"
 
 namespace scole {
 
@@ -71,8 +71,8 @@ struct ScoleParams {
 // Provenance of a calibrated model: what was fitted, to what, with which residuals.
 struct Calibration {
   std::string method;
-  std::vector<std::string> fitted;      // parameter keys
-  std::vector<double> residual_rel;     // (f_model - f_target) / f_target per target
+  std::vector<std::string> fitted;   // parameter keys
+  std::vector<double> residual_rel;  // (f_model - f_target) / f_target per target
   double max_abs_rel_err = 0;
   double mesh_change_rel = -1;          // max change of the fitted frequencies at twice the
                                         // elements (-1: not recorded)

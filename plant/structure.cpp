@@ -1,4 +1,4 @@
-#include "structure.hpp"
+#include "plant/structure.hpp"
 
 #include <cmath>
 #include <numeric>

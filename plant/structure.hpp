@@ -12,9 +12,9 @@ namespace scole {
 
 struct Material {
   std::string name;
-  double E_lbf_per_ft2 = 0;    // Young's modulus
-  double G_lbf_per_ft2 = 0;    // shear modulus
-  double rho_slug_per_ft3 = 0; // density
+  double E_lbf_per_ft2 = 0;     // Young's modulus
+  double G_lbf_per_ft2 = 0;     // shear modulus
+  double rho_slug_per_ft3 = 0;  // density
 };
 
 // A thin-walled circular tube section.

@@ -26,13 +26,13 @@
 #include <string>
 #include <vector>
 
-#include "commands.hpp"
-#include "controllers/controller_node.hpp"
-#include "inprocess.hpp"
-#include "record.hpp"
-#include "roster.hpp"
-#include "scenario_edit.hpp"
-#include "setup.hpp"
+#include "cli/commands.hpp"
+#include "nodes/controller/controller_node.hpp"
+#include "record/record.hpp"
+#include "run/inprocess.hpp"
+#include "scenario/roster.hpp"
+#include "scenario/scenario_edit.hpp"
+#include "scenario/setup.hpp"
 
 namespace py = pybind11;
 
@@ -92,7 +92,8 @@ py::list quantities(const std::vector<scole::Quantity>& qs) {
   return out;
 }
 
-py::array_t<double> rows_array(const std::vector<double>& flat, const std::vector<scole::Quantity>& qs) {
+py::array_t<double> rows_array(const std::vector<double>& flat,
+                               const std::vector<scole::Quantity>& qs) {
   std::size_t width = 0;
   for (const auto& q : qs) width += q.columns.size();
   const std::size_t n = width ? flat.size() / width : 0;
@@ -145,8 +146,9 @@ class PythonLaw : public scole::Controller {
  public:
   PythonLaw(py::object obj, std::size_t actuators) : obj_(std::move(obj)), p_(actuators) {
     py::gil_scoped_acquire gil;
-    name_ = py::hasattr(obj_, "name") ? py::str(obj_.attr("name")).cast<std::string>()
-                                      : py::str(py::type::of(obj_).attr("__name__")).cast<std::string>();
+    name_ = py::hasattr(obj_, "name")
+                ? py::str(obj_.attr("name")).cast<std::string>()
+                : py::str(py::type::of(obj_).attr("__name__")).cast<std::string>();
   }
   ~PythonLaw() override {
     py::gil_scoped_acquire gil;
@@ -203,7 +205,8 @@ py::dict run_inprocess(const std::string& text, const std::string& path, long lo
                        const std::string& out_dir, bool record_dofs, const std::string& record,
                        const py::dict& laws) {
   std::map<std::string, scole::LawFactory> external;
-  for (auto item : laws) external[py::str(item.first).cast<std::string>()] = python_factory(item.second);
+  for (auto item : laws)
+    external[py::str(item.first).cast<std::string>()] = python_factory(item.second);
   std::vector<scole::Quantity> q, mq;
   std::vector<double> rows, meas;
   nlohmann::json j;
@@ -248,7 +251,8 @@ int run_controller(py::object factory, std::vector<std::string> argv) {
 
 // What the law of a scenario's controller instance is built from, as a controller process gets
 // it: {design, settings, sensors} (sensors: the instance's channels in the full measurement).
-py::dict instance_inputs(const std::string& text, const std::string& path, const std::string& name) {
+py::dict instance_inputs(const std::string& text, const std::string& path,
+                         const std::string& name) {
   scole::DesignModel sub;
   scole::ControllerSettings settings;
   std::vector<int> sensors;
@@ -279,13 +283,15 @@ RowMajor law_commands(const std::string& text, const std::string& path, const st
   py::gil_scoped_release nogil;
   const scole::Scenario sc = scole::parse_scenario(text, path);
   const scole::RunSetup setup = scole::make_setup(sc);
-  const scole::InstanceLaw il = scole::make_instance_law(setup.design, sc, scole::find_instance(sc, name));
+  const scole::InstanceLaw il =
+      scole::make_instance_law(setup.design, sc, scole::find_instance(sc, name));
   RowMajor out(Y.rows(), static_cast<Eigen::Index>(il.inst.actuators.size()));
   Eigen::VectorXd y(static_cast<Eigen::Index>(il.sensors.size()));
   for (Eigen::Index i = 0; i < Y.rows(); ++i) {
     for (Eigen::Index j = 0; j < y.size(); ++j) {
       const int c = il.sensors[static_cast<std::size_t>(j)];
-      if (c < 0 || c >= Y.cols()) throw std::invalid_argument("law_commands: Y has too few channels");
+      if (c < 0 || c >= Y.cols())
+        throw std::invalid_argument("law_commands: Y has too few channels");
       y(j) = Y(i, c);
     }
     out.row(i) = il.law->command(k0 + i, y).transpose();
@@ -302,7 +308,9 @@ PYBIND11_MODULE(_scole, m) {
   m.def(
       "set_key",
       [](const std::string& text, const std::string& key, const std::string& value_toml,
-         const std::string& where) { return scole::set_scenario_key(text, key, value_toml, where); },
+         const std::string& where) {
+        return scole::set_scenario_key(text, key, value_toml, where);
+      },
       py::arg("text"), py::arg("key"), py::arg("value_toml"), py::arg("where"));
   m.def("get_key", &scole::get_scenario_key, py::arg("text"), py::arg("key"), py::arg("where"));
   m.def("check_scenario", &scenario_facts, py::arg("text"), py::arg("path"));

@@ -7,7 +7,6 @@ add_library(scole_scenario STATIC
   setup.cpp
   scenario_edit.cpp  # a dotted key set in a scenario's text (sweeps, Python)
 )
-target_include_directories(scole_scenario PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${SCOLE_SOURCE_DIR}>)
 target_link_libraries(scole_scenario
-  PUBLIC scole_plant scole_actuators scole_sensors scole_controllers scole_toml
+  PUBLIC scole_plant scole_actuators scole_sensors scole_controllers scole_maneuver scole_toml
          nlohmann_json::nlohmann_json PRIVATE scole_paths)

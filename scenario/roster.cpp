@@ -1,4 +1,4 @@
-#include "roster.hpp"
+#include "scenario/roster.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -23,7 +23,8 @@ class ZeroController : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const DesignModel& d, const ControllerSettings& c) {
-  if (c.type == "none") return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
+  if (c.type == "none")
+    return std::make_unique<ZeroController>(static_cast<int>(d.actuators.size()));
   if (c.type == "external")
     throw std::invalid_argument(
         "law type 'external' is computed by a process of its own: run it distributed, with the "
@@ -35,7 +36,6 @@ std::unique_ptr<Controller> make_controller(const DesignModel& d, const Controll
   p.key = c.key;
   return make_law(d, p);
 }
-
 
 std::vector<ControllerInstance> instances_of(const Scenario& sc, int def) {
   const ControllerDef& d = sc.controllers.at(static_cast<size_t>(def));
@@ -110,16 +110,19 @@ std::string Roster::check(SwapEntry& e) const {
   if (to < 0) return "'to': unknown controller '" + e.to + "' (the scenario has: " + names + ")";
   if (e.step < 1 || e.step >= sc.steps)
     return "step " + std::to_string(e.step) + " is outside the run (1 to " +
-           std::to_string(sc.steps - 1) + ") (its steps: --steps or 'scenario.duration_s' / "
+           std::to_string(sc.steps - 1) +
+           ") (its steps: --steps or 'scenario.duration_s' / "
            "'scenario.dt_s')";
   if (!swaps_.empty() && e.step < swaps_.back().step)
     return "step " + std::to_string(e.step) + " is before the last swap (step " +
            std::to_string(swaps_.back().step) + ")";
-  if (active(to, e.step)) return "'" + e.to + "' is already active at step " + std::to_string(e.step);
+  if (active(to, e.step))
+    return "'" + e.to + "' is already active at step " + std::to_string(e.step);
   const auto& want = sc.controllers[static_cast<size_t>(to)].actuators;
   if (e.from.empty()) {
     for (int d : active_defs(e.step))
-      if (sc.controllers[static_cast<size_t>(d)].actuators == want) e.from = sc.controllers[static_cast<size_t>(d)].name;
+      if (sc.controllers[static_cast<size_t>(d)].actuators == want)
+        e.from = sc.controllers[static_cast<size_t>(d)].name;
     if (e.from.empty())
       return "no active controller drives exactly the actuators of '" + e.to + "'";
     return "";
@@ -127,7 +130,8 @@ std::string Roster::check(SwapEntry& e) const {
   const int from = controller_index(sc, e.from);
   if (from < 0)
     return "'from': unknown controller '" + e.from + "' (the scenario has: " + names + ")";
-  if (!active(from, e.step)) return "'" + e.from + "' is not active at step " + std::to_string(e.step);
+  if (!active(from, e.step))
+    return "'" + e.from + "' is not active at step " + std::to_string(e.step);
   if (sc.controllers[static_cast<size_t>(from)].actuators != want)
     return "'" + e.to + "' does not drive the same actuators as '" + e.from + "'";
   return "";

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "controllers/controller.hpp"
-#include "scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace scole {
 

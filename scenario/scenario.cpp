@@ -1,4 +1,4 @@
-#include "scenario.hpp"
+#include "scenario/scenario.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -7,11 +7,11 @@
 #include <set>
 #include <sstream>
 
-#include "paths/paths.hpp"
+#include "common/paths/paths.hpp"
+#include "common/toml/toml_reader.hpp"
 #include "controllers/laws.hpp"
-#include "roster.hpp"
-#include "scole_model.hpp"
-#include "toml/toml_reader.hpp"
+#include "plant/scole_model.hpp"
+#include "scenario/roster.hpp"
 
 namespace scole {
 
@@ -60,15 +60,13 @@ std::string scenarios_dir() {
 std::string default_scenario_name() { return "fig6_roll30_udc10"; }
 
 std::string resolve_scenario(const std::string& name_or_path) {
-  if (name_or_path.find('/') != std::string::npos || file_exists(name_or_path))
-    return name_or_path;
+  if (name_or_path.find('/') != std::string::npos || file_exists(name_or_path)) return name_or_path;
   const std::string p = scenarios_dir() + "/" + name_or_path + ".toml";
   if (file_exists(p)) return p;
   throw std::invalid_argument("unknown scenario '" + name_or_path + "' (no file " + p + ")");
 }
 
-std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s,
-                                        bool limits) {
+std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s, bool limits) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<ActuatorEntry> out;
   auto add = [&](const std::string& node, const std::string& dir, double limit) {
@@ -145,8 +143,10 @@ ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::s
     if (skip.count(key)) continue;
     const std::string full = tn + "." + Reader::quote_key(key);
     if (!params) {  // external
-      if (v.is_string()) law.words[key] = v.as_string()->get();
-      else law.numbers[key] = r.number(c, tn, key);
+      if (v.is_string())
+        law.words[key] = v.as_string()->get();
+      else
+        law.numbers[key] = r.number(c, tn, key);
       continue;
     }
     const LawParam* lp = nullptr;
@@ -155,8 +155,8 @@ ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::s
     if (!lp) {
       std::string keys;
       for (const auto& q : *params) keys += (keys.empty() ? "" : ", ") + q.key;
-      r.fail("unknown key '" + full + "' for type \"" + law.type + "\" (its keys: " +
-             (keys.empty() ? std::string("none") : keys) + ")");
+      r.fail("unknown key '" + full + "' for type \"" + law.type +
+             "\" (its keys: " + (keys.empty() ? std::string("none") : keys) + ")");
     }
     switch (lp->kind) {
       case LawParamKind::Real: {
@@ -176,10 +176,12 @@ ControllerSettings parse_law(const Reader& r, const toml::table& c, const std::s
       }
       case LawParamKind::Flag: {
         double x = 0;
-        if (auto b = v.as_boolean()) x = b->get() ? 1 : 0;
+        if (auto b = v.as_boolean())
+          x = b->get() ? 1 : 0;
         else if (auto i = v.as_integer(); i && (i->get() == 0 || i->get() == 1))
           x = static_cast<double>(i->get());
-        else r.fail("'" + full + "' = " + Reader::show(v) + ": expected true, false, 0 or 1");
+        else
+          r.fail("'" + full + "' = " + Reader::show(v) + ": expected true, false, 0 or 1");
         law.numbers[key] = x;
         break;
       }
@@ -209,7 +211,8 @@ std::vector<int> actuator_indices(const Reader& r, const toml::table& c, const s
       if (sc.actuators[i].name == n) found = static_cast<int>(i);
     if (found < 0)
       r.fail("'" + tn + ".actuators': unknown actuator " + Reader::quote(n) +
-             " (not among those of 'actuators.set' = \"" + sc.actuator_set + "\" and [[actuator]])");
+             " (not among those of 'actuators.set' = \"" + sc.actuator_set +
+             "\" and [[actuator]])");
     if (std::find(idx.begin(), idx.end(), found) != idx.end())
       r.fail("'" + tn + ".actuators': \"" + n + "\" named twice");
     idx.push_back(found);
@@ -236,7 +239,8 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     d.name = r.string(t, tn, "name");
     valid_name(r, tn + ".name", d.name);
     d.law = parse_law(r, t, tn, {"name", "actuators", "per_node", "active", "shadow"});
-    if (t.get("actuators")) d.actuators = actuator_indices(r, t, tn, sc);
+    if (t.get("actuators"))
+      d.actuators = actuator_indices(r, t, tn, sc);
     else
       for (int a = 0; a < p; ++a) d.actuators.push_back(a);
     d.per_node = r.boolean_or(t, tn, "per_node", false);
@@ -272,8 +276,9 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
       if (!taken[a]) main.actuators.push_back(a);
     if (main.actuators.empty()) {
       if (r.table_opt("controller") && main.law.type != "none")
-        r.fail("'controller' drives no actuator: the active [[controllers]] drive them all "
-               "(give 'controller.actuators', or make the other controllers standbys)");
+        r.fail(
+            "'controller' drives no actuator: the active [[controllers]] drive them all "
+            "(give 'controller.actuators', or make the other controllers standbys)");
       main.active = false;  // the others drive everything
     }
   }
@@ -303,7 +308,8 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
       if (owner[a].empty())
         r.fail("actuator '" + sc.actuators[a].name +
                "' is driven by no active controller (the actuators of 'controller' and of the "
-               "active [[controllers]]: " + (keys.empty() ? std::string("none") : keys) + ")");
+               "active [[controllers]]: " +
+               (keys.empty() ? std::string("none") : keys) + ")");
   }
 
   each_table(r, root, "swap", [&](const toml::table& t, const std::string& tn) {
@@ -328,20 +334,27 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
            {"controller", "fallback", "max_restarts", "restart_timeout_s", "lease_s"});
     sc.faults.lease_s = r.number_in_or(*f, "faults", "lease_s", 0.1, 60, 1.0);
     const std::string pol = r.string_or(*f, "faults", "controller", "abort");
-    if (pol == "abort") sc.faults.controller = ControllerFaultPolicy::Abort;
-    else if (pol == "restart") sc.faults.controller = ControllerFaultPolicy::Restart;
-    else if (pol == "fallback") sc.faults.controller = ControllerFaultPolicy::Fallback;
-    else r.fail("'faults.controller' = \"" + pol + "\": expected abort, restart or fallback");
+    if (pol == "abort")
+      sc.faults.controller = ControllerFaultPolicy::Abort;
+    else if (pol == "restart")
+      sc.faults.controller = ControllerFaultPolicy::Restart;
+    else if (pol == "fallback")
+      sc.faults.controller = ControllerFaultPolicy::Fallback;
+    else
+      r.fail("'faults.controller' = \"" + pol + "\": expected abort, restart or fallback");
     sc.faults.fallback = r.string_or(*f, "faults", "fallback", "");
     sc.faults.max_restarts =
         static_cast<int>(r.integer_in_or(*f, "faults", "max_restarts", 0, 1000, 3));
     sc.faults.restart_timeout_s = r.number_in_or(*f, "faults", "restart_timeout_s", 0, 86400, 30);
     if (!(sc.faults.restart_timeout_s > 0)) r.fail("'faults.restart_timeout_s' must be positive");
     if (sc.faults.controller == ControllerFaultPolicy::Fallback) {
-      if (sc.faults.fallback.empty()) r.fail("'faults.fallback': policy fallback needs the standby's name");
+      if (sc.faults.fallback.empty())
+        r.fail("'faults.fallback': policy fallback needs the standby's name");
       const int i = controller_index(sc, sc.faults.fallback);
       if (i < 0) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\": no such controller");
-      if (sc.controllers[i].active) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\" is active from step 0, not a standby");
+      if (sc.controllers[i].active)
+        r.fail("'faults.fallback' = \"" + sc.faults.fallback +
+               "\" is active from step 0, not a standby");
     }
   }
   each_table(r, root, "launch", [&](const toml::table& t, const std::string& tn) {
@@ -351,7 +364,8 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     e.command = r.string_or(t, tn, "command", "");
     e.join = r.boolean_or(t, tn, "join", false);
     e.exe = r.string_or(t, tn, "exe", "");
-    if (!e.exe.empty() && e.join) r.fail("'" + tn + ".exe': a joined component is started by someone else");
+    if (!e.exe.empty() && e.join)
+      r.fail("'" + tn + ".exe': a joined component is started by someone else");
     if (!e.exe.empty() && e.command.empty()) e.command = "{exe} {args}";
     if (e.join == !e.command.empty())
       r.fail("'" + tn + "': give either 'command' (a template) or 'join = true'");
@@ -384,10 +398,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     throw std::invalid_argument(os.str());
   }
   Reader r(root, source_path);
-  static const std::set<std::string> top = {"scenario", "plant",   "limits",   "maneuver",
-                                            "actuators", "actuator", "sensors", "sensor",
-                                            "disturbance", "controller", "controllers",
-                                            "swap", "faults", "launch", "design"};
+  static const std::set<std::string> top = {"scenario",    "plant",      "limits",      "maneuver",
+                                            "actuators",   "actuator",   "sensors",     "sensor",
+                                            "disturbance", "controller", "controllers", "swap",
+                                            "faults",      "launch",     "design"};
   for (const auto& [k, v] : root)
     if (!top.count(std::string(k.str())))
       r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
@@ -405,10 +419,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   for (char ch : model)
     if (static_cast<unsigned char>(ch) < 0x20)
       r.fail("'scenario.model' = " + Reader::quote(model) + ": a path has no control character");
-  sc.model_path = model.empty() ? default_model_path()
-                  : model[0] == '/' ? model : dir_of(source_path) + "/" + model;
+  sc.model_path = model.empty()     ? default_model_path()
+                  : model[0] == '/' ? model
+                                    : dir_of(source_path) + "/" + model;
   const double dt = r.number(s, "scenario", "dt_s");
-  if (!(dt >= 1e-6) || dt > 10) r.fail("'scenario.dt_s' = " + num(dt) + ": expected 1e-6 <= dt_s <= 10");
+  if (!(dt >= 1e-6) || dt > 10)
+    r.fail("'scenario.dt_s' = " + num(dt) + ": expected 1e-6 <= dt_s <= 10");
   sc.dt_ns = std::llround(dt * 1e9);
   if (std::abs(sc.dt_ns * 1e-9 - dt) > 1e-15 * dt + 1e-18 || sc.dt_ns <= 0)
     r.fail("'scenario.dt_s' must be a whole number of nanoseconds");
@@ -430,8 +446,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     r.fail("'scenario.secure' = " + Reader::quote(sc.secure) + ": expected none, sign or encrypt");
 
   if (const toml::table* p = r.table_opt("plant")) {
-    r.only(*p, "plant", {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient",
-                         "orbit_radius_ft", "local_vertical"});
+    r.only(*p, "plant",
+           {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient", "orbit_radius_ft",
+            "local_vertical"});
     // The orbit keys are checked whether or not gravity_gradient uses them.
     const bool gg = r.boolean_or(*p, "plant", "gravity_gradient", false);
     // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
@@ -450,18 +467,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       sc.plant.local_vertical = lv;
     }
     const std::string order = r.string_or(*p, "plant", "order", "quasi_modal");
-    if (order == "quasi_modal") sc.plant.order = PlantOrder::QuasiModal;
-    else if (order == "full") sc.plant.order = PlantOrder::Full;
-    else r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
+    if (order == "quasi_modal")
+      sc.plant.order = PlantOrder::QuasiModal;
+    else if (order == "full")
+      sc.plant.order = PlantOrder::Full;
+    else
+      r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
     // Quasi-modal: CVODE (default) or exact stepping where the coefficients are constant; full
     // order: the exponential integrator in the complete modal basis (default) or CVODE's BDF.
     const bool full = sc.plant.order == PlantOrder::Full;
-    const std::string integ = r.string_or(*p, "plant", "integrator", full ? "exponential" : "cvode");
+    const std::string integ =
+        r.string_or(*p, "plant", "integrator", full ? "exponential" : "cvode");
     sc.plant.exact_when_constant = false;
     sc.plant.full_integrator = FullOrderIntegrator::Exponential;
-    if (integ == "cvode") sc.plant.full_integrator = FullOrderIntegrator::Cvode;
-    else if (integ == "exact_when_constant" && !full) sc.plant.exact_when_constant = true;
-    else if (integ == "exponential" && full) sc.plant.full_integrator = FullOrderIntegrator::Exponential;
+    if (integ == "cvode")
+      sc.plant.full_integrator = FullOrderIntegrator::Cvode;
+    else if (integ == "exact_when_constant" && !full)
+      sc.plant.exact_when_constant = true;
+    else if (integ == "exponential" && full)
+      sc.plant.full_integrator = FullOrderIntegrator::Exponential;
     else
       r.fail("'plant.integrator' = \"" + integ + "\": expected " +
              (full ? "\"exponential\" or \"cvode\" with 'plant.order' = \"full\""
@@ -485,10 +509,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   }
   if (const toml::table* l = r.table_opt("limits")) {
     r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
-    sc.max_relative_rotation_rad = r.number_or(*l, "limits", "max_relative_rotation_rad",
-                                               sc.max_relative_rotation_rad);
-    sc.max_displacement_ft = r.number_or(*l, "limits", "max_displacement_ft",
-                                         sc.max_displacement_ft);
+    sc.max_relative_rotation_rad =
+        r.number_or(*l, "limits", "max_relative_rotation_rad", sc.max_relative_rotation_rad);
+    sc.max_displacement_ft =
+        r.number_or(*l, "limits", "max_displacement_ft", sc.max_displacement_ft);
     if (!(sc.max_relative_rotation_rad > 0) || sc.max_relative_rotation_rad > 1e6)
       r.fail("'limits.max_relative_rotation_rad' = " + num(sc.max_relative_rotation_rad) +
              ": expected a number in (0, 1e6]");
@@ -497,8 +521,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
              ": expected a number in (0, 1e6]");
   }
   if (const toml::table* m = r.table_opt("maneuver")) {
-    r.only(*m, "maneuver", {"axis", "angle_deg", "M_max_ftlb", "switching", "realization",
-                            "moment_node", "distribution_mass_error"});
+    r.only(*m, "maneuver",
+           {"axis", "angle_deg", "M_max_ftlb", "switching", "realization", "moment_node",
+            "distribution_mass_error"});
     ManeuverSettings& ms = sc.maneuver;
     ms.enabled = true;
     if (m->get("axis")) {
@@ -512,21 +537,28 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     if (!(ms.M_max_ftlb > 0) || ms.M_max_ftlb > 1e6)
       r.fail("'maneuver.M_max_ftlb' = " + num(ms.M_max_ftlb) + ": expected a number in (0, 1e6]");
     const std::string sw = r.string_or(*m, "maneuver", "switching", "discrete");
-    if (sw == "discrete") ms.discrete_switching = true;
-    else if (sw == "continuous") ms.discrete_switching = false;
-    else r.fail("'maneuver.switching' = \"" + sw + "\": expected \"discrete\" or \"continuous\"");
+    if (sw == "discrete")
+      ms.discrete_switching = true;
+    else if (sw == "continuous")
+      ms.discrete_switching = false;
+    else
+      r.fail("'maneuver.switching' = \"" + sw + "\": expected \"discrete\" or \"continuous\"");
     const std::string re = r.string_or(*m, "maneuver", "realization", "shuttle");
-    if (re == "shuttle") ms.realization = ManeuverRealization::Shuttle;
-    else if (re == "distributed") ms.realization = ManeuverRealization::Distributed;
-    else r.fail("'maneuver.realization' = \"" + re + "\": expected \"shuttle\" or \"distributed\"");
+    if (re == "shuttle")
+      ms.realization = ManeuverRealization::Shuttle;
+    else if (re == "distributed")
+      ms.realization = ManeuverRealization::Distributed;
+    else
+      r.fail("'maneuver.realization' = \"" + re + "\": expected \"shuttle\" or \"distributed\"");
     ms.moment_node = r.string_or(*m, "maneuver", "moment_node", "shuttle");
     if (m->get("moment_node") && ms.realization != ManeuverRealization::Shuttle)
       r.fail("'maneuver.moment_node' is for 'maneuver.realization' = \"shuttle\" only");
     ms.distribution_mass_error =
         r.number_in_or(*m, "maneuver", "distribution_mass_error", 0, 0.99, 0);
     if (m->get("distribution_mass_error") && ms.realization != ManeuverRealization::Distributed)
-      r.fail("'maneuver.distribution_mass_error' is for 'maneuver.realization' = "
-             "\"distributed\" only");
+      r.fail(
+          "'maneuver.distribution_mass_error' is for 'maneuver.realization' = "
+          "\"distributed\" only");
   }
   bool limits = false;
   if (const toml::table* a = r.table_opt("actuators")) {
@@ -587,9 +619,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       e.node = r.string(t, tn, "node");
       check_node(tn + ".node", e.node);
     }
-    if (!existing || t.contains("dir")) e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
+    if (!existing || t.contains("dir"))
+      e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
     e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir)));
-    e.limit = r.number_or(t, tn, "limit", existing ? e.limit : std::numeric_limits<double>::infinity());
+    e.limit =
+        r.number_or(t, tn, "limit", existing ? e.limit : std::numeric_limits<double>::infinity());
     if (!(e.limit > 0) || (t.get("limit") && e.limit > 1e9))
       r.fail("'" + tn + ".limit' = " + num(e.limit) + ": expected a number in (0, 1e9]");
     e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
@@ -620,8 +654,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     for (const auto& n : st.nodes)
       for (int d = 0; d < 6; ++d)
         for (auto k : kinds_all)
-          sc.sensors.push_back({n.name + "_" + dir_name(d) + "_" + kind_names[static_cast<int>(k)],
-                                n.name, d, k});
+          sc.sensors.push_back(
+              {n.name + "_" + dir_name(d) + "_" + kind_names[static_cast<int>(k)], n.name, d, k});
   }
   each_table(r, root, "sensor", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "dir", "kind"});
@@ -630,9 +664,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
     check_node(tn + ".node", e.node);
     e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
     e.kind = parse_kind(r, tn + ".kind", r.string(t, tn, "kind"));
-    e.name = r.safe_name(tn + ".name",
-                         r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir) + "_" +
-                                                        kind_names[static_cast<int>(e.kind)]));
+    e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name",
+                                                   e.node + "_" + dir_name(e.dir) + "_" +
+                                                       kind_names[static_cast<int>(e.kind)]));
     sc.sensors.push_back(e);
   });
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "actuators/actuator.hpp"
-#include "dynamics.hpp"
+#include "plant/dynamics.hpp"
 #include "sensors/sensor.hpp"
 
 namespace scole {
@@ -49,27 +49,27 @@ struct Disturbance {
   bool enabled = false;
   std::string node;
   int dir = 1;
-  double force_lbf = 0;     // held over [start, start + duration)
+  double force_lbf = 0;  // held over [start, start + duration)
   long long start_step = 0;
   long long duration_steps = 1;
 };
 
 struct ControllerSettings {
-  std::string type = "none";               // none | udc | udc_decentralized | natural | ...
-  std::map<std::string, double> numbers;   // law parameters (alpha_per_s, R, q, ...)
+  std::string type = "none";              // none | udc | udc_decentralized | natural | ...
+  std::map<std::string, double> numbers;  // law parameters (alpha_per_s, R, q, ...)
   std::map<std::string, std::string> words;
-  std::string key = "controller";          // its table: "controller" or "controllers[i]"
+  std::string key = "controller";  // its table: "controller" or "controllers[i]"
 };
 
 // One controller of a scenario: a law driving a set of actuators, as one process or (per_node)
 // as one process per actuator reading only its collocated sensor channels.
 struct ControllerDef {
-  std::string name;              // "controller" for [controller]; [[controllers]] name
+  std::string name;  // "controller" for [controller]; [[controllers]] name
   ControllerSettings law;
-  std::vector<int> actuators;    // indices into Scenario::actuators, ascending
+  std::vector<int> actuators;  // indices into Scenario::actuators, ascending
   bool per_node = false;
-  bool active = false;           // drives its actuators from step 0 (else a standby)
-  bool shadow = false;           // a standby started with the run, computing in shadow
+  bool active = false;  // drives its actuators from step 0 (else a standby)
+  bool shadow = false;  // a standby started with the run, computing in shadow
 };
 
 // A controller swap: from `step` on, `to` drives the actuators `from` drove.
@@ -83,8 +83,8 @@ enum class ControllerFaultPolicy { Abort, Restart, Fallback };
 
 struct FaultSettings {
   ControllerFaultPolicy controller = ControllerFaultPolicy::Abort;
-  std::string fallback;       // the standby that takes over (policy fallback)
-  int max_restarts = 3;       // per controller process (policy restart)
+  std::string fallback;  // the standby that takes over (policy fallback)
+  int max_restarts = 3;  // per controller process (policy restart)
   double restart_timeout_s = 30;
   // The liveliness lease of every member's writers ('faults.lease_s', 0.1..60 s; scole run
   // --lease-s wins): a member that dies or stops, local or remote, is stated lost within
@@ -100,8 +100,8 @@ struct LaunchEntry {
                                         // name, or "controllers" (every controller)
   std::string command;                  // template: {exe} {args} {component} {run_id} {domain}
   bool join = false;
-  std::string exe;                      // the program to start instead of scole-<component>
-                                        // (a component built outside the project); "": ours
+  std::string exe;  // the program to start instead of scole-<component>
+                    // (a component built outside the project); "": ours
 };
 
 struct Scenario {
@@ -131,7 +131,7 @@ struct Scenario {
   double sensor_noise_std = 0, sensor_quantum = 0, sensor_bias = 0;
   std::uint64_t seed = 1;
   Disturbance disturbance;
-  ControllerSettings controller;          // the law of controllers[0] ([controller])
+  ControllerSettings controller;           // the law of controllers[0] ([controller])
   std::vector<ControllerDef> controllers;  // [controller] first, then [[controllers]]
   std::vector<SwapEntry> swaps;            // [[swap]], in step order
   FaultSettings faults;
@@ -161,7 +161,6 @@ std::string default_scenario_name();
 
 // The actuator sets of the paper, by name: shuttle6, scole10, scole12, distributed (every node
 // DOF), none. With `limits` the saturation limits of Sec. VII (2 lb, 20 ft-lb, 0.15 lb).
-std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s,
-                                        bool limits);
+std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure& s, bool limits);
 
 }  // namespace scole

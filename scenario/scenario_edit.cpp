@@ -1,4 +1,4 @@
-#include "scenario_edit.hpp"
+#include "scenario/scenario_edit.hpp"
 
 #include <sstream>
 #include <stdexcept>

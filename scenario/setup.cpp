@@ -1,4 +1,4 @@
-#include "setup.hpp"
+#include "scenario/setup.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lumped_mass.hpp"
-#include "scole_model.hpp"
+#include "plant/lumped_mass.hpp"
+#include "plant/scole_model.hpp"
 
 namespace scole {
 
@@ -57,10 +57,10 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
         throw std::invalid_argument("the maneuver's duration is not finite");
     } catch (const std::invalid_argument& e) {
       std::ostringstream os;
-      os << std::setprecision(17) << sc.source_path << ": 'maneuver.angle_deg' = "
-         << sc.maneuver.angle_rad * 180 / 3.14159265358979323846
-         << ", 'maneuver.M_max_ftlb' = " << sc.maneuver.M_max_ftlb
-         << " (about an axis of inertia " << s.I_axis << " slug ft^2): " << e.what();
+      os << std::setprecision(17) << sc.source_path
+         << ": 'maneuver.angle_deg' = " << sc.maneuver.angle_rad * 180 / 3.14159265358979323846
+         << ", 'maneuver.M_max_ftlb' = " << sc.maneuver.M_max_ftlb << " (about an axis of inertia "
+         << s.I_axis << " slug ft^2): " << e.what();
       throw std::invalid_argument(os.str());
     }
   }
@@ -95,8 +95,8 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
     a.saturation = e.limit;
     a.failure = e.failure;
     a.fail_step = e.fail_step;
-    if (a.node == s.moment_node && a.dir >= 3) s.maneuver_actuators[a.dir - 3] =
-        static_cast<int>(s.actuators.size());
+    if (a.node == s.moment_node && a.dir >= 3)
+      s.maneuver_actuators[a.dir - 3] = static_cast<int>(s.actuators.size());
     s.actuators.push_back(a);
   }
   for (const auto& e : sc.sensors) {
@@ -215,9 +215,15 @@ Eigen::VectorXd sensor_truth(const RunSetup& s, const double* x, const double* x
   for (size_t i = 0; i < s.sensors.size(); ++i) {
     const int d = 6 * s.sensors[i].node + s.sensors[i].dir;
     switch (s.sensors[i].kind) {
-      case SensorSpec::Kind::Displacement: y(i) = x[d]; break;
-      case SensorSpec::Kind::Velocity: y(i) = x_dot[d]; break;
-      case SensorSpec::Kind::Acceleration: y(i) = x_ddot[d]; break;
+      case SensorSpec::Kind::Displacement:
+        y(i) = x[d];
+        break;
+      case SensorSpec::Kind::Velocity:
+        y(i) = x_dot[d];
+        break;
+      case SensorSpec::Kind::Acceleration:
+        y(i) = x_ddot[d];
+        break;
     }
   }
   return y;
@@ -232,8 +238,7 @@ Eigen::VectorXd maneuver_command(const RunSetup& s, long long k) {
     const double wd = s.command.moment_at_step(k) / s.I_axis;
     const double w = s.command.theta_dot(k * s.sc.dt_s());
     for (size_t d = 0; d < s.dof_actuator.size(); ++d)
-      if (s.dof_actuator[d] >= 0)
-        c(s.dof_actuator[d]) = wd * s.Fa_dist(d) + w * w * s.Fcen_dist(d);
+      if (s.dof_actuator[d] >= 0) c(s.dof_actuator[d]) = wd * s.Fa_dist(d) + w * w * s.Fcen_dist(d);
     return c;
   }
   const Eigen::Vector3d m = s.command.moment_at_step(k) * s.command.axis();
@@ -254,8 +259,8 @@ ForceProfile with_disturbance(const RunSetup& s, long long k, ForceProfile p) {
     v(n) = last;
   };
   const Disturbance& d = s.sc.disturbance;
-  const double f = d.enabled && k >= d.start_step && k < d.start_step + d.duration_steps
-                       ? d.force_lbf : 0.0;
+  const double f =
+      d.enabled && k >= d.start_step && k < d.start_step + d.duration_steps ? d.force_lbf : 0.0;
   grow(p.F_start, f);
   grow(p.Fc_applied, 0.0);
   grow(p.a_per_s, 0.0);  // a = b = 0: constant over the interval
@@ -283,14 +288,13 @@ bool finite(const Eigen::VectorXd& v) {
 }  // namespace
 
 std::string check_state(const RunSetup& s, const PlantOutput& o) {
-  if (!finite(o.x) || !finite(o.x_dot) || !finite(o.x_ddot))
-    return "non-finite plant state";
+  if (!finite(o.x) || !finite(o.x_dot) || !finite(o.x_ddot)) return "non-finite plant state";
   const Eigen::Vector3d rot = antenna_rotation(s, o.x);
   if (rot.cwiseAbs().maxCoeff() > s.sc.max_relative_rotation_rad) {
     std::ostringstream os;
     os << "small-motion assumption broken: antenna rotation relative to the shuttle "
-       << rot.cwiseAbs().maxCoeff() << " rad > limits.max_relative_rotation_rad = "
-       << s.sc.max_relative_rotation_rad;
+       << rot.cwiseAbs().maxCoeff()
+       << " rad > limits.max_relative_rotation_rad = " << s.sc.max_relative_rotation_rad;
     return os.str();
   }
   // Elastic displacement: x less its rigid-body part.

@@ -13,12 +13,12 @@
 
 #include "actuators/actuator.hpp"
 #include "controllers/controller.hpp"
-#include "controllers/maneuver.hpp"
-#include "dynamics.hpp"
-#include "fem.hpp"
-#include "modes.hpp"
-#include "rotating.hpp"
-#include "scenario.hpp"
+#include "maneuver/maneuver.hpp"
+#include "plant/dynamics.hpp"
+#include "plant/fem.hpp"
+#include "plant/modes.hpp"
+#include "plant/rotating.hpp"
+#include "scenario/scenario.hpp"
 #include "sensors/sensor.hpp"
 
 namespace scole {
@@ -42,8 +42,8 @@ struct RunSetup {
   Maneuver command = Maneuver::rest();    // the profile the maneuver command issues
   std::vector<ActuatorSpec> actuators;    // Eq. (27) per actuator, saturation in command units
   std::vector<SensorSpec> sensors;
-  Eigen::MatrixXd B;         // dof x (actuators + 1): the last column is the disturbance
-  Eigen::VectorXd Va, Vc;    // the maneuver's applied load per theta_ddot, theta_dot^2
+  Eigen::MatrixXd B;       // dof x (actuators + 1): the last column is the disturbance
+  Eigen::VectorXd Va, Vc;  // the maneuver's applied load per theta_ddot, theta_dot^2
   DesignModel design;
   // The Eq. (22) loads per theta_ddot and theta_dot^2 as the distributed maneuver computes
   // them: rt.Fa and rt.Fcen with each node's share off by the scenario's
@@ -53,8 +53,8 @@ struct RunSetup {
   int moment_node = 0;                  // maneuver.moment_node (the shuttle by default)
   std::vector<int> dof_actuator;        // distributed maneuver: the actuator at each DOF
   int shuttle = 0, hub = 0;
-  double I_axis = 0;         // n^T I_cm n, slug ft^2
-  Eigen::MatrixXd Xr, MXr;   // rigid-body modes and M times them (elastic part of x)
+  double I_axis = 0;        // n^T I_cm n, slug ft^2
+  Eigen::MatrixXd Xr, MXr;  // rigid-body modes and M times them (elastic part of x)
 };
 
 // Throws std::invalid_argument naming what is wrong.

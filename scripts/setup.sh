@@ -7,7 +7,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools libfastrtps-dev libfastcdr-dev fastddsgen
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox iproute2 procps
+  gnuplot-nox iproute2 procps clang-format
   libhdf5-dev python3-h5py slurm-wlm munge
   pybind11-dev python3-dev python3-numpy
 )

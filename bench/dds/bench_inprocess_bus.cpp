@@ -6,7 +6,7 @@
 #include <chrono>
 #include <vector>
 
-#include "dds/transport.hpp"
+#include "common/dds/transport.hpp"
 
 namespace {
 

@@ -1,3 +1,3 @@
 add_executable(bench_plant bench_plant.cpp)
-target_link_libraries(bench_plant PRIVATE scole_sim benchmark::benchmark)
+target_link_libraries(bench_plant PRIVATE scole_run benchmark::benchmark)
 target_compile_definitions(bench_plant PRIVATE SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}")

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "scenario.hpp"
-#include "scole_model.hpp"
-#include "inprocess.hpp"
-#include "plant/plant_node.hpp"
-#include "setup.hpp"
+#include "nodes/plant/plant_node.hpp"
+#include "plant/scole_model.hpp"
+#include "run/inprocess.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/setup.hpp"
 
 namespace {
 
@@ -57,7 +57,11 @@ void BM_Roll30InProcessExactWhenConstant(benchmark::State& state) {
   state.counters["x_realtime"] = benchmark::Counter(steps * sc.dt_s(), benchmark::Counter::kIsRate);
   state.counters["modes"] = sc.plant.modes;
 }
-BENCHMARK(BM_Roll30InProcessExactWhenConstant)->Arg(11)->Arg(15)->Arg(21)->Arg(36)
+BENCHMARK(BM_Roll30InProcessExactWhenConstant)
+    ->Arg(11)
+    ->Arg(15)
+    ->Arg(21)
+    ->Arg(36)
     ->Unit(benchmark::kMillisecond);
 
 // The default scenario (UDC on 10 collocated pairs), in process, both integrators.
@@ -82,7 +86,8 @@ void PlantSteps(benchmark::State& state, scole::Scenario sc) {
   const long rhs0 = plant->rhs_evaluations();
   for (auto _ : state) {
     const Eigen::VectorXd cmd = scole::maneuver_command(s, k);
-    plant->advance(scole::with_disturbance(s, k, bank.step(k, scole::actuator_input(s, cmd), sc.dt_s())));
+    plant->advance(
+        scole::with_disturbance(s, k, bank.step(k, scole::actuator_input(s, cmd), sc.dt_s())));
     benchmark::DoNotOptimize(plant->output().energy_total);
     ++k;
   }
@@ -116,7 +121,12 @@ void BM_PlantFullOrderMesh(benchmark::State& state) {
   PlantSteps(state, sc);
   std::remove(path.c_str());
 }
-BENCHMARK(BM_PlantFullOrderMesh)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Iterations(20)
+BENCHMARK(BM_PlantFullOrderMesh)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Iterations(20)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -13,9 +13,9 @@
 #include <cstring>
 #include <string>
 
-#include "fem.hpp"
-#include "modes.hpp"
-#include "scole_model.hpp"
+#include "plant/fem.hpp"
+#include "plant/modes.hpp"
+#include "plant/scole_model.hpp"
 
 namespace {
 
@@ -38,8 +38,8 @@ scole::Structure free_tube(int n) {
   for (int i = 0; i <= n; ++i)
     s.nodes.push_back({"n" + std::to_string(i), Eigen::Vector3d(10.0 * i / n, 0, 0)});
   for (int i = 0; i < n; ++i)
-    s.elements.push_back({"e" + std::to_string(i), i, i + 1, scole::TubeSection{0.1, 0.01},
-                          "steel"});
+    s.elements.push_back(
+        {"e" + std::to_string(i), i, i + 1, scole::TubeSection{0.1, 0.01}, "steel"});
   return s;
 }
 
@@ -93,15 +93,16 @@ int main(int argc, char** argv) {
   int dense_max = 3000;
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--dense-max-dof") == 0) dense_max = std::atoi(argv[i + 1]);
-  std::printf("lowest 16 modes (6 rigid, 10 elastic); times in s, peak RSS in MiB of a process "
-              "that does only this\n");
+  std::printf(
+      "lowest 16 modes (6 rigid, 10 elastic); times in s, peak RSS in MiB of a process "
+      "that does only this\n");
   std::printf("%-22s %6s %7s %9s %9s %9s %9s %12s %12s\n", "mesh", "solver", "DOF", "nnz(K)",
               "assemble", "eigen", "RSS", "f1 (Hz)", "f10 (Hz)");
   const int scole_meshes[][2] = {{5, 2}, {20, 8}, {40, 16}, {80, 32}, {200, 50}};
   for (const auto& m : scole_meshes) {
     const scole::Structure s = scole_mesh(m[0], m[1]);
-    const std::string label = "scole mast " + std::to_string(m[0]) + " tube " +
-                              std::to_string(m[1]);
+    const std::string label =
+        "scole mast " + std::to_string(m[0]) + " tube " + std::to_string(m[1]);
     if (s.dof() <= dense_max) in_child(label.c_str(), s, true);
     in_child(label.c_str(), s, false);
   }

@@ -2,9 +2,9 @@
 // Run: build/bin/bench_modes   (prints a table; never fails)
 #include <benchmark/benchmark.h>
 
-#include "fem.hpp"
-#include "modes.hpp"
-#include "scole_model.hpp"
+#include "plant/fem.hpp"
+#include "plant/modes.hpp"
+#include "plant/scole_model.hpp"
 
 namespace {
 

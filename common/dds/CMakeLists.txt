@@ -8,7 +8,7 @@ add_library(scole_dds STATIC
   fastdds_transport.cpp
   inprocess_transport.cpp
   transport.cpp)
-target_include_directories(scole_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>)
+target_link_libraries(scole_dds PUBLIC scole_includes)
 # The sample structs are generated from the IDL (idl/CMakeLists.txt) and reach application code
 # through dds/transport.hpp; the vendor libraries stay private: their headers never do.
 target_link_libraries(scole_dds PUBLIC scole_idl_samples PRIVATE scole_idl_cyclone scole_idl_fastdds)

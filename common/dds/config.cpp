@@ -1,5 +1,5 @@
 // Applying the shipped DDS XML configuration to a process.
-#include "dds/config.hpp"
+#include "common/dds/config.hpp"
 
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -8,8 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "paths/paths.hpp"
-
+#include "common/paths/paths.hpp"
 
 namespace scole::dds {
 namespace {
@@ -17,8 +16,9 @@ namespace {
 std::string existing_file(const std::filesystem::path& path, const std::string& profile) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument("DDS config profile '" + profile + "': file " + path.string() +
-                                " does not exist (config dir: SCOLE_CONFIG_DIR, else the data directory's config/)");
+    throw std::invalid_argument(
+        "DDS config profile '" + profile + "': file " + path.string() +
+        " does not exist (config dir: SCOLE_CONFIG_DIR, else the data directory's config/)");
   }
   return std::filesystem::absolute(path).lexically_normal().string();
 }
@@ -43,7 +43,9 @@ std::string config_dir() {
   return data_dir() + "/config";
 }
 
-AppliedConfig apply_config(const std::string& profile) { return apply_config(profile, config_dir()); }
+AppliedConfig apply_config(const std::string& profile) {
+  return apply_config(profile, config_dir());
+}
 
 AppliedConfig apply_config(const std::string& profile, const std::string& config) {
   const std::filesystem::path dir = config;

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "dds/cyclone_entities.hpp"
-#include "dds/generated/cyclone_traits.hpp"
-#include "dds/sample_wait.hpp"
-#include "dds/vendor_factories.hpp"
-#include "scole_idl/cyclone/scole.h"
+#include "common/dds/cyclone_entities.hpp"
+#include "common/dds/sample_wait.hpp"
+#include "common/dds/vendor_factories.hpp"
+#include "idl/cyclone/scole.h"
+#include "idl/cyclone_traits.hpp"
 
 namespace scole::dds {
 namespace {
@@ -26,10 +26,10 @@ using Clock = std::chrono::steady_clock;
 constexpr std::chrono::seconds kMaxBlocking{5};
 constexpr std::size_t kTakeBatch = 64;
 
-// QoS of an endpoint: RELIABLE KEEP_ALL VOLATILE, or durable: TRANSIENT_LOCAL; a writer keeps the last
-// sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for
-// late joiners set to the same depth); a reader keeps everything it receives (KEEP_ALL), so a
-// burst of samples on one instance, bad ones included, never overwrites one not yet taken.
+// QoS of an endpoint: RELIABLE KEEP_ALL VOLATILE, or durable: TRANSIENT_LOCAL; a writer keeps the
+// last sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for late
+// joiners set to the same depth); a reader keeps everything it receives (KEEP_ALL), so a burst of
+// samples on one instance, bad ones included, never overwrites one not yet taken.
 cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
   cyclone::Qos qos = cyclone::reliable_keep_all_qos(kMaxBlocking);
   if (writer && o.depth > 0 && !o.transient_local)
@@ -80,7 +80,8 @@ class CycloneWriter final : public Writer<T> {
     typename Tr::Wire wire{};
     typename Tr::Lending lending;
     Tr::to_wire(sample, wire, lending);
-    cyclone::check(dds_write(writer_.get(), &wire), std::string("dds_write(") + Tr::desc().m_typename + ")");
+    cyclone::check(dds_write(writer_.get(), &wire),
+                   std::string("dds_write(") + Tr::desc().m_typename + ")");
     detail::count_write();
   }
 
@@ -189,8 +190,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
       std::array<void*, kTakeBatch> loaned{};
       std::array<dds_sample_info_t, kTakeBatch> infos{};
       const dds_return_t n = cyclone::check(
-          dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch),
-          "dds_take");
+          dds_take(reader_.get(), loaned.data(), infos.data(), kTakeBatch, kTakeBatch), "dds_take");
       for (dds_return_t i = 0; i < n; ++i) {
         const dds_sample_info_t& info = infos[static_cast<std::size_t>(i)];
         if (!info.valid_data) continue;
@@ -199,7 +199,8 @@ class CycloneReader final : public Reader<T>, public SampleWait {
             *static_cast<const typename Tr::Wire*>(loaned[static_cast<std::size_t>(i)])));
         ++taken;
       }
-      if (n > 0) cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
+      if (n > 0)
+        cyclone::check(dds_return_loan(reader_.get(), loaned.data(), n), "dds_return_loan");
       if (static_cast<std::size_t>(n) < kTakeBatch) {
         detail::count_take(taken);
         return taken;
@@ -212,7 +213,8 @@ class CycloneReader final : public Reader<T>, public SampleWait {
     auto it = sources_.find(publication);
     if (it != sources_.end()) return it->second;
     Source s;
-    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), publication)) {
+    if (dds_builtintopic_endpoint_t* ep =
+            dds_get_matched_publication_data(reader_.get(), publication)) {
       std::memcpy(s.prefix.data(), ep->participant_key.v, s.prefix.size());
       dds_builtintopic_free_endpoint(ep);
       sources_.emplace(publication, s);  // unknown ones are asked again next time

@@ -1,5 +1,5 @@
 // Internal: the member-level conversions the generated Cyclone traits
-// (dds/generated/cyclone_traits.hpp, from idl/gen_samples.py) are written in. Writing lends the
+// (idl/cyclone_traits.hpp, from idl/gen_samples.py) are written in. Writing lends the
 // sample's storage to the C struct idlc generates (dds_write serializes before returning);
 // reading copies the C struct into owned storage.
 #pragma once
@@ -9,7 +9,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "scole_idl/cyclone/scole.h"
+#include "idl/cyclone/scole.h"
 
 namespace scole::dds::cyclone {
 

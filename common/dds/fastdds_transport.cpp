@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "dds/fastdds_entities.hpp"
-#include "dds/generated/fastdds_traits.hpp"
-#include "dds/vendor_factories.hpp"
-#include "scole_idl/fastdds/scole.h"
-#include "scole_idl/fastdds/scolePubSubTypes.h"
+#include "common/dds/fastdds_entities.hpp"
+#include "common/dds/vendor_factories.hpp"
+#include "idl/fastdds/scole.h"
+#include "idl/fastdds/scolePubSubTypes.h"
+#include "idl/fastdds_traits.hpp"
 
 namespace scole::dds {
 namespace {
@@ -169,8 +169,8 @@ struct ReaderMatches final : fdds::DataReaderListener {
 // Durable: TRANSIENT_LOCAL; the writer keeps the last sample per instance (KEEP_LAST 1), a
 // reader everything it receives (KEEP_ALL: a burst on one instance never overwrites a sample
 // not yet taken).
-void make_durable(fdds::DurabilityQosPolicy& d, fdds::HistoryQosPolicy& h,
-                  const EndpointQos& o, bool writer) {
+void make_durable(fdds::DurabilityQosPolicy& d, fdds::HistoryQosPolicy& h, const EndpointQos& o,
+                  bool writer) {
   if (writer && o.depth > 0 && !o.transient_local) {
     h.kind = fdds::KEEP_LAST_HISTORY_QOS;
     h.depth = o.depth;
@@ -272,7 +272,8 @@ class FastDdsReader final : public Reader<T> {
       if (from != nullptr) {
         // Fast DDS's publication handle is the writer's GUID: its prefix is the participant's.
         Source s;
-        for (std::size_t i = 0; i < s.prefix.size(); ++i) s.prefix[i] = info.publication_handle.value[i];
+        for (std::size_t i = 0; i < s.prefix.size(); ++i)
+          s.prefix[i] = info.publication_handle.value[i];
         from->push_back(s);
       }
       out.push_back(Tr::from_wire(wire_));

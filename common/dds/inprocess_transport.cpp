@@ -26,8 +26,8 @@
 #include <utility>
 #include <vector>
 
-#include "dds/transport.hpp"
-#include "dds/vendor_factories.hpp"
+#include "common/dds/transport.hpp"
+#include "common/dds/vendor_factories.hpp"
 
 namespace scole::dds {
 namespace {
@@ -209,10 +209,10 @@ class InProcessWriter final : public Writer<T> {
   std::shared_ptr<TopicEntities<T>> topic_;  // guarded by the bus
   const EndpointQos qos_;
   const Source from_;
-  std::size_t matched_ = 0;                  // guarded by the bus
-  std::mutex mutex_;                         // guards queues_ and history_
+  std::size_t matched_ = 0;  // guarded by the bus
+  std::mutex mutex_;         // guards queues_ and history_
   std::vector<std::shared_ptr<Queue<T>>> queues_;
-  std::map<std::string, T> history_;         // last sample per key, if transient_local
+  std::map<std::string, T> history_;  // last sample per key, if transient_local
 };
 
 template <class T>
@@ -244,8 +244,7 @@ class InProcessReader final : public Reader<T> {
                         std::chrono::nanoseconds timeout) override {
     return queue_->take(out, from, timeout);
   }
-  void give_back(T&& sample) override { queue_->give_back(std::move(sample));
-  }
+  void give_back(T&& sample) override { queue_->give_back(std::move(sample)); }
 
   std::size_t matched_writers() override {
     std::lock_guard<std::mutex> lock(bus_->mutex);
@@ -266,7 +265,7 @@ class InProcessReader final : public Reader<T> {
   std::shared_ptr<Bus> bus_;
   std::shared_ptr<TopicEntities<T>> topic_;  // guarded by the bus
   const EndpointQos qos_;
-  std::size_t matched_ = 0;                  // guarded by the bus
+  std::size_t matched_ = 0;  // guarded by the bus
   std::shared_ptr<Queue<T>> queue_;
 };
 

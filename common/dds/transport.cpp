@@ -1,5 +1,5 @@
 // Vendor-neutral parts of the transport facade.
-#include "dds/transport.hpp"
+#include "common/dds/transport.hpp"
 
 #include <time.h>
 #include <unistd.h>
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "dds/config.hpp"
-#include "dds/vendor_factories.hpp"
+#include "common/dds/config.hpp"
+#include "common/dds/vendor_factories.hpp"
 
 namespace scole::dds {
 

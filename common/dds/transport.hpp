@@ -40,8 +40,8 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
-#include <optional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -52,7 +52,7 @@
 // The sample structs (FooSample per IDL struct Foo, DesignModelSampleData for
 // DesignModelSample), key_of(), fields() and SCOLE_DDS_SAMPLE_TYPES, generated from
 // idl/scole.idl by idl/gen_samples.py.
-#include "dds/generated/samples.hpp"
+#include "idl/samples.hpp"
 
 namespace scole::dds {
 
@@ -223,10 +223,10 @@ class Participant {
  protected:
   Participant() = default;
 
-#define SCOLE_DDS_DECLARE_ENDPOINTS(T)                                                   \
-  virtual std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,      \
-                                                const EndpointQos& qos) = 0;             \
-  virtual std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,      \
+#define SCOLE_DDS_DECLARE_ENDPOINTS(T)                                              \
+  virtual std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic, \
+                                                const EndpointQos& qos) = 0;        \
+  virtual std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic, \
                                                 const EndpointQos& qos) = 0;
   SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_DECLARE_ENDPOINTS)
 #undef SCOLE_DDS_DECLARE_ENDPOINTS
@@ -242,7 +242,7 @@ class Participant {
 
 // DDS Security of a participant: the builtin plugins of both vendors (PKI-DH authentication,
 // Access-Permissions access control, AES-GCM-GMAC cryptography), from the files of one
-// component's folder (what orchestrator/secure.hpp writes for each member of a run):
+// component's folder (what security/secure.hpp writes for each member of a run):
 //   identity_ca.pem     the run's CA certificate (it signs every identity)
 //   identity.pem        this participant's certificate, subject CN=<member>
 //   identity_key.pem    its private key (ECDSA P-256)
@@ -333,8 +333,8 @@ template <class T>
 bool bit_equal(const T& a, const T& b) {
   return std::apply(
       [&](const auto&... x) {
-        return std::apply(
-            [&](const auto&... y) { return (detail::bit_equal_member(x, y) && ...); }, fields(b));
+        return std::apply([&](const auto&... y) { return (detail::bit_equal_member(x, y) && ...); },
+                          fields(b));
       },
       fields(a));
 }

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "dds/transport.hpp"
+#include "common/dds/transport.hpp"
 
 namespace scole::dds {
 
@@ -30,14 +30,14 @@ class ParticipantOf : public Participant {
   std::uint32_t domain_id() const override { return domain_id_; }
 
  protected:
-#define SCOLE_DDS_FORWARD_ENDPOINTS(T)                                                    \
-  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic,               \
-                                        const EndpointQos& qos) override {                \
-    return static_cast<Impl*>(this)->template writer_of<T>(topic, qos);                   \
-  }                                                                                       \
-  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic,               \
-                                        const EndpointQos& qos) override {                \
-    return static_cast<Impl*>(this)->template reader_of<T>(topic, qos);                   \
+#define SCOLE_DDS_FORWARD_ENDPOINTS(T)                                      \
+  std::unique_ptr<Writer<T>> new_writer(const T*, const std::string& topic, \
+                                        const EndpointQos& qos) override {  \
+    return static_cast<Impl*>(this)->template writer_of<T>(topic, qos);     \
+  }                                                                         \
+  std::unique_ptr<Reader<T>> new_reader(const T*, const std::string& topic, \
+                                        const EndpointQos& qos) override {  \
+    return static_cast<Impl*>(this)->template reader_of<T>(topic, qos);     \
   }
   SCOLE_DDS_SAMPLE_TYPES(SCOLE_DDS_FORWARD_ENDPOINTS)
 #undef SCOLE_DDS_FORWARD_ENDPOINTS

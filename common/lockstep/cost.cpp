@@ -1,4 +1,4 @@
-#include "lockstep/cost.hpp"
+#include "common/lockstep/cost.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "dds/transport.hpp"
+#include "common/dds/transport.hpp"
 
 namespace scole::lockstep::cost {
 

@@ -4,10 +4,10 @@
 // start of stepping, end() its end (the first call counts); write() puts the difference in
 // $SCOLE_COST_DIR/<name>-<pid>.json when that variable is set, and does nothing otherwise.
 // With it set and SCOLE_COST_SPLIT=1 as well, the split of the CPU time too (it costs a few
-// thread-CPU clock reads a step and sample: about 3 % of the CPU, 5 % of the speed): the thread that called begin() (the node's or
-// the orchestrator's main thread) against the process's other threads (DDS's receive and
-// event threads, the recorder's writers), and of the main thread's, the time inside
-// Node::compute (Compute spans) and inside DDS writes and takes (dds::IoCounts).
+// thread-CPU clock reads a step and sample: about 3 % of the CPU, 5 % of the speed): the thread
+// that called begin() (the node's or the orchestrator's main thread) against the process's other
+// threads (DDS's receive and event threads, the recorder's writers), and of the main thread's, the
+// time inside Node::compute (Compute spans) and inside DDS writes and takes (dds::IoCounts).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "lockstep/lockstep.hpp"
+#include "common/lockstep/lockstep.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -10,8 +10,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "lockstep/record_batch.hpp"
-#include "paths/paths.hpp"
+#include "common/lockstep/record_batch.hpp"
+#include "common/paths/paths.hpp"
 
 namespace scole::lockstep {
 
@@ -67,7 +67,8 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
                         std::string& secure_root) {
   const std::string path = run_registry_dir() + "/" + id + ".json";
   std::ifstream f(path);
-  if (!f) throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
+  if (!f)
+    throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
   nlohmann::json j;
   long long pid = 0;
   try {
@@ -84,11 +85,11 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
     o.data_dir = j.value("data_dir", std::string());
     o.grant_window = checked_in_range(
         "'grant_window'", registry_int(j, "grant_window", o.grant_window), 1, kMaxGrantWindow);
-    o.record_batch = checked_record_batch(registry_int(j, "record_batch", o.record_batch),
-                                          "'record_batch'");
-    o.lease = std::chrono::milliseconds(checked_in_range(
-        "'lease_ms'", registry_int(j, "lease_ms", o.lease.count()), kLeaseMin.count(),
-        kLeaseMax.count()));
+    o.record_batch =
+        checked_record_batch(registry_int(j, "record_batch", o.record_batch), "'record_batch'");
+    o.lease = std::chrono::milliseconds(
+        checked_in_range("'lease_ms'", registry_int(j, "lease_ms", o.lease.count()),
+                         kLeaseMin.count(), kLeaseMax.count()));
     secure_root = j.value("secure_dir", std::string());
     pid = checked_in_range("'pid'", registry_int(j, "pid", 0), 0, INT_MAX);
   } catch (const std::exception& e) {
@@ -115,18 +116,26 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     const std::string key = argv[i];
     if (i + 1 >= argc) throw std::invalid_argument(key + ": missing value");
     const std::string v = argv[++i];
-    if (key == "--scenario") o.scenario_path = v;
-    else if (key == "--run-id") o.run_id = v;
+    if (key == "--scenario")
+      o.scenario_path = v;
+    else if (key == "--run-id")
+      o.run_id = v;
     else if (key == "--domain") {
       o.domain =
           static_cast<std::uint32_t>(checked_in_range(key, parse_int(key, v), 0, kMaxDomain));
       have_domain = true;
-    } else if (key == "--dds") o.vendor = dds::vendor_from_string(v);
-    else if (key == "--steps") o.steps = checked_steps(key, parse_int(key, v));
-    else if (key == "--give-up-s") o.give_up_s = static_cast<double>(parse_int(key, v));
-    else if (key == "--dds-profile") o.dds_profile = v;
-    else if (key == "--instance") o.name = v;
-    else if (key == "--secure") o.secure_dir = v;
+    } else if (key == "--dds")
+      o.vendor = dds::vendor_from_string(v);
+    else if (key == "--steps")
+      o.steps = checked_steps(key, parse_int(key, v));
+    else if (key == "--give-up-s")
+      o.give_up_s = static_cast<double>(parse_int(key, v));
+    else if (key == "--dds-profile")
+      o.dds_profile = v;
+    else if (key == "--instance")
+      o.name = v;
+    else if (key == "--secure")
+      o.secure_dir = v;
     else if (key == "--grant-window")
       o.grant_window = checked_in_range(key, parse_int(key, v), 1, kMaxGrantWindow);
     else if (key == "--record-batch")
@@ -134,9 +143,12 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
     else if (key == "--lease-ms")
       o.lease = std::chrono::milliseconds(
           checked_in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
-    else if (key == "--token") o.token = v;
-    else if (key == "--join") continue;
-    else throw std::invalid_argument("unknown option " + key);
+    else if (key == "--token")
+      o.token = v;
+    else if (key == "--join")
+      continue;
+    else
+      throw std::invalid_argument("unknown option " + key);
   }
   if (o.scenario_path.empty()) throw std::invalid_argument("--scenario is required");
   if (o.run_id.empty()) throw std::invalid_argument("--run-id is required");
@@ -181,11 +193,11 @@ std::chrono::nanoseconds participant_lease(const ProcessOptions& o) {
 }  // namespace
 
 Participant::Participant(const ProcessOptions& o)
-    : Participant(
-          o, dds::make_participant(
-                 o.vendor, o.domain,
-                 o.secure_dir.empty() ? dds::Security{} : dds::Security::in_dir(o.secure_dir),
-                 participant_lease(o))) {}
+    : Participant(o,
+                  dds::make_participant(
+                      o.vendor, o.domain,
+                      o.secure_dir.empty() ? dds::Security{} : dds::Security::in_dir(o.secure_dir),
+                      participant_lease(o))) {}
 
 Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p)
     : o_(o),
@@ -209,7 +221,7 @@ void Participant::check_orchestrator() {
   // The orchestrator's, or (before its first grant named it) the only grant writer's.
   if (l.not_alive > 0 && (l.alive == 0 || (orchestrator_.known() && l.last == orchestrator_)))
     throw OrchestratorGone("the orchestrator is gone: its grant writer's liveliness lease (" +
-                             std::to_string(o_.lease.count()) + " ms) expired");
+                           std::to_string(o_.lease.count()) + " ms) expired");
   // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
   bool unmatched = orchestrator_matched_ && grants_->matched_writers() == 0;
   if (!unmatched && orchestrator_.known())
@@ -221,11 +233,10 @@ void Participant::check_orchestrator() {
     }
   if (unmatched)
     throw OrchestratorGone("the orchestrator is gone: its grant writer unmatched (lease " +
-                             std::to_string(o_.lease.count()) + " ms)");
+                           std::to_string(o_.lease.count()) + " ms)");
 }
 
-void Participant::status(State state, long long step, long long rejected,
-                         const std::string& text,
+void Participant::status(State state, long long step, long long rejected, const std::string& text,
                          const std::map<dds::Source, long long>& refused) {
   dds::StatusSample s;
   s.run_id = o_.run_id;
@@ -300,12 +311,12 @@ std::optional<std::size_t> Participant::count_members(
   return n;
 }
 
-std::string writer_of(const std::string& topic) {
-  if (topic == kTopicPlantState || topic == kTopicDesign || topic == kTopicRecordPlantState)
-    return "plant";
-  if (topic.rfind(kTopicMeasurement, 0) == 0 || topic == kTopicRecordMeasurement) return "sensors";
-  if (topic == kTopicManeuverCommand) return "maneuver";
-  if (topic == kTopicActuatorForce || topic == kTopicRecordActuatorForce) return "actuators";
+std::string TopicWriters::of(const std::string& topic) const {
+  for (const auto& [t, member] : rules) {
+    const bool prefix = !t.empty() && t.back() == '*';
+    if (prefix ? topic.compare(0, t.size() - 1, t, 0, t.size() - 1) == 0 : topic == t)
+      return member;
+  }
   return "";
 }
 

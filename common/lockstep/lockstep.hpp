@@ -10,7 +10,7 @@
 // swap list, finish), so a component that joins late (a controller swapped in, a restarted
 // one) needs only the latest.
 //
-// Protocol (orchestrator side in orchestrator/distributed.cpp):
+// Protocol (orchestrator side in run/distributed.cpp):
 //   1. a component creates every endpoint, writes Status{state = Starting} once the grant and
 //      status endpoints matched (the orchestrator binds it and sends the roster in a grant of
 //      step_max -1), waits for the writer-side and the reader-side match of each port by
@@ -38,32 +38,24 @@
 #include <utility>
 #include <vector>
 
-#include "dds/transport.hpp"
-#include "lockstep/step_map.hpp"
+#include "common/dds/transport.hpp"
+#include "common/lockstep/step_map.hpp"
 
 namespace scole::lockstep {
 
-// Topic names of a run (the run is isolated by its DDS domain; samples carry its run_id).
+// The runtime's own topics (the run is isolated by its DDS domain; samples carry its run_id).
+// The application's topics, and which member writes each, are the application's wiring
+// (TopicWriters), given to every participant in its ProcessOptions.
 inline constexpr const char* kTopicGrant = "scole/grant";
 inline constexpr const char* kTopicStatus = "scole/status";
-inline constexpr const char* kTopicPlantState = "scole/plant_state";
-inline constexpr const char* kTopicMeasurement = "scole/measurement";
-inline constexpr const char* kTopicCommand = "scole/command";
-inline constexpr const char* kTopicManeuverCommand = "scole/maneuver_command";
-inline constexpr const char* kTopicActuatorForce = "scole/actuator_force";
-inline constexpr const char* kTopicDesign = "scole/design_model";
-inline constexpr const char* kTopicShadowCommand = "scole/shadow_command";
-inline constexpr const char* kTopicSwapRequest = "scole/swap_request";
-inline constexpr const char* kTopicSwapReply = "scole/swap_reply";
-// What the recorder takes: a recorded output's samples in batches (RecordBatch), from the
-// member that writes the output (record_batch.hpp).
-inline constexpr const char* kTopicRecordPlantState = "scole/record/plant_state";
-inline constexpr const char* kTopicRecordActuatorForce = "scole/record/actuator_force";
-inline constexpr const char* kTopicRecordMeasurement = "scole/record/measurement";
-// The member meant to write a topic's samples (its name in the run); "" for the topics whose
-// writer a sample names itself (Command, shadow Command: its `controller` key) or that no
-// member writes (swap requests).
-std::string writer_of(const std::string& topic);
+// Which member of a run is meant to write a topic's samples (its name in the run): the
+// application's wiring, which the runtime only looks up. A rule whose topic ends in '*'
+// matches every topic that begins with the rest. A topic no rule names has no such member
+// (its samples name their writer themselves, or no member writes it): "".
+struct TopicWriters {
+  std::vector<std::pair<std::string, std::string>> rules;  // topic (or prefix*), member
+  std::string of(const std::string& topic) const;
+};
 // The history depth of a member's volatile writers for a grant window of `window` steps: no
 // member reader falls that far behind (it would stop the grants first), so KEEP_LAST of this
 // depth loses nothing in the run and never waits for a reader outside it.
@@ -82,7 +74,14 @@ inline int record_history_depth(long long window) {
 // StatusSample::state codes.
 // Waiting: the input of `step` has not come for kWaitReport (tells the orchestrator which
 // step is missing when a run stalls).
-enum State : std::int32_t { Starting = 0, Ready = 1, Running = 2, Done = 3, Failed = 4, Waiting = 5 };
+enum State : std::int32_t {
+  Starting = 0,
+  Ready = 1,
+  Running = 2,
+  Done = 3,
+  Failed = 4,
+  Waiting = 5
+};
 inline constexpr std::chrono::milliseconds kWaitReport{500};
 
 // Thrown out of a wait when the orchestrator has finished the run.
@@ -103,12 +102,12 @@ struct ProcessOptions {
   std::string run_id;
   std::uint32_t domain = 0;
   dds::Vendor vendor = dds::Vendor::Cyclone;
-  long long steps = -1;       // override of the scenario's step count (-1: the scenario's)
-  double give_up_s = 60;      // a wait with no input at all for this long ends the process
+  long long steps = -1;   // override of the scenario's step count (-1: the scenario's)
+  double give_up_s = 60;  // a wait with no input at all for this long ends the process
   std::string dds_profile = "loopback";  // config/cyclonedds-<p>.xml, config/fastdds-<p>.xml
-  std::string config_dir;     // where those are; empty: dds::config_dir() (--join: the run's)
-  std::string data_dir;       // --join: the run's data directory (models), unless
-                              // SCOLE_DATA_DIR is set
+  std::string config_dir;       // where those are; empty: dds::config_dir() (--join: the run's)
+  std::string data_dir;         // --join: the run's data directory (models), unless
+                                // SCOLE_DATA_DIR is set
   long long grant_window = 64;  // the orchestrator's (sizes the writers' histories)
   // The steps a recorded output's batch to the recorder holds at most (record_batch.hpp).
   int record_batch = 8;
@@ -120,15 +119,18 @@ struct ProcessOptions {
   // started for is ready when a Status with this token says so, whatever the process's pid
   // (a [[launch]] wrapper may fork). Empty: none (a joined member).
   std::string token;
-  std::string secure_dir;       // --secure DIR: this participant's DDS Security files
-                                // (dds::Security::in_dir); empty: none (--join: the run's
-                                // secure/<instance>)
+  // Which member writes each input topic (the application's wiring; not on the command line:
+  // the process's main gives it). Inputs of a topic it names take only that member's samples.
+  TopicWriters writers;
+  std::string secure_dir;  // --secure DIR: this participant's DDS Security files
+                           // (dds::Security::in_dir); empty: none (--join: the run's
+                           // secure/<instance>)
 };
 // The steps of a recorded output's batch: --record-batch, and at most a quarter of the grant
 // window, so that the record (which the grants follow) keeps well up with the chain.
 inline int record_batch_steps(const ProcessOptions& o) {
-  return static_cast<int>(std::max<long long>(
-      1, std::min<long long>(o.record_batch, o.grant_window / 4)));
+  return static_cast<int>(
+      std::max<long long>(1, std::min<long long>(o.record_batch, o.grant_window / 4)));
 }
 // The lease's bounds (--lease-ms, 'run.lease_s'): long enough for the middleware to assert
 // it under load, short enough to be a failure detector.
@@ -299,6 +301,8 @@ class Participant {
   Participant(const ProcessOptions& o, std::unique_ptr<dds::Participant> p);
   dds::Participant& dds() { return *dds_; }
   const ProcessOptions& options() const { return o_; }
+  // The member meant to write `topic` (ProcessOptions::writers); "" for none.
+  std::string writer_of(const std::string& topic) const { return o_.writers.of(topic); }
   const std::string& run_id() const { return o_.run_id; }
 
   // Waits for the grant reader and the status writer to match the orchestrator; false on
@@ -351,8 +355,8 @@ class Participant {
   bool finished_ = false;
   dds::StepGrantSample last_grant_;
   int swaps_version_ = 0;
-  std::map<std::string, dds::Source> roster_;     // member -> its participant
-  std::map<dds::Source, std::string> members_;    // participant -> member
+  std::map<std::string, dds::Source> roster_;   // member -> its participant
+  std::map<dds::Source, std::string> members_;  // participant -> member
   int roster_version_ = 0;
   dds::Source orchestrator_;  // the participant whose grants this run's are
   bool orchestrator_matched_ = false, orchestrator_listed_ = false;

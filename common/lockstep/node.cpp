@@ -1,4 +1,4 @@
-#include "lockstep/node.hpp"
+#include "common/lockstep/node.hpp"
 
 #include <unistd.h>
 
@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "dds/config.hpp"
-#include "lockstep/cost.hpp"
+#include "common/dds/config.hpp"
+#include "common/lockstep/cost.hpp"
 
 namespace scole::lockstep {
 
@@ -50,8 +50,8 @@ std::map<dds::Source, long long> Node::rejected_by() const {
   return n;
 }
 
-void Node::add_input(std::unique_ptr<InputPort> port, const std::string& topic,
-                     std::size_t peers, bool required) {
+void Node::add_input(std::unique_ptr<InputPort> port, const std::string& topic, std::size_t peers,
+                     bool required) {
   inputs_.push_back(port.get());
   if (required) required_.push_back(port.get());
   input_entries_.push_back({std::move(port), topic, peers, required});
@@ -90,7 +90,7 @@ void Runner::start(std::chrono::nanoseconds timeout) {
             [&](Clock::duration left) { return m->matched(left); }, deadline))
       throw unmatched(m->name());
   for (auto& in : node_.input_entries_) {
-    const std::string writer = writer_of(in.topic);
+    const std::string writer = ls.writer_of(in.topic);
     if (!await_members(
             ls, in.peers,
             [&] { return ls.count_members(in.port->writer_sources(), writer, false); },
@@ -266,15 +266,18 @@ void say_failed(const std::string& component, const char* what) {
 }
 }  // namespace
 
-int node_main(const std::string& component, int argc, char** argv,
+int node_main(const std::string& component, int argc, char** argv, const TopicWriters& writers,
               const std::function<std::unique_ptr<Node>(NodeContext&)>& make) {
   ProcessOptions o;
   try {
     o = parse_process_options(component, argc, argv);
+    o.writers = writers;
     // A node that joined a run by its id reads the run's model files, unless told otherwise.
     if (!o.data_dir.empty()) ::setenv("SCOLE_DATA_DIR", o.data_dir.c_str(), 0);
-    if (o.config_dir.empty()) dds::apply_config(o.dds_profile);
-    else dds::apply_config(o.dds_profile, o.config_dir);
+    if (o.config_dir.empty())
+      dds::apply_config(o.dds_profile);
+    else
+      dds::apply_config(o.dds_profile, o.config_dir);
   } catch (const std::exception& e) {
     std::cerr << "scole-" << component << ": error: " << e.what() << "\n";
     return 2;

@@ -14,12 +14,15 @@
 //       in_  = input<dds::MeasurementSample>(kTopicMeasurement, 1, true, validate);
 //       out_ = output<dds::CommandSample>(kTopicCommand, 1, true);
 //     }
-//     Step compute(long long k) override { ...in_->pop(k)...; out_->write(...); return Step::Next; }
+//     Step compute(long long k) override { ...in_->pop(k)...; out_->write(...); return Step::Next;
+//     }
 //    private:
 //     lockstep::Inbox<dds::MeasurementSample>* in_;
 //     lockstep::Output<dds::CommandSample>* out_;
 //   };
-//   int main(int argc, char** argv) { return lockstep::node_main<MyNode>("controller", argc, argv); }
+//   int main(int argc, char** argv) {
+//     return lockstep::node_main<MyNode>("controller", argc, argv, wiring);  // TopicWriters
+//   }
 //
 // Lifecycle (named states, the runtime's): Starting (ports made; Status Starting written once
 // the grant and status endpoints matched: the orchestrator then names the member's
@@ -40,8 +43,8 @@
 #include <string>
 #include <vector>
 
-#include "lockstep/lockstep.hpp"
-#include "lockstep/record_batch.hpp"
+#include "common/lockstep/lockstep.hpp"
+#include "common/lockstep/record_batch.hpp"
 
 namespace scole::lockstep {
 
@@ -143,9 +146,10 @@ class Node {
   Inbox<T>* input(const std::string& topic, std::size_t peers, bool durable,
                   typename Inbox<T>::Validate validate, long long last = kLastOfRun,
                   bool required = true) {
-    auto in = std::make_unique<Inbox<T>>(participant().dds().template make_reader<T>(topic, {durable}),
-                                         run_id(), last == kLastOfRun ? options().steps - 1 : last,
-                                         std::move(validate), &participant(), writer_of(topic));
+    auto in = std::make_unique<Inbox<T>>(
+        participant().dds().template make_reader<T>(topic, {durable}), run_id(),
+        last == kLastOfRun ? options().steps - 1 : last, std::move(validate), &participant(),
+        participant().writer_of(topic));
     Inbox<T>* p = in.get();
     add_input(std::move(in), topic, peers, required);
     return p;
@@ -154,8 +158,8 @@ class Node {
   // input taken in prepare(), such as the design model).
   template <class T>
   dds::Reader<T>* reader(const std::string& topic, std::size_t peers, bool durable) {
-    auto r = std::make_unique<ReaderPort<T>>(participant().dds().template make_reader<T>(topic, {durable}),
-                                             topic, peers);
+    auto r = std::make_unique<ReaderPort<T>>(
+        participant().dds().template make_reader<T>(topic, {durable}), topic, peers);
     dds::Reader<T>* p = r->reader.get();
     matchers_.push_back(std::move(r));
     return p;
@@ -242,10 +246,12 @@ class Node {
   struct ReaderPort : AnyPort {
     ReaderPort(std::unique_ptr<dds::Reader<T>> r, std::string t, std::size_t n)
         : reader(std::move(r)), topic(std::move(t)), n_peers(n) {}
-    bool matched(std::chrono::nanoseconds t) override { return reader->wait_for_writers(n_peers, t); }
+    bool matched(std::chrono::nanoseconds t) override {
+      return reader->wait_for_writers(n_peers, t);
+    }
     // Writers of the member meant to write the topic.
     std::optional<std::size_t> members(const Participant& ls) override {
-      return ls.count_members(reader->matched_sources(), writer_of(topic), false);
+      return ls.count_members(reader->matched_sources(), ls.writer_of(topic), false);
     }
     std::size_t peers() const override { return n_peers; }
     std::string name() const override { return topic; }
@@ -313,17 +319,19 @@ class Runner {
 inline constexpr std::chrono::seconds kMatchTimeout{20};
 
 // The main of a node's process: parses the options (parse_process_options), applies the DDS
-// configuration, makes the node and runs it. 0 after a finished run, 1 on an error (printed
+// configuration, makes the node with the application's wiring (which member writes each
+// topic: ProcessOptions::writers) and runs it. 0 after a finished run, 1 on an error (printed
 // on stderr), 2 on a bad option.
-int node_main(const std::string& component, int argc, char** argv,
+int node_main(const std::string& component, int argc, char** argv, const TopicWriters& writers,
               const std::function<std::unique_ptr<Node>(NodeContext&)>& make);
 template <class N>
 std::unique_ptr<Node> make_node(NodeContext& c) {
   return std::make_unique<N>(c);
 }
 template <class N>
-int node_main(const std::string& component, int argc, char** argv) {
-  return node_main(component, argc, argv, std::function<std::unique_ptr<Node>(NodeContext&)>(&make_node<N>));
+int node_main(const std::string& component, int argc, char** argv, const TopicWriters& writers) {
+  return node_main(component, argc, argv, writers,
+                   std::function<std::unique_ptr<Node>(NodeContext&)>(&make_node<N>));
 }
 
 }  // namespace scole::lockstep

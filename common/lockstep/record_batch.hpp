@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "dds/transport.hpp"
-#include "lockstep/lockstep.hpp"
+#include "common/dds/transport.hpp"
+#include "common/lockstep/lockstep.hpp"
 
 namespace scole::lockstep {
 
@@ -191,8 +191,8 @@ class RecordOut : public AnyRecordOut {
   void add(const T& s) {
     detail::FlatCount size;
     Recorded<T>::io(s, size);
-    if (b_.count > 0 && (s.step != b_.first_step + b_.count ||
-                         b_.data.size() + size.n > kRecordBatchDoubles))
+    if (b_.count > 0 &&
+        (s.step != b_.first_step + b_.count || b_.data.size() + size.n > kRecordBatchDoubles))
       flush();
     append(b_, s);
     if (b_.count >= max_) flush();

@@ -58,7 +58,8 @@ class StepMap {
   // until the next pop.
   const T& pop(long long k) {
     auto it = map_.find(k);
-    if (it == map_.end()) throw std::logic_error("StepMap::pop: step " + std::to_string(k) + " not held");
+    if (it == map_.end())
+      throw std::logic_error("StepMap::pop: step " + std::to_string(k) + " not held");
     drop_before(k);
     if (!current_.empty()) keep_spare(std::move(current_));
     current_ = map_.extract(k);

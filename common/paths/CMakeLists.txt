@@ -1,7 +1,6 @@
 # scole_paths: where a program finds scenarios/, models/ and config/ (no path compiled in).
 add_library(scole_paths STATIC paths.cpp)
-target_include_directories(scole_paths PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..> $<INSTALL_INTERFACE:include/scole>)
+target_link_libraries(scole_paths PUBLIC scole_includes)
 # The installed data directory, tried last: a program built outside the tree (examples/) finds
 # the installed scenarios and configurations without SCOLE_DATA_DIR.
 include(GNUInstallDirs)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/stat.h>
+#include <toml++/toml.h>
 
 #include <cctype>
 #include <cmath>
@@ -9,10 +10,9 @@
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
-#include "text/number.hpp"
+#include "common/text/number.hpp"
 
 namespace scole {
 
@@ -100,9 +100,12 @@ class Reader {
     const std::string full = tname + "." + key;
     if (!n) fail("missing key '" + full + "'");
     double v;
-    if (auto f = n->as_floating_point()) v = f->get();
-    else if (auto i = n->as_integer()) v = static_cast<double>(i->get());
-    else fail("'" + full + "' = " + show(*n) + ": must be a number");
+    if (auto f = n->as_floating_point())
+      v = f->get();
+    else if (auto i = n->as_integer())
+      v = static_cast<double>(i->get());
+    else
+      fail("'" + full + "' = " + show(*n) + ": must be a number");
     if (!std::isfinite(v)) fail("'" + full + "' = " + num(v) + ": must be finite");
     return v;
   }
@@ -111,8 +114,8 @@ class Reader {
                    double lo, double hi) const {
     const double v = number(t, tname, key);
     if (!(v >= lo && v <= hi))
-      fail("'" + tname + "." + key + "' = " + num(v) + ": expected a number in [" + num(lo) +
-           ", " + num(hi) + "]");
+      fail("'" + tname + "." + key + "' = " + num(v) + ": expected a number in [" + num(lo) + ", " +
+           num(hi) + "]");
     return v;
   }
   double number_in_or(const toml::table& t, const std::string& tname, const std::string& key,
@@ -120,8 +123,7 @@ class Reader {
     return t.get(key) ? number_in(t, tname, key, lo, hi) : def;
   }
   // An integer, exactly as written (64 bits); a float such as 1.5 or 2.0 is an error.
-  long long integer(const toml::table& t, const std::string& tname,
-                    const std::string& key) const {
+  long long integer(const toml::table& t, const std::string& tname, const std::string& key) const {
     const toml::node* n = t.get(key);
     const std::string full = tname + "." + key;
     if (!n) fail("missing key '" + full + "'");
@@ -142,8 +144,7 @@ class Reader {
                           long long lo, long long hi, long long def) const {
     return t.get(key) ? integer_in(t, tname, key, lo, hi) : def;
   }
-  std::string string(const toml::table& t, const std::string& tname,
-                     const std::string& key) const {
+  std::string string(const toml::table& t, const std::string& tname, const std::string& key) const {
     const toml::node* n = t.get(key);
     const std::string full = tname + "." + key;
     if (!n) fail("missing key '" + full + "'");
@@ -162,9 +163,12 @@ class Reader {
     for (size_t i = 0; i < arr->size(); ++i) {
       const toml::node& e = *arr->get(i);
       double v;
-      if (auto f = e.as_floating_point()) v = f->get();
-      else if (auto iv = e.as_integer()) v = static_cast<double>(iv->get());
-      else fail("'" + full + "[" + std::to_string(i) + "]' = " + show(e) + ": must be a number");
+      if (auto f = e.as_floating_point())
+        v = f->get();
+      else if (auto iv = e.as_integer())
+        v = static_cast<double>(iv->get());
+      else
+        fail("'" + full + "[" + std::to_string(i) + "]' = " + show(e) + ": must be a number");
       if (!std::isfinite(v))
         fail("'" + full + "[" + std::to_string(i) + "]' = " + num(v) + ": must be finite");
       out.push_back(v);

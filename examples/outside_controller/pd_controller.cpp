@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/controller_node.hpp"
+#include "nodes/controller/controller_node.hpp"
 
 namespace {
 
@@ -50,7 +50,8 @@ class CollocatedPd : public scole::Controller {
   Eigen::VectorXd command(long long, const Eigen::VectorXd& y) override {
     Eigen::VectorXd u(static_cast<Eigen::Index>(pairs_.size()));
     for (size_t i = 0; i < pairs_.size(); ++i)
-      u(static_cast<Eigen::Index>(i)) = -(pairs_[i].kp * y(pairs_[i].x) + pairs_[i].kd * y(pairs_[i].v));
+      u(static_cast<Eigen::Index>(i)) =
+          -(pairs_[i].kp * y(pairs_[i].x) + pairs_[i].kd * y(pairs_[i].v));
     return u;
   }
 
@@ -65,8 +66,8 @@ class CollocatedPd : public scole::Controller {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return scole::controller_main(argc, argv, [](const scole::DesignModel& d,
-                                               const scole::ControllerSettings& law) {
-    return std::unique_ptr<scole::Controller>(std::make_unique<CollocatedPd>(d, law));
-  });
+  return scole::controller_main(
+      argc, argv, [](const scole::DesignModel& d, const scole::ControllerSettings& law) {
+        return std::unique_ptr<scole::Controller>(std::make_unique<CollocatedPd>(d, law));
+      });
 }

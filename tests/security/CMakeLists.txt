@@ -11,7 +11,7 @@ foreach(vendor cyclone fastdds)
     add_test(NAME security.${attack}.${vendor}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/outsider_test.sh $<TARGET_FILE:scole>
               $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
-              ${vendor} ${attack} ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt)
+              ${vendor} ${attack} ${SCOLE_SOURCE_DIR}/tests/run/pinned/digests.txt)
     set_tests_properties(security.${attack}.${vendor} PROPERTIES TIMEOUT 180
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()
@@ -50,7 +50,7 @@ foreach(c IN LISTS _live_cases)
   add_test(NAME security.live.${name}.${vendor}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/liveliness_test.sh $<TARGET_FILE:scole>
             ${SCOLE_SOURCE_DIR}/scenarios ${vendor} ${domain}
-            ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt ${rest})
+            ${SCOLE_SOURCE_DIR}/tests/run/pinned/digests.txt ${rest})
   set_tests_properties(security.live.${name}.${vendor} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE
     ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
 endforeach()
@@ -62,7 +62,7 @@ foreach(vendor cyclone fastdds)
     add_test(NAME security.secure.${case}.${vendor}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_test.sh $<TARGET_FILE:scole>
               $<TARGET_FILE:scole-outsider> ${SCOLE_SOURCE_DIR}/scenarios fig6_roll30_udc10
-              ${vendor} ${case} ${SCOLE_SOURCE_DIR}/tests/pinned/digests.txt)
+              ${vendor} ${case} ${SCOLE_SOURCE_DIR}/tests/run/pinned/digests.txt)
     set_tests_properties(security.secure.${case}.${vendor} PROPERTIES TIMEOUT 180
       ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
   endforeach()

@@ -37,11 +37,12 @@
 #include <thread>
 #include <vector>
 
-#include "dds/config.hpp"
-#include "dds/transport.hpp"
-#include "lockstep/lockstep.hpp"
-#include "lockstep/record_batch.hpp"
-#include "paths/paths.hpp"
+#include "common/dds/config.hpp"
+#include "common/dds/transport.hpp"
+#include "common/lockstep/lockstep.hpp"
+#include "common/lockstep/record_batch.hpp"
+#include "common/paths/paths.hpp"
+#include "nodes/topics.hpp"
 
 namespace {
 
@@ -83,7 +84,8 @@ int main(int argc, char** argv) {
   long long stop_after = -1, die_after = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--run" && i + 1 < argc) run_id = argv[++i];
+    if (a == "--run" && i + 1 < argc)
+      run_id = argv[++i];
     else if (a == "--forge" || a == "--listen" || a == "--early" || a == "--blind")
       mode = a;
     else if (a == "--domain" && i + 1 < argc)
@@ -94,11 +96,15 @@ int main(int argc, char** argv) {
       identity = argv[++i];
     else if (a == "--identity-of" && i + 1 < argc)
       identity_of = argv[++i];
-    else if (a == "--timeout-s" && i + 1 < argc) timeout_s = std::stod(argv[++i]);
-    else if (a == "--stop-after" && i + 1 < argc) stop_after = std::stoll(argv[++i]);
-    else if (a == "--die-after" && i + 1 < argc) die_after = std::stoll(argv[++i]);
+    else if (a == "--timeout-s" && i + 1 < argc)
+      timeout_s = std::stod(argv[++i]);
+    else if (a == "--stop-after" && i + 1 < argc)
+      stop_after = std::stoll(argv[++i]);
+    else if (a == "--die-after" && i + 1 < argc)
+      die_after = std::stoll(argv[++i]);
     else {
-      std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --blind | --early --domain D [--dds V] | --listen "
+      std::cerr << "usage: scole-outsider --run RUN_ID [--forge | --blind | --early --domain D "
+                   "[--dds V] | --listen "
                    "[--stop-after N | --die-after N]] [--identity DIR | --identity-of NAME] "
                    "[--timeout-s S]\n";
       return 2;
@@ -115,20 +121,20 @@ int main(int argc, char** argv) {
     dds::apply_config("loopback");
     auto part =
         dds::make_participant(dds::vendor_from_string(vendor), static_cast<std::uint32_t>(domain));
-    auto w_state = part->make_writer<dds::PlantStateSample>(ls::kTopicPlantState);
-    auto w_meas = part->make_writer<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
-    auto w_cmd = part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true});
-    auto w_shadow = part->make_writer<dds::CommandSample>(ls::kTopicShadowCommand);
-    auto w_man = part->make_writer<dds::ManeuverCommandSample>(ls::kTopicManeuverCommand);
-    auto w_force = part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
-    auto w_design = part->make_writer<dds::DesignModelSampleData>(ls::kTopicDesign, {true});
-    auto r_state = part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState);
-    auto r_meas = part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true});
-    auto r_cmd = part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true});
-    auto r_shadow = part->make_reader<dds::CommandSample>(ls::kTopicShadowCommand);
-    auto r_man = part->make_reader<dds::ManeuverCommandSample>(ls::kTopicManeuverCommand);
-    auto r_force = part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce);
-    auto r_design = part->make_reader<dds::DesignModelSampleData>(ls::kTopicDesign, {true});
+    auto w_state = part->make_writer<dds::PlantStateSample>(scole::kTopicPlantState);
+    auto w_meas = part->make_writer<dds::MeasurementSample>(scole::kTopicMeasurement, {true});
+    auto w_cmd = part->make_writer<dds::CommandSample>(scole::kTopicCommand, {true});
+    auto w_shadow = part->make_writer<dds::CommandSample>(scole::kTopicShadowCommand);
+    auto w_man = part->make_writer<dds::ManeuverCommandSample>(scole::kTopicManeuverCommand);
+    auto w_force = part->make_writer<dds::ActuatorForceSample>(scole::kTopicActuatorForce);
+    auto w_design = part->make_writer<dds::DesignModelSampleData>(scole::kTopicDesign, {true});
+    auto r_state = part->make_reader<dds::PlantStateSample>(scole::kTopicPlantState);
+    auto r_meas = part->make_reader<dds::MeasurementSample>(scole::kTopicMeasurement, {true});
+    auto r_cmd = part->make_reader<dds::CommandSample>(scole::kTopicCommand, {true});
+    auto r_shadow = part->make_reader<dds::CommandSample>(scole::kTopicShadowCommand);
+    auto r_man = part->make_reader<dds::ManeuverCommandSample>(scole::kTopicManeuverCommand);
+    auto r_force = part->make_reader<dds::ActuatorForceSample>(scole::kTopicActuatorForce);
+    auto r_design = part->make_reader<dds::DesignModelSampleData>(scole::kTopicDesign, {true});
     dds::DesignModelSampleData forged;  // the run's id, and a model of nothing
     forged.run_id = run_id;
     forged.n_modes = 1;
@@ -169,8 +175,10 @@ int main(int argc, char** argv) {
   const long long steps = j.at("steps").get<long long>();
   const std::string config_dir = j.value("config_dir", std::string());
   const std::string profile = j.value("dds_profile", std::string("loopback"));
-  if (config_dir.empty()) dds::apply_config(profile);
-  else dds::apply_config(profile, config_dir);
+  if (config_dir.empty())
+    dds::apply_config(profile);
+  else
+    dds::apply_config(profile, config_dir);
   // --identity-of NAME: the folder of NAME in the run's own secure/ (from its registry entry).
   if (!identity_of.empty()) identity = j.value("secure_dir", std::string()) + "/" + identity_of;
   dds::Security sec;
@@ -194,31 +202,31 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> refused;
   auto r_cmd =
-      try_make([&] { return part->make_reader<dds::CommandSample>(ls::kTopicCommand, {true}); },
-               ls::kTopicCommand, refused);
-  auto r_force =
-      try_make([&] { return part->make_reader<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
-               ls::kTopicActuatorForce, refused);
+      try_make([&] { return part->make_reader<dds::CommandSample>(scole::kTopicCommand, {true}); },
+               scole::kTopicCommand, refused);
+  auto r_force = try_make(
+      [&] { return part->make_reader<dds::ActuatorForceSample>(scole::kTopicActuatorForce); },
+      scole::kTopicActuatorForce, refused);
   auto r_state =
-      try_make([&] { return part->make_reader<dds::PlantStateSample>(ls::kTopicPlantState); },
-               ls::kTopicPlantState, refused);
+      try_make([&] { return part->make_reader<dds::PlantStateSample>(scole::kTopicPlantState); },
+               scole::kTopicPlantState, refused);
   auto r_meas = try_make(
-      [&] { return part->make_reader<dds::MeasurementSample>(ls::kTopicMeasurement, {true}); },
-      ls::kTopicMeasurement, refused);
+      [&] { return part->make_reader<dds::MeasurementSample>(scole::kTopicMeasurement, {true}); },
+      scole::kTopicMeasurement, refused);
   std::unique_ptr<dds::Writer<dds::CommandSample>> w_cmd;
   std::unique_ptr<dds::Writer<dds::ActuatorForceSample>> w_force;
   std::unique_ptr<dds::Writer<dds::RecordBatchSample>> w_record;
   std::vector<std::string> refused_writers;
   if (mode != "--listen") {
-    w_cmd =
-        try_make([&] { return part->make_writer<dds::CommandSample>(ls::kTopicCommand, {true}); },
-                 ls::kTopicCommand, refused_writers);
+    w_cmd = try_make(
+        [&] { return part->make_writer<dds::CommandSample>(scole::kTopicCommand, {true}); },
+        scole::kTopicCommand, refused_writers);
     w_force = try_make(
-        [&] { return part->make_writer<dds::ActuatorForceSample>(ls::kTopicActuatorForce); },
-        ls::kTopicActuatorForce, refused_writers);
+        [&] { return part->make_writer<dds::ActuatorForceSample>(scole::kTopicActuatorForce); },
+        scole::kTopicActuatorForce, refused_writers);
     w_record = try_make(
-        [&] { return part->make_writer<dds::RecordBatchSample>(ls::kTopicRecordPlantState); },
-        ls::kTopicRecordPlantState, refused_writers);
+        [&] { return part->make_writer<dds::RecordBatchSample>(scole::kTopicRecordPlantState); },
+        scole::kTopicRecordPlantState, refused_writers);
   }
   // What the run's readers of those topics matched (an unauthenticated writer matches none).
   // The most readers of the run each writer matched (its own reader of the topic aside).
@@ -238,7 +246,7 @@ int main(int argc, char** argv) {
   std::vector<dds::MeasurementSample> meas;
   long long seen = 0, written = 0;
   long long cmd_from = 0, force_from = 0, state_from = 0;  // the next step to forge from
-  long long blind_from = 0;                // the next step to write blind
+  long long blind_from = 0;                                // the next step to write blind
   // Blind writes begin once a writer matched a reader of the run (what it writes before goes
   // nowhere, but for the last sample of each instance, which a durable writer keeps for the
   // readers that match later), or 1 s after the writers were made (one that matches none,
@@ -269,8 +277,8 @@ int main(int argc, char** argv) {
     if (!w_cmd && !w_force && !w_record) continue;
     try {
       // Blind: a batch of steps a pass, written whether or not anyone matched.
-      const bool blind = mode == "--blind" && (matched_cmd > 0 || matched_force > 0 ||
-                                               Clock::now() - t_writers > 1s);
+      const bool blind = mode == "--blind" &&
+                         (matched_cmd > 0 || matched_force > 0 || Clock::now() - t_writers > 1s);
       for (long long k = blind_from; blind && k < steps && k < blind_from + 50; ++k) {
         if (w_cmd) {
           w_cmd->write(dds::CommandSample{run_id, "udc10", k, std::vector<double>(10, 1.0)});
@@ -293,7 +301,8 @@ int main(int argc, char** argv) {
       // must not take the step's place), then the step just seen once more.
       for (auto& c : cmds) {
         if (c.run_id != run_id || !w_cmd) continue;
-        for (long long k = std::max<long long>(cmd_from, c.step); k < steps && k < c.step + 128; ++k) {
+        for (long long k = std::max<long long>(cmd_from, c.step); k < steps && k < c.step + 128;
+             ++k) {
           dds::CommandSample f = c;
           forge(f, k);
           w_cmd->write(f);
@@ -303,7 +312,8 @@ int main(int argc, char** argv) {
       }
       for (auto& a : forces) {
         if (a.run_id != run_id || !w_force) continue;
-        for (long long k = std::max<long long>(force_from, a.step); k < steps && k < a.step + 128; ++k) {
+        for (long long k = std::max<long long>(force_from, a.step); k < steps && k < a.step + 128;
+             ++k) {
           dds::ActuatorForceSample f = a;
           forge(f, k);
           w_force->write(f);
@@ -314,8 +324,8 @@ int main(int argc, char** argv) {
       // Record batches of two states each (within one datagram), ahead of the plant's own.
       for (auto& s : states) {
         if (s.run_id != run_id || !w_record || mode != "--forge") continue;
-        for (long long k = std::max<long long>(state_from, s.step + 1); k <= steps && k < s.step + 129;
-             k += 2) {
+        for (long long k = std::max<long long>(state_from, s.step + 1);
+             k <= steps && k < s.step + 129; k += 2) {
           dds::RecordBatchSample b;
           b.run_id = run_id;
           for (long long j = k; j < k + 2 && j <= steps; ++j) {

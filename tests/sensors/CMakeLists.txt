@@ -1,3 +1,3 @@
-add_executable(test_sensor test_sensor.cpp)
+add_executable(test_sensor sensor_test.cpp)
 target_link_libraries(test_sensor PRIVATE scole_sensors GTest::gtest_main)
 gtest_discover_tests(test_sensor TEST_PREFIX "sensor.")

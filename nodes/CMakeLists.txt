@@ -1,0 +1,8 @@
+# nodes: one folder per kind of component, each its node (lockstep::Node: ports and compute(k)),
+# its sample conversions and a one-line main; the process is scole-<kind>. The nodes build
+# their parts from the scenario's setup and know DDS only through the transport facade.
+add_subdirectory(plant)
+add_subdirectory(sensors)
+add_subdirectory(actuators)
+add_subdirectory(controller)
+add_subdirectory(maneuver)

@@ -1,0 +1,5 @@
+add_library(scole_sensors_node STATIC sensors_node.cpp)
+target_link_libraries(scole_sensors_node PUBLIC scole_lockstep scole_scenario scole_plant_samples)
+
+add_executable(scole-sensors main.cpp)
+target_link_libraries(scole-sensors PRIVATE scole_sensors_node)

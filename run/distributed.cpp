@@ -1,0 +1,618 @@
+#include "run/distributed.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/dds/config.hpp"
+#include "common/lockstep/cost.hpp"
+#include "common/lockstep/lockstep.hpp"
+#include "common/lockstep/record_batch.hpp"
+#include "common/paths/paths.hpp"
+#include "nodes/topics.hpp"
+#include "record/record.hpp"
+#include "run/faults.hpp"
+#include "run/grants.hpp"
+#include "run/launch.hpp"
+#include "run/measurements.hpp"
+#include "run/members.hpp"
+#include "run/pacing.hpp"
+#include "run/ports.hpp"
+#include "run/registry.hpp"
+#include "run/summary.hpp"
+#include "run/swaps.hpp"
+#include "scenario/roster.hpp"
+#include "security/secure.hpp"
+
+namespace scole::distributed {
+
+static_assert(lockstep::kMaxSteps == kMaxScenarioSteps,
+              "a member's --steps bound is the scenario's");
+
+namespace {
+
+// Cyclone sends a sample to its readers' participants one after the other, in the order of
+// their locators (a writer's address set is ordered by locator: on one host, by port, so by
+// participant index). The orchestrator's participant is created first and so took index 0:
+// every chain sample went to the recorder before it went to the next process of the chain.
+// The orchestrator takes the highest index that the profile's discovery probes instead
+// (MaxAutoParticipantIndex - 1, 59 with config/cyclonedds-*.xml); the members keep `auto`.
+// Nothing without a MaxAutoParticipantIndex in the profile, or if that index is taken (then
+// the automatic one). Measured: fig6 over Cyclone 1.07x the steps/s (docs/performance.md).
+std::unique_ptr<dds::Participant> make_orchestrator_participant(dds::Vendor vendor,
+                                                                std::uint32_t domain,
+                                                                const dds::Security& sec,
+                                                                std::chrono::milliseconds lease) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  int index = -1;
+  if (vendor == dds::Vendor::Cyclone && uri != nullptr &&
+      std::string(uri).rfind("file://", 0) == 0) {
+    std::ifstream in(std::string(uri).substr(7));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string tag = "<MaxAutoParticipantIndex>";
+    const auto at = text.find(tag);
+    if (at != std::string::npos) index = std::atoi(text.c_str() + at + tag.size()) - 1;
+  }
+  if (index < 1) return dds::make_participant(vendor, domain, sec, lease);
+  const std::string saved = uri;
+  ::setenv("CYCLONEDDS_URI",
+           (saved + ",<Discovery><ParticipantIndex>" + std::to_string(index) +
+            "</ParticipantIndex></Discovery>")
+               .c_str(),
+           1);
+  std::unique_ptr<dds::Participant> p;
+  try {
+    p = dds::make_participant(vendor, domain, sec, lease);
+  } catch (const std::exception&) {
+    // The index is taken on this host and domain: the automatic one, as every member.
+  }
+  ::setenv("CYCLONEDDS_URI", saved.c_str(), 1);  // the members started from here: auto
+  return p ? std::move(p) : dds::make_participant(vendor, domain, sec, lease);
+}
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::string self_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+class ProgressBar {
+ public:
+  ProgressBar(bool on, long long total) : on_(on && ::isatty(STDERR_FILENO)), total_(total) {}
+  void show(long long k) {
+    if (!on_ || total_ <= 0) return;
+    const int pct = static_cast<int>(100 * k / total_);
+    if (pct == last_) return;
+    last_ = pct;
+    char bar[41];
+    const int n = pct * 40 / 100;
+    for (int i = 0; i < 40; ++i) bar[i] = i < n ? '#' : '.';
+    bar[40] = '\0';
+    std::fprintf(stderr, "\r[%s] %3d%% step %lld/%lld", bar, pct, k, total_);
+    std::fflush(stderr);
+  }
+  void done() {
+    if (on_ && last_ >= 0) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  long long total_;
+  int last_ = -1;
+};
+
+// Throws std::invalid_argument naming what cannot run, before anything starts.
+void check_before_start(const Options& o, const Scenario& sc, const RunSetup& setup,
+                        const std::string& bin) {
+  for (const char* c : kComponents) {
+    const std::string exe = bin + "/scole-" + c;
+    if (::access(exe.c_str(), X_OK) != 0)
+      throw std::invalid_argument("component executable " + exe + " not found");
+  }
+  for (size_t i = 0; i < sc.launch.size(); ++i)
+    if (!sc.launch[i].exe.empty() && ::access(sc.launch[i].exe.c_str(), X_OK) != 0)
+      throw std::invalid_argument(sc.source_path + ": 'launch[" + std::to_string(i) +
+                                  "].exe' = \"" + sc.launch[i].exe + "\": not an executable file");
+  // Every controller, standbys included, must be buildable from the design model.
+  // (An external law is its own process's: nothing here can build it.)
+  check_controllers(sc, setup.design);
+  if (!o.run_id.empty())
+    for (char ch : o.run_id)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.'))
+        throw std::invalid_argument("--run-id " + o.run_id +
+                                    ": only letters, digits, '-', '_', '.'");
+  dds::apply_config(o.dds_profile);  // throws naming a missing profile, before anything starts
+  // The processes started here read the same data (a component built outside the project
+  // has no data directory of its own).
+  ::setenv("SCOLE_DATA_DIR", data_dir().c_str(), 0);
+}
+
+std::string make_run_id(const Options& o, const Scenario& sc) {
+  if (!o.run_id.empty()) return o.run_id;
+  return sc.name + "-" + std::to_string(::getpid()) + "-" +
+         std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count());
+}
+
+// The DDS Security mode of a run: --secure, else the scenario's; refused with --dds mixed.
+secure::Mode secure_mode(const Options& o, const Scenario& sc) {
+  const secure::Mode m =
+      o.secure.empty() ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
+                       : secure::mode_from_string(o.secure, "--secure");
+  if (m != secure::Mode::None && o.dds == "mixed")
+    throw std::invalid_argument(
+        std::string(o.secure.empty() ? sc.source_path + ": 'scenario.secure'" : "--secure") +
+        " with --dds mixed: DDS Security between Cyclone DDS 0.10 and Fast DDS 2.9 participants "
+        "did not complete its handshake when tried; secure runs are Cyclone-only or Fast "
+        "DDS-only (--dds cyclone or --dds fastdds)");
+  return m;
+}
+
+// A secured run's files (secure.hpp): <out>/secure, or, for a run that writes no files, a
+// temporary folder removed with the run. Written before any participant exists.
+class SecureFiles {
+ public:
+  SecureFiles(secure::Mode mode, const Options& o, const RunSetup& setup, int domain,
+              const std::string& run_id) {
+    if (mode == secure::Mode::None) return;
+    if (o.out_dir.empty()) {
+      char tmpl[] = "/tmp/scole-secure-XXXXXX";
+      if (::mkdtemp(tmpl) == nullptr)
+        throw std::runtime_error("mkdtemp(/tmp/scole-secure-XXXXXX) failed");
+      root_ = std::string(tmpl) + "/secure";
+      temp_ = tmpl;
+    } else {
+      root_ = std::filesystem::absolute(o.out_dir).lexically_normal().string() + "/secure";
+    }
+    auto access = member_ports(setup);
+    access[secure::kOrchestrator] = secure::orchestrator_access(access);
+    access[secure::kSwap] = secure::swap_access();
+    secure::write_run_security(root_, mode, domain, run_id, access);
+  }
+  ~SecureFiles() {
+    std::error_code ec;
+    if (!temp_.empty()) std::filesystem::remove_all(temp_, ec);
+  }
+  SecureFiles(const SecureFiles&) = delete;
+  SecureFiles& operator=(const SecureFiles&) = delete;
+  const std::string& root() const { return root_; }  // empty: not secured
+  dds::Security of(const std::string& participant) const {
+    return root_.empty() ? dds::Security{} : secure::security_of(root_, participant);
+  }
+
+ private:
+  std::string root_, temp_;
+};
+
+// The members: plant, sensors, maneuver, actuators and the controllers the run starts with.
+Members startup_members(const Scenario& sc) {
+  Members members;
+  for (const char* c : {"plant", "sensors", "maneuver", "actuators"}) {
+    Member m;
+    m.name = m.component = c;
+    members.list.push_back(m);
+  }
+  for (const auto& inst : startup_instances(sc)) members.list.push_back(controller_member(inst));
+  return members;
+}
+
+// Discovery and the ready handshake, until every member is ready or the run failed.
+void await_ready(const Options& o, Clock::time_point deadline, Members& members,
+                 StatusBoard& status, Processes& procs, Faults& faults, Grants& grants,
+                 const Identities& ids) {
+  auto all_ready = [&]() {
+    for (const auto& m : members.list)
+      if (!m.gone && !status.ready(m)) return false;
+    return true;
+  };
+  auto reap_startup = [&]() {
+    for (auto& m : members.list)
+      if (!m.joined && m.child.running && !procs.reap(m.child)) {
+        faults.fail(m.name, -1, exit_cause(m.child));
+        return true;
+      }
+    return false;
+  };
+  while (!faults.failed() && !all_ready()) {
+    status.read(50ms);
+    if (reap_startup()) break;
+    faults.check_leases();
+    // A member said Starting: every node learns its participant before it counts matches.
+    if (grants.set_members(ids)) grants.write_roster();
+    if (SignalGuard::received())
+      faults.fail("orchestrator", -1,
+                  "interrupted by signal " + std::to_string(SignalGuard::received()));
+    if (Clock::now() > deadline)
+      for (const auto& m : members.list)
+        if (!status.ready(m)) {
+          faults.fail(m.name, -1,
+                      std::string(m.joined ? "did not join" : "not ready") + " in " +
+                          std::to_string(o.startup_timeout_s) + " s");
+          break;
+        }
+  }
+}
+
+// The parts of a run that the stepping loop drives.
+struct Parts {
+  const Scenario& sc;
+  const Roster& roster;
+  Members& members;
+  StatusBoard& status;
+  Grants& grants;
+  Record& record;
+  Identities& ids;
+  SwapDesk& swaps;
+  Faults& faults;
+  MeasurementTap& measurements;
+  Pacer& pacer;
+  RegistryEntry& registry;
+};
+
+// Every step recorded and every member that the last step needs says so (a standby or
+// shadow controller is ended with the run, whatever it is doing).
+bool run_done(const Parts& p) {
+  const long long steps = p.sc.steps;
+  if (p.record.recorded() != steps) return false;
+  for (const auto& m : p.members.list)
+    if (Members::needed(m, p.roster, steps - 1) && !p.status.done(m.name)) return false;
+  return true;
+}
+
+// The lock-stepped run: grant ahead, record, watch; until done or failed.
+void run_steps(const Options& o, Parts& p) {
+  ProgressBar bar(o.progress, p.sc.steps);
+  p.record.touch();
+  while (!p.faults.failed()) {
+    // Batching: while the grants are well ahead of the record the run does not wait for
+    // us, so take several steps per wake-up (this halves the orchestrator's CPU time, which
+    // on two cores is the chain's). Pacing only: no sample or decision depends on it.
+    if (o.record_batch_us > 0 && p.grants.granted() - p.record.recorded() > o.grant_window / 4)
+      ::usleep(static_cast<useconds_t>(o.record_batch_us));
+    auto wait = std::chrono::nanoseconds(20ms);
+    if (p.pacer.enabled() && p.grants.granted() < p.grants.last())
+      wait = std::clamp<std::chrono::nanoseconds>(
+          p.pacer.slot_start(p.grants.granted() + 1) - Clock::now(), 0ns, 20ms);
+    const long long before = p.record.recorded();
+    p.record.drain(wait);
+    p.record.record_complete();
+    p.measurements.drain(p.record.recorder());
+    if (p.pacer.enabled() && p.record.recorded() != before)
+      p.pacer.completed(p.record.recorded() - 1, Clock::now());
+    bar.show(std::max<long long>(p.record.recorded(), 0));
+    if (!p.pacer.enabled())
+      p.grants.follow(p.record.recorded());
+    else if (p.grants.follow_paced(p.record.recorded(), p.pacer.grantable(Clock::now())))
+      p.record.touch();  // a step granted now is due only from now on
+    p.swaps.poll(p.faults.fallback_pending(), p.record.recorded());
+    p.faults.check_reports();
+    // A member joined or started anew: every node learns its participant at once.
+    if (p.grants.set_members(p.ids)) p.grants.write();
+    p.registry.renew();
+    if (run_done(p) || p.faults.failed()) break;
+    if (SignalGuard::received()) {
+      p.faults.fail("orchestrator", p.record.recorded() + 1,
+                    "interrupted by signal " + std::to_string(SignalGuard::received()));
+      break;
+    }
+    p.faults.check_deaths();
+    p.faults.check_leases();
+    p.faults.check_stall();
+  }
+  bar.done();
+}
+
+// After the finish grant: waits (bounded, on DDS) for the processes to end, then kills by PID
+// whatever still runs.
+void end_processes(bool ok, Members& members, StatusBoard& status, Processes& procs) {
+  // After a failure the survivors are killed at once (a run that failed has nothing left to
+  // wait for; a joined one ends on the finish grant, or when the grant writer is gone).
+  const auto end_deadline = Clock::now() + 3s;
+  while (ok) {
+    bool any = false;
+    for (auto& m : members.list)
+      if (!m.joined) any = procs.reap(m.child) || any;
+    if (!any || Clock::now() > end_deadline) break;
+    status.read(10ms);  // a bounded wait on DDS, not a sleep
+  }
+  // All at once (SIGKILL), then reaped: a killed process takes a while to go (its memory).
+  for (auto& m : members.list)
+    if (!m.joined) procs.signal_kill(m.child);
+  for (auto& m : members.list)
+    if (!m.joined) procs.kill(m.child);
+}
+
+}  // namespace
+
+std::map<std::string, dds::Vendor> vendors_for(const std::string& dds) {
+  std::map<std::string, dds::Vendor> v;
+  const auto C = dds::Vendor::Cyclone, F = dds::Vendor::FastDds;
+  if (dds == "cyclone" || dds == "fastdds") {
+    const auto x = dds == "cyclone" ? C : F;
+    v = {{"orchestrator", x}, {"plant", x},    {"sensors", x},
+         {"controller", x},   {"maneuver", x}, {"actuators", x}};
+  } else if (dds == "mixed") {
+    v = {{"orchestrator", C}, {"plant", C},    {"sensors", C},
+         {"controller", F},   {"maneuver", F}, {"actuators", F}};
+  } else {
+    throw std::invalid_argument("--dds " + dds + ": expected cyclone, fastdds or mixed");
+  }
+  return v;
+}
+
+nlohmann::json run_distributed(const Options& o) {
+  const auto wall0 = Clock::now();
+  const auto vendors = vendors_for(o.dds);
+  const ChainAffinity affinity = chain_affinity(o.pin_chain);
+  if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
+  lockstep::checked_record_batch(o.record_batch, "--record-batch");
+  const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
+  const Scenario sc = load_for_run(scenario_path, o.steps);
+  const RunSetup setup = make_setup(sc);
+  Roster roster(sc);
+  const std::string bin = o.bin_dir.empty() ? self_dir() : o.bin_dir;
+  check_before_start(o, sc, setup, bin);
+  // Entries of runs whose orchestrator is gone (killed, or stopped past its lease) go now.
+  for (const auto& e : clean_stale_entries())
+    std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                 e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+  const secure::Mode mode = secure_mode(o, sc);
+  DomainLock domain(o.domain);
+  const std::string run_id = make_run_id(o, sc);
+  const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
+  SignalGuard signals;
+  // The orchestrator (and every thread it makes from now on: its DDS participant's) off the
+  // chain's CPU, until the run is over.
+  const ProcessBinding bound(affinity);
+  const double lease_s = o.lease_s > 0 ? o.lease_s : sc.faults.lease_s;
+  if (!(lease_s >= 0.1 && lease_s <= 60))
+    throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
+  const std::chrono::milliseconds lease(std::lround(lease_s * 1000));
+
+  // With the lease as the participant's too: a Fast DDS member sees the orchestrator gone when
+  // its participant is dropped (dds::make_participant), a Cyclone member when either the
+  // participant or the grant writer's lease expires.
+  auto part = make_orchestrator_participant(vendors.at("orchestrator"),
+                                            static_cast<uint32_t>(domain.domain()),
+                                            secured.of(secure::kOrchestrator), lease);
+  // The members end on their own when the grant writer loses its lease (the orchestrator died
+  // or stopped).
+  auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});
+  // Requesting the lease: Fast DDS tracks the writers' liveliness only then.
+  auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true, 0, lease});
+  auto r_state = part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordPlantState);
+  auto r_force = part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce);
+  auto r_shadow = part->make_reader<dds::CommandSample>(scole::kTopicShadowCommand);
+  auto r_swap = part->make_reader<dds::SwapRequestSample>(scole::kTopicSwapRequest);
+  auto w_reply = part->make_writer<dds::SwapReplySample>(scole::kTopicSwapReply, {true, 0, lease});
+  RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
+  MeasurementTap measurements(*part, setup, run_id);
+
+  Processes procs;  // declared after the endpoints: every child is ended before they go
+  Members members = startup_members(sc);
+  const Launcher launcher(sc,
+                          {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
+                           o.grant_window, o.record_batch, lease, secured.root(), affinity},
+                          procs);
+  for (auto& m : members.list) launcher.start(m);
+  Identities ids;
+  StatusBoard status(std::move(r_status), run_id, members, ids);
+  measurements.bind(&ids);
+  Grants grants(std::move(w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window);
+  Record record(std::move(r_state), std::move(r_force), std::move(r_shadow), sc, setup, recorder,
+                run_id, o.out_dir, ids);
+  Faults faults({sc, roster, members, status, launcher, procs, grants, record, o.step_deadline_s});
+
+  const auto startup_deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(o.startup_timeout_s));
+  await_ready(o, startup_deadline, members, status, procs, faults, grants, ids);
+  const size_t n_controllers_start = members.list.size() - 4;
+  if (!faults.failed()) {
+    const auto left = startup_deadline - Clock::now();
+    if (!(grants.wait_for_readers(members.list.size(), left) &&
+          record.wait_for_writers(n_controllers_start, left) &&
+          measurements.wait_for_writers(left)))
+      faults.fail("orchestrator", -1, "own endpoints not matched at startup");
+  }
+
+  const auto t_run0 = Clock::now();
+  lockstep::cost::begin();
+  grants.set_swaps(roster);
+  Pacer pacer(o.realtime, sc.dt_ns);
+  if (pacer.enabled()) {
+    pacer.start(Clock::now());
+    grants.limit(0);
+  }
+  grants.set_members(ids);
+  if (!faults.failed()) grants.write();
+  // Where the run can be found by `scole swap` once it goes on (removed at the end).
+  RegistryEntry registry(run_id, lease);
+  registry.write({{"run_id", run_id},
+                  {"domain", domain.domain()},
+                  {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
+                  {"dds_profile", o.dds_profile},
+                  {"scenario", scenario_path},
+                  {"steps", sc.steps},
+                  {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
+                  {"data_dir", data_dir()},
+                  {"grant_window", o.grant_window},
+                  {"record_batch", o.record_batch},
+                  {"secure_dir", secured.root()}});
+  if (o.announce)
+    std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
+                 run_id.c_str(), domain.domain(), run_id.c_str());
+
+  SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
+                  o.swap_startup_timeout_s},
+                 std::move(r_swap), std::move(w_reply));
+  Parts parts{sc,  roster, members, status,       grants, record,
+              ids, swaps,  faults,  measurements, pacer,  registry};
+  run_steps(o, parts);
+  lockstep::cost::end();
+  lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
+  const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
+  record.write_shadow(sc.steps, nullptr);
+  measurements.drain(recorder);
+  swaps.end_of_run();  // requests still open when the run ends
+
+  // End every process: the finish grant, then by PID whatever is still running.
+  grants.finish();
+  end_processes(!faults.failed(), members, status, procs);
+  // Joined members end on the finish grant: it must reach them before the writer goes.
+  if (!faults.failed() && std::any_of(members.list.begin(), members.list.end(),
+                                      [](const Member& m) { return m.joined; }))
+    grants.acknowledged(3s);
+  signals.restore();
+  registry.remove();
+
+  const nlohmann::json extra =
+      summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
+                     lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
+                     faults.restarts(), record.shadow_rows(), &ids});
+  nlohmann::json extra_m = extra;
+  extra_m["measurement_rows"] = measurements.recorded() + 1;
+  if (pacer.enabled()) extra_m["realtime"] = pacer.summary();
+  if (mode != secure::Mode::None) extra_m["secure"] = secure::to_string(mode);
+  if (affinity.enabled())
+    extra_m["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return recorder.finish(faults.failure(), wall, extra_m);
+}
+
+nlohmann::json request_swap(const SwapRequestOptions& o) {
+  namespace fs = std::filesystem;
+  std::string run_id = o.run_id;
+  nlohmann::json reg;
+  auto read_reg = [&](const fs::path& f) {
+    std::ifstream in(f);
+    try {
+      return nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      return nlohmann::json();
+    }
+  };
+  std::vector<nlohmann::json> found;
+  std::error_code ec;
+  // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
+  std::string stale_target;
+  for (const auto& e : clean_stale_entries()) {
+    if (!run_id.empty() && e.run_id == run_id && o.domain < 0)
+      stale_target = "run '" + run_id + "' is not going on: its registry entry " + e.path +
+                     " was stale (" + e.reason + "); removed it";
+    else
+      std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                   e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+  }
+  if (!stale_target.empty()) throw std::invalid_argument(stale_target);
+  for (const auto& e : fs::directory_iterator(registry_dir(), ec)) {
+    if (e.path().extension() != ".json") continue;
+    nlohmann::json j = read_reg(e.path());
+    if (j.is_object() && j.contains("run_id") && j.contains("pid") &&
+        ::kill(j["pid"].get<int>(), 0) == 0)
+      found.push_back(j);
+  }
+  if (run_id.empty()) {
+    if (found.size() != 1 || o.domain >= 0) {
+      std::string ids;
+      for (const auto& j : found) ids += " " + j["run_id"].get<std::string>();
+      throw std::invalid_argument(
+          found.empty()
+              ? "no run is going on here (give --run and --domain for a run on another host)"
+              : "several runs are going on; name one with --run:" + ids);
+    }
+    reg = found[0];
+    run_id = reg["run_id"];
+  } else {
+    for (const auto& j : found)
+      if (j["run_id"] == run_id) reg = j;
+    if (reg.is_null() && o.domain < 0)
+      throw std::invalid_argument("run '" + run_id + "' is not going on here (" + registry_dir() +
+                                  "); for a run on another host give --domain");
+  }
+  const int domain = o.domain >= 0 ? o.domain : reg["domain"].get<int>();
+  const std::string profile = !o.dds_profile.empty()        ? o.dds_profile
+                              : reg.contains("dds_profile") ? reg["dds_profile"].get<std::string>()
+                                                            : "loopback";
+  if (o.to.empty()) throw std::invalid_argument("--to: the controller to swap in is required");
+  dds::apply_config(profile);
+  // A secured run: the request goes out under the run's `swap` identity.
+  const std::string secure_root = reg.is_object() ? reg.value("secure_dir", std::string()) : "";
+  dds::Security sec;
+  if (!secure_root.empty()) {
+    sec = secure::security_of(secure_root, secure::kSwap);
+    sec.check("the run's DDS Security files (registry 'secure_dir')");
+  }
+  auto part =
+      dds::make_participant(dds::vendor_from_string(o.dds), static_cast<uint32_t>(domain), sec);
+  auto r_reply = part->make_reader<dds::SwapReplySample>(scole::kTopicSwapReply, {true});
+  auto w_req = part->make_writer<dds::SwapRequestSample>(scole::kTopicSwapRequest);
+  const auto t0 = Clock::now();
+  const auto limit =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
+  nlohmann::json out{{"run_id", run_id}, {"to", o.to}, {"state", "no reply"},
+                     {"step", -1},       {"from", ""}, {"reason", ""}};
+  if (!w_req->wait_for_readers(1, limit) || !r_reply->wait_for_writers(1, limit)) {
+    out["reason"] = "the orchestrator of run '" + run_id + "' did not answer on DDS domain " +
+                    std::to_string(domain);
+    return out;
+  }
+  dds::SwapRequestSample req{
+      run_id,
+      std::to_string(::getpid()) + "-" +
+          std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count()),
+      o.to, o.at_step};
+  const auto t_req = Clock::now();
+  w_req->write(req);
+  std::vector<dds::SwapReplySample> buf;
+  const std::string reg_file = registry_dir() + "/" + run_id + ".json";
+  const bool local = fs::exists(reg_file, ec);
+  out["reason"] = "no answer from the orchestrator in " + std::to_string(o.timeout_s) + " s";
+  while (Clock::now() - t0 < limit) {
+    // The run has ended (its registry entry is gone): take what it answered, then stop.
+    const bool ended = local && !fs::exists(reg_file, ec);
+    buf.clear();
+    r_reply->take(buf, ended ? 200ms : 100ms);
+    for (const auto& r : buf) {
+      if (r.run_id != run_id || r.request_id != req.request_id) continue;
+      const double after = std::chrono::duration<double>(Clock::now() - t_req).count();
+      out["step"] = r.step;
+      out["from"] = r.from;
+      out["reason"] = r.reason;
+      if (r.state == 0) {
+        out["state"] = "refused";
+        return out;
+      }
+      if (r.state == 1) {
+        out["state"] = "scheduled";
+        out["scheduled_after_s"] = after;
+        if (!o.wait_done) return out;
+      }
+      if (r.state == 2) {
+        out["state"] = "done";
+        out["done_after_s"] = after;
+        return out;
+      }
+    }
+    if (ended) {
+      out["reason"] = "the run ended before the swap was done";
+      return out;
+    }
+  }
+  return out;
+}
+
+}  // namespace scole::distributed

@@ -1,0 +1,152 @@
+// A member's options: the command line and a run's registry entry (--join), every bound
+// refused with the option's or the key's name and nothing converted on the way.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/lockstep/lockstep.hpp"
+
+namespace {
+
+using scole::lockstep::parse_process_options;
+using scole::lockstep::ProcessOptions;
+
+ProcessOptions parse(std::vector<std::string> args) {
+  args.insert(args.begin(), "scole-test");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return parse_process_options("sensors", static_cast<int>(argv.size()), argv.data());
+}
+
+// The error of parse(args), or "" when it passes.
+std::string error_of(const std::vector<std::string>& args) {
+  try {
+    parse(args);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::vector<std::string> kBase = {"--scenario", "s.toml", "--run-id", "r",
+                                        "--domain",   "7",      "--dds",    "cyclone"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::string& key,
+                              const std::string& v) {
+  a.push_back(key);
+  a.push_back(v);
+  return a;
+}
+
+TEST(ProcessOptions, CommandLineBoundsAreNamed) {
+  EXPECT_EQ(error_of(kBase), "");
+  EXPECT_EQ(parse(with(kBase, "--steps", "-1")).steps, -1);
+  EXPECT_EQ(parse(with(kBase, "--steps", "12")).steps, 12);
+  for (const auto& [key, v] :
+       std::vector<std::pair<std::string, std::string>>{{"--domain", "231"},
+                                                        {"--domain", "-1"},
+                                                        {"--domain", "1.5"},
+                                                        {"--steps", "0"},
+                                                        {"--steps", "-2"},
+                                                        {"--steps", "100000001"},
+                                                        {"--grant-window", "0"},
+                                                        {"--grant-window", "1000001"},
+                                                        {"--record-batch", "0"},
+                                                        {"--record-batch", "1025"},
+                                                        {"--lease-ms", "99"},
+                                                        {"--lease-ms", "60001"},
+                                                        {"--lease-ms", "x"}}) {
+    const std::string e = error_of(with(kBase, key, v));
+    EXPECT_NE(e.find(key), std::string::npos) << key << " " << v << ": " << e;
+  }
+}
+
+class RegistryEntry : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("scole_registry_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+    ::setenv("SCOLE_RUN_REGISTRY", dir_.c_str(), 1);
+    good_ = {{"run_id", "run-1"}, {"domain", 9},        {"dds", "cyclone"},  {"scenario", "s.toml"},
+             {"steps", 40},       {"grant_window", 32}, {"record_batch", 4}, {"lease_ms", 2000}};
+  }
+  void TearDown() override {
+    ::unsetenv("SCOLE_RUN_REGISTRY");
+    std::filesystem::remove_all(dir_);
+  }
+  // Writes the entry of run "run-1" and joins it; the error, or "" with `out` set.
+  std::string join(const nlohmann::json& entry, ProcessOptions* out = nullptr) {
+    std::ofstream(dir_ / "run-1.json") << entry.dump();
+    try {
+      const ProcessOptions o = parse({"--join", "run-1"});
+      if (out) *out = o;
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  }
+  std::filesystem::path dir_;
+  nlohmann::json good_;
+};
+
+TEST_F(RegistryEntry, AGoodEntryGivesItsValues) {
+  ProcessOptions o;
+  ASSERT_EQ(join(good_, &o), "");
+  EXPECT_EQ(o.run_id, "run-1");
+  EXPECT_EQ(o.domain, 9u);
+  EXPECT_EQ(o.steps, 40);
+  EXPECT_EQ(o.grant_window, 32);
+  EXPECT_EQ(o.record_batch, 4);
+  EXPECT_EQ(o.lease.count(), 2000);
+  nlohmann::json lean = good_;
+  for (const char* k : {"steps", "grant_window", "record_batch", "lease_ms"}) lean.erase(k);
+  ASSERT_EQ(join(lean, &o), "");
+  const ProcessOptions defaults;
+  EXPECT_EQ(o.steps, defaults.steps);
+  EXPECT_EQ(o.grant_window, defaults.grant_window);
+  EXPECT_EQ(o.record_batch, defaults.record_batch);
+  EXPECT_EQ(o.lease, defaults.lease);
+}
+
+TEST_F(RegistryEntry, EveryBadNumberIsRefusedNamingFileAndKey) {
+  const nlohmann::json bad_values[] = {1.5, -1, "7", 1e20, nullptr, 18446744073709551615ull};
+  for (const char* key : {"domain", "steps", "grant_window", "record_batch", "lease_ms", "pid"}) {
+    for (const auto& v : bad_values) {
+      if (std::string(key) == "steps" && v.is_number_integer() && v.get<long long>() == -1)
+        continue;  // -1: the scenario's steps
+      nlohmann::json e = good_;
+      e[key] = v;
+      const std::string err = join(e);
+      SCOPED_TRACE(std::string(key) + " = " + v.dump());
+      EXPECT_NE(err.find("'" + std::string(key) + "'"), std::string::npos) << err;
+      EXPECT_NE(err.find("run-1.json"), std::string::npos) << err;
+    }
+  }
+  // Out of range, as on the command line.
+  for (const auto& [key, v] :
+       std::vector<std::pair<std::string, long long>>{{"domain", 231},
+                                                      {"steps", 0},
+                                                      {"steps", -2},
+                                                      {"grant_window", 0},
+                                                      {"record_batch", 1025},
+                                                      {"record_batch", 4294967304LL},
+                                                      {"lease_ms", 99},
+                                                      {"lease_ms", 60001}}) {
+    nlohmann::json e = good_;
+    e[key] = v;
+    const std::string err = join(e);
+    EXPECT_NE(err.find("'" + key + "'"), std::string::npos) << key << " " << v << ": " << err;
+  }
+  nlohmann::json no_domain = good_;
+  no_domain.erase("domain");
+  EXPECT_NE(join(no_domain).find("'domain'"), std::string::npos);
+}
+
+}  // namespace
