@@ -14,9 +14,7 @@
 
 #include "analysis/report.hpp"
 #include "common/lockstep/node.hpp"
-#include "nodes/actuators/actuators_node.hpp"
-#include "nodes/controller/controller_node.hpp"
-#include "nodes/maneuver/maneuver_node.hpp"
+#include "nodes/components.hpp"
 #include "nodes/plant/plant_samples.hpp"
 #include "nodes/topics.hpp"
 #include "record/hdf5_record.hpp"
@@ -277,100 +275,357 @@ void pump_all(Runners& runners) {
   }
 }
 
-// The actuators node alone: the recorded commands of the controllers active at each step (one
-// sample per instance, as the controllers wrote them) and the maneuver node's commands (a
-// function of the scenario alone) in; the force at the end of each step compared with the
-// record's.
 // The options every replayed node starts from: an in-process bus of its own, the record's
 // scenario, the run's steps.
 lockstep::ProcessOptions replay_options(const Recorded& rec, const Scenario& sc) {
   return inprocess_options(rec.scenario_path, sc.name + "-replay", sc.steps);
 }
 
-Result replay_actuators(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
-                        const Roster& roster) {
-  const int p = static_cast<int>(setup.actuators.size());
-  if (rec.force_cols != p)
-    bad(rec.force_where + ": " + std::to_string(rec.force_cols) +
-        " actuator force columns; the scenario " + sc.name + " has " + std::to_string(p));
-  lockstep::ProcessOptions base = replay_options(rec, sc);
-  const std::shared_ptr<const RunSetup> shared(&setup, [](const RunSetup*) {});
-  auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
-  auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
-  distributed::Grants grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}),
-                             base.run_id, sc.dt_ns, sc.steps - 1, sc.steps);
-  grants.set_swaps(roster);
-  // The actuators wait for a writer per controller instance started with the run, and write
-  // to the plant and, in batches, to the recorder.
-  const std::vector<ControllerInstance> insts = all_instances(sc);
-  std::vector<std::unique_ptr<dds::Writer<dds::CommandSample>>> cmd;
-  for (size_t i = 0; i < startup_instances(sc).size(); ++i)
-    cmd.push_back(bus->make_writer<dds::CommandSample>(scole::kTopicCommand, {true}));
-  auto forces = bus->make_reader<dds::ActuatorForceSample>(scole::kTopicActuatorForce);
-  auto recorded = bus->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce);
-  auto context = [&](const std::string& c) {
-    lockstep::ProcessOptions po = base;
-    po.component = po.name = c;
-    return std::make_unique<lockstep::NodeContext>(po);
-  };
-  auto man_ctx = context("maneuver"), act_ctx = context("actuators");
-  ManeuverNode maneuver(*man_ctx, shared);
-  ActuatorsNode actuators(*act_ctx, shared);
-  lockstep::Runner man_run(maneuver), act_run(actuators);
-  std::vector<lockstep::Runner*> runners = {&man_run, &act_run};
-  for (auto* r : runners) r->start(std::chrono::nanoseconds(0));
-  grants.write();
+// Bit for bit: the same code on the same doubles gives the same doubles (a zero's sign too).
+bool differs(double recorded, double replayed) {
+  return !(recorded == replayed) || std::signbit(recorded) != std::signbit(replayed);
+}
 
+// Notes the first difference in `res`.
+void first_difference(Result& res, long long k, std::string channel, std::string key,
+                      double recorded, double replayed) {
+  res.identical = false;
+  res.step = k;
+  res.channel = std::move(channel);
+  res.key = std::move(key);
+  res.recorded = recorded;
+  res.replayed = replayed;
+}
+
+// A node of the table's kind on the replay's bus, with its runner.
+struct Replayed {
+  Replayed(const lockstep::ProcessOptions& base, const std::string& kind, const std::string& name,
+           std::shared_ptr<const RunSetup> setup) {
+    lockstep::ProcessOptions po = base;
+    po.component = kind;
+    po.name = name;
+    ctx = std::make_unique<lockstep::NodeContext>(po);
+    node = component_kind(kind).make({*ctx, std::move(setup)});
+    runner = std::make_unique<lockstep::Runner>(*node);
+  }
+  std::unique_ptr<lockstep::NodeContext> ctx;
+  std::unique_ptr<lockstep::Node> node;
+  std::unique_ptr<lockstep::Runner> runner;
+};
+
+// The replay's bus: the grants of the record's steps, with its swaps, and the status reader.
+struct ReplayBus {
+  ReplayBus(const lockstep::ProcessOptions& base, const Scenario& sc, const Roster& roster)
+      : bus(dds::make_participant(dds::Vendor::InProcess, base.domain)),
+        status(bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true})),
+        grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), base.run_id,
+               sc.dt_ns, sc.steps - 1, sc.steps) {
+    grants.set_swaps(roster);
+  }
+  std::unique_ptr<dds::Participant> bus;
+  std::unique_ptr<dds::Reader<dds::StatusSample>> status;
+  distributed::Grants grants;
+};
+
+Result result_of(const Recorded& rec, const Scenario& sc) {
   Result res;
   res.format = rec.format;
   res.files = rec.files;
   res.scenario = sc.name;
-  res.controllers = {"actuators"};
-  res.channels = static_cast<std::size_t>(p);
-  // Step k needs the commands of step k (recorded up to fb_rows - 1) and its force is row k + 1.
-  const long long n = std::min(rec.fb_rows, rec.force_rows - 1);
-  std::map<long long, std::vector<double>> got;
-  std::vector<dds::ActuatorForceSample> buf;
-  dds::CommandSample c;
-  c.run_id = base.run_id;
-  for (long long k = 0; k < n; ++k) {
-    const double* fb = rec.fb.data() + k * rec.fb_cols;
-    for (const auto& i : insts) {
-      if (!roster.active(i.def, k)) continue;
-      c.controller = i.name;
-      c.step = k;
-      c.values.clear();
-      for (int a : i.actuators) c.values.push_back(fb[a]);
-      cmd.front()->write(c);
+  return res;
+}
+
+// The actuators node alone: the recorded commands of the controllers active at each step (one
+// sample per instance, as the controllers wrote them) and the maneuver node's commands (a
+// function of the scenario alone) in; the force at the end of each step compared with the
+// record's.
+class ActuatorsReplay {
+ public:
+  ActuatorsReplay(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
+                  const Roster& roster)
+      : rec_(rec),
+        setup_(setup),
+        roster_(roster),
+        base_(replay_options(rec, sc)),
+        bus_(base_, sc, roster),
+        insts_(all_instances(sc)),
+        forces_(bus_.bus->make_reader<dds::ActuatorForceSample>(scole::kTopicActuatorForce)),
+        recorded_(bus_.bus->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce)) {
+    // The actuators wait for a writer per controller instance started with the run, and write
+    // to the plant and, in batches, to the recorder.
+    for (size_t i = 0; i < startup_instances(sc).size(); ++i)
+      cmd_.push_back(bus_.bus->make_writer<dds::CommandSample>(scole::kTopicCommand, {true}));
+    const std::shared_ptr<const RunSetup> shared(&setup, [](const RunSetup*) {});
+    nodes_.push_back(std::make_unique<Replayed>(base_, "maneuver", "maneuver", shared));
+    nodes_.push_back(std::make_unique<Replayed>(base_, "actuators", "actuators", shared));
+    for (auto& n : nodes_) runners_.push_back(n->runner.get());
+    for (auto* r : runners_) r->start(std::chrono::nanoseconds(0));
+    bus_.grants.write();
+  }
+
+  Result run(const Scenario& sc) {
+    const int p = static_cast<int>(setup_.actuators.size());
+    Result res = result_of(rec_, sc);
+    res.controllers = {"actuators"};
+    res.channels = static_cast<std::size_t>(p);
+    // Step k needs the commands of step k (recorded up to fb_rows - 1) and its force is row
+    // k + 1.
+    const long long n = std::min(rec_.fb_rows, rec_.force_rows - 1);
+    for (long long k = 0; k < n; ++k) {
+      const std::vector<double>& force = step(k);
+      ++res.steps;
+      const double* r = rec_.force.data() + (k + 1) * rec_.force_cols;
+      for (int a = 0; a < p; ++a) {
+        const double v = force[static_cast<size_t>(a)];
+        if (!differs(r[a], v)) continue;
+        const auto& act = setup_.actuators[static_cast<size_t>(a)];
+        first_difference(res, k, "force of " + act.name + " (" + unit_of(act.dir) + ")",
+                         rec_.force_keys[static_cast<size_t>(a)], r[a], v);
+        return res;
+      }
+      got_.erase(got_.begin(), got_.upper_bound(k));
     }
-    pump_all(runners);
-    buf.clear();
-    forces->take(buf, std::chrono::nanoseconds(0));
-    for (auto& f : buf)
-      if (f.run_id == base.run_id) got[f.step] = f.force_end;
-    auto it = got.find(k);
-    if (it == got.end() || it->second.size() != static_cast<size_t>(p))
+    bus_.grants.finish();
+    pump_all(runners_);
+    return res;
+  }
+
+ private:
+  // Writes the recorded commands of step k and returns the force the actuators gave for it.
+  const std::vector<double>& step(long long k) {
+    const double* fb = rec_.fb.data() + k * rec_.fb_cols;
+    c_.run_id = base_.run_id;
+    for (const auto& i : insts_) {
+      if (!roster_.active(i.def, k)) continue;
+      c_.controller = i.name;
+      c_.step = k;
+      c_.values.clear();
+      for (int a : i.actuators) c_.values.push_back(fb[a]);
+      cmd_.front()->write(c_);
+    }
+    pump_all(runners_);
+    buf_.clear();
+    forces_->take(buf_, std::chrono::nanoseconds(0));
+    for (auto& f : buf_)
+      if (f.run_id == base_.run_id) got_[f.step] = f.force_end;
+    auto it = got_.find(k);
+    if (it == got_.end() || it->second.size() != setup_.actuators.size())
       throw std::runtime_error("replay: the actuators gave no force for step " + std::to_string(k));
-    ++res.steps;
-    const double* r = rec.force.data() + (k + 1) * rec.force_cols;
-    for (int a = 0; a < p; ++a) {
-      const double v = it->second[static_cast<size_t>(a)];
-      if (!(r[a] == v) || std::signbit(r[a]) != std::signbit(v)) {
-        res.identical = false;
-        res.step = k;
-        const auto& act = setup.actuators[static_cast<size_t>(a)];
-        res.channel = "force of " + act.name + " (" + unit_of(act.dir) + ")";
-        res.key = rec.force_keys[static_cast<size_t>(a)];
-        res.recorded = r[a];
-        res.replayed = v;
+    return it->second;
+  }
+
+  const Recorded& rec_;
+  const RunSetup& setup_;
+  const Roster& roster_;
+  lockstep::ProcessOptions base_;
+  ReplayBus bus_;
+  const std::vector<ControllerInstance> insts_;
+  std::vector<std::unique_ptr<dds::Writer<dds::CommandSample>>> cmd_;
+  std::unique_ptr<dds::Reader<dds::ActuatorForceSample>> forces_;
+  std::unique_ptr<dds::Reader<dds::RecordBatchSample>> recorded_;
+  std::vector<std::unique_ptr<Replayed>> nodes_;
+  std::vector<lockstep::Runner*> runners_;
+  std::map<long long, std::vector<double>> got_;
+  std::vector<dds::ActuatorForceSample> buf_;
+  dds::CommandSample c_;
+};
+
+// The controllers alone: the recorded measurement of each step in (the design model from the
+// setup, as the plant would publish it), the commands out, active or shadow; the feedback of
+// each step, scattered as the actuators scatter it, compared with the record's.
+class ControllersReplay {
+ public:
+  ControllersReplay(const Recorded& rec, const Scenario& sc, const RunSetup& setup,
+                    const Roster& roster, std::vector<ControllerInstance> insts)
+      : rec_(rec),
+        setup_(setup),
+        roster_(roster),
+        insts_(std::move(insts)),
+        base_(replay_options(rec, sc)),
+        bus_(base_, sc, roster),
+        design_(bus_.bus->make_writer<dds::DesignModelSampleData>(scole::kTopicDesign, {true})),
+        active_(bus_.bus->make_reader<dds::CommandSample>(scole::kTopicCommand, {true})),
+        shadow_(bus_.bus->make_reader<dds::CommandSample>(scole::kTopicShadowCommand, {false})),
+        read_(channels_read()),
+        meas_(bus_.bus->make_writer<dds::MeasurementSample>(scole::kTopicMeasurement, {true})) {
+    // The bus: every endpoint before any node starts, so that every match holds at once.
+    const std::shared_ptr<const RunSetup> shared(&setup, [](const RunSetup*) {});
+    const std::string& kind = instance_kind().name;
+    for (const auto& i : insts_)
+      nodes_.push_back(std::make_unique<Replayed>(base_, kind, i.name, shared));
+    design_->write(to_sample(base_.run_id, setup_.design));
+    for (auto& n : nodes_) runners_.push_back(n->runner.get());
+    for (auto* r : runners_) r->start(std::chrono::nanoseconds(0));
+    bus_.grants.write();
+  }
+
+  // every_controller: the record's controllers replayed (each active one compared at its
+  // steps), not one named controller (compared at every step).
+  Result run(const Scenario& sc, bool every_controller) {
+    const int p = static_cast<int>(setup_.actuators.size());
+    Result res = result_of(rec_, sc);
+    for (const auto& i : insts_) res.controllers.push_back(i.name);
+    // The actuators compared: every one (the recorded controllers; 0 where none drives), or
+    // the named controller's.
+    std::vector<bool> compared(static_cast<size_t>(p), every_controller);
+    for (const auto& i : insts_)
+      for (int a : i.actuators) compared[static_cast<size_t>(a)] = true;
+    for (bool c : compared) res.channels += c ? 1 : 0;
+    const long long n_cmp = std::min(rec_.y_rows, rec_.fb_rows);
+    Eigen::VectorXd fb(p);
+    for (long long k = 0; k < rec_.y_rows; ++k) {
+      step(k);
+      if (k >= n_cmp) continue;
+      feedback(k, every_controller, fb);
+      ++res.steps;
+      const double* r = rec_.fb.data() + k * rec_.fb_cols;
+      for (int a = 0; a < p; ++a) {
+        if (!compared[static_cast<size_t>(a)] || !differs(r[a], fb(a))) continue;
+        const auto& act = setup_.actuators[static_cast<size_t>(a)];
+        first_difference(res, k, act.name + " (" + unit_of(act.dir) + ")",
+                         rec_.fb_keys[static_cast<size_t>(a)], r[a], fb(a));
         return res;
       }
     }
-    got.erase(got.begin(), got.upper_bound(k));
+    bus_.grants.finish();
+    pump_all(runners_);
+    return res;
   }
-  grants.finish();
-  pump_all(runners);
-  return res;
+
+ private:
+  // The measurement every instance reads (all channels), and the channels some replayed
+  // instance reads: those must have been measured; the others go out as NaN, read by none.
+  std::vector<bool> channels_read() const {
+    std::vector<bool> read(setup_.sensors.size(), false);
+    for (const auto& i : insts_)
+      if (i.per_node) {
+        for (int c : node_channels(setup_.design, i.actuators[0]))
+          read[static_cast<size_t>(c)] = true;
+      } else {
+        read.assign(read.size(), true);
+      }
+    return read;
+  }
+
+  // Writes the recorded measurement of step k and takes the commands computed from it.
+  void step(long long k) {
+    const int ns = static_cast<int>(setup_.sensors.size());
+    const double* y = rec_.y.data() + k * rec_.y_cols;
+    m_.run_id = base_.run_id;
+    m_.step = k;
+    m_.values.assign(static_cast<size_t>(ns), std::numeric_limits<double>::quiet_NaN());
+    for (int c = 0; c < ns; ++c) {
+      if (!read_[static_cast<size_t>(c)]) continue;
+      const double v = y[c];
+      if (!std::isfinite(v))
+        bad(rec_.y_where + ": channel " + setup_.sensors[static_cast<size_t>(c)].name +
+            " at step " + std::to_string(k) +
+            " was not measured in the recorded run (no controller of it read the channel); " +
+            "the replayed controller reads it");
+      m_.values[static_cast<size_t>(c)] = v;
+    }
+    meas_->write(m_);
+    pump_all(runners_);
+    active_.drain(base_.run_id);
+    shadow_.drain(base_.run_id);
+  }
+
+  // The replayed feedback of step k, scattered as the actuators scatter it.
+  void feedback(long long k, bool every_controller, Eigen::VectorXd& fb) {
+    fb.setZero();
+    for (const auto& i : insts_) {
+      if (every_controller && !roster_.active(i.def, k)) continue;
+      const std::vector<double>* v = active_.find(i.name, k);
+      if (!v) v = shadow_.find(i.name, k);
+      if (!v || v->size() != i.actuators.size())
+        throw std::runtime_error("replay: controller instance " + i.name +
+                                 " gave no command for step " + std::to_string(k));
+      scatter(i, v->data(), fb);
+    }
+    active_.drop_before(k + 1);
+    shadow_.drop_before(k + 1);
+  }
+
+  const Recorded& rec_;
+  const RunSetup& setup_;
+  const Roster& roster_;
+  const std::vector<ControllerInstance> insts_;
+  lockstep::ProcessOptions base_;
+  ReplayBus bus_;
+  std::unique_ptr<dds::Writer<dds::DesignModelSampleData>> design_;
+  Commands active_, shadow_;
+  const std::vector<bool> read_;
+  std::unique_ptr<dds::Writer<dds::MeasurementSample>> meas_;
+  std::vector<std::unique_ptr<Replayed>> nodes_;
+  std::vector<lockstep::Runner*> runners_;
+  dds::MeasurementSample m_;
+};
+
+// The record's scenario, with the --set edits, run for the record's steps.
+Scenario replayed_scenario(const Options& o, const Recorded& rec) {
+  std::string text = rec.scenario_text;
+  for (const std::string& kv : o.set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) bad("--set " + kv + ": expected KEY=VALUE");
+    text = set_scenario_key(text, kv.substr(0, eq), kv.substr(eq + 1), "--set " + kv);
+  }
+  Scenario sc = parse_scenario(text, rec.scenario_path);
+  sc.text = text;
+  sc.steps = rec.y_rows;
+  return sc;
+}
+
+void check_columns(const Recorded& rec, const Scenario& sc, const RunSetup& setup) {
+  const int ns = static_cast<int>(setup.sensors.size());
+  const int p = static_cast<int>(setup.actuators.size());
+  if (rec.y_cols != ns)
+    bad(rec.y_where + ": " + std::to_string(rec.y_cols) + " sensor channels; the scenario " +
+        sc.name + " has " + std::to_string(ns));
+  if (rec.fb_cols != p)
+    bad(rec.fb_where + ": " + std::to_string(rec.fb_cols) + " actuator channels; the scenario " +
+        sc.name + " has " + std::to_string(p));
+}
+
+// The scenario's roster with the live swaps the run's summary lists.
+Roster recorded_roster(const Recorded& rec, const Scenario& sc) {
+  Roster roster(sc);
+  if (rec.summary.is_object() && rec.summary.contains("swaps") && rec.summary["swaps"].is_array())
+    for (const auto& w : rec.summary["swaps"]) {
+      SwapEntry e;
+      e.step = w.value("step", 0LL);
+      e.from = w.value("from", std::string());
+      e.to = w.value("to", std::string());
+      e.how = w.value("how", std::string("live"));
+      if (e.how == "scheduled") continue;  // in the scenario already
+      if (roster.check(e).empty()) roster.add(e);
+    }
+  return roster;
+}
+
+// The instances replayed: the named controller's, or those of every controller that was active.
+std::vector<ControllerInstance> replayed_instances(const Options& o, const Recorded& rec,
+                                                   const Scenario& sc, const Roster& roster) {
+  std::vector<int> defs;
+  if (o.controller.empty()) {
+    defs = roster.ever_active();
+  } else {
+    const int d = controller_index(sc, o.controller);
+    if (d < 0) {
+      std::string names;
+      for (const auto& c : sc.controllers) names += (names.empty() ? "" : ", ") + c.name;
+      bad("--controller " + o.controller + ": not a controller of " + rec.scenario_path +
+          " (it has: " + names + ")");
+    }
+    defs = {d};
+  }
+  std::vector<ControllerInstance> insts;
+  for (int d : defs) {
+    if (is_external(sc.controllers[static_cast<size_t>(d)]))
+      bad(rec.scenario_path + ": controller '" + sc.controllers[static_cast<size_t>(d)].name +
+          "' is external: its law runs outside the project and cannot be replayed in process");
+    for (auto& i : instances_of(sc, d)) insts.push_back(i);
+  }
+  return insts;
 }
 
 }  // namespace
@@ -394,163 +649,21 @@ Result run(const Options& o) {
   if (o.component == "actuators" && !o.controller.empty())
     bad("--controller " + o.controller + ": only with --component controller");
   Recorded rec = read_record(o);
-  std::string text = rec.scenario_text;
-  for (const std::string& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) bad("--set " + kv + ": expected KEY=VALUE");
-    text = set_scenario_key(text, kv.substr(0, eq), kv.substr(eq + 1), "--set " + kv);
-  }
-  Scenario sc = parse_scenario(text, rec.scenario_path);
-  sc.text = text;
-  sc.steps = rec.y_rows;
+  const Scenario sc = replayed_scenario(o, rec);
   const RunSetup setup = make_setup(sc);
-  const int ns = static_cast<int>(setup.sensors.size());
-  const int p = static_cast<int>(setup.actuators.size());
-  if (rec.y_cols != ns)
-    bad(rec.y_where + ": " + std::to_string(rec.y_cols) + " sensor channels; the scenario " +
-        sc.name + " has " + std::to_string(ns));
-  if (rec.fb_cols != p)
-    bad(rec.fb_where + ": " + std::to_string(rec.fb_cols) + " actuator channels; the scenario " +
-        sc.name + " has " + std::to_string(p));
-
+  check_columns(rec, sc, setup);
   // The controllers replayed and the swaps they follow.
-  Roster roster(sc);
-  if (rec.summary.is_object() && rec.summary.contains("swaps") && rec.summary["swaps"].is_array())
-    for (const auto& w : rec.summary["swaps"]) {
-      SwapEntry e;
-      e.step = w.value("step", 0LL);
-      e.from = w.value("from", std::string());
-      e.to = w.value("to", std::string());
-      e.how = w.value("how", std::string("live"));
-      if (e.how == "scheduled") continue;  // in the scenario already
-      if (roster.check(e).empty()) roster.add(e);
-    }
-  if (o.component == "actuators") return replay_actuators(rec, sc, setup, roster);
-  std::vector<int> defs;
-  if (o.controller.empty()) {
-    defs = roster.ever_active();
-  } else {
-    const int d = controller_index(sc, o.controller);
-    if (d < 0) {
-      std::string names;
-      for (const auto& c : sc.controllers) names += (names.empty() ? "" : ", ") + c.name;
-      bad("--controller " + o.controller + ": not a controller of " + rec.scenario_path +
-          " (it has: " + names + ")");
-    }
-    defs = {d};
+  const Roster roster = recorded_roster(rec, sc);
+  if (o.component == "actuators") {
+    const int p = static_cast<int>(setup.actuators.size());
+    if (rec.force_cols != p)
+      bad(rec.force_where + ": " + std::to_string(rec.force_cols) +
+          " actuator force columns; the scenario " + sc.name + " has " + std::to_string(p));
+    return ActuatorsReplay(rec, sc, setup, roster).run(sc);
   }
-  std::vector<ControllerInstance> insts;
-  for (int d : defs) {
-    if (is_external(sc.controllers[static_cast<size_t>(d)]))
-      bad(rec.scenario_path + ": controller '" + sc.controllers[static_cast<size_t>(d)].name +
-          "' is external: its law runs outside the project and cannot be replayed in process");
-    for (auto& i : instances_of(sc, d)) insts.push_back(i);
-  }
+  auto insts = replayed_instances(o, rec, sc, roster);
   check_controllers(sc, setup.design);
-
-  // The bus: every endpoint before any node starts, so that every match holds at once.
-  lockstep::ProcessOptions base = replay_options(rec, sc);
-  base.component = "controller";
-  auto bus = dds::make_participant(dds::Vendor::InProcess, base.domain);
-  auto status = bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true});
-  auto design = bus->make_writer<dds::DesignModelSampleData>(scole::kTopicDesign, {true});
-  distributed::Grants grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}),
-                             base.run_id, sc.dt_ns, sc.steps - 1, sc.steps);
-  grants.set_swaps(roster);
-  Commands active(bus->make_reader<dds::CommandSample>(scole::kTopicCommand, {true}));
-  Commands shadow(bus->make_reader<dds::CommandSample>(scole::kTopicShadowCommand, {false}));
-  // The measurement every instance reads (all channels), and the channels some replayed
-  // instance reads: those must have been measured; the others go out as NaN, read by none.
-  std::vector<bool> read(static_cast<size_t>(ns), false);
-  for (const auto& i : insts)
-    if (i.per_node) {
-      for (int c : node_channels(setup.design, i.actuators[0])) read[static_cast<size_t>(c)] = true;
-    } else {
-      read.assign(read.size(), true);
-    }
-  auto meas = bus->make_writer<dds::MeasurementSample>(scole::kTopicMeasurement, {true});
-  std::vector<std::unique_ptr<lockstep::NodeContext>> contexts;
-  std::vector<std::unique_ptr<ControllerNode>> nodes;
-  for (const auto& i : insts) {
-    lockstep::ProcessOptions po = base;
-    po.name = i.name;
-    contexts.push_back(std::make_unique<lockstep::NodeContext>(po));
-    nodes.push_back(std::make_unique<ControllerNode>(*contexts.back(), sc));
-  }
-  design->write(to_sample(base.run_id, setup.design));
-  std::vector<std::unique_ptr<lockstep::Runner>> runners;
-  for (auto& n : nodes) runners.push_back(std::make_unique<lockstep::Runner>(*n));
-  for (auto& r : runners) r->start(std::chrono::nanoseconds(0));
-  grants.write();
-
-  Result res;
-  res.format = rec.format;
-  res.files = rec.files;
-  res.scenario = sc.name;
-  for (const auto& i : insts) res.controllers.push_back(i.name);
-  // The actuators compared: every one (the recorded controllers; 0 where none drives), or the
-  // named controller's.
-  std::vector<bool> compared(static_cast<size_t>(p), o.controller.empty());
-  for (const auto& i : insts)
-    for (int a : i.actuators) compared[static_cast<size_t>(a)] = true;
-  for (bool c : compared) res.channels += c ? 1 : 0;
-
-  const long long n_cmp = std::min(rec.y_rows, rec.fb_rows);
-  dds::MeasurementSample m;
-  m.run_id = base.run_id;
-  Eigen::VectorXd fb(p);
-  for (long long k = 0; k < rec.y_rows; ++k) {
-    const double* y = rec.y.data() + k * rec.y_cols;
-    m.step = k;
-    m.values.assign(static_cast<size_t>(ns), std::numeric_limits<double>::quiet_NaN());
-    for (int c = 0; c < ns; ++c) {
-      if (!read[static_cast<size_t>(c)]) continue;
-      const double v = y[c];
-      if (!std::isfinite(v))
-        bad(rec.y_where + ": channel " + setup.sensors[static_cast<size_t>(c)].name + " at step " +
-            std::to_string(k) +
-            " was not measured in the recorded run (no controller of it read the channel); " +
-            "the replayed controller reads it");
-      m.values[static_cast<size_t>(c)] = v;
-    }
-    meas->write(m);
-    pump_all(runners);
-    active.drain(base.run_id);
-    shadow.drain(base.run_id);
-    if (k >= n_cmp) continue;
-    // The replayed feedback of step k, scattered as the actuators scatter it.
-    fb.setZero();
-    for (const auto& i : insts) {
-      if (o.controller.empty() && !roster.active(i.def, k)) continue;
-      const std::vector<double>* v = active.find(i.name, k);
-      if (!v) v = shadow.find(i.name, k);
-      if (!v || v->size() != i.actuators.size())
-        throw std::runtime_error("replay: controller instance " + i.name +
-                                 " gave no command for step " + std::to_string(k));
-      scatter(i, v->data(), fb);
-    }
-    active.drop_before(k + 1);
-    shadow.drop_before(k + 1);
-    ++res.steps;
-    const double* r = rec.fb.data() + k * rec.fb_cols;
-    for (int a = 0; a < p; ++a) {
-      if (!compared[static_cast<size_t>(a)]) continue;
-      // Bit for bit: the same code on the same doubles gives the same doubles.
-      if (!(r[a] == fb(a)) || std::signbit(r[a]) != std::signbit(fb(a))) {
-        res.identical = false;
-        res.step = k;
-        const auto& act = setup.actuators[static_cast<size_t>(a)];
-        res.channel = act.name + " (" + unit_of(act.dir) + ")";
-        res.key = rec.fb_keys[static_cast<size_t>(a)];
-        res.recorded = r[a];
-        res.replayed = fb(a);
-        return res;
-      }
-    }
-  }
-  grants.finish();
-  pump_all(runners);
-  return res;
+  return ControllersReplay(rec, sc, setup, roster, std::move(insts)).run(sc, o.controller.empty());
 }
 
 }  // namespace scole::replay

@@ -6,3 +6,9 @@ add_subdirectory(sensors)
 add_subdirectory(actuators)
 add_subdirectory(controller)
 add_subdirectory(maneuver)
+
+# The table of component kinds (components.hpp): what the conductors build and launch.
+add_library(scole_components STATIC components.cpp)
+target_link_libraries(scole_components
+  PUBLIC scole_plant_node scole_sensors_node scole_controller_node scole_maneuver_node
+         scole_actuators_node)

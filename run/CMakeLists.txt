@@ -17,7 +17,6 @@ add_library(scole_run STATIC
   distributed.cpp
 )
 target_link_libraries(scole_run
-  PUBLIC scole_record scole_security scole_lockstep scole_scenario scole_plant_node
-         scole_sensors_node scole_actuators_node scole_controller_node scole_maneuver_node
+  PUBLIC scole_record scole_security scole_lockstep scole_scenario scole_components
          nlohmann_json::nlohmann_json
   PRIVATE scole_paths)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 
 #include "common/dds/config.hpp"
@@ -17,6 +18,7 @@
 #include "common/lockstep/lockstep.hpp"
 #include "common/lockstep/record_batch.hpp"
 #include "common/paths/paths.hpp"
+#include "nodes/components.hpp"
 #include "nodes/topics.hpp"
 #include "record/record.hpp"
 #include "run/faults.hpp"
@@ -115,8 +117,8 @@ class ProgressBar {
 // Throws std::invalid_argument naming what cannot run, before anything starts.
 void check_before_start(const Options& o, const Scenario& sc, const RunSetup& setup,
                         const std::string& bin) {
-  for (const char* c : kComponents) {
-    const std::string exe = bin + "/scole-" + c;
+  for (const auto& kind : component_kinds()) {
+    const std::string exe = bin + "/scole-" + kind.name;
     if (::access(exe.c_str(), X_OK) != 0)
       throw std::invalid_argument("component executable " + exe + " not found");
   }
@@ -196,14 +198,16 @@ class SecureFiles {
   std::string root_, temp_;
 };
 
-// The members: plant, sensors, maneuver, actuators and the controllers the run starts with.
+// The members: one of each kind in the table (plant, sensors, maneuver, actuators), then an
+// instance kind's members, the instances the run starts with (the controllers).
 Members startup_members(const Scenario& sc) {
   Members members;
-  for (const char* c : {"plant", "sensors", "maneuver", "actuators"}) {
-    Member m;
-    m.name = m.component = c;
-    members.list.push_back(m);
-  }
+  for (const auto& kind : component_kinds())
+    if (!kind.per_instance) {
+      Member m;
+      m.name = m.component = kind.name;
+      members.list.push_back(m);
+    }
   for (const auto& inst : startup_instances(sc)) members.list.push_back(controller_member(inst));
   return members;
 }
@@ -337,20 +341,108 @@ void end_processes(bool ok, Members& members, StatusBoard& status, Processes& pr
 }  // namespace
 
 std::map<std::string, dds::Vendor> vendors_for(const std::string& dds) {
-  std::map<std::string, dds::Vendor> v;
-  const auto C = dds::Vendor::Cyclone, F = dds::Vendor::FastDds;
-  if (dds == "cyclone" || dds == "fastdds") {
-    const auto x = dds == "cyclone" ? C : F;
-    v = {{"orchestrator", x}, {"plant", x},    {"sensors", x},
-         {"controller", x},   {"maneuver", x}, {"actuators", x}};
-  } else if (dds == "mixed") {
-    v = {{"orchestrator", C}, {"plant", C},    {"sensors", C},
-         {"controller", F},   {"maneuver", F}, {"actuators", F}};
-  } else {
+  if (dds != "cyclone" && dds != "fastdds" && dds != "mixed")
     throw std::invalid_argument("--dds " + dds + ": expected cyclone, fastdds or mixed");
-  }
+  const auto C = dds::Vendor::Cyclone, F = dds::Vendor::FastDds;
+  std::map<std::string, dds::Vendor> v{{"orchestrator", dds == "fastdds" ? F : C}};
+  for (const auto& kind : component_kinds())
+    v[kind.name] = dds == "mixed" ? (kind.mixed_on_fastdds ? F : C) : v["orchestrator"];
   return v;
 }
+
+namespace {
+
+// Entries of runs whose orchestrator is gone (killed, or stopped past its lease) go now; each
+// is said on stderr unless `keep` takes it.
+void remove_stale_entries(const std::function<bool(const StaleEntry&)>& keep = nullptr) {
+  for (const auto& e : clean_stale_entries())
+    if (!keep || !keep(e))
+      std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
+                   e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+}
+
+// Every member's liveliness lease: --lease-s, else the scenario's.
+std::chrono::milliseconds lease_of(const Options& o, const Scenario& sc) {
+  const double lease_s = o.lease_s > 0 ? o.lease_s : sc.faults.lease_s;
+  if (!(lease_s >= 0.1 && lease_s <= 60))
+    throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
+  return std::chrono::milliseconds(std::lround(lease_s * 1000));
+}
+
+// The orchestrator's participant and endpoints. With the lease as the participant's too: a
+// Fast DDS member sees the orchestrator gone when its participant is dropped
+// (dds::make_participant), a Cyclone member when either the participant or the grant writer's
+// lease expires.
+struct Endpoints {
+  Endpoints(dds::Vendor vendor, int domain, const dds::Security& sec,
+            std::chrono::milliseconds lease)
+      : part(make_orchestrator_participant(vendor, static_cast<uint32_t>(domain), sec, lease)),
+        // The members end on their own when the grant writer loses its lease (the
+        // orchestrator died or stopped).
+        w_grant(part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease})),
+        // Requesting the lease: Fast DDS tracks the writers' liveliness only then.
+        r_status(part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true, 0, lease})),
+        r_state(part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordPlantState)),
+        r_force(part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce)),
+        r_shadow(part->make_reader<dds::CommandSample>(scole::kTopicShadowCommand)),
+        r_swap(part->make_reader<dds::SwapRequestSample>(scole::kTopicSwapRequest)),
+        w_reply(part->make_writer<dds::SwapReplySample>(scole::kTopicSwapReply, {true, 0, lease})) {
+  }
+  std::unique_ptr<dds::Participant> part;
+  std::unique_ptr<dds::Writer<dds::StepGrantSample>> w_grant;
+  std::unique_ptr<dds::Reader<dds::StatusSample>> r_status;
+  std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_state, r_force;
+  std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow;
+  std::unique_ptr<dds::Reader<dds::SwapRequestSample>> r_swap;
+  std::unique_ptr<dds::Writer<dds::SwapReplySample>> w_reply;
+};
+
+// Discovery, the ready handshake and the orchestrator's own endpoints matched, within the
+// startup timeout.
+void start_up(const Options& o, Clock::time_point wall0, Members& members, StatusBoard& status,
+              Processes& procs, Faults& faults, Grants& grants, Record& record,
+              MeasurementTap& measurements, const Identities& ids) {
+  const auto deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(o.startup_timeout_s));
+  await_ready(o, deadline, members, status, procs, faults, grants, ids);
+  if (faults.failed()) return;
+  const auto controllers = static_cast<size_t>(std::count_if(
+      members.list.begin(), members.list.end(), [](const Member& m) { return m.controller; }));
+  const auto left = deadline - Clock::now();
+  if (!(grants.wait_for_readers(members.list.size(), left) &&
+        record.wait_for_writers(controllers, left) && measurements.wait_for_writers(left)))
+    faults.fail("orchestrator", -1, "own endpoints not matched at startup");
+}
+
+// What `scole swap` finds the run by (the registry entry).
+nlohmann::json registry_json(const Options& o, const std::string& run_id, int domain,
+                             dds::Vendor vendor, const std::string& scenario_path,
+                             const Scenario& sc, const std::string& secure_root) {
+  return {{"run_id", run_id},
+          {"domain", domain},
+          {"dds", std::string(dds::to_string(vendor))},
+          {"dds_profile", o.dds_profile},
+          {"scenario", scenario_path},
+          {"steps", sc.steps},
+          {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
+          {"data_dir", data_dir()},
+          {"grant_window", o.grant_window},
+          {"record_batch", o.record_batch},
+          {"secure_dir", secure_root}};
+}
+
+// Ends every process: the finish grant, then by PID whatever is still running.
+void end_run(const Faults& faults, Grants& grants, Members& members, StatusBoard& status,
+             Processes& procs) {
+  grants.finish();
+  end_processes(!faults.failed(), members, status, procs);
+  // Joined members end on the finish grant: it must reach them before the writer goes.
+  if (!faults.failed() && std::any_of(members.list.begin(), members.list.end(),
+                                      [](const Member& m) { return m.joined; }))
+    grants.acknowledged(3s);
+}
+
+}  // namespace
 
 nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
@@ -358,16 +450,16 @@ nlohmann::json run_distributed(const Options& o) {
   const ChainAffinity affinity = chain_affinity(o.pin_chain);
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
   lockstep::checked_record_batch(o.record_batch, "--record-batch");
+  // The RTPS port mapping ends past domain 230 (7400 + 250 d + offsets < 65536).
+  if (o.domain > 230)
+    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
   const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
   const Scenario sc = load_for_run(scenario_path, o.steps);
   const RunSetup setup = make_setup(sc);
   Roster roster(sc);
   const std::string bin = o.bin_dir.empty() ? self_dir() : o.bin_dir;
   check_before_start(o, sc, setup, bin);
-  // Entries of runs whose orchestrator is gone (killed, or stopped past its lease) go now.
-  for (const auto& e : clean_stale_entries())
-    std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
-                 e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
+  remove_stale_entries();
   const secure::Mode mode = secure_mode(o, sc);
   DomainLock domain(o.domain);
   const std::string run_id = make_run_id(o, sc);
@@ -376,29 +468,11 @@ nlohmann::json run_distributed(const Options& o) {
   // The orchestrator (and every thread it makes from now on: its DDS participant's) off the
   // chain's CPU, until the run is over.
   const ProcessBinding bound(affinity);
-  const double lease_s = o.lease_s > 0 ? o.lease_s : sc.faults.lease_s;
-  if (!(lease_s >= 0.1 && lease_s <= 60))
-    throw std::invalid_argument("--lease-s " + std::to_string(lease_s) + ": expected 0.1..60");
-  const std::chrono::milliseconds lease(std::lround(lease_s * 1000));
-
-  // With the lease as the participant's too: a Fast DDS member sees the orchestrator gone when
-  // its participant is dropped (dds::make_participant), a Cyclone member when either the
-  // participant or the grant writer's lease expires.
-  auto part = make_orchestrator_participant(vendors.at("orchestrator"),
-                                            static_cast<uint32_t>(domain.domain()),
-                                            secured.of(secure::kOrchestrator), lease);
-  // The members end on their own when the grant writer loses its lease (the orchestrator died
-  // or stopped).
-  auto w_grant = part->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true, 0, lease});
-  // Requesting the lease: Fast DDS tracks the writers' liveliness only then.
-  auto r_status = part->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true, 0, lease});
-  auto r_state = part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordPlantState);
-  auto r_force = part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce);
-  auto r_shadow = part->make_reader<dds::CommandSample>(scole::kTopicShadowCommand);
-  auto r_swap = part->make_reader<dds::SwapRequestSample>(scole::kTopicSwapRequest);
-  auto w_reply = part->make_writer<dds::SwapReplySample>(scole::kTopicSwapReply, {true, 0, lease});
+  const std::chrono::milliseconds lease = lease_of(o, sc);
+  Endpoints ep(vendors.at("orchestrator"), domain.domain(), secured.of(secure::kOrchestrator),
+               lease);
   RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
-  MeasurementTap measurements(*part, setup, run_id);
+  MeasurementTap measurements(*ep.part, setup, run_id);
 
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
@@ -408,24 +482,13 @@ nlohmann::json run_distributed(const Options& o) {
                           procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
-  StatusBoard status(std::move(r_status), run_id, members, ids);
+  StatusBoard status(std::move(ep.r_status), run_id, members, ids);
   measurements.bind(&ids);
-  Grants grants(std::move(w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window);
-  Record record(std::move(r_state), std::move(r_force), std::move(r_shadow), sc, setup, recorder,
-                run_id, o.out_dir, ids);
+  Grants grants(std::move(ep.w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window);
+  Record record(std::move(ep.r_state), std::move(ep.r_force), std::move(ep.r_shadow), sc, setup,
+                recorder, run_id, o.out_dir, ids);
   Faults faults({sc, roster, members, status, launcher, procs, grants, record, o.step_deadline_s});
-
-  const auto startup_deadline = wall0 + std::chrono::duration_cast<Clock::duration>(
-                                            std::chrono::duration<double>(o.startup_timeout_s));
-  await_ready(o, startup_deadline, members, status, procs, faults, grants, ids);
-  const size_t n_controllers_start = members.list.size() - 4;
-  if (!faults.failed()) {
-    const auto left = startup_deadline - Clock::now();
-    if (!(grants.wait_for_readers(members.list.size(), left) &&
-          record.wait_for_writers(n_controllers_start, left) &&
-          measurements.wait_for_writers(left)))
-      faults.fail("orchestrator", -1, "own endpoints not matched at startup");
-  }
+  start_up(o, wall0, members, status, procs, faults, grants, record, measurements, ids);
 
   const auto t_run0 = Clock::now();
   lockstep::cost::begin();
@@ -439,24 +502,15 @@ nlohmann::json run_distributed(const Options& o) {
   if (!faults.failed()) grants.write();
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   RegistryEntry registry(run_id, lease);
-  registry.write({{"run_id", run_id},
-                  {"domain", domain.domain()},
-                  {"dds", std::string(dds::to_string(vendors.at("orchestrator")))},
-                  {"dds_profile", o.dds_profile},
-                  {"scenario", scenario_path},
-                  {"steps", sc.steps},
-                  {"config_dir", std::filesystem::absolute(dds::config_dir()).string()},
-                  {"data_dir", data_dir()},
-                  {"grant_window", o.grant_window},
-                  {"record_batch", o.record_batch},
-                  {"secure_dir", secured.root()}});
+  registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
+                               scenario_path, sc, secured.root()));
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
                  run_id.c_str(), domain.domain(), run_id.c_str());
 
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
-                 std::move(r_swap), std::move(w_reply));
+                 std::move(ep.r_swap), std::move(ep.w_reply));
   Parts parts{sc,  roster, members, status,       grants, record,
               ids, swaps,  faults,  measurements, pacer,  registry};
   run_steps(o, parts);
@@ -466,63 +520,61 @@ nlohmann::json run_distributed(const Options& o) {
   record.write_shadow(sc.steps, nullptr);
   measurements.drain(recorder);
   swaps.end_of_run();  // requests still open when the run ends
-
-  // End every process: the finish grant, then by PID whatever is still running.
-  grants.finish();
-  end_processes(!faults.failed(), members, status, procs);
-  // Joined members end on the finish grant: it must reach them before the writer goes.
-  if (!faults.failed() && std::any_of(members.list.begin(), members.list.end(),
-                                      [](const Member& m) { return m.joined; }))
-    grants.acknowledged(3s);
+  end_run(faults, grants, members, status, procs);
   signals.restore();
   registry.remove();
 
-  const nlohmann::json extra =
+  nlohmann::json extra =
       summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
                      lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
                      faults.restarts(), record.shadow_rows(), &ids});
-  nlohmann::json extra_m = extra;
-  extra_m["measurement_rows"] = measurements.recorded() + 1;
-  if (pacer.enabled()) extra_m["realtime"] = pacer.summary();
-  if (mode != secure::Mode::None) extra_m["secure"] = secure::to_string(mode);
+  extra["measurement_rows"] = measurements.recorded() + 1;
+  if (pacer.enabled()) extra["realtime"] = pacer.summary();
+  if (mode != secure::Mode::None) extra["secure"] = secure::to_string(mode);
   if (affinity.enabled())
-    extra_m["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
+    extra["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-  return recorder.finish(faults.failure(), wall, extra_m);
+  return recorder.finish(faults.failure(), wall, extra);
 }
 
-nlohmann::json request_swap(const SwapRequestOptions& o) {
+namespace {
+
+// The registry entries of the runs going on here (their orchestrator's pid alive).
+std::vector<nlohmann::json> runs_going_on() {
   namespace fs = std::filesystem;
-  std::string run_id = o.run_id;
-  nlohmann::json reg;
-  auto read_reg = [&](const fs::path& f) {
-    std::ifstream in(f);
-    try {
-      return nlohmann::json::parse(in);
-    } catch (const std::exception&) {
-      return nlohmann::json();
-    }
-  };
   std::vector<nlohmann::json> found;
   std::error_code ec;
-  // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
-  std::string stale_target;
-  for (const auto& e : clean_stale_entries()) {
-    if (!run_id.empty() && e.run_id == run_id && o.domain < 0)
-      stale_target = "run '" + run_id + "' is not going on: its registry entry " + e.path +
-                     " was stale (" + e.reason + "); removed it";
-    else
-      std::fprintf(stderr, "scole: removed the stale registry entry of run %s (%s): %s\n",
-                   e.run_id.c_str(), e.path.c_str(), e.reason.c_str());
-  }
-  if (!stale_target.empty()) throw std::invalid_argument(stale_target);
   for (const auto& e : fs::directory_iterator(registry_dir(), ec)) {
     if (e.path().extension() != ".json") continue;
-    nlohmann::json j = read_reg(e.path());
+    std::ifstream in(e.path());
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      continue;
+    }
     if (j.is_object() && j.contains("run_id") && j.contains("pid") &&
         ::kill(j["pid"].get<int>(), 0) == 0)
       found.push_back(j);
   }
+  return found;
+}
+
+// The run a swap request is for: {run_id, its registry entry (null for a run on another
+// host, given by --run and --domain)}.
+std::pair<std::string, nlohmann::json> find_run(const SwapRequestOptions& o) {
+  std::string run_id = o.run_id;
+  // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
+  std::string stale_target;
+  remove_stale_entries([&](const StaleEntry& e) {
+    if (run_id.empty() || e.run_id != run_id || o.domain >= 0) return false;
+    stale_target = "run '" + run_id + "' is not going on: its registry entry " + e.path +
+                   " was stale (" + e.reason + "); removed it";
+    return true;
+  });
+  if (!stale_target.empty()) throw std::invalid_argument(stale_target);
+  const std::vector<nlohmann::json> found = runs_going_on();
+  nlohmann::json reg;
   if (run_id.empty()) {
     if (found.size() != 1 || o.domain >= 0) {
       std::string ids;
@@ -532,15 +584,66 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
               ? "no run is going on here (give --run and --domain for a run on another host)"
               : "several runs are going on; name one with --run:" + ids);
     }
-    reg = found[0];
-    run_id = reg["run_id"];
-  } else {
-    for (const auto& j : found)
-      if (j["run_id"] == run_id) reg = j;
-    if (reg.is_null() && o.domain < 0)
-      throw std::invalid_argument("run '" + run_id + "' is not going on here (" + registry_dir() +
-                                  "); for a run on another host give --domain");
+    return {found[0]["run_id"], found[0]};
   }
+  for (const auto& j : found)
+    if (j["run_id"] == run_id) reg = j;
+  if (reg.is_null() && o.domain < 0)
+    throw std::invalid_argument("run '" + run_id + "' is not going on here (" + registry_dir() +
+                                "); for a run on another host give --domain");
+  return {run_id, reg};
+}
+
+// Takes the orchestrator's replies to `req` (written at t_req) until it refused or did the swap (or
+// scheduled it, without wait_done), the run ended, or the time is up; `out` says which.
+void await_reply(const SwapRequestOptions& o, const dds::SwapRequestSample& req,
+                 dds::Reader<dds::SwapReplySample>& replies, Clock::time_point t0,
+                 Clock::time_point t_req, nlohmann::json& out) {
+  namespace fs = std::filesystem;
+  const auto limit =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
+  std::vector<dds::SwapReplySample> buf;
+  std::error_code ec;
+  const std::string reg_file = registry_dir() + "/" + req.run_id + ".json";
+  const bool local = fs::exists(reg_file, ec);
+  out["reason"] = "no answer from the orchestrator in " + std::to_string(o.timeout_s) + " s";
+  while (Clock::now() - t0 < limit) {
+    // The run has ended (its registry entry is gone): take what it answered, then stop.
+    const bool ended = local && !fs::exists(reg_file, ec);
+    buf.clear();
+    replies.take(buf, ended ? 200ms : 100ms);
+    for (const auto& r : buf) {
+      if (r.run_id != req.run_id || r.request_id != req.request_id) continue;
+      const double after = std::chrono::duration<double>(Clock::now() - t_req).count();
+      out["step"] = r.step;
+      out["from"] = r.from;
+      out["reason"] = r.reason;
+      if (r.state == 0) {
+        out["state"] = "refused";
+        return;
+      }
+      if (r.state == 1) {
+        out["state"] = "scheduled";
+        out["scheduled_after_s"] = after;
+        if (!o.wait_done) return;
+      }
+      if (r.state == 2) {
+        out["state"] = "done";
+        out["done_after_s"] = after;
+        return;
+      }
+    }
+    if (ended) {
+      out["reason"] = "the run ended before the swap was done";
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+nlohmann::json request_swap(const SwapRequestOptions& o) {
+  auto [run_id, reg] = find_run(o);
   const int domain = o.domain >= 0 ? o.domain : reg["domain"].get<int>();
   const std::string profile = !o.dds_profile.empty()        ? o.dds_profile
                               : reg.contains("dds_profile") ? reg["dds_profile"].get<std::string>()
@@ -568,7 +671,7 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
                     std::to_string(domain);
     return out;
   }
-  dds::SwapRequestSample req{
+  const dds::SwapRequestSample req{
       run_id,
       std::to_string(::getpid()) + "-" +
           std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
@@ -577,41 +680,7 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
       o.to, o.at_step};
   const auto t_req = Clock::now();
   w_req->write(req);
-  std::vector<dds::SwapReplySample> buf;
-  const std::string reg_file = registry_dir() + "/" + run_id + ".json";
-  const bool local = fs::exists(reg_file, ec);
-  out["reason"] = "no answer from the orchestrator in " + std::to_string(o.timeout_s) + " s";
-  while (Clock::now() - t0 < limit) {
-    // The run has ended (its registry entry is gone): take what it answered, then stop.
-    const bool ended = local && !fs::exists(reg_file, ec);
-    buf.clear();
-    r_reply->take(buf, ended ? 200ms : 100ms);
-    for (const auto& r : buf) {
-      if (r.run_id != run_id || r.request_id != req.request_id) continue;
-      const double after = std::chrono::duration<double>(Clock::now() - t_req).count();
-      out["step"] = r.step;
-      out["from"] = r.from;
-      out["reason"] = r.reason;
-      if (r.state == 0) {
-        out["state"] = "refused";
-        return out;
-      }
-      if (r.state == 1) {
-        out["state"] = "scheduled";
-        out["scheduled_after_s"] = after;
-        if (!o.wait_done) return out;
-      }
-      if (r.state == 2) {
-        out["state"] = "done";
-        out["done_after_s"] = after;
-        return out;
-      }
-    }
-    if (ended) {
-      out["reason"] = "the run ended before the swap was done";
-      return out;
-    }
-  }
+  await_reply(o, req, *r_reply, t0, t_req, out);
   return out;
 }
 

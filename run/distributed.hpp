@@ -16,7 +16,6 @@
 //   out  scole/swap_reply      SwapReply       refused, scheduled (step), done
 #pragma once
 
-#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,11 +25,6 @@
 #include "scenario/setup.hpp"
 
 namespace scole::distributed {
-
-// The component processes, in data-flow order.
-inline const char* const kComponents[] = {"plant", "sensors", "controller", "maneuver",
-                                          "actuators"};
-inline constexpr int kComponentCount = static_cast<int>(std::size(kComponents));
 
 struct Options {
   std::string scenario_path;
@@ -69,9 +63,10 @@ struct Options {
 // SCOLE_RUN_REGISTRY, else /tmp/scole-runs.
 std::string registry_dir();
 
-// The vendor of each process (and "orchestrator") for --dds cyclone|fastdds|mixed; mixed puts
-// the orchestrator, plant and sensors on Cyclone DDS, controller, maneuver and actuators on
-// Fast DDS.
+// The vendor of each kind of component (and "orchestrator") for --dds cyclone|fastdds|mixed;
+// mixed puts the orchestrator and the kinds not marked mixed_on_fastdds in the table
+// (nodes/components.hpp: plant, sensors) on Cyclone DDS, the others (controller, maneuver,
+// actuators) on Fast DDS.
 // Throws std::invalid_argument naming a wrong value.
 std::map<std::string, dds::Vendor> vendors_for(const std::string& dds);
 

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "common/lockstep/lockstep.hpp"
+#include "nodes/components.hpp"
+#include "nodes/topics.hpp"
 
 namespace scole::distributed {
 
@@ -56,7 +58,7 @@ void Faults::check_reports() {
 void Faults::advance_fallback() {
   if (!fallback_ || !failure_.is_null()) return;
   const long long Q = c_.record.force_step() + 1;
-  if (c_.record.recorded() == Q && c_.status.waiting("actuators", Q) &&
+  if (c_.record.recorded() == Q && c_.status.waiting(topic_writers().of(kTopicActuatorForce), Q) &&
       Clock::now() - fallback_->since > 300ms) {
     SwapEntry e{Q, fallback_->from, c_.sc.faults.fallback, "fallback"};
     const std::string why = c_.roster.check(e);
@@ -147,7 +149,7 @@ bool Faults::lost(Member& m, const std::string& cause, bool lease) {
   // the dead one computed but had not yet sent to the recorder is lost with it).
   c_.record.record_complete();
   const long long K = c_.record.recorded();
-  fail(m.name, m.name == "plant" ? K + 1 : K, cause);
+  fail(m.name, component_kind(m.component).closes_loop ? K + 1 : K, cause);
   return true;
 }
 
@@ -203,22 +205,23 @@ bool Faults::fall_back(Member& m, const std::string& cause) {
   return true;
 }
 
-// Sensors, controllers and actuators that are done with P report Waiting for P + 1; the
-// first of them in the data flow that does not is the one that stalled. The maneuver
-// process, ahead of the chain, reports Waiting for the first step not yet granted: past
-// P when it has written ManeuverCommand(P).
+// The members on the chain after the loop's closer (sensors, the controllers active at P,
+// maneuver, actuators: the table's order) that are done with P report Waiting for P + 1; the
+// first of them in the data flow that does not is the one that stalled. A member ahead of the
+// chain (the maneuver) reports Waiting for the first step not yet granted: past P when it has
+// written its output of P.
 std::string Faults::stalled_in_chain(long long P) const {
-  std::vector<std::string> chain{"sensors"};
-  for (const auto& m : c_.members.list)
-    if (!m.gone && m.controller && c_.roster.active(m.inst.def, P)) chain.push_back(m.name);
-  chain.push_back("maneuver");
-  chain.push_back("actuators");
-  for (const auto& c : chain) {
-    if (c == "maneuver") {
-      const auto* s = c_.status.find(c);
-      if (!s || s->state != lockstep::Waiting || s->step <= P) return c;
-    } else if (!c_.status.waiting(c, P + 1)) {
-      return c;
+  for (const auto& kind : component_kinds()) {
+    if (kind.closes_loop) continue;
+    for (const auto& m : c_.members.list) {
+      if (m.gone || m.component != kind.name) continue;
+      if (m.controller && !c_.roster.active(m.inst.def, P)) continue;
+      if (kind.ahead_of_chain) {
+        const auto* s = c_.status.find(m.name);
+        if (!s || s->state != lockstep::Waiting || s->step <= P) return m.name;
+      } else if (!c_.status.waiting(m.name, P + 1)) {
+        return m.name;
+      }
     }
   }
   return "";
@@ -245,14 +248,15 @@ void Faults::check_stall() {
       }
     }
     at = steps;
-  } else if (c_.record.force_step() >= P || c_.status.waiting("sensors", P)) {
+  } else if (c_.record.force_step() >= P ||
+             c_.status.waiting(topic_writers().of(kTopicMeasurement), P)) {
     // The plant is on P + 1, or it stopped while sending PlantState(P): the recorder has
     // it, the sensors still wait for it (a stopped writer cannot repair the delivery).
-    who = "plant";
+    who = topic_writers().of(kTopicPlantState);
     at = P + 1;
   } else {
     who = stalled_in_chain(P);
-    if (who.empty()) who = "plant";
+    if (who.empty()) who = topic_writers().of(kTopicPlantState);
   }
   if (who.empty()) who = "orchestrator";
   fail(who, at, "no step recorded in " + std::to_string(c_.step_deadline_s) + " s (stalled)");

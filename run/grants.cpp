@@ -91,8 +91,8 @@ Record::Record(std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_state,
 
 bool Record::wait_for_writers(size_t controllers, std::chrono::nanoseconds timeout) {
   // Counted by member: an outsider's writer on these topics does not stand in for one.
-  return wait_for_member_writers(*r_state_, ids_, "plant", 1, timeout) &&
-         wait_for_member_writers(*r_force_, ids_, "actuators", 1, timeout) &&
+  return wait_for_member_writers(*r_state_, ids_, state_from_, 1, timeout) &&
+         wait_for_member_writers(*r_force_, ids_, force_from_, 1, timeout) &&
          wait_for_member_writers(*r_shadow_, ids_, "", controllers, timeout);
 }
 
@@ -106,11 +106,11 @@ void Record::drain(std::chrono::nanoseconds timeout) {
   from_.clear();
   r_state_->take_from(sbatch_, &from_, timeout);
   for (std::size_t i = 0; i < sbatch_.size(); ++i)
-    if (!ids_.vet("plant", from_[i])) sbatch_[i].run_id.clear();
+    if (!ids_.vet(state_from_, from_[i])) sbatch_[i].run_id.clear();
   from_.clear();
   r_force_->take_from(fbatch_, &from_, 0ns);
   for (std::size_t i = 0; i < fbatch_.size(); ++i)
-    if (!ids_.vet("actuators", from_[i])) fbatch_[i].run_id.clear();
+    if (!ids_.vet(force_from_, from_[i])) fbatch_[i].run_id.clear();
   from_.clear();
   r_shadow_->take_from(shbuf_, &from_, 0ns);
   for (std::size_t i = 0; i < shbuf_.size(); ++i)

@@ -23,6 +23,7 @@
 
 #include "common/dds/transport.hpp"
 #include "common/lockstep/step_map.hpp"
+#include "nodes/topics.hpp"
 #include "record/record.hpp"
 #include "run/identities.hpp"
 #include "scenario/roster.hpp"
@@ -97,6 +98,9 @@ class Record {
   std::unique_ptr<dds::Reader<dds::RecordBatchSample>> r_force_;
   std::unique_ptr<dds::Reader<dds::CommandSample>> r_shadow_;
   Identities& ids_;  // a sample counts only from the member meant to write it
+  // The members meant to write the recorded states and forces (nodes/topics.hpp).
+  const std::string state_from_ = topic_writers().of(kTopicRecordPlantState);
+  const std::string force_from_ = topic_writers().of(kTopicRecordActuatorForce);
   std::vector<dds::Source> from_;
   const Scenario& sc_;
   RecordComponent& recorder_;

@@ -2,17 +2,16 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
+#include <map>
 #include <memory>
 #include <set>
 #include <thread>
 #include <vector>
 
 #include "common/lockstep/node.hpp"
-#include "nodes/actuators/actuators_node.hpp"
-#include "nodes/controller/controller_node.hpp"
-#include "nodes/maneuver/maneuver_node.hpp"
+#include "nodes/components.hpp"
 #include "nodes/plant/plant_node.hpp"
-#include "nodes/sensors/sensors_node.hpp"
 #include "nodes/topics.hpp"
 #include "record/record.hpp"
 #include "run/buses.hpp"
@@ -163,112 +162,149 @@ class Conductor {
   nlohmann::json failure_ = nullptr;
 };
 
-}  // namespace
-
-nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::shared_ptr<const RunSetup> setup(&s, [](const RunSetup*) {});
-  lockstep::ProcessOptions base =
-      inprocess_options(s.sc.source_path, s.sc.name + "-inprocess", s.sc.steps);
-  base.grant_window = opt.grant_window;
-  base.record_batch = lockstep::checked_record_batch(opt.record_batch, "--record-batch");
-  Conductor conductor(s, base, opt);
-
-  auto context = [&](const std::string& component, const std::string& name) {
-    lockstep::ProcessOptions o = base;
-    o.component = component;
-    o.name = name;
-    return std::make_unique<lockstep::NodeContext>(o);
-  };
-  // Every endpoint exists before any node starts, so every match holds at once.
-  std::vector<std::unique_ptr<lockstep::NodeContext>> contexts;
-  std::vector<std::unique_ptr<lockstep::Node>> nodes;
-  contexts.push_back(context("plant", "plant"));
-  auto plant = std::make_unique<PlantNode>(*contexts.back(), setup);
-  const PlantNode& plant_node = *plant;
-  nodes.push_back(std::move(plant));
-  contexts.push_back(context("sensors", "sensors"));
-  nodes.push_back(std::make_unique<SensorsNode>(*contexts.back(), setup));
-  const auto instances = startup_instances(s.sc);
-  std::vector<ControllerNode*> controllers;  // null once retired
-  // The law of an external controller given by the caller (null: the project's laws).
-  auto law_of = [&](int def) -> LawFactory {
-    const ControllerDef& d = s.sc.controllers.at(static_cast<size_t>(def));
-    auto it = opt.external_laws.find(d.name);
-    return is_external(d) && it != opt.external_laws.end() ? it->second : nullptr;
-  };
-  for (const auto& inst : instances) {
-    contexts.push_back(context("controller", inst.name));
-    auto c = std::make_unique<ControllerNode>(*contexts.back(), s.sc, law_of(inst.def));
-    controllers.push_back(c.get());
-    nodes.push_back(std::move(c));
+// The nodes of an in-process run, one of each kind of the table (nodes/components.hpp) and one
+// per controller instance the run starts with, each with its context and runner. Every
+// endpoint exists before any node starts, so every match holds at once.
+class Nodes {
+ public:
+  Nodes(const RunSetup& s, const lockstep::ProcessOptions& base, const RunOptions& opt)
+      : s_(s), setup_(&s, [](const RunSetup*) {}), base_(base), opt_(opt), roster_(s.sc) {
+    for (const auto& kind : component_kinds()) {
+      if (!kind.per_instance) add(kind, kind.name);
+      for (const auto& inst :
+           kind.per_instance ? startup_instances(s.sc) : std::vector<ControllerInstance>{})
+        add(kind, inst.name);
+    }
+    for (const auto& n : nodes_) names_.insert(n.ctx->options.name);
   }
-  std::vector<std::string> law_names(instances.size());
-  contexts.push_back(context("maneuver", "maneuver"));
-  nodes.push_back(std::make_unique<ManeuverNode>(*contexts.back(), setup));
-  contexts.push_back(context("actuators", "actuators"));
-  nodes.push_back(std::make_unique<ActuatorsNode>(*contexts.back(), setup));
 
-  // Started in data-flow order: the plant publishes the design model the controllers need.
-  std::vector<std::unique_ptr<lockstep::Runner>> runners;
-  for (auto& n : nodes) runners.push_back(std::make_unique<lockstep::Runner>(*n));
-  for (auto& r : runners) r->start(std::chrono::nanoseconds(0));
-  for (size_t i = 0; i < instances.size(); ++i) law_names[i] = controllers[i]->ready_text();
-  // Stepped with the plant last: one pass over the nodes is one step of the chain.
-  std::vector<lockstep::Runner*> order;
-  for (size_t i = 1; i < runners.size(); ++i) order.push_back(runners[i].get());
-  order.push_back(runners[0].get());
+  // Started in data-flow order (the plant publishes the design model the controllers need);
+  // stepped with the kinds that close the loop last: one pass over the nodes is one step of
+  // the chain.
+  void start(Conductor& conductor) {
+    for (auto& n : nodes_) n.runner->start(std::chrono::nanoseconds(0));
+    for (auto& n : nodes_)
+      if (n.kind->per_instance) law_names_[n.ctx->options.name] = n.node->ready_text();
+    for (auto& n : nodes_)
+      if (!n.kind->closes_loop) order_.push_back(n.runner.get());
+    for (auto& n : nodes_)
+      if (n.kind->closes_loop) order_.push_back(n.runner.get());
+    for (const auto& n : nodes_)
+      conductor.member(n.ctx->options.name, n.ctx->participant.dds().id());
+  }
+
+  // One pass over the nodes; true if any made progress.
+  bool pump() {
+    bool progress = false;
+    for (size_t i = 0; i < order_.size(); ++i)
+      progress = order_[i]->pump(std::chrono::nanoseconds(0)) || progress;
+    return progress;
+  }
+  bool finished() const {
+    for (auto* r : order_)
+      if (r->phase() != lockstep::Runner::Phase::Finished) return false;
+    return true;
+  }
 
   // A controller swapped out and later swapped in again gets a new node, as a distributed run
   // starts new processes for it: it joins at the step in flight and computes in shadow until
   // its swap.
-  const Roster roster(s.sc);
-  std::set<std::string> names;
-  for (const auto& n : nodes) names.insert(n->options().name);
-  auto restart_retired = [&] {
-    for (size_t i = 0; i < controllers.size(); ++i) {
-      ControllerNode* c = controllers[i];
-      if (!c || c->retire_reason().empty()) continue;
-      controllers[i] = nullptr;
-      if (!roster.active_from(c->instance().def, c->fail_step() + 1)) continue;
-      contexts.push_back(context("controller", c->options().name));
-      auto fresh =
-          std::make_unique<ControllerNode>(*contexts.back(), s.sc, law_of(c->instance().def));
-      controllers.push_back(fresh.get());
-      nodes.push_back(std::move(fresh));
-      runners.push_back(std::make_unique<lockstep::Runner>(*nodes.back()));
-      runners.back()->start(std::chrono::nanoseconds(0));
-      conductor.member(contexts.back()->options.name, contexts.back()->participant.dds().id());
-      order.insert(order.end() - 2, runners.back().get());  // before the actuators and plant
+  void restart_retired(Conductor& conductor) {
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      if (!nodes_[i].kind->per_instance || nodes_[i].retired ||
+          nodes_[i].node->retire_reason().empty())
+        continue;
+      nodes_[i].retired = true;
+      const std::string name = nodes_[i].ctx->options.name;
+      const long long next = nodes_[i].node->fail_step() + 1;
+      if (!roster_.active_from(find_instance(s_.sc, name).def, next)) continue;
+      const ComponentKind& kind = *nodes_[i].kind;
+      add(kind, name);
+      Built& fresh = nodes_.back();
+      fresh.runner->start(std::chrono::nanoseconds(0));
+      conductor.member(name, fresh.ctx->participant.dds().id());
+      order_.insert(order_.begin() + static_cast<long>(insert_at(kind)), fresh.runner.get());
     }
-  };
-
-  for (const auto& c : contexts) conductor.member(c->options.name, c->participant.dds().id());
-  conductor.begin();
-  for (;;) {
-    bool progress = false;
-    for (size_t i = 0; i < order.size(); ++i)
-      progress = order[i]->pump(std::chrono::nanoseconds(0)) || progress;
-    restart_retired();
-    progress = conductor.pump(names.size()) || progress;
-    bool all = true;
-    for (auto* r : order) all = all && r->phase() == lockstep::Runner::Phase::Finished;
-    if (all) break;
-    if (!progress && !conductor.wait_for_slot())
-      throw std::runtime_error(conductor.stall_report(order));
   }
 
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const std::vector<lockstep::Runner*>& order() const { return order_; }
+  size_t members() const { return names_.size(); }
+  const Roster& roster() const { return roster_; }
+  // The law each controller instance said it runs when it started.
+  const std::string& law_name(const std::string& instance) const { return law_names_.at(instance); }
+  // The first node of a kind that closes the loop (the plant, for the summary), or null.
+  const lockstep::Node* loop_closer() const {
+    for (const auto& n : nodes_)
+      if (n.kind->closes_loop) return n.node.get();
+    return nullptr;
+  }
+
+ private:
+  struct Built {
+    const ComponentKind* kind;
+    std::unique_ptr<lockstep::NodeContext> ctx;
+    std::unique_ptr<lockstep::Node> node;
+    std::unique_ptr<lockstep::Runner> runner;
+    bool retired = false;
+  };
+  void add(const ComponentKind& kind, const std::string& name) {
+    lockstep::ProcessOptions o = base_;
+    o.component = kind.name;
+    o.name = name;
+    Built b{&kind, std::make_unique<lockstep::NodeContext>(o), nullptr, nullptr};
+    b.node = kind.make({*b.ctx, setup_, kind.per_instance ? law_of(name) : nullptr});
+    b.runner = std::make_unique<lockstep::Runner>(*b.node);
+    nodes_.push_back(std::move(b));
+  }
+  // The law of an external controller given by the caller (null: the project's laws).
+  LawFactory law_of(const std::string& instance) const {
+    const ControllerDef& d =
+        s_.sc.controllers.at(static_cast<size_t>(find_instance(s_.sc, instance).def));
+    auto it = opt_.external_laws.find(d.name);
+    return is_external(d) && it != opt_.external_laws.end() ? it->second : nullptr;
+  }
+  // Where a node of `kind` started anew goes in the stepping order: before the first node of
+  // a later kind on the chain (the actuators), else before the loop's closers.
+  size_t insert_at(const ComponentKind& kind) const {
+    const auto& kinds = component_kinds();
+    size_t at = order_.size();
+    for (size_t i = order_.size(); i-- > 0;) {
+      const auto& k = component_kind(order_[i]->node().options().component);
+      const auto later = [&] {
+        for (const auto& x : kinds) {
+          if (&x == &kind) return true;
+          if (&x == &k) return false;
+        }
+        return false;
+      }();
+      if (k.closes_loop || (later && !k.ahead_of_chain && &k != &kind)) at = i;
+    }
+    return at;
+  }
+
+  const RunSetup& s_;
+  std::shared_ptr<const RunSetup> setup_;
+  lockstep::ProcessOptions base_;
+  const RunOptions& opt_;
+  Roster roster_;
+  std::deque<Built> nodes_;  // a deque: a node's context stays where it is as nodes are added
+  std::vector<lockstep::Runner*> order_;
+  std::set<std::string> names_;
+  std::map<std::string, std::string> law_names_;
+};
+
+// The summary's account of the plant and the laws, beside the conductor's.
+nlohmann::json inprocess_extra(const RunSetup& s, const Nodes& nodes) {
+  const auto instances = startup_instances(s.sc);
   std::string law_list;
-  for (int def : roster.ever_active())
-    for (size_t i = 0; i < instances.size(); ++i)
-      if (instances[i].def == def) {
-        law_list += (law_list.empty() ? "" : "; ") + law_names[i];
-        if (instances[i].per_node) law_list += " per node";
+  for (int def : nodes.roster().ever_active())
+    for (const auto& inst : instances)
+      if (inst.def == def) {
+        law_list += (law_list.empty() ? "" : "; ") + nodes.law_name(inst.name);
+        if (inst.per_node) law_list += " per node";
         break;
       }
-  const Plant& p = plant_node.component().plant();
+  const Plant& p = dynamic_cast<const PlantNode&>(*nodes.loop_closer()).component().plant();
   nlohmann::json extra;
   extra["plant"] = {{"order", s.sc.plant.order == PlantOrder::Full ? "full" : "quasi_modal"},
                     {"modes", p.n_modes()},
@@ -278,8 +314,33 @@ nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
                     {"internal_steps", p.internal_steps()}};
   extra["controller"] = law_list;
   extra["transport"] = "inprocess";
-  extra["swaps"] = swaps_json(roster.swaps());
-  return conductor.finish(wall, std::move(extra), opt.on_finish);
+  extra["swaps"] = swaps_json(nodes.roster().swaps());
+  return extra;
+}
+
+}  // namespace
+
+nlohmann::json run_inprocess(const RunSetup& s, const RunOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  lockstep::ProcessOptions base =
+      inprocess_options(s.sc.source_path, s.sc.name + "-inprocess", s.sc.steps);
+  base.grant_window = opt.grant_window;
+  base.record_batch = lockstep::checked_record_batch(opt.record_batch, "--record-batch");
+  Conductor conductor(s, base, opt);
+  Nodes nodes(s, base, opt);
+  nodes.start(conductor);
+  conductor.begin();
+  for (;;) {
+    bool progress = nodes.pump();
+    nodes.restart_retired(conductor);
+    progress = conductor.pump(nodes.members()) || progress;
+    if (nodes.finished()) break;
+    if (!progress && !conductor.wait_for_slot())
+      throw std::runtime_error(conductor.stall_report(nodes.order()));
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return conductor.finish(wall, inprocess_extra(s, nodes), opt.on_finish);
 }
 
 }  // namespace scole

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "common/lockstep/lockstep.hpp"
+#include "nodes/components.hpp"
 
 namespace scole::distributed {
 
@@ -153,7 +154,7 @@ void Processes::kill(Child& c) {
 Member controller_member(const ControllerInstance& inst) {
   Member m;
   m.name = inst.name;
-  m.component = "controller";
+  m.component = instance_kind().name;
   m.controller = true;
   m.inst = inst;
   return m;
@@ -176,7 +177,7 @@ void Launcher::start(Member& m) const {
   po.scenario_path = cfg_.scenario_path;
   po.run_id = cfg_.run_id;
   po.domain = static_cast<uint32_t>(cfg_.domain);
-  po.vendor = cfg_.vendors.at(m.controller ? "controller" : m.component);
+  po.vendor = cfg_.vendors.at(m.component);
   po.steps = sc_.steps;
   po.dds_profile = cfg_.dds_profile;
   po.grant_window = cfg_.grant_window;
@@ -196,9 +197,9 @@ void Launcher::start(Member& m) const {
   // controllers work side by side, each on one actuator's measurement: on every CPU.
   const cpu_set_t* cpus = nullptr;
   if (cfg_.affinity.enabled())
-    cpus = m.component == "maneuver"         ? &cfg_.affinity.rest
-           : m.controller && m.inst.per_node ? &cfg_.affinity.all
-                                             : &cfg_.affinity.chain;
+    cpus = component_kind(m.component).ahead_of_chain ? &cfg_.affinity.rest
+           : m.controller && m.inst.per_node          ? &cfg_.affinity.all
+                                                      : &cfg_.affinity.chain;
   if (cpus != nullptr) m.child.cpus = cpu_list(*cpus);
   // Unique to this start of this member (a restart gets a new one): its Status says which
   // process it is, whatever its pid (a wrapper may fork).

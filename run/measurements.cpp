@@ -34,7 +34,7 @@ MeasurementTap::MeasurementTap(dds::Participant& part, const RunSetup& s, std::s
 
 bool MeasurementTap::wait_for_writers(std::chrono::nanoseconds timeout) {
   if (!reader_) return true;
-  return ids_ ? wait_for_member_writers(*reader_, *ids_, "sensors", 1, timeout)
+  return ids_ ? wait_for_member_writers(*reader_, *ids_, from_member_, 1, timeout)
               : reader_->wait_for_writers(1, timeout);
 }
 
@@ -47,7 +47,7 @@ bool MeasurementTap::drain(RecordComponent& recorder) {
   // batch gives nothing.
   for (std::size_t j = 0; j < buf_.size(); ++j) {
     auto& b = buf_[j];
-    if ((ids_ == nullptr || ids_->vet("sensors", from_[j])) && b.run_id == run_id_ &&
+    if ((ids_ == nullptr || ids_->vet(from_member_, from_[j])) && b.run_id == run_id_ &&
         lockstep::unpack(b, samples_).empty()) {
       for (const auto& m : samples_) {
         if (m.step < next_ || m.step > last_ || m.values.size() != static_cast<size_t>(channels_) ||

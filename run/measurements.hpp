@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/dds/transport.hpp"
+#include "nodes/topics.hpp"
 #include "record/record.hpp"
 
 namespace scole::distributed {
@@ -43,6 +44,7 @@ class MeasurementTap {
   std::vector<dds::MeasurementSample> samples_;
   std::vector<dds::Source> from_;
   distributed::Identities* ids_ = nullptr;
+  const std::string from_member_ = topic_writers().of(kTopicRecordMeasurement);  // the sensors
   long long next_ = 0;
 };
 

@@ -41,3 +41,17 @@ gtest_discover_tests(run_swap_test TEST_PREFIX "swap." NO_PRETTY_VALUES
 
 add_subdirectory(pinned)
 add_subdirectory(netns)
+
+# A kind of component added from outside the table (toy/): in process and as its own process
+# (scole-toy) over Cyclone DDS, domain 41.
+add_executable(scole-toy toy/toy_main.cpp)
+target_link_libraries(scole-toy PRIVATE scole_lockstep)
+add_executable(run_toy_kind_test toy/toy_kind_test.cpp)
+target_link_libraries(run_toy_kind_test PRIVATE scole_run GTest::gtest_main)
+target_compile_definitions(run_toy_kind_test PRIVATE
+  SCOLE_SOURCE_DIR="${SCOLE_SOURCE_DIR}" SCOLE_BIN_DIR="$<TARGET_FILE_DIR:scole-plant>"
+  TOY_EXE="$<TARGET_FILE:scole-toy>")
+add_dependencies(run_toy_kind_test scole-toy scole-plant scole-sensors scole-controller
+                 scole-maneuver scole-actuators)
+gtest_discover_tests(run_toy_kind_test TEST_PREFIX "run." NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
