@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -89,16 +88,19 @@ void validate(const ScoleParams& p) {
     require_in("targets.elastic_hz[" + std::to_string(i) + "]", p.target_elastic_hz[i], 1e-6, 1e6);
 }
 
-Structure build_structure(const ScoleParams& p) {
-  validate(p);
-  Structure s;
-  s.materials = p.materials;
-  auto add_node = [&](const std::string& name, const Eigen::Vector3d& x) {
+namespace {
+
+// Adds nodes, and tubes as equal beam elements, to a structure; a tube's inner nodes are named
+// after it (base_1 .. base_{n-1}), its elements base#1 .. base#n.
+struct StructureBuilder {
+  Structure& s;
+
+  int add_node(const std::string& name, const Eigen::Vector3d& x) {
     s.nodes.push_back({name, x});
     return static_cast<int>(s.nodes.size()) - 1;
-  };
-  auto add_tube = [&](const std::string& base, int a, int b, int n_el, const TubeSection& sec,
-                      const std::string& mat) {
+  }
+  void add_tube(const std::string& base, int a, int b, int n_el, const TubeSection& sec,
+                const std::string& mat) {
     int prev = a;
     const Eigen::Vector3d pa = s.nodes[a].p_ft, pb = s.nodes[b].p_ft;
     for (int k = 1; k <= n_el; ++k) {
@@ -108,61 +110,87 @@ Structure build_structure(const ScoleParams& p) {
       s.elements.push_back({base + "#" + std::to_string(k), prev, next, sec, mat});
       prev = next;
     }
-  };
+  }
+  // The index of node `node`, or -1 when the structure has none of that name.
+  int find(const std::string& node) const {
+    try {
+      return s.node_index(node);
+    } catch (const std::invalid_argument&) {
+      return -1;
+    }
+  }
+};
 
-  // Shuttle: a uniform plate whose centre is the shuttle node; the mast root is there too (the
-  // plate is thin: its half thickness, well under an inch, is neglected as an offset).
+// Shuttle: a uniform plate whose centre is the shuttle node; the mast root is there too (the
+// plate is thin: its half thickness, well under an inch, is neglected as an offset).
+int add_shuttle(StructureBuilder& b, const ScoleParams& p) {
   const Material& plate_mat = p.materials.at(p.shuttle_material);
-  const double a = p.plate_length_x_ft, b = p.plate_width_y_ft;
-  const double t = p.shuttle_mass_slug / (plate_mat.rho_slug_per_ft3 * a * b);
-  const int shuttle = add_node("shuttle", Eigen::Vector3d::Zero());
+  const double a = p.plate_length_x_ft, w = p.plate_width_y_ft;
+  const double t = p.shuttle_mass_slug / (plate_mat.rho_slug_per_ft3 * a * w);
+  const int shuttle = b.add_node("shuttle", Eigen::Vector3d::Zero());
   RigidBody plate;
   plate.name = "shuttle_plate";
   plate.node = shuttle;
   plate.mass_slug = p.shuttle_mass_slug;
   const double m = p.shuttle_mass_slug;
   plate.inertia_cm_slugft2 =
-      Eigen::Vector3d(m * (b * b + t * t) / 12, m * (a * a + t * t) / 12, m * (a * a + b * b) / 12)
+      Eigen::Vector3d(m * (w * w + t * t) / 12, m * (a * a + t * t) / 12, m * (a * a + w * w) / 12)
           .asDiagonal();
-  s.rigid_bodies.push_back(plate);
+  b.s.rigid_bodies.push_back(plate);
+  return shuttle;
+}
 
-  // Antenna geometry in the plane z0 = L.
+// Antenna geometry in the plane z0 = L: the mast's top, the hub and the six rim vertices.
+struct AntennaLayout {
+  Eigen::Vector3d top, hub;
+  std::vector<Eigen::Vector3d> rim;
+};
+AntennaLayout antenna_layout(const ScoleParams& p) {
   const double L = p.mast_length_ft, r = p.antenna_tube_length_ft;
   const double phi = p.orientation_deg * kPi / 180;
-  const Eigen::Vector3d top(0, 0, L), u(std::cos(phi), std::sin(phi), 0);
-  Eigen::Vector3d hub_p, rim0_dir;
+  AntennaLayout g;
+  g.top = Eigen::Vector3d(0, 0, L);
+  const Eigen::Vector3d u(std::cos(phi), std::sin(phi), 0);
+  Eigen::Vector3d rim0_dir;
   if (p.mast_joint == MastJoint::Rim) {
-    hub_p = top + r * u;
+    g.hub = g.top + r * u;
     rim0_dir = -u;
   } else {
-    hub_p = top;
+    g.hub = g.top;
     rim0_dir = u;
   }
   const double th0 = std::atan2(rim0_dir.y(), rim0_dir.x());
-  std::vector<Eigen::Vector3d> rim_p(6);
+  g.rim.resize(6);
   for (int j = 0; j < 6; ++j)
-    rim_p[j] =
-        hub_p + r * Eigen::Vector3d(std::cos(th0 + j * kPi / 3), std::sin(th0 + j * kPi / 3), 0);
-  if (p.mast_joint == MastJoint::Rim) rim_p[0] = top;  // exact, not through trigonometry
+    g.rim[j] =
+        g.hub + r * Eigen::Vector3d(std::cos(th0 + j * kPi / 3), std::sin(th0 + j * kPi / 3), 0);
+  if (p.mast_joint == MastJoint::Rim) g.rim[0] = g.top;  // exact, not through trigonometry
+  return g;
+}
 
-  // Mast nodes, then the joint node it ends on.
+// The mast's nodes, then the joint node it ends on, the antenna's nodes and tubes (spokes, then
+// the rim), the aliases and the joint masses.
+void add_mast_and_antenna(StructureBuilder& b, const ScoleParams& p, int shuttle) {
+  const AntennaLayout g = antenna_layout(p);
+  Structure& s = b.s;
   int hub = -1;
   std::vector<int> rim(6, -1);
-  const int joint = add_node(p.mast_joint == MastJoint::Rim ? "rim_0" : "hub", top);
+  const int joint = b.add_node(p.mast_joint == MastJoint::Rim ? "rim_0" : "hub", g.top);
   if (p.mast_joint == MastJoint::Rim)
     rim[0] = joint;
   else
     hub = joint;
-  add_tube("mast", shuttle, joint, p.mast_elements, p.mast_section, p.mast_material);
-  if (hub < 0) hub = add_node("hub", hub_p);
+  b.add_tube("mast", shuttle, joint, p.mast_elements, p.mast_section, p.mast_material);
+  if (hub < 0) hub = b.add_node("hub", g.hub);
   for (int j = 0; j < 6; ++j)
-    if (rim[j] < 0) rim[j] = add_node("rim_" + std::to_string(j), rim_p[j]);
+    if (rim[j] < 0) rim[j] = b.add_node("rim_" + std::to_string(j), g.rim[j]);
   const int ne = p.antenna_elements_per_tube;
   for (int j = 0; j < 6; ++j)
-    add_tube("spoke_" + std::to_string(j), hub, rim[j], ne, p.antenna_section, p.antenna_material);
+    b.add_tube("spoke_" + std::to_string(j), hub, rim[j], ne, p.antenna_section,
+               p.antenna_material);
   for (int j = 0; j < 6; ++j)
-    add_tube("rimtube_" + std::to_string(j), rim[j], rim[(j + 1) % 6], ne, p.antenna_section,
-             p.antenna_material);
+    b.add_tube("rimtube_" + std::to_string(j), rim[j], rim[(j + 1) % 6], ne, p.antenna_section,
+               p.antenna_material);
   s.aliases["mast_tip"] = joint;
   s.aliases["antenna_hub"] = hub;
   s.aliases["antenna_tip"] = rim[3];
@@ -171,49 +199,56 @@ Structure build_structure(const ScoleParams& p) {
     s.point_masses.push_back({"joint_mast_tip", joint, p.joint_mass_mast_tip_slug});
   if (p.joint_mass_hub_slug > 0)
     s.point_masses.push_back({"joint_hub", hub, p.joint_mass_hub_slug});
+}
 
-  // Additions from the model file.
+// An [[extra_tube]] between two nodes already in the structure.
+void add_extra_tube(StructureBuilder& b, const ScoleParams::ExtraTube& t) {
+  const std::string what = "extra_tube '" + t.name + "'";
+  auto lookup = [&](const std::string& node, const char* key) {
+    const int i = b.find(node);
+    if (i < 0) throw std::invalid_argument(what + ": " + key + " = \"" + node + "\" is not a node");
+    return i;
+  };
+  const int a = lookup(t.from, "from"), e = lookup(t.to, "to");
+  if (!b.s.materials.count(t.material))
+    throw std::invalid_argument(what + ": unknown material '" + t.material + "'");
+  require_in(what + ".outer_diameter_ft", t.section.outer_diameter_ft, 1e-4, 1e2);
+  require_in(what + ".wall_ft", t.section.wall_ft, 1e-6, t.section.outer_diameter_ft / 2);
+  require(t.elements >= 1 && t.elements <= kMaxTubeElements, what + ".elements",
+          static_cast<double>(t.elements),
+          "an integer in [1, " + std::to_string(kMaxTubeElements) + "]");
+  if (a == e) throw std::invalid_argument(what + ": from and to are the same node");
+  b.add_tube(t.name, a, e, t.elements, t.section, t.material);
+}
+
+// Additions from the model file: nodes, then tubes, then point masses.
+void add_extras(StructureBuilder& b, const ScoleParams& p) {
   for (const auto& n : p.extra_nodes) {
-    bool taken = true;
-    try {
-      s.node_index(n.name);
-    } catch (const std::invalid_argument&) {
-      taken = false;
-    }
-    if (taken) throw std::invalid_argument("extra_node '" + n.name + "': name already in use");
-    add_node(n.name, n.p_ft);
+    if (b.find(n.name) >= 0)
+      throw std::invalid_argument("extra_node '" + n.name + "': name already in use");
+    b.add_node(n.name, n.p_ft);
   }
-  for (const auto& t : p.extra_tubes) {
-    const std::string what = "extra_tube '" + t.name + "'";
-    auto lookup = [&](const std::string& node, const char* key) {
-      try {
-        return s.node_index(node);
-      } catch (const std::invalid_argument&) {
-        throw std::invalid_argument(what + ": " + key + " = \"" + node + "\" is not a node");
-      }
-    };
-    const int a = lookup(t.from, "from"), b = lookup(t.to, "to");
-    if (!s.materials.count(t.material))
-      throw std::invalid_argument(what + ": unknown material '" + t.material + "'");
-    require_in(what + ".outer_diameter_ft", t.section.outer_diameter_ft, 1e-4, 1e2);
-    require_in(what + ".wall_ft", t.section.wall_ft, 1e-6, t.section.outer_diameter_ft / 2);
-    require(t.elements >= 1 && t.elements <= kMaxTubeElements, what + ".elements",
-            static_cast<double>(t.elements),
-            "an integer in [1, " + std::to_string(kMaxTubeElements) + "]");
-    if (a == b) throw std::invalid_argument(what + ": from and to are the same node");
-    add_tube(t.name, a, b, t.elements, t.section, t.material);
-  }
+  for (const auto& t : p.extra_tubes) add_extra_tube(b, t);
   for (const auto& m : p.extra_masses) {
-    int node = -1;
-    try {
-      node = s.node_index(m.node);
-    } catch (const std::invalid_argument&) {
+    const int node = b.find(m.node);
+    if (node < 0)
       throw std::invalid_argument("extra_mass '" + m.name + "': node = \"" + m.node +
                                   "\" is not a node");
-    }
     require_in("extra_mass '" + m.name + "'.mass_slug", m.mass_slug, 1e-9, 1e6);
-    s.point_masses.push_back({m.name, node, m.mass_slug});
+    b.s.point_masses.push_back({m.name, node, m.mass_slug});
   }
+}
+
+}  // namespace
+
+Structure build_structure(const ScoleParams& p) {
+  validate(p);
+  Structure s;
+  s.materials = p.materials;
+  StructureBuilder b{s};
+  const int shuttle = add_shuttle(b, p);
+  add_mast_and_antenna(b, p, shuttle);
+  add_extras(b, p);
   s.validate();
   return s;
 }
@@ -221,32 +256,10 @@ Structure build_structure(const ScoleParams& p) {
 // ---------------------------------------------------------------------------------------------
 // TOML model file.
 
-ModelFile parse_model_text(const std::string& text, const std::string& source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source_name << ": TOML syntax error at line " << e.source().begin.line << ": "
-       << e.description();
-    throw std::invalid_argument(os.str());
-  }
-  Reader r(root, source_name);
-  for (const auto& [k, v] : root) {
-    static const std::set<std::string> top = {
-        "model",   "materials",   "shuttle",    "mast",       "antenna",   "joints",
-        "targets", "calibration", "extra_node", "extra_tube", "extra_mass"};
-    if (!top.count(std::string(k.str())))
-      r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
-  }
-  ModelFile mf;
-  mf.path = source_name;
-  ScoleParams& p = mf.params;
-  const toml::table& model = r.table("model");
-  r.only(model, "model", {"name", "description"});
-  p.name = r.string(model, "model", "name");
-  if (model.get("description")) p.description = r.string(model, "model", "description");
+namespace {
 
+// [materials.<name>]: each material's constants.
+void read_materials(const Reader& r, ScoleParams& p) {
   const toml::table& mats = r.table("materials");
   for (const auto& [k, v] : mats) {
     const std::string name(k.str());
@@ -258,7 +271,10 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     p.materials[name] = {name, r.number(mt, tn, "E_lbf_per_ft2"), r.number(mt, tn, "G_lbf_per_ft2"),
                          r.number(mt, tn, "rho_slug_per_ft3")};
   }
+}
 
+// [shuttle], [mast], [antenna], [joints]: the generated structure's parameters.
+void read_shuttle_and_mast(const Reader& r, ScoleParams& p) {
   const toml::table& sh = r.table("shuttle");
   r.only(sh, "shuttle", {"material", "mass_slug", "plate_length_x_ft", "plate_width_y_ft"});
   p.shuttle_material = r.string(sh, "shuttle", "material");
@@ -273,7 +289,8 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   p.mast_section.outer_diameter_ft = r.number(ma, "mast", "outer_diameter_ft");
   p.mast_section.wall_ft = r.number(ma, "mast", "wall_ft");
   p.mast_elements = static_cast<int>(r.integer_in(ma, "mast", "elements", 1, kMaxTubeElements));
-
+}
+void read_antenna_and_joints(const Reader& r, ScoleParams& p) {
   const toml::table& an = r.table("antenna");
   r.only(an, "antenna",
          {"material", "tube_length_ft", "outer_diameter_ft", "wall_ft", "elements_per_tube",
@@ -284,46 +301,27 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
   p.antenna_section.wall_ft = r.number(an, "antenna", "wall_ft");
   p.antenna_elements_per_tube =
       static_cast<int>(r.integer_in(an, "antenna", "elements_per_tube", 1, kMaxAntennaElements));
-  const std::string joint = r.string(an, "antenna", "mast_joint");
-  if (joint == "rim")
-    p.mast_joint = MastJoint::Rim;
-  else if (joint == "hub")
-    p.mast_joint = MastJoint::Hub;
-  else
-    r.fail("'antenna.mast_joint' = \"" + joint + "\": expected \"rim\" or \"hub\"");
+  p.mast_joint =
+      r.one_of<MastJoint>("antenna.mast_joint", r.string(an, "antenna", "mast_joint"),
+                          {{"rim", MastJoint::Rim}, {"hub", MastJoint::Hub}}, "\"rim\" or \"hub\"");
   p.orientation_deg = r.number(an, "antenna", "orientation_deg");
 
   const toml::table& jo = r.table("joints");
   r.only(jo, "joints", {"mast_tip_mass_slug", "hub_mass_slug"});
   p.joint_mass_mast_tip_slug = r.number(jo, "joints", "mast_tip_mass_slug");
   p.joint_mass_hub_slug = r.number(jo, "joints", "hub_mass_slug");
+}
 
-  if (r.has("targets")) {
-    const toml::table& tg = r.table("targets");
-    r.only(tg, "targets", {"elastic_hz"});
-    p.target_elastic_hz = r.numbers(tg, "targets", "elastic_hz");
-  } else {
-    p.target_elastic_hz = table1_hz();
-  }
-
-  // Arrays of tables: [[extra_node]], [[extra_tube]], [[extra_mass]].
-  auto each = [&](const char* key, auto&& fn) {
-    const toml::node* n = root.get(key);
-    if (!n) return;
-    const toml::array* arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables())
-      r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
-    for (size_t i = 0; i < arr->size(); ++i)
-      fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
-  };
-  each("extra_node", [&](const toml::table& t, const std::string& tn) {
+// [[extra_node]], [[extra_tube]], [[extra_mass]].
+void read_extras(const Reader& r, ScoleParams& p) {
+  r.each_table("extra_node", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "x_ft", "y_ft", "z_ft"});
     p.extra_nodes.push_back({r.safe_name(tn + ".name", r.string(t, tn, "name")),
                              Eigen::Vector3d(r.number_in(t, tn, "x_ft", -1e4, 1e4),
                                              r.number_in(t, tn, "y_ft", -1e4, 1e4),
                                              r.number_in(t, tn, "z_ft", -1e4, 1e4))});
   });
-  each("extra_tube", [&](const toml::table& t, const std::string& tn) {
+  r.each_table("extra_tube", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "from", "to", "material", "outer_diameter_ft", "wall_ft", "elements"});
     ScoleParams::ExtraTube e;
     e.name = r.string(t, tn, "name");
@@ -335,34 +333,60 @@ ModelFile parse_model_text(const std::string& text, const std::string& source_na
     e.elements = static_cast<int>(r.integer_in(t, tn, "elements", 1, kMaxTubeElements));
     p.extra_tubes.push_back(e);
   });
-  each("extra_mass", [&](const toml::table& t, const std::string& tn) {
+  r.each_table("extra_mass", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "mass_slug"});
     p.extra_masses.push_back(
         {r.string(t, tn, "name"), r.string(t, tn, "node"), r.number(t, tn, "mass_slug")});
   });
+}
 
-  if (r.has("calibration")) {
-    const toml::table& ca = r.table("calibration");
-    r.only(
-        ca, "calibration",
-        {"method", "fitted", "residual_rel", "max_abs_rel_err", "roll_180deg_time_s",
-         "roll_time_bound_s", "iterations", "date", "mesh_change_rel", "refined_max_abs_rel_err"});
-    Calibration c;
-    c.method = r.string(ca, "calibration", "method");
-    if (ca.get("fitted")) c.fitted = r.strings(ca, "calibration", "fitted");
-    c.residual_rel = r.numbers(ca, "calibration", "residual_rel");
-    c.max_abs_rel_err = r.number(ca, "calibration", "max_abs_rel_err");
-    c.roll_180deg_time_s = r.number(ca, "calibration", "roll_180deg_time_s");
-    c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
-    c.iterations =
-        static_cast<int>(r.integer_in(ca, "calibration", "iterations", 0, 1'000'000'000));
-    if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
-    if (ca.get("mesh_change_rel"))
-      c.mesh_change_rel = r.number(ca, "calibration", "mesh_change_rel");
-    if (ca.get("refined_max_abs_rel_err"))
-      c.refined_max_abs_rel_err = r.number(ca, "calibration", "refined_max_abs_rel_err");
-    mf.calibration = c;
+// [calibration]: what was fitted, to what, with which residuals.
+Calibration read_calibration(const Reader& r) {
+  const toml::table& ca = r.table("calibration");
+  r.only(ca, "calibration",
+         {"method", "fitted", "residual_rel", "max_abs_rel_err", "roll_180deg_time_s",
+          "roll_time_bound_s", "iterations", "date", "mesh_change_rel", "refined_max_abs_rel_err"});
+  Calibration c;
+  c.method = r.string(ca, "calibration", "method");
+  if (ca.get("fitted")) c.fitted = r.strings(ca, "calibration", "fitted");
+  c.residual_rel = r.numbers(ca, "calibration", "residual_rel");
+  c.max_abs_rel_err = r.number(ca, "calibration", "max_abs_rel_err");
+  c.roll_180deg_time_s = r.number(ca, "calibration", "roll_180deg_time_s");
+  c.roll_time_bound_s = r.number(ca, "calibration", "roll_time_bound_s");
+  c.iterations = static_cast<int>(r.integer_in(ca, "calibration", "iterations", 0, 1'000'000'000));
+  if (ca.get("date")) c.date = r.string(ca, "calibration", "date");
+  if (ca.get("mesh_change_rel")) c.mesh_change_rel = r.number(ca, "calibration", "mesh_change_rel");
+  if (ca.get("refined_max_abs_rel_err"))
+    c.refined_max_abs_rel_err = r.number(ca, "calibration", "refined_max_abs_rel_err");
+  return c;
+}
+
+}  // namespace
+
+ModelFile parse_model_text(const std::string& text, const std::string& source_name) {
+  const toml::table root = parse_toml(text, source_name);
+  Reader r(root, source_name);
+  r.only_tables({"model", "materials", "shuttle", "mast", "antenna", "joints", "targets",
+                 "calibration", "extra_node", "extra_tube", "extra_mass"});
+  ModelFile mf;
+  mf.path = source_name;
+  ScoleParams& p = mf.params;
+  const toml::table& model = r.table("model");
+  r.only(model, "model", {"name", "description"});
+  p.name = r.string(model, "model", "name");
+  if (model.get("description")) p.description = r.string(model, "model", "description");
+  read_materials(r, p);
+  read_shuttle_and_mast(r, p);
+  read_antenna_and_joints(r, p);
+  if (r.has("targets")) {
+    const toml::table& tg = r.table("targets");
+    r.only(tg, "targets", {"elastic_hz"});
+    p.target_elastic_hz = r.numbers(tg, "targets", "elastic_hz");
+  } else {
+    p.target_elastic_hz = table1_hz();
   }
+  read_extras(r, p);
+  if (r.has("calibration")) mf.calibration = read_calibration(r);
   try {
     validate(p);
   } catch (const std::invalid_argument& e) {

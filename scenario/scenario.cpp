@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include "common/paths/paths.hpp"
 #include "common/toml/toml_reader.hpp"
@@ -25,16 +24,17 @@ std::string dir_of(const std::string& path) {
 bool file_exists(const std::string& p) { return std::ifstream(p).good(); }
 
 ActuatorSpec::Failure parse_failure(const Reader& r, const std::string& key, const std::string& v) {
-  if (v == "none") return ActuatorSpec::Failure::None;
-  if (v == "dead") return ActuatorSpec::Failure::Dead;
-  if (v == "stuck") return ActuatorSpec::Failure::Stuck;
-  r.fail("'" + key + "' = \"" + v + "\": expected \"none\", \"dead\" or \"stuck\"");
+  using F = ActuatorSpec::Failure;
+  return r.one_of<F>(key, v, {{"none", F::None}, {"dead", F::Dead}, {"stuck", F::Stuck}},
+                     "\"none\", \"dead\" or \"stuck\"");
 }
 SensorSpec::Kind parse_kind(const Reader& r, const std::string& key, const std::string& v) {
-  if (v == "displacement") return SensorSpec::Kind::Displacement;
-  if (v == "velocity") return SensorSpec::Kind::Velocity;
-  if (v == "acceleration") return SensorSpec::Kind::Acceleration;
-  r.fail("'" + key + "' = \"" + v + "\": expected displacement, velocity or acceleration");
+  using K = SensorSpec::Kind;
+  return r.one_of<K>(key, v,
+                     {{"displacement", K::Displacement},
+                      {"velocity", K::Velocity},
+                      {"acceleration", K::Acceleration}},
+                     "displacement, velocity or acceleration");
 }
 // A direction as a unit vector: scaled by its largest component first, so that no component
 // of a finite vector overflows on the way.
@@ -43,6 +43,14 @@ Eigen::Vector3d unit_vector(const Reader& r, const std::string& key, const std::
   const double m = a.cwiseAbs().maxCoeff();
   if (!(m > 0)) r.fail("'" + key + "' = [0, 0, 0]: must not be zero");
   return (a / m).normalized();
+}
+// The optional direction `key` of table `tname` as a unit vector; `def` when it is absent.
+Eigen::Vector3d direction_or(const Reader& r, const toml::table& t, const std::string& tname,
+                             const std::string& key, const Eigen::Vector3d& def) {
+  if (!t.get(key)) return def;
+  const auto v = r.numbers(t, tname, key);
+  if (v.size() != 3) r.fail("'" + tname + "." + key + "' must have 3 components");
+  return unit_vector(r, tname + "." + key, v);
 }
 int parse_dir_key(const Reader& r, const std::string& key, const std::string& v) {
   try {
@@ -108,18 +116,6 @@ std::vector<ActuatorEntry> actuator_set(const std::string& name, const Structure
 }
 
 namespace {
-
-// Calls fn(table, "key[i]") for each table of the array of tables [[key]], if present.
-template <class F>
-void each_table(const Reader& r, const toml::table& root, const char* key, F&& fn) {
-  const toml::node* n = root.get(key);
-  if (!n) return;
-  const toml::array* arr = n->as_array();
-  if (!arr || !arr->is_array_of_tables())
-    r.fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
-  for (size_t i = 0; i < arr->size(); ++i)
-    fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
-}
 
 // A law's table: its type, and each parameter checked against the law's own list (kind and
 // range) so that a wrong type, an unknown key or a value out of range names the key. An
@@ -230,11 +226,11 @@ void valid_name(const Reader& r, const std::string& key, const std::string& name
       r.fail("'" + key + "' = \"" + name + "\": only letters, digits, '_' and '-'");
 }
 
-// [controller], [[controllers]], [[swap]], [faults], [[launch]].
-void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
+// [[controllers]]: the controllers beside the main one, in the order listed.
+std::vector<ControllerDef> read_extra_controllers(const Reader& r, const Scenario& sc) {
   const int p = static_cast<int>(sc.actuators.size());
   std::vector<ControllerDef> extra;
-  each_table(r, root, "controllers", [&](const toml::table& t, const std::string& tn) {
+  r.each_table("controllers", [&](const toml::table& t, const std::string& tn) {
     ControllerDef d;
     d.name = r.string(t, tn, "name");
     valid_name(r, tn + ".name", d.name);
@@ -249,6 +245,11 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     if (d.active && d.shadow) r.fail("'" + tn + "': 'active' and 'shadow' exclude each other");
     extra.push_back(d);
   });
+  return extra;
+}
+
+// [controller]: the main controller, active from step 0.
+ControllerDef read_main_controller(const Reader& r, const Scenario& sc) {
   ControllerDef main;
   main.name = "controller";
   main.active = true;
@@ -259,60 +260,55 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
     main.per_node = r.boolean_or(*c, "controller", "per_node", false);
     if (c->get("actuators")) main.actuators = actuator_indices(r, *c, "controller", sc);
   }
-  auto needs_actuators = [&](const ControllerSettings& law) {
-    if (p == 0 && law.type != "none")
-      r.fail("'" + law.key + ".type' = \"" + law.type + "\" needs actuators: 'actuators.set' = \"" +
-             sc.actuator_set + "\" with no [[actuator]] gives none");
-  };
-  needs_actuators(main.law);
-  for (const auto& d : extra) needs_actuators(d.law);
-  if (main.actuators.empty()) {
-    // Every actuator no other active controller drives.
-    std::vector<bool> taken(p, false);
-    for (const auto& d : extra)
-      if (d.active)
-        for (int a : d.actuators) taken[a] = true;
-    for (int a = 0; a < p; ++a)
-      if (!taken[a]) main.actuators.push_back(a);
-    if (main.actuators.empty()) {
-      if (r.table_opt("controller") && main.law.type != "none")
-        r.fail(
-            "'controller' drives no actuator: the active [[controllers]] drive them all "
-            "(give 'controller.actuators', or make the other controllers standbys)");
-      main.active = false;  // the others drive everything
-    }
-  }
-  sc.controller = main.law;
-  sc.controllers.clear();
-  sc.controllers.push_back(main);
-  for (auto& d : extra) {
-    if (controller_index(sc, d.name) >= 0)
-      r.fail("'controllers': the name \"" + d.name + "\" is used twice");
-    sc.controllers.push_back(d);
-  }
-  if (p > 0) {
-    std::vector<std::string> owner(p);
-    for (const auto& d : sc.controllers) {
-      if (!d.active) continue;
-      for (int a : d.actuators) {
-        if (!owner[a].empty())
-          r.fail("actuator '" + sc.actuators[a].name + "' is driven by two active controllers, '" +
-                 owner[a] + "' and '" + d.name + "' (set 'active' or 'actuators')");
-        owner[a] = d.name;
-      }
-    }
-    std::string keys;  // where the actuators are given out
-    for (const auto& d : sc.controllers)
-      if (d.active) keys += (keys.empty() ? "'" : ", '") + d.law.key + ".actuators'";
-    for (int a = 0; a < p; ++a)
-      if (owner[a].empty())
-        r.fail("actuator '" + sc.actuators[a].name +
-               "' is driven by no active controller (the actuators of 'controller' and of the "
-               "active [[controllers]]: " +
-               (keys.empty() ? std::string("none") : keys) + ")");
-  }
+  return main;
+}
 
-  each_table(r, root, "swap", [&](const toml::table& t, const std::string& tn) {
+// The main controller without 'controller.actuators' drives every actuator no other active
+// controller drives; when none is left, the others drive everything and it stands by.
+void give_main_the_rest(const Reader& r, const std::vector<ControllerDef>& extra, int p,
+                        ControllerDef& main) {
+  std::vector<bool> taken(p, false);
+  for (const auto& d : extra)
+    if (d.active)
+      for (int a : d.actuators) taken[a] = true;
+  for (int a = 0; a < p; ++a)
+    if (!taken[a]) main.actuators.push_back(a);
+  if (main.actuators.empty()) {
+    if (r.table_opt("controller") && main.law.type != "none")
+      r.fail(
+          "'controller' drives no actuator: the active [[controllers]] drive them all "
+          "(give 'controller.actuators', or make the other controllers standbys)");
+    main.active = false;
+  }
+}
+
+// Every actuator driven by exactly one active controller.
+void check_actuator_owners(const Reader& r, const Scenario& sc) {
+  const int p = static_cast<int>(sc.actuators.size());
+  std::vector<std::string> owner(p);
+  for (const auto& d : sc.controllers) {
+    if (!d.active) continue;
+    for (int a : d.actuators) {
+      if (!owner[a].empty())
+        r.fail("actuator '" + sc.actuators[a].name + "' is driven by two active controllers, '" +
+               owner[a] + "' and '" + d.name + "' (set 'active' or 'actuators')");
+      owner[a] = d.name;
+    }
+  }
+  std::string keys;  // where the actuators are given out
+  for (const auto& d : sc.controllers)
+    if (d.active) keys += (keys.empty() ? "'" : ", '") + d.law.key + ".actuators'";
+  for (int a = 0; a < p; ++a)
+    if (owner[a].empty())
+      r.fail("actuator '" + sc.actuators[a].name +
+             "' is driven by no active controller (the actuators of 'controller' and of the "
+             "active [[controllers]]: " +
+             (keys.empty() ? std::string("none") : keys) + ")");
+}
+
+// [[swap]]: the scheduled changes of controller, in step order.
+void read_swaps(const Reader& r, Scenario& sc) {
+  r.each_table("swap", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"step", "to", "from"});
     SwapEntry e;
     const toml::node* st = t.get("step");
@@ -329,35 +325,38 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
       r.fail("'" + tn + ".step': swaps must be listed in step order");
     sc.swaps.push_back(e);
   });
-  if (const toml::table* f = r.table_opt("faults")) {
-    r.only(*f, "faults",
-           {"controller", "fallback", "max_restarts", "restart_timeout_s", "lease_s"});
-    sc.faults.lease_s = r.number_in_or(*f, "faults", "lease_s", 0.1, 60, 1.0);
-    const std::string pol = r.string_or(*f, "faults", "controller", "abort");
-    if (pol == "abort")
-      sc.faults.controller = ControllerFaultPolicy::Abort;
-    else if (pol == "restart")
-      sc.faults.controller = ControllerFaultPolicy::Restart;
-    else if (pol == "fallback")
-      sc.faults.controller = ControllerFaultPolicy::Fallback;
-    else
-      r.fail("'faults.controller' = \"" + pol + "\": expected abort, restart or fallback");
-    sc.faults.fallback = r.string_or(*f, "faults", "fallback", "");
-    sc.faults.max_restarts =
-        static_cast<int>(r.integer_in_or(*f, "faults", "max_restarts", 0, 1000, 3));
-    sc.faults.restart_timeout_s = r.number_in_or(*f, "faults", "restart_timeout_s", 0, 86400, 30);
-    if (!(sc.faults.restart_timeout_s > 0)) r.fail("'faults.restart_timeout_s' must be positive");
-    if (sc.faults.controller == ControllerFaultPolicy::Fallback) {
-      if (sc.faults.fallback.empty())
-        r.fail("'faults.fallback': policy fallback needs the standby's name");
-      const int i = controller_index(sc, sc.faults.fallback);
-      if (i < 0) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\": no such controller");
-      if (sc.controllers[i].active)
-        r.fail("'faults.fallback' = \"" + sc.faults.fallback +
-               "\" is active from step 0, not a standby");
-    }
+}
+
+// [faults]: what a controller's failure leads to.
+void read_faults(const Reader& r, Scenario& sc) {
+  const toml::table* f = r.table_opt("faults");
+  if (!f) return;
+  r.only(*f, "faults", {"controller", "fallback", "max_restarts", "restart_timeout_s", "lease_s"});
+  sc.faults.lease_s = r.number_in_or(*f, "faults", "lease_s", 0.1, 60, 1.0);
+  using P = ControllerFaultPolicy;
+  sc.faults.controller =
+      r.one_of<P>("faults.controller", r.string_or(*f, "faults", "controller", "abort"),
+                  {{"abort", P::Abort}, {"restart", P::Restart}, {"fallback", P::Fallback}},
+                  "abort, restart or fallback");
+  sc.faults.fallback = r.string_or(*f, "faults", "fallback", "");
+  sc.faults.max_restarts =
+      static_cast<int>(r.integer_in_or(*f, "faults", "max_restarts", 0, 1000, 3));
+  sc.faults.restart_timeout_s = r.number_in_or(*f, "faults", "restart_timeout_s", 0, 86400, 30);
+  if (!(sc.faults.restart_timeout_s > 0)) r.fail("'faults.restart_timeout_s' must be positive");
+  if (sc.faults.controller == ControllerFaultPolicy::Fallback) {
+    if (sc.faults.fallback.empty())
+      r.fail("'faults.fallback': policy fallback needs the standby's name");
+    const int i = controller_index(sc, sc.faults.fallback);
+    if (i < 0) r.fail("'faults.fallback' = \"" + sc.faults.fallback + "\": no such controller");
+    if (sc.controllers[i].active)
+      r.fail("'faults.fallback' = \"" + sc.faults.fallback +
+             "\" is active from step 0, not a standby");
   }
-  each_table(r, root, "launch", [&](const toml::table& t, const std::string& tn) {
+}
+
+// [[launch]]: how the components are started.
+void read_launch(const Reader& r, Scenario& sc) {
+  r.each_table("launch", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"components", "command", "join", "exe"});
     LaunchEntry e;
     e.components = r.strings(t, tn, "components");
@@ -379,6 +378,33 @@ void parse_controllers(const Reader& r, const toml::table& root, Scenario& sc) {
   });
 }
 
+// [controller], [[controllers]], [[swap]], [faults], [[launch]].
+void parse_controllers(const Reader& r, Scenario& sc) {
+  const int p = static_cast<int>(sc.actuators.size());
+  std::vector<ControllerDef> extra = read_extra_controllers(r, sc);
+  ControllerDef main = read_main_controller(r, sc);
+  auto needs_actuators = [&](const ControllerSettings& law) {
+    if (p == 0 && law.type != "none")
+      r.fail("'" + law.key + ".type' = \"" + law.type + "\" needs actuators: 'actuators.set' = \"" +
+             sc.actuator_set + "\" with no [[actuator]] gives none");
+  };
+  needs_actuators(main.law);
+  for (const auto& d : extra) needs_actuators(d.law);
+  if (main.actuators.empty()) give_main_the_rest(r, extra, p, main);
+  sc.controller = main.law;
+  sc.controllers.clear();
+  sc.controllers.push_back(main);
+  for (auto& d : extra) {
+    if (controller_index(sc, d.name) >= 0)
+      r.fail("'controllers': the name \"" + d.name + "\" is used twice");
+    sc.controllers.push_back(d);
+  }
+  if (p > 0) check_actuator_owners(r, sc);
+  read_swaps(r, sc);
+  read_faults(r, sc);
+  read_launch(r, sc);
+}
+
 }  // namespace
 
 int controller_index(const Scenario& sc, const std::string& name) {
@@ -387,28 +413,10 @@ int controller_index(const Scenario& sc, const std::string& name) {
   return -1;
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& source_path) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source_path << ": TOML syntax error at line " << e.source().begin.line << ": "
-       << e.description();
-    throw std::invalid_argument(os.str());
-  }
-  Reader r(root, source_path);
-  static const std::set<std::string> top = {"scenario",    "plant",      "limits",      "maneuver",
-                                            "actuators",   "actuator",   "sensors",     "sensor",
-                                            "disturbance", "controller", "controllers", "swap",
-                                            "faults",      "launch",     "design"};
-  for (const auto& [k, v] : root)
-    if (!top.count(std::string(k.str())))
-      r.fail("unknown table [" + Reader::quote_key(std::string(k.str())) + "]");
+namespace {
 
-  Scenario sc;
-  sc.source_path = source_path;
-  sc.text = text;
+// [scenario]: the name, the model and the time grid.
+void read_scenario_table(const Reader& r, Scenario& sc) {
   const toml::table& s = r.table("scenario");
   r.only(s, "scenario",
          {"name", "description", "model", "dt_s", "duration_s", "command_delay_steps", "seed",
@@ -421,7 +429,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
       r.fail("'scenario.model' = " + Reader::quote(model) + ": a path has no control character");
   sc.model_path = model.empty()     ? default_model_path()
                   : model[0] == '/' ? model
-                                    : dir_of(source_path) + "/" + model;
+                                    : dir_of(sc.source_path) + "/" + model;
   const double dt = r.number(s, "scenario", "dt_s");
   if (!(dt >= 1e-6) || dt > 10)
     r.fail("'scenario.dt_s' = " + num(dt) + ": expected 1e-6 <= dt_s <= 10");
@@ -444,205 +452,226 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
   sc.secure = r.string_or(s, "scenario", "secure", "none");
   if (sc.secure != "none" && sc.secure != "sign" && sc.secure != "encrypt")
     r.fail("'scenario.secure' = " + Reader::quote(sc.secure) + ": expected none, sign or encrypt");
+}
 
-  if (const toml::table* p = r.table_opt("plant")) {
-    r.only(*p, "plant",
-           {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient", "orbit_radius_ft",
-            "local_vertical"});
-    // The orbit keys are checked whether or not gravity_gradient uses them.
-    const bool gg = r.boolean_or(*p, "plant", "gravity_gradient", false);
-    // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
-    const double R = r.number_or(*p, "plant", "orbit_radius_ft", 6678e3 / 0.3048);
-    if (!(R > 2.09e7) || R > 1e12)
-      r.fail("'plant.orbit_radius_ft' = " + num(R) +
-             ": expected more than the Earth's radius (2.09e7 ft) and at most 1e12");
-    Eigen::Vector3d lv = sc.plant.local_vertical;
-    if (p->get("local_vertical")) {
-      const auto v = r.numbers(*p, "plant", "local_vertical");
-      if (v.size() != 3) r.fail("'plant.local_vertical' must have 3 components");
-      lv = unit_vector(r, "plant.local_vertical", v);
-    }
-    if (gg) {
-      sc.plant.orbit_rate2_per_s2 = 1.407645e16 / (R * R * R);
-      sc.plant.local_vertical = lv;
-    }
-    const std::string order = r.string_or(*p, "plant", "order", "quasi_modal");
-    if (order == "quasi_modal")
-      sc.plant.order = PlantOrder::QuasiModal;
-    else if (order == "full")
-      sc.plant.order = PlantOrder::Full;
-    else
-      r.fail("'plant.order' = \"" + order + "\": expected \"quasi_modal\" or \"full\"");
-    // Quasi-modal: CVODE (default) or exact stepping where the coefficients are constant; full
-    // order: the exponential integrator in the complete modal basis (default) or CVODE's BDF.
-    const bool full = sc.plant.order == PlantOrder::Full;
-    const std::string integ =
-        r.string_or(*p, "plant", "integrator", full ? "exponential" : "cvode");
-    sc.plant.exact_when_constant = false;
-    sc.plant.full_integrator = FullOrderIntegrator::Exponential;
-    if (integ == "cvode")
-      sc.plant.full_integrator = FullOrderIntegrator::Cvode;
-    else if (integ == "exact_when_constant" && !full)
-      sc.plant.exact_when_constant = true;
-    else if (integ == "exponential" && full)
-      sc.plant.full_integrator = FullOrderIntegrator::Exponential;
-    else
-      r.fail("'plant.integrator' = \"" + integ + "\": expected " +
-             (full ? "\"exponential\" or \"cvode\" with 'plant.order' = \"full\""
-                   : "\"cvode\" or \"exact_when_constant\" with 'plant.order' = \"quasi_modal\""));
-    // At least the 6 rigid-body modes; at most the model's DOF (checked below).
-    sc.plant.modes = static_cast<int>(r.integer_in_or(*p, "plant", "modes", 6, 100000, 15));
-    sc.plant.rtol = r.number_or(*p, "plant", "rtol", sc.plant.rtol);
-    sc.plant.atol = r.number_or(*p, "plant", "atol", sc.plant.atol);
-    if (!(sc.plant.rtol >= 1e-14) || sc.plant.rtol > 0.1)
-      r.fail("'plant.rtol' = " + num(sc.plant.rtol) + ": expected a number in [1e-14, 0.1]");
-    if (!(sc.plant.atol >= 1e-300) || sc.plant.atol > 1)
-      r.fail("'plant.atol' = " + num(sc.plant.atol) + ": expected a number in [1e-300, 1]");
+// plant.integrator: quasi-modal, CVODE (default) or exact stepping where the coefficients are
+// constant; full order, the exponential integrator in the complete modal basis (default) or
+// CVODE's BDF.
+void read_integrator(const Reader& r, const toml::table& p, PlantOptions& ps) {
+  const bool full = ps.order == PlantOrder::Full;
+  const std::string integ = r.string_or(p, "plant", "integrator", full ? "exponential" : "cvode");
+  ps.exact_when_constant = false;
+  ps.full_integrator = FullOrderIntegrator::Exponential;
+  if (integ == "cvode")
+    ps.full_integrator = FullOrderIntegrator::Cvode;
+  else if (integ == "exact_when_constant" && !full)
+    ps.exact_when_constant = true;
+  else if (integ == "exponential" && full)
+    ps.full_integrator = FullOrderIntegrator::Exponential;
+  else
+    r.fail("'plant.integrator' = \"" + integ + "\": expected " +
+           (full ? "\"exponential\" or \"cvode\" with 'plant.order' = \"full\""
+                 : "\"cvode\" or \"exact_when_constant\" with 'plant.order' = \"quasi_modal\""));
+}
+
+// [plant]: the equations, their integrator and the gravity gradient.
+void read_plant(const Reader& r, Scenario& sc) {
+  const toml::table* p = r.table_opt("plant");
+  if (!p) return;
+  r.only(*p, "plant",
+         {"order", "modes", "rtol", "atol", "integrator", "gravity_gradient", "orbit_radius_ft",
+          "local_vertical"});
+  // The orbit keys are checked whether or not gravity_gradient uses them.
+  const bool gg = r.boolean_or(*p, "plant", "gravity_gradient", false);
+  // Earth: mu = 1.407645e16 ft^3/s^2; default orbit radius 6678 km (300 km altitude).
+  const double R = r.number_or(*p, "plant", "orbit_radius_ft", 6678e3 / 0.3048);
+  if (!(R > 2.09e7) || R > 1e12)
+    r.fail("'plant.orbit_radius_ft' = " + num(R) +
+           ": expected more than the Earth's radius (2.09e7 ft) and at most 1e12");
+  const Eigen::Vector3d lv =
+      direction_or(r, *p, "plant", "local_vertical", sc.plant.local_vertical);
+  if (gg) {
+    sc.plant.orbit_rate2_per_s2 = 1.407645e16 / (R * R * R);
+    sc.plant.local_vertical = lv;
   }
-  if (const toml::table* d = r.table_opt("design")) {
-    r.only(*d, "design", {"modes"});
-    sc.design_modes = r.integer_or(*d, "design", "modes", 0);
-    if (sc.design_modes < 6 || sc.design_modes > sc.plant.modes)
-      r.fail("'design.modes' = " + std::to_string(sc.design_modes) +
-             ": expected from 6 (the rigid-body modes) to plant.modes = " +
-             std::to_string(sc.plant.modes) + " (the design model is the plant's or smaller)");
-  }
-  if (const toml::table* l = r.table_opt("limits")) {
-    r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
-    sc.max_relative_rotation_rad =
-        r.number_or(*l, "limits", "max_relative_rotation_rad", sc.max_relative_rotation_rad);
-    sc.max_displacement_ft =
-        r.number_or(*l, "limits", "max_displacement_ft", sc.max_displacement_ft);
-    if (!(sc.max_relative_rotation_rad > 0) || sc.max_relative_rotation_rad > 1e6)
-      r.fail("'limits.max_relative_rotation_rad' = " + num(sc.max_relative_rotation_rad) +
-             ": expected a number in (0, 1e6]");
-    if (!(sc.max_displacement_ft > 0) || sc.max_displacement_ft > 1e6)
-      r.fail("'limits.max_displacement_ft' = " + num(sc.max_displacement_ft) +
-             ": expected a number in (0, 1e6]");
-  }
-  if (const toml::table* m = r.table_opt("maneuver")) {
-    r.only(*m, "maneuver",
-           {"axis", "angle_deg", "M_max_ftlb", "switching", "realization", "moment_node",
-            "distribution_mass_error"});
-    ManeuverSettings& ms = sc.maneuver;
-    ms.enabled = true;
-    if (m->get("axis")) {
-      const auto a = r.numbers(*m, "maneuver", "axis");
-      if (a.size() != 3) r.fail("'maneuver.axis' must have 3 components");
-      ms.axis = unit_vector(r, "maneuver.axis", a);
-    }
-    // Up to 100 turns, up to 1e6 ft-lbf: every derived time and moment stays finite.
-    ms.angle_rad = r.number_in(*m, "maneuver", "angle_deg", -36000, 36000) * kPi / 180;
-    ms.M_max_ftlb = r.number(*m, "maneuver", "M_max_ftlb");
-    if (!(ms.M_max_ftlb > 0) || ms.M_max_ftlb > 1e6)
-      r.fail("'maneuver.M_max_ftlb' = " + num(ms.M_max_ftlb) + ": expected a number in (0, 1e6]");
-    const std::string sw = r.string_or(*m, "maneuver", "switching", "discrete");
-    if (sw == "discrete")
-      ms.discrete_switching = true;
-    else if (sw == "continuous")
-      ms.discrete_switching = false;
-    else
-      r.fail("'maneuver.switching' = \"" + sw + "\": expected \"discrete\" or \"continuous\"");
-    const std::string re = r.string_or(*m, "maneuver", "realization", "shuttle");
-    if (re == "shuttle")
-      ms.realization = ManeuverRealization::Shuttle;
-    else if (re == "distributed")
-      ms.realization = ManeuverRealization::Distributed;
-    else
-      r.fail("'maneuver.realization' = \"" + re + "\": expected \"shuttle\" or \"distributed\"");
-    ms.moment_node = r.string_or(*m, "maneuver", "moment_node", "shuttle");
-    if (m->get("moment_node") && ms.realization != ManeuverRealization::Shuttle)
-      r.fail("'maneuver.moment_node' is for 'maneuver.realization' = \"shuttle\" only");
-    ms.distribution_mass_error =
-        r.number_in_or(*m, "maneuver", "distribution_mass_error", 0, 0.99, 0);
-    if (m->get("distribution_mass_error") && ms.realization != ManeuverRealization::Distributed)
-      r.fail(
-          "'maneuver.distribution_mass_error' is for 'maneuver.realization' = "
-          "\"distributed\" only");
-  }
-  bool limits = false;
-  if (const toml::table* a = r.table_opt("actuators")) {
-    r.only(*a, "actuators", {"set", "a_per_s", "b", "dynamics", "saturation"});
-    sc.actuator_set = r.string_or(*a, "actuators", "set", "none");
-    sc.act_a_per_s = r.number_in_or(*a, "actuators", "a_per_s", -1e6, 0, -10);
-    sc.act_b = r.number_in_or(*a, "actuators", "b", -1e6, 1e6, -sc.act_a_per_s);
-    sc.act_dynamics = r.boolean_or(*a, "actuators", "dynamics", true);
-    limits = r.boolean_or(*a, "actuators", "saturation", false);
-    if (!(sc.act_a_per_s < 0)) r.fail("'actuators.a_per_s' must be negative (a stable lag)");
-    if (sc.act_b == 0) r.fail("'actuators.b' must not be zero");
-  } else {
+  sc.plant.order =
+      r.one_of<PlantOrder>("plant.order", r.string_or(*p, "plant", "order", "quasi_modal"),
+                           {{"quasi_modal", PlantOrder::QuasiModal}, {"full", PlantOrder::Full}},
+                           "\"quasi_modal\" or \"full\"");
+  read_integrator(r, *p, sc.plant);
+  // At least the 6 rigid-body modes; at most the model's DOF (checked below).
+  sc.plant.modes = static_cast<int>(r.integer_in_or(*p, "plant", "modes", 6, 100000, 15));
+  sc.plant.rtol = r.number_or(*p, "plant", "rtol", sc.plant.rtol);
+  sc.plant.atol = r.number_or(*p, "plant", "atol", sc.plant.atol);
+  if (!(sc.plant.rtol >= 1e-14) || sc.plant.rtol > 0.1)
+    r.fail("'plant.rtol' = " + num(sc.plant.rtol) + ": expected a number in [1e-14, 0.1]");
+  if (!(sc.plant.atol >= 1e-300) || sc.plant.atol > 1)
+    r.fail("'plant.atol' = " + num(sc.plant.atol) + ": expected a number in [1e-300, 1]");
+}
+
+// [design]: how many modes the controllers are designed with.
+void read_design(const Reader& r, Scenario& sc) {
+  const toml::table* d = r.table_opt("design");
+  if (!d) return;
+  r.only(*d, "design", {"modes"});
+  sc.design_modes = r.integer_or(*d, "design", "modes", 0);
+  if (sc.design_modes < 6 || sc.design_modes > sc.plant.modes)
+    r.fail("'design.modes' = " + std::to_string(sc.design_modes) +
+           ": expected from 6 (the rigid-body modes) to plant.modes = " +
+           std::to_string(sc.plant.modes) + " (the design model is the plant's or smaller)");
+}
+
+// [limits]: where the small-motion assumption ends the run.
+void read_limits(const Reader& r, Scenario& sc) {
+  const toml::table* l = r.table_opt("limits");
+  if (!l) return;
+  r.only(*l, "limits", {"max_relative_rotation_rad", "max_displacement_ft"});
+  sc.max_relative_rotation_rad =
+      r.number_or(*l, "limits", "max_relative_rotation_rad", sc.max_relative_rotation_rad);
+  sc.max_displacement_ft = r.number_or(*l, "limits", "max_displacement_ft", sc.max_displacement_ft);
+  if (!(sc.max_relative_rotation_rad > 0) || sc.max_relative_rotation_rad > 1e6)
+    r.fail("'limits.max_relative_rotation_rad' = " + num(sc.max_relative_rotation_rad) +
+           ": expected a number in (0, 1e6]");
+  if (!(sc.max_displacement_ft > 0) || sc.max_displacement_ft > 1e6)
+    r.fail("'limits.max_displacement_ft' = " + num(sc.max_displacement_ft) +
+           ": expected a number in (0, 1e6]");
+}
+
+// [maneuver]: the rest-to-rest rotation and how its moment is applied.
+void read_maneuver(const Reader& r, Scenario& sc) {
+  const toml::table* m = r.table_opt("maneuver");
+  if (!m) return;
+  r.only(*m, "maneuver",
+         {"axis", "angle_deg", "M_max_ftlb", "switching", "realization", "moment_node",
+          "distribution_mass_error"});
+  ManeuverSettings& ms = sc.maneuver;
+  ms.enabled = true;
+  ms.axis = direction_or(r, *m, "maneuver", "axis", ms.axis);
+  // Up to 100 turns, up to 1e6 ft-lbf: every derived time and moment stays finite.
+  ms.angle_rad = r.number_in(*m, "maneuver", "angle_deg", -36000, 36000) * kPi / 180;
+  ms.M_max_ftlb = r.number(*m, "maneuver", "M_max_ftlb");
+  if (!(ms.M_max_ftlb > 0) || ms.M_max_ftlb > 1e6)
+    r.fail("'maneuver.M_max_ftlb' = " + num(ms.M_max_ftlb) + ": expected a number in (0, 1e6]");
+  ms.discrete_switching =
+      r.one_of<bool>("maneuver.switching", r.string_or(*m, "maneuver", "switching", "discrete"),
+                     {{"discrete", true}, {"continuous", false}}, "\"discrete\" or \"continuous\"");
+  using MR = ManeuverRealization;
+  ms.realization =
+      r.one_of<MR>("maneuver.realization", r.string_or(*m, "maneuver", "realization", "shuttle"),
+                   {{"shuttle", MR::Shuttle}, {"distributed", MR::Distributed}},
+                   "\"shuttle\" or \"distributed\"");
+  ms.moment_node = r.string_or(*m, "maneuver", "moment_node", "shuttle");
+  if (m->get("moment_node") && ms.realization != ManeuverRealization::Shuttle)
+    r.fail("'maneuver.moment_node' is for 'maneuver.realization' = \"shuttle\" only");
+  ms.distribution_mass_error =
+      r.number_in_or(*m, "maneuver", "distribution_mass_error", 0, 0.99, 0);
+  if (m->get("distribution_mass_error") && ms.realization != ManeuverRealization::Distributed)
+    r.fail(
+        "'maneuver.distribution_mass_error' is for 'maneuver.realization' = "
+        "\"distributed\" only");
+}
+
+// [actuators]: the set and its dynamics; whether the set's limits apply.
+bool read_actuators_table(const Reader& r, Scenario& sc) {
+  const toml::table* a = r.table_opt("actuators");
+  if (!a) {
     sc.actuator_set = "none";
+    return false;
   }
-  if (const toml::table* sn = r.table_opt("sensors")) {
-    r.only(*sn, "sensors", {"set", "noise_std", "quantum", "bias"});
-    sc.sensor_set = r.string_or(*sn, "sensors", "set", "none");
-    // Bounded so that a measurement stays far from overflow.
-    sc.sensor_noise_std = r.number_in_or(*sn, "sensors", "noise_std", 0, 1e6, 0);
-    sc.sensor_quantum = r.number_in_or(*sn, "sensors", "quantum", 0, 1e6, 0);
-    sc.sensor_bias = r.number_in_or(*sn, "sensors", "bias", -1e6, 1e6, 0);
-    if (sc.sensor_set != "none" && sc.sensor_set != "collocated" &&
-        sc.sensor_set != "distributed" && sc.sensor_set != "custom")
-      r.fail("'sensors.set' = \"" + sc.sensor_set +
-             "\": expected none, collocated, distributed or custom");
-  } else {
-    sc.sensor_set = "none";
-  }
+  r.only(*a, "actuators", {"set", "a_per_s", "b", "dynamics", "saturation"});
+  sc.actuator_set = r.string_or(*a, "actuators", "set", "none");
+  sc.act_a_per_s = r.number_in_or(*a, "actuators", "a_per_s", -1e6, 0, -10);
+  sc.act_b = r.number_in_or(*a, "actuators", "b", -1e6, 1e6, -sc.act_a_per_s);
+  sc.act_dynamics = r.boolean_or(*a, "actuators", "dynamics", true);
+  const bool limits = r.boolean_or(*a, "actuators", "saturation", false);
+  if (!(sc.act_a_per_s < 0)) r.fail("'actuators.a_per_s' must be negative (a stable lag)");
+  if (sc.act_b == 0) r.fail("'actuators.b' must not be zero");
+  return limits;
+}
 
-  // The model: nodes named in actuators and sensors must exist in it.
-  const ModelFile mf = load_model_file(sc.model_path);
-  const Structure st = build_structure(mf.params);
+// [sensors]: the set and its errors.
+void read_sensors_table(const Reader& r, Scenario& sc) {
+  const toml::table* sn = r.table_opt("sensors");
+  if (!sn) {
+    sc.sensor_set = "none";
+    return;
+  }
+  r.only(*sn, "sensors", {"set", "noise_std", "quantum", "bias"});
+  sc.sensor_set = r.string_or(*sn, "sensors", "set", "none");
+  // Bounded so that a measurement stays far from overflow.
+  sc.sensor_noise_std = r.number_in_or(*sn, "sensors", "noise_std", 0, 1e6, 0);
+  sc.sensor_quantum = r.number_in_or(*sn, "sensors", "quantum", 0, 1e6, 0);
+  sc.sensor_bias = r.number_in_or(*sn, "sensors", "bias", -1e6, 1e6, 0);
+  if (sc.sensor_set != "none" && sc.sensor_set != "collocated" && sc.sensor_set != "distributed" &&
+      sc.sensor_set != "custom")
+    r.fail("'sensors.set' = \"" + sc.sensor_set +
+           "\": expected none, collocated, distributed or custom");
+}
+
+// A node the scenario names (key `key`) must be one of the model's, else an error listing them.
+void check_node(const Reader& r, const Structure& st, const std::string& key,
+                const std::string& node) {
+  try {
+    st.node_index(node);
+  } catch (const std::invalid_argument&) {
+    std::string valid;
+    for (const auto& n : st.nodes) valid += (valid.empty() ? "" : ", ") + n.name;
+    for (const auto& [alias, i] : st.aliases) valid += ", " + alias;
+    r.fail("'" + key + "' = \"" + node + "\": unknown node (the model's nodes: " + valid + ")");
+  }
+}
+
+// One [[actuator]]: an entry naming an actuator of the set modifies it (node and dir may then be
+// left out: the set's are kept); another adds one (node and dir required).
+void read_actuator_entry(const Reader& r, const Structure& st, const toml::table& t,
+                         const std::string& tn, Scenario& sc) {
+  r.only(t, tn, {"name", "node", "dir", "limit", "failure", "fail_step"});
+  ActuatorEntry* existing = nullptr;
+  if (t.contains("name"))
+    for (auto& a : sc.actuators)
+      if (a.name == r.string(t, tn, "name")) existing = &a;
+  ActuatorEntry e = existing ? *existing : ActuatorEntry{};
+  if (!existing || t.contains("node")) {
+    e.node = r.string(t, tn, "node");
+    check_node(r, st, tn + ".node", e.node);
+  }
+  if (!existing || t.contains("dir")) e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
+  e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir)));
+  e.limit =
+      r.number_or(t, tn, "limit", existing ? e.limit : std::numeric_limits<double>::infinity());
+  if (!(e.limit > 0) || (t.get("limit") && e.limit > 1e9))
+    r.fail("'" + tn + ".limit' = " + num(e.limit) + ": expected a number in (0, 1e9]");
+  e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
+  e.fail_step = r.integer_in_or(t, tn, "fail_step", -1, std::numeric_limits<long long>::max(), -1);
+  if (existing) {
+    *existing = e;
+    return;
+  }
+  bool merged = false;  // an unnamed entry at a DOF of the set (its default name) modifies it
+  for (auto& a : sc.actuators)
+    if (a.name == e.name) {
+      a = e;
+      merged = true;
+    }
+  if (!merged) sc.actuators.push_back(e);
+}
+
+// The actuators: the set's, then each [[actuator]]'s change or addition.
+void read_actuators(const Reader& r, const Structure& st, bool limits, Scenario& sc) {
   try {
     sc.actuators = actuator_set(sc.actuator_set, st, limits);
   } catch (const std::invalid_argument& e) {
     r.fail(std::string("'actuators.set': ") + e.what());
   }
-  auto check_node = [&](const std::string& key, const std::string& node) {
-    try {
-      st.node_index(node);
-    } catch (const std::invalid_argument&) {
-      std::string valid;
-      for (const auto& n : st.nodes) valid += (valid.empty() ? "" : ", ") + n.name;
-      for (const auto& [alias, i] : st.aliases) valid += ", " + alias;
-      r.fail("'" + key + "' = \"" + node + "\": unknown node (the model's nodes: " + valid + ")");
-    }
-  };
-  each_table(r, root, "actuator", [&](const toml::table& t, const std::string& tn) {
-    r.only(t, tn, {"name", "node", "dir", "limit", "failure", "fail_step"});
-    // An entry naming an actuator of the set modifies it (node and dir may then be left out:
-    // the set's are kept); another adds one (node and dir required).
-    ActuatorEntry* existing = nullptr;
-    if (t.contains("name"))
-      for (auto& a : sc.actuators)
-        if (a.name == r.string(t, tn, "name")) existing = &a;
-    ActuatorEntry e = existing ? *existing : ActuatorEntry{};
-    if (!existing || t.contains("node")) {
-      e.node = r.string(t, tn, "node");
-      check_node(tn + ".node", e.node);
-    }
-    if (!existing || t.contains("dir"))
-      e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
-    e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name", e.node + "_" + dir_name(e.dir)));
-    e.limit =
-        r.number_or(t, tn, "limit", existing ? e.limit : std::numeric_limits<double>::infinity());
-    if (!(e.limit > 0) || (t.get("limit") && e.limit > 1e9))
-      r.fail("'" + tn + ".limit' = " + num(e.limit) + ": expected a number in (0, 1e9]");
-    e.failure = parse_failure(r, tn + ".failure", r.string_or(t, tn, "failure", "none"));
-    e.fail_step =
-        r.integer_in_or(t, tn, "fail_step", -1, std::numeric_limits<long long>::max(), -1);
-    if (existing) {
-      *existing = e;
-    } else {
-      bool merged = false;  // an unnamed entry at a DOF of the set (its default name) modifies it
-      for (auto& a : sc.actuators)
-        if (a.name == e.name) {
-          a = e;
-          merged = true;
-        }
-      if (!merged) sc.actuators.push_back(e);
-    }
+  r.each_table("actuator", [&](const toml::table& t, const std::string& tn) {
+    read_actuator_entry(r, st, t, tn, sc);
   });
-  for (const auto& a : sc.actuators) check_node("actuator '" + a.name + "'.node", a.node);
+  for (const auto& a : sc.actuators) check_node(r, st, "actuator '" + a.name + "'.node", a.node);
+}
 
+// The sensors: the set's (a sensor of each kind at each actuator or at each DOF), then each
+// [[sensor]].
+void read_sensors(const Reader& r, const Structure& st, Scenario& sc) {
   auto kinds_all = {SensorSpec::Kind::Displacement, SensorSpec::Kind::Velocity,
                     SensorSpec::Kind::Acceleration};
   static const char* kind_names[] = {"disp", "vel", "acc"};
@@ -657,11 +686,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
           sc.sensors.push_back(
               {n.name + "_" + dir_name(d) + "_" + kind_names[static_cast<int>(k)], n.name, d, k});
   }
-  each_table(r, root, "sensor", [&](const toml::table& t, const std::string& tn) {
+  r.each_table("sensor", [&](const toml::table& t, const std::string& tn) {
     r.only(t, tn, {"name", "node", "dir", "kind"});
     SensorEntry e;
     e.node = r.string(t, tn, "node");
-    check_node(tn + ".node", e.node);
+    check_node(r, st, tn + ".node", e.node);
     e.dir = parse_dir_key(r, tn + ".dir", r.string(t, tn, "dir"));
     e.kind = parse_kind(r, tn + ".kind", r.string(t, tn, "kind"));
     e.name = r.safe_name(tn + ".name", r.string_or(t, tn, "name",
@@ -669,25 +698,31 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
                                                        kind_names[static_cast<int>(e.kind)]));
     sc.sensors.push_back(e);
   });
+}
 
-  if (const toml::table* d = r.table_opt("disturbance")) {
-    r.only(*d, "disturbance", {"node", "dir", "force_lbf", "start_step", "duration_steps"});
-    Disturbance& ds = sc.disturbance;
-    ds.enabled = true;
-    ds.node = r.string(*d, "disturbance", "node");
-    check_node("disturbance.node", ds.node);
-    ds.dir = parse_dir_key(r, "disturbance.dir", r.string(*d, "disturbance", "dir"));
-    ds.force_lbf = r.number_in(*d, "disturbance", "force_lbf", -1e6, 1e6);
-    ds.start_step = r.integer_in_or(*d, "disturbance", "start_step", 0, kMaxScenarioSteps, 0);
-    ds.duration_steps =
-        r.integer_in_or(*d, "disturbance", "duration_steps", 1, kMaxScenarioSteps, 1);
-  }
-  parse_controllers(r, root, sc);
+// [disturbance]: a force pulse at one DOF.
+void read_disturbance(const Reader& r, const Structure& st, Scenario& sc) {
+  const toml::table* d = r.table_opt("disturbance");
+  if (!d) return;
+  r.only(*d, "disturbance", {"node", "dir", "force_lbf", "start_step", "duration_steps"});
+  Disturbance& ds = sc.disturbance;
+  ds.enabled = true;
+  ds.node = r.string(*d, "disturbance", "node");
+  check_node(r, st, "disturbance.node", ds.node);
+  ds.dir = parse_dir_key(r, "disturbance.dir", r.string(*d, "disturbance", "dir"));
+  ds.force_lbf = r.number_in(*d, "disturbance", "force_lbf", -1e6, 1e6);
+  ds.start_step = r.integer_in_or(*d, "disturbance", "start_step", 0, kMaxScenarioSteps, 0);
+  ds.duration_steps = r.integer_in_or(*d, "disturbance", "duration_steps", 1, kMaxScenarioSteps, 1);
+}
+
+// What only the model can tell: enough DOF for plant.modes, and moment actuators at the
+// maneuver's node when its moment is switched at samples.
+void check_against_model(const Reader& r, const Structure& st, const Scenario& sc) {
   if (sc.plant.modes > st.dof())
     r.fail("'plant.modes' = " + std::to_string(sc.plant.modes) + ": the model has only " +
            std::to_string(st.dof()) + " DOF");
   if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Shuttle)
-    check_node("maneuver.moment_node", sc.maneuver.moment_node);
+    check_node(r, st, "maneuver.moment_node", sc.maneuver.moment_node);
   if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Shuttle &&
       sc.maneuver.discrete_switching) {
     const int at = st.node_index(sc.maneuver.moment_node);
@@ -699,6 +734,34 @@ Scenario parse_scenario(const std::string& text, const std::string& source_path)
              "' ('maneuver.moment_node') needs moment actuators there (actuators.set = "
              "shuttle6, scole10 or scole12 at the shuttle, or [[actuator]] with dir rx, ry, rz)");
   }
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source_path) {
+  const toml::table root = parse_toml(text, source_path);
+  Reader r(root, source_path);
+  r.only_tables({"scenario", "plant", "limits", "maneuver", "actuators", "actuator", "sensors",
+                 "sensor", "disturbance", "controller", "controllers", "swap", "faults", "launch",
+                 "design"});
+  Scenario sc;
+  sc.source_path = source_path;
+  sc.text = text;
+  read_scenario_table(r, sc);
+  read_plant(r, sc);
+  read_design(r, sc);
+  read_limits(r, sc);
+  read_maneuver(r, sc);
+  const bool limits = read_actuators_table(r, sc);
+  read_sensors_table(r, sc);
+  // The model: nodes named in actuators and sensors must exist in it.
+  const ModelFile mf = load_model_file(sc.model_path);
+  const Structure st = build_structure(mf.params);
+  read_actuators(r, st, limits, sc);
+  read_sensors(r, st, sc);
+  read_disturbance(r, st, sc);
+  parse_controllers(r, sc);
+  check_against_model(r, st, sc);
   Roster check_swaps(sc);  // throws naming a [[swap]] that cannot happen
   return sc;
 }

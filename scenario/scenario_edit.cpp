@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/toml/toml_reader.hpp"
+
 namespace scole {
 
 namespace {
@@ -13,10 +15,9 @@ std::vector<std::string> split(const std::string& key, const std::string& where)
   std::stringstream ss(key);
   for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
   if (parts.empty() || key.back() == '.')
-    throw std::invalid_argument(where + ": key '" + key +
-                                "': expected a dotted key like controller.R");
+    input_error(where, "key '" + key + "': expected a dotted key like controller.R");
   for (const auto& p : parts)
-    if (p.empty()) throw std::invalid_argument(where + ": key '" + key + "' has an empty part");
+    if (p.empty()) input_error(where, "key '" + key + "' has an empty part");
   return parts;
 }
 
@@ -28,7 +29,7 @@ toml::table parse(const std::string& text, const std::string& where) {
   try {
     return toml::parse(text, where);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(where + ": TOML syntax error: " + std::string(e.description()));
+    input_error(where, "TOML syntax error: " + std::string(e.description()));
   }
 }
 
@@ -49,12 +50,11 @@ toml::node* parent_of(toml::table& root, const std::vector<std::string>& parts,
       cur = t->get(p);
     } else if (auto* a = cur->as_array()) {
       if (!is_index(p) || std::stoul(p) >= a->size())
-        throw std::invalid_argument(where + ": key '" + key + "': '" + p + "' is not an index of " +
-                                    std::to_string(a->size()) + " elements");
+        input_error(where, "key '" + key + "': '" + p + "' is not an index of " +
+                               std::to_string(a->size()) + " elements");
       cur = a->get(std::stoul(p));
     } else {
-      throw std::invalid_argument(where + ": key '" + key + "': '" + parts[i - 1] +
-                                  "' is a value, not a table");
+      input_error(where, "key '" + key + "': '" + parts[i - 1] + "' is a value, not a table");
     }
   }
   return cur;
@@ -73,10 +73,10 @@ std::string set_scenario_key(const std::string& text, const std::string& key,
       t->insert_or_assign(last, std::forward<decltype(v)>(v));
     } else if (auto* a = parent->as_array()) {
       if (!is_index(last) || std::stoul(last) >= a->size())
-        throw std::invalid_argument(where + ": key '" + key + "': '" + last + "' is not an index");
+        input_error(where, "key '" + key + "': '" + last + "' is not an index");
       a->replace(a->cbegin() + static_cast<long>(std::stoul(last)), std::forward<decltype(v)>(v));
     } else {
-      throw std::invalid_argument(where + ": key '" + key + "': not a table");
+      input_error(where, "key '" + key + "': not a table");
     }
   };
   value.visit([&](const auto& v) { set(v); });
@@ -89,8 +89,8 @@ std::string set_scenario_key(const std::string& text, const std::string& key,
   try {
     v = toml::parse("v = " + value_toml);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(where + ": key '" + key + "': value " + value_toml +
-                                " is not a TOML value (" + std::string(e.description()) + ")");
+    input_error(where, "key '" + key + "': value " + value_toml + " is not a TOML value (" +
+                           std::string(e.description()) + ")");
   }
   return set_scenario_key(text, key, *v.get("v"), where);
 }
@@ -106,7 +106,7 @@ std::string get_scenario_key(const std::string& text, const std::string& key,
       next = t->get(p);
     else if (auto* a = cur->as_array(); a && is_index(p))
       next = a->get(std::stoul(p));
-    if (!next) throw std::invalid_argument(where + ": key '" + key + "' is not in the scenario");
+    if (!next) input_error(where, "key '" + key + "' is not in the scenario");
     cur = next;
   }
   std::ostringstream os;

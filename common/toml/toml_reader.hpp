@@ -1,4 +1,6 @@
-// Reading TOML files with errors that name the file, the key and the value (toml++).
+// Reading TOML files with errors that name the file, the key and the value (toml++). Every
+// input file (a scenario, a model, a sweep) reports its errors through here as
+// "<file>: <what is wrong>"; a key read with Reader as "<file>: '<table.key>' = <value>: ...".
 #pragma once
 
 #include <sys/stat.h>
@@ -10,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/text/number.hpp"
@@ -38,13 +41,31 @@ inline std::string read_input_file(const std::string& path, const std::string& w
   return text;
 }
 
+// An error in an input file: the file's name, then what is wrong with it.
+[[noreturn]] inline void input_error(const std::string& source, const std::string& msg) {
+  throw std::invalid_argument(source + ": " + msg);
+}
+
+// A TOML syntax error: the line it is at and toml++'s description of it.
+[[noreturn]] inline void syntax_error(const std::string& source, const toml::parse_error& e) {
+  input_error(source, "TOML syntax error at line " + std::to_string(e.source().begin.line) + ": " +
+                          std::string(e.description()));
+}
+
+// The text parsed as TOML, a syntax error reported as syntax_error() does.
+inline toml::table parse_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    syntax_error(source, e);
+  }
+}
+
 class Reader {
  public:
   Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
 
-  [[noreturn]] void fail(const std::string& msg) const {
-    throw std::invalid_argument(source_ + ": " + msg);
-  }
+  [[noreturn]] void fail(const std::string& msg) const { input_error(source_, msg); }
 
   const toml::table& table(const std::string& key) const {
     const toml::node* n = root_.get(key);
@@ -85,6 +106,34 @@ class Reader {
     if (!n) return nullptr;
     if (!n->is_table()) fail("'" + key + "' = " + show(*n) + ": must be a table");
     return n->as_table();
+  }
+
+  // Every top-level key one of `tables`, else an error naming the first other.
+  void only_tables(std::initializer_list<const char*> tables) const {
+    std::set<std::string> allowed(tables.begin(), tables.end());
+    for (const auto& [k, v] : root_)
+      if (!allowed.count(std::string(k.str())))
+        fail("unknown table [" + quote_key(std::string(k.str())) + "]");
+  }
+  // Calls fn(table, "key[i]") for each table of the array of tables [[key]], if present.
+  template <class F>
+  void each_table(const char* key, F&& fn) const {
+    const toml::node* n = root_.get(key);
+    if (!n) return;
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      fail(std::string("'") + key + "' must be an array of tables [[" + key + "]]");
+    for (size_t i = 0; i < arr->size(); ++i)
+      fn(*arr->get(i)->as_table(), std::string(key) + "[" + std::to_string(i) + "]");
+  }
+  // The option named `v` (the value of key `full`), else an error listing what is expected.
+  template <class E>
+  E one_of(const std::string& full, const std::string& v,
+           std::initializer_list<std::pair<const char*, E>> options,
+           const std::string& expected) const {
+    for (const auto& [name, e] : options)
+      if (v == name) return e;
+    fail("'" + full + "' = \"" + v + "\": expected " + expected);
   }
 
   void only(const toml::table& t, const std::string& tname,
