@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "analysis/plot.hpp"
+#include "common/toml/toml_reader.hpp"
 #include "record/hdf5_record.hpp"
 #include "record/record.hpp"
 #include "run/inprocess.hpp"
@@ -32,10 +33,6 @@ namespace scole::sweep {
 namespace fs = std::filesystem;
 
 namespace {
-
-[[noreturn]] void bad(const std::string& file, const std::string& what) {
-  throw std::invalid_argument(file + ": " + what);
-}
 
 std::string toml_float(double v);
 
@@ -99,151 +96,165 @@ std::vector<std::string> metric_names() {
   return m;
 }
 
-Sweep load(const std::string& path) {
-  Sweep s;
-  s.file = fs::absolute(path).string();
-  toml::table root;
+namespace {
+
+// The keys a case sets, with their values as TOML, in the table's order.
+using Keys = std::vector<std::pair<std::string, std::string>>;
+
+toml::table parse_sweep_file(const std::string& path) {
   try {
-    root = toml::parse_file(path);
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    bad(path, "TOML syntax error at line " + std::to_string(e.source().begin.line) + ": " +
-                  std::string(e.description()));
+    syntax_error(path, e);
   }
-  for (const auto& [k, v] : root)
-    if (k != "sweep" && k != "values" && k != "random")
-      bad(path,
-          "unknown table [" + std::string(k.str()) + "]: expected [sweep], [values], [random]");
-  const toml::table* sw = root["sweep"].as_table();
-  if (!sw) bad(path, "missing [sweep] with its base 'scenario'");
-  const auto base = (*sw)["scenario"].value<std::string>();
-  if (!base) bad(path, "'sweep.scenario': expected the base scenario's name or path");
+}
+
+// The base scenario: a path (relative to the sweep file unless absolute) or a scenario's name.
+std::string base_scenario(const std::string& path, const Sweep& s, const toml::table& sw) {
+  const auto base = sw["scenario"].value<std::string>();
+  if (!base) input_error(path, "'sweep.scenario': expected the base scenario's name or path");
   const fs::path dir = fs::path(s.file).parent_path();
   if (base->find('/') != std::string::npos || fs::path(*base).extension() == ".toml")
-    s.base_path = fs::path(*base).is_absolute() ? *base : (dir / *base).lexically_normal().string();
-  else
-    s.base_path = resolve_scenario(*base);
-  for (const auto& [k, v] : *sw) {
-    const std::string key(k.str());
-    if (key == "scenario") continue;
-    if (key == "steps") {
-      const auto n = v.value<long long>();
-      if (!n || *n < 1) bad(path, "'sweep.steps': expected an integer >= 1");
-      s.steps = *n;
-    } else if (key == "jobs") {
-      const auto n = v.value<long long>();
-      if (!n || *n < 1 || *n > 1024) bad(path, "'sweep.jobs': expected an integer in 1..1024");
-      s.jobs = static_cast<int>(*n);
-    } else if (key == "record") {
-      const auto r = v.value<std::string>();
-      if (!r || (*r != "none" && *r != "csv" && *r != "hdf5" && *r != "both"))
-        bad(path, "'sweep.record': expected none, csv, hdf5 or both");
-      s.record = *r;
-      if (s.record != "none") record_format_from_string(s.record);
-    } else if (key == "plot") {
-      const toml::array* a = v.as_array();
-      const std::vector<std::string> known = metric_names();
-      std::string names;
-      for (const auto& m : known) names += (names.empty() ? "" : ", ") + m;
-      if (!a || a->empty()) bad(path, "'sweep.plot': expected a list of metrics (" + names + ")");
-      for (const auto& x : *a) {
-        const auto m = x.value<std::string>();
-        if (!m || std::find(known.begin(), known.end(), *m) == known.end())
-          bad(path, "'sweep.plot': " + (m ? "'" + *m + "'" : std::string("a non-string")) +
-                        " is not a metric; expected some of " + names);
-        s.plot.push_back(*m);
-      }
-    } else if (key == "plot_x") {
-      const auto x = v.value<std::string>();
-      if (!x || x->empty()) bad(path, "'sweep.plot_x': expected \"case\" or a key of the sweep");
-      s.plot_x = *x;
-    } else {
-      bad(path, "unknown key 'sweep." + key +
-                    "': expected scenario, steps, jobs, record, plot or plot_x");
-    }
+    return fs::path(*base).is_absolute() ? *base : (dir / *base).lexically_normal().string();
+  return resolve_scenario(*base);
+}
+
+// sweep.plot: the metrics drawn, each a known one.
+void read_plot(const std::string& path, const toml::node& v, Sweep& s) {
+  const toml::array* a = v.as_array();
+  const std::vector<std::string> known = metric_names();
+  std::string names;
+  for (const auto& m : known) names += (names.empty() ? "" : ", ") + m;
+  if (!a || a->empty())
+    input_error(path, "'sweep.plot': expected a list of metrics (" + names + ")");
+  for (const auto& x : *a) {
+    const auto m = x.value<std::string>();
+    if (!m || std::find(known.begin(), known.end(), *m) == known.end())
+      input_error(path, "'sweep.plot': " + (m ? "'" + *m + "'" : std::string("a non-string")) +
+                            " is not a metric; expected some of " + names);
+    s.plot.push_back(*m);
   }
+}
 
-  // [values]: every combination, the first key varying slowest.
-  std::vector<std::vector<std::pair<std::string, std::string>>> combos{{}};
-  if (const toml::table* vals = root["values"].as_table())
-    for (const auto& [k, v] : *vals) {
-      const std::string key(k.str());
-      const toml::array* a = v.as_array();
-      if (!a || a->empty()) bad(path, "'values.\"" + key + "\"': expected a list of values");
-      s.key_names.push_back(key);
-      std::vector<std::vector<std::pair<std::string, std::string>>> next;
-      for (const auto& c : combos)
-        for (const auto& x : *a) {
-          auto c2 = c;
-          c2.emplace_back(key, toml_of(x));
-          next.push_back(std::move(c2));
-        }
-      combos = std::move(next);
-    }
-
-  // [random]: `cases` draws per combination, keys in name order.
-  std::vector<std::vector<std::pair<std::string, std::string>>> cases;
-  if (const toml::table* rnd = root["random"].as_table()) {
-    const auto seed = (*rnd)["seed"].value<long long>();
-    const auto n = (*rnd)["cases"].value<long long>();
-    if (!seed || *seed < 0) bad(path, "'random.seed': expected an integer >= 0");
-    if (!n || *n < 1 || *n > 1000000)
-      bad(path, "'random.cases': expected an integer in 1..1000000");
-    struct Dist {
-      std::string key, kind;
-      double a, b;
-    };
-    std::vector<Dist> dists;
-    for (const auto& [k, v] : *rnd) {
-      const std::string key(k.str());
-      if (key == "seed" || key == "cases") continue;
-      const toml::table* t = v.as_table();
-      const std::string where = "'random.\"" + key + "\"'";
-      if (!t || t->size() != 1)
-        bad(path, where +
-                      ": expected one of { uniform = [lo, hi] }, { uniform_int = [lo, hi] }, "
-                      "{ normal = [mean, std] }");
-      const auto first = t->begin();
-      const std::string kind(first->first.str());
-      const toml::array* r = first->second.as_array();
-      if (kind != "uniform" && kind != "uniform_int" && kind != "normal")
-        bad(path, where + ": unknown distribution '" + kind +
-                      "': expected uniform, uniform_int or normal");
-      if (!r || r->size() != 2 || !(*r)[0].is_number() || !(*r)[1].is_number())
-        bad(path, where + ": expected two numbers");
-      const double a = (*r)[0].value<double>().value(), b = (*r)[1].value<double>().value();
-      if ((kind != "normal" && !(a <= b)) || (kind == "normal" && !(b >= 0)))
-        bad(path, where + ": expected lo <= hi (uniform) or std >= 0 (normal)");
-      if (kind == "uniform_int" && (a != std::floor(a) || b != std::floor(b)))
-        bad(path, where + ": uniform_int takes integer bounds");
-      dists.push_back({key, kind, a, b});
-      s.key_names.push_back(key);
-    }
-    Draws draws(static_cast<std::uint64_t>(*seed));
-    for (const auto& c : combos)
-      for (long long i = 0; i < *n; ++i) {
-        auto c2 = c;
-        for (const auto& d : dists) {
-          std::string v;
-          if (d.kind == "uniform")
-            v = toml_float(draws.uniform(d.a, d.b));
-          else if (d.kind == "normal")
-            v = toml_float(draws.normal(d.a, d.b));
-          else
-            v = std::to_string(
-                draws.uniform_int(static_cast<long long>(d.a), static_cast<long long>(d.b)));
-          c2.emplace_back(d.key, v);
-        }
-        cases.push_back(std::move(c2));
-      }
+// One key of [sweep] other than 'scenario'.
+void read_sweep_key(const std::string& path, const std::string& key, const toml::node& v,
+                    Sweep& s) {
+  if (key == "steps") {
+    const auto n = v.value<long long>();
+    if (!n || *n < 1) input_error(path, "'sweep.steps': expected an integer >= 1");
+    s.steps = *n;
+  } else if (key == "jobs") {
+    const auto n = v.value<long long>();
+    if (!n || *n < 1 || *n > 1024)
+      input_error(path, "'sweep.jobs': expected an integer in 1..1024");
+    s.jobs = static_cast<int>(*n);
+  } else if (key == "record") {
+    const auto r = v.value<std::string>();
+    if (!r || (*r != "none" && *r != "csv" && *r != "hdf5" && *r != "both"))
+      input_error(path, "'sweep.record': expected none, csv, hdf5 or both");
+    s.record = *r;
+    if (s.record != "none") record_format_from_string(s.record);
+  } else if (key == "plot") {
+    read_plot(path, v, s);
+  } else if (key == "plot_x") {
+    const auto x = v.value<std::string>();
+    if (!x || x->empty())
+      input_error(path, "'sweep.plot_x': expected \"case\" or a key of the sweep");
+    s.plot_x = *x;
   } else {
-    cases = combos;
+    input_error(path, "unknown key 'sweep." + key +
+                          "': expected scenario, steps, jobs, record, plot or plot_x");
   }
+}
 
-  if (s.plot_x.empty()) s.plot_x = s.key_names.size() == 1 ? s.key_names.front() : "case";
-  if (s.plot_x != "case" &&
-      std::find(s.key_names.begin(), s.key_names.end(), s.plot_x) == s.key_names.end())
-    bad(path, "'sweep.plot_x': '" + s.plot_x + "' is neither \"case\" nor a key that varies");
+// [values]: every combination, the first key varying slowest.
+std::vector<Keys> value_combinations(const std::string& path, const toml::table& root, Sweep& s) {
+  std::vector<Keys> combos{{}};
+  const toml::table* vals = root["values"].as_table();
+  if (!vals) return combos;
+  for (const auto& [k, v] : *vals) {
+    const std::string key(k.str());
+    const toml::array* a = v.as_array();
+    if (!a || a->empty()) input_error(path, "'values.\"" + key + "\"': expected a list of values");
+    s.key_names.push_back(key);
+    std::vector<Keys> next;
+    for (const auto& c : combos)
+      for (const auto& x : *a) {
+        auto c2 = c;
+        c2.emplace_back(key, toml_of(x));
+        next.push_back(std::move(c2));
+      }
+    combos = std::move(next);
+  }
+  return combos;
+}
 
+// A key of [random] and the distribution its values are drawn from.
+struct Dist {
+  std::string key, kind;
+  double a, b;
+};
+
+Dist read_distribution(const std::string& path, const std::string& key, const toml::node& v) {
+  const toml::table* t = v.as_table();
+  const std::string where = "'random.\"" + key + "\"'";
+  if (!t || t->size() != 1)
+    input_error(path, where +
+                          ": expected one of { uniform = [lo, hi] }, { uniform_int = [lo, hi] }, "
+                          "{ normal = [mean, std] }");
+  const auto first = t->begin();
+  const std::string kind(first->first.str());
+  const toml::array* r = first->second.as_array();
+  if (kind != "uniform" && kind != "uniform_int" && kind != "normal")
+    input_error(path, where + ": unknown distribution '" + kind +
+                          "': expected uniform, uniform_int or normal");
+  if (!r || r->size() != 2 || !(*r)[0].is_number() || !(*r)[1].is_number())
+    input_error(path, where + ": expected two numbers");
+  const double a = (*r)[0].value<double>().value(), b = (*r)[1].value<double>().value();
+  if ((kind != "normal" && !(a <= b)) || (kind == "normal" && !(b >= 0)))
+    input_error(path, where + ": expected lo <= hi (uniform) or std >= 0 (normal)");
+  if (kind == "uniform_int" && (a != std::floor(a) || b != std::floor(b)))
+    input_error(path, where + ": uniform_int takes integer bounds");
+  return {key, kind, a, b};
+}
+
+// One value drawn from a distribution, as TOML.
+std::string draw(Draws& draws, const Dist& d) {
+  if (d.kind == "uniform") return toml_float(draws.uniform(d.a, d.b));
+  if (d.kind == "normal") return toml_float(draws.normal(d.a, d.b));
+  return std::to_string(
+      draws.uniform_int(static_cast<long long>(d.a), static_cast<long long>(d.b)));
+}
+
+// [random]: `cases` draws per combination, keys in name order.
+std::vector<Keys> random_cases(const std::string& path, const toml::table& rnd,
+                               const std::vector<Keys>& combos, Sweep& s) {
+  const auto seed = rnd["seed"].value<long long>();
+  const auto n = rnd["cases"].value<long long>();
+  if (!seed || *seed < 0) input_error(path, "'random.seed': expected an integer >= 0");
+  if (!n || *n < 1 || *n > 1000000)
+    input_error(path, "'random.cases': expected an integer in 1..1000000");
+  std::vector<Dist> dists;
+  for (const auto& [k, v] : rnd) {
+    const std::string key(k.str());
+    if (key == "seed" || key == "cases") continue;
+    dists.push_back(read_distribution(path, key, v));
+    s.key_names.push_back(key);
+  }
+  std::vector<Keys> cases;
+  Draws draws(static_cast<std::uint64_t>(*seed));
+  for (const auto& c : combos)
+    for (long long i = 0; i < *n; ++i) {
+      auto c2 = c;
+      for (const auto& d : dists) c2.emplace_back(d.key, draw(draws, d));
+      cases.push_back(std::move(c2));
+    }
+  return cases;
+}
+
+// Each case's scenario: the base with its keys set, parsed so that every case is valid before
+// any runs.
+void make_cases(const std::string& path, const std::vector<Keys>& cases, Sweep& s) {
   const std::string base_text = read_file(s.base_path);
   for (size_t i = 0; i < cases.size(); ++i) {
     Case c;
@@ -254,21 +265,54 @@ Sweep load(const std::string& path) {
     for (const auto& [k, v] : c.keys)
       c.scenario_text = set_scenario_key(c.scenario_text, k, v, where);
     try {
-      parse_scenario(c.scenario_text, s.base_path);  // every case valid before any runs
+      parse_scenario(c.scenario_text, s.base_path);
     } catch (const std::invalid_argument& e) {
-      bad(path, "case " + std::to_string(i) + ": " + e.what());
+      input_error(path, "case " + std::to_string(i) + ": " + e.what());
     }
     s.cases.push_back(std::move(c));
   }
-  if (!s.plot.empty() && s.plot_x != "case")
-    for (const Case& c : s.cases)
-      for (const auto& [k, v] : c.keys) {
-        char* end = nullptr;
-        std::strtod(v.c_str(), &end);
-        if (k == s.plot_x && (v.empty() || *end != '\0'))
-          bad(path, "'sweep.plot_x': key " + k + " takes the value " + v + " in case " +
-                        std::to_string(c.index) + ", not a number (use \"case\")");
-      }
+}
+
+// A plot over a key needs a number as its value in every case.
+void check_plot_x_numeric(const std::string& path, const Sweep& s) {
+  if (s.plot.empty() || s.plot_x == "case") return;
+  for (const Case& c : s.cases)
+    for (const auto& [k, v] : c.keys) {
+      char* end = nullptr;
+      std::strtod(v.c_str(), &end);
+      if (k == s.plot_x && (v.empty() || *end != '\0'))
+        input_error(path, "'sweep.plot_x': key " + k + " takes the value " + v + " in case " +
+                              std::to_string(c.index) + ", not a number (use \"case\")");
+    }
+}
+
+}  // namespace
+
+Sweep load(const std::string& path) {
+  Sweep s;
+  s.file = fs::absolute(path).string();
+  const toml::table root = parse_sweep_file(path);
+  for (const auto& [k, v] : root)
+    if (k != "sweep" && k != "values" && k != "random")
+      input_error(path, "unknown table [" + std::string(k.str()) +
+                            "]: expected [sweep], [values], [random]");
+  const toml::table* sw = root["sweep"].as_table();
+  if (!sw) input_error(path, "missing [sweep] with its base 'scenario'");
+  s.base_path = base_scenario(path, s, *sw);
+  for (const auto& [k, v] : *sw) {
+    const std::string key(k.str());
+    if (key != "scenario") read_sweep_key(path, key, v, s);
+  }
+  const std::vector<Keys> combos = value_combinations(path, root, s);
+  const toml::table* rnd = root["random"].as_table();
+  const std::vector<Keys> cases = rnd ? random_cases(path, *rnd, combos, s) : combos;
+  if (s.plot_x.empty()) s.plot_x = s.key_names.size() == 1 ? s.key_names.front() : "case";
+  if (s.plot_x != "case" &&
+      std::find(s.key_names.begin(), s.key_names.end(), s.plot_x) == s.key_names.end())
+    input_error(path,
+                "'sweep.plot_x': '" + s.plot_x + "' is neither \"case\" nor a key that varies");
+  make_cases(path, cases, s);
+  check_plot_x_numeric(path, s);
   return s;
 }
 
@@ -389,15 +433,111 @@ int run_local(const Sweep& s, const std::string& out_dir, int jobs, std::ostream
   return collect(s, out_dir, progress);
 }
 
-int collect(const Sweep& s, const std::string& out_dir, std::ostream* progress) {
-  const int n = static_cast<int>(s.cases.size());
+namespace {
+
+// The table's columns: the case, the keys that vary, the metrics, whether the case failed.
+std::vector<std::string> table_columns(const Sweep& s) {
   std::vector<std::string> cols = {"case"};
   for (const auto& k : s.key_names) cols.push_back(k);
   for (const char* m : kMetrics) cols.push_back(m);
   for (const char* a : {"x0", "y0", "z0"})
     cols.push_back(std::string("antenna_rotation_peak_") + a);
   cols.push_back("failed");
-  // CSV: the numbers, then the digest and the failure's cause as text.
+  return cols;
+}
+
+// A case's summary, null when it is missing or not JSON.
+nlohmann::json read_summary(const std::string& p) {
+  nlohmann::json j;
+  std::ifstream in(p);
+  if (in) {
+    try {
+      in >> j;
+    } catch (const std::exception&) {
+      j = nullptr;
+    }
+  }
+  return j;
+}
+
+// Case i's numbers in the table's columns: the keys' values (NaN where not a number), the
+// summary's metrics (NaN where absent) and 1 when the case failed.
+std::vector<double> case_row(const Sweep& s, int i, std::map<std::string, std::string>& keys,
+                             nlohmann::json& j, bool ok) {
+  std::vector<double> row = {double(i)};
+  for (const auto& k : s.key_names) {
+    const std::string& v = keys[k];
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    row.push_back(end && *end == '\0' && !v.empty() ? d : std::nan(""));
+  }
+  auto num = [&](const nlohmann::json& x) {
+    return x.is_number() ? x.get<double>() : std::nan("");
+  };
+  for (const char* m : kMetrics)
+    row.push_back(j.is_object() && j.contains(m) ? num(j[m]) : std::nan(""));
+  for (const char* a : {"x0", "y0", "z0"})
+    row.push_back(j.is_object() && j.contains("antenna_rotation_peak")
+                      ? num(j["antenna_rotation_peak"][a])
+                      : std::nan(""));
+  row.push_back(ok ? 0 : 1);
+  return row;
+}
+
+// Case i's line of sweep.csv (the keys as written, the numbers, the digest and the failure's
+// cause as text) and its numbers appended to the table; false when it failed or left no
+// summary.
+bool collect_case(const Sweep& s, const std::string& out_dir, int i, std::ostream& csv,
+                  std::vector<std::vector<double>>& table, std::vector<std::string>& digests) {
+  nlohmann::json j = read_summary(case_dir(out_dir, i) + "/summary.json");
+  std::map<std::string, std::string> keys;
+  for (const auto& [k, v] : s.cases[static_cast<size_t>(i)].keys) keys[k] = v;
+  const bool ok = j.is_object() && j.contains("failure") && j["failure"].is_null();
+  const std::vector<double> row = case_row(s, i, keys, j, ok);
+  const std::string digest = j.is_object() ? j.value("digest", "") : "";
+  std::string cause = !j.is_object() ? "no summary.json" : ok ? "" : j["failure"].dump();
+  for (auto& ch : cause)
+    if (ch == '"') ch = '\'';
+  digests.push_back(digest);
+  char b[40];
+  for (size_t c = 0; c < row.size(); ++c) {
+    if (c <= s.key_names.size() && c > 0) {
+      csv << ',' << keys[s.key_names[c - 1]];
+    } else {
+      std::snprintf(b, sizeof b, "%.17g", row[c]);
+      csv << (c ? "," : "") << b;
+    }
+    table[c].push_back(row[c]);
+  }
+  csv << ',' << digest << ",\"" << cause << "\"\n";
+  return ok;
+}
+
+// sweep.h5: the table's columns and the digests.
+void write_table_h5(const Sweep& s, const std::string& out_dir,
+                    const std::vector<std::string>& cols,
+                    const std::vector<std::vector<double>>& table,
+                    const std::vector<std::string>& digests) {
+  const int n = static_cast<int>(s.cases.size());
+  Hdf5File f(out_dir + "/sweep.h5",
+             {{"sweep", s.file}, {"scenario", s.base_path}, {"scole_version", project_version()}});
+  std::vector<Quantity> q;
+  for (const auto& c : cols) q.push_back({c, "", {c}, {"-"}});
+  Hdf5Table t(f, "/", q, std::max(1, n));
+  std::vector<double> row(cols.size());
+  for (int i = 0; i < n; ++i) {
+    for (size_t c = 0; c < cols.size(); ++c) row[c] = table[c][static_cast<size_t>(i)];
+    t.row(row.data());
+  }
+  t.flush();
+  hdf5_strings(f, "digest", digests);
+}
+
+}  // namespace
+
+int collect(const Sweep& s, const std::string& out_dir, std::ostream* progress) {
+  const int n = static_cast<int>(s.cases.size());
+  const std::vector<std::string> cols = table_columns(s);
   std::ofstream csv(out_dir + "/sweep.csv");
   if (!csv) throw std::runtime_error("cannot write " + out_dir + "/sweep.csv");
   for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << '"' << cols[i] << '"';
@@ -405,72 +545,11 @@ int collect(const Sweep& s, const std::string& out_dir, std::ostream* progress) 
   std::vector<std::vector<double>> table(cols.size());
   std::vector<std::string> digests;
   int missing = 0;
-  for (int i = 0; i < n; ++i) {
-    nlohmann::json j;
-    const std::string p = case_dir(out_dir, i) + "/summary.json";
-    std::ifstream in(p);
-    if (in) {
-      try {
-        in >> j;
-      } catch (const std::exception&) {
-        j = nullptr;
-      }
-    }
-    std::vector<double> row = {double(i)};
-    std::map<std::string, std::string> keys;
-    for (const auto& [k, v] : s.cases[static_cast<size_t>(i)].keys) keys[k] = v;
-    for (const auto& k : s.key_names) {
-      const std::string& v = keys[k];
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      row.push_back(end && *end == '\0' && !v.empty() ? d : std::nan(""));
-    }
-    auto num = [&](const nlohmann::json& x) {
-      return x.is_number() ? x.get<double>() : std::nan("");
-    };
-    const bool ok = j.is_object() && j.contains("failure") && j["failure"].is_null();
-    for (const char* m : kMetrics)
-      row.push_back(j.is_object() && j.contains(m) ? num(j[m]) : std::nan(""));
-    for (const char* a : {"x0", "y0", "z0"})
-      row.push_back(j.is_object() && j.contains("antenna_rotation_peak")
-                        ? num(j["antenna_rotation_peak"][a])
-                        : std::nan(""));
-    row.push_back(ok ? 0 : 1);
-    if (!ok) ++missing;
-    const std::string digest = j.is_object() ? j.value("digest", "") : "";
-    std::string cause = !j.is_object() ? "no summary.json" : ok ? "" : j["failure"].dump();
-    for (auto& ch : cause)
-      if (ch == '"') ch = '\'';
-    digests.push_back(digest);
-    char b[40];
-    for (size_t c = 0; c < row.size(); ++c) {
-      if (c <= s.key_names.size() && c > 0) {
-        csv << ',' << keys[s.key_names[c - 1]];
-      } else {
-        std::snprintf(b, sizeof b, "%.17g", row[c]);
-        csv << (c ? "," : "") << b;
-      }
-      table[c].push_back(row[c]);
-    }
-    csv << ',' << digest << ",\"" << cause << "\"\n";
-  }
+  for (int i = 0; i < n; ++i)
+    if (!collect_case(s, out_dir, i, csv, table, digests)) ++missing;
   csv.close();
   if (!csv) throw std::runtime_error("write failed: " + out_dir + "/sweep.csv");
-  if (hdf5_available()) {
-    Hdf5File f(
-        out_dir + "/sweep.h5",
-        {{"sweep", s.file}, {"scenario", s.base_path}, {"scole_version", project_version()}});
-    std::vector<Quantity> q;
-    for (const auto& c : cols) q.push_back({c, "", {c}, {"-"}});
-    Hdf5Table t(f, "/", q, std::max(1, n));
-    std::vector<double> row(cols.size());
-    for (int i = 0; i < n; ++i) {
-      for (size_t c = 0; c < cols.size(); ++c) row[c] = table[c][static_cast<size_t>(i)];
-      t.row(row.data());
-    }
-    t.flush();
-    hdf5_strings(f, "digest", digests);
-  }
+  if (hdf5_available()) write_table_h5(s, out_dir, cols, table, digests);
   if (!s.plot.empty()) plot_metrics(s, out_dir, cols, table);
   if (progress)
     *progress << "sweep: table of " << n << " cases: " << out_dir << "/sweep.csv"
