@@ -20,65 +20,56 @@ std::shared_ptr<const RunSetup> load_setup(const std::string& path, long long st
   return std::make_shared<const RunSetup>(make_setup(load_for_run(path, steps), parts));
 }
 
-RunSetup make_setup(const Scenario& sc, SetupParts parts) {
-  const bool full = parts == SetupParts::Full;
-  RunSetup s;
-  s.parts = parts;
-  s.sc = sc;
-  const ModelFile mf = load_model_file(sc.model_path);
-  s.fe = assemble(build_structure(mf.params));
-  if (full)
-    s.ma = model_modal_analysis(s.fe, sc.model_path);
-  else
-    s.ma.mass = modal_mass_properties(s.fe);  // the same, without the modes
-  const Structure& st = s.fe.structure;
-  const int dof = s.fe.dof();
-  s.shuttle = st.node_index("shuttle");
-  s.hub = st.node_index("hub");
-  const Eigen::Vector3d n = sc.maneuver.axis.normalized();
-  s.rt = rotating_terms(s.fe, n, s.ma.mass.cm_ft, full ? RotatingParts::All : RotatingParts::Loads);
-  s.I_axis = n.dot(s.ma.mass.inertia_cm_slugft2 * n);
+namespace {
 
-  if (sc.maneuver.enabled) {
-    ManeuverSpec ms;
-    ms.axis = n;
-    ms.theta_f_rad = sc.maneuver.angle_rad;
-    ms.I_axis_slugft2 = s.I_axis;
-    ms.M_max_ftlb = sc.maneuver.M_max_ftlb;
-    ms.switching = Switching::Continuous;
-    try {
-      s.reference = Maneuver(ms);
-      if (sc.maneuver.discrete_switching) {
-        ms.switching = Switching::Discrete;
-        ms.dt_s = sc.dt_s();
-      }
-      s.command = Maneuver(ms);
-      if (!std::isfinite(s.command.duration()) || !std::isfinite(s.reference.duration()))
-        throw std::invalid_argument("the maneuver's duration is not finite");
-    } catch (const std::invalid_argument& e) {
-      std::ostringstream os;
-      os << std::setprecision(17) << sc.source_path
-         << ": 'maneuver.angle_deg' = " << sc.maneuver.angle_rad * 180 / 3.14159265358979323846
-         << ", 'maneuver.M_max_ftlb' = " << sc.maneuver.M_max_ftlb << " (about an axis of inertia "
-         << s.I_axis << " slug ft^2): " << e.what();
-      throw std::invalid_argument(os.str());
+// The maneuver's reference profile (continuous switching) and the profile its command follows
+// (switched at samples when the scenario says so); an error names the keys that give it.
+void plan_maneuver(const Scenario& sc, const Eigen::Vector3d& n, RunSetup& s) {
+  ManeuverSpec ms;
+  ms.axis = n;
+  ms.theta_f_rad = sc.maneuver.angle_rad;
+  ms.I_axis_slugft2 = s.I_axis;
+  ms.M_max_ftlb = sc.maneuver.M_max_ftlb;
+  ms.switching = Switching::Continuous;
+  try {
+    s.reference = Maneuver(ms);
+    if (sc.maneuver.discrete_switching) {
+      ms.switching = Switching::Discrete;
+      ms.dt_s = sc.dt_s();
     }
+    s.command = Maneuver(ms);
+    if (!std::isfinite(s.command.duration()) || !std::isfinite(s.reference.duration()))
+      throw std::invalid_argument("the maneuver's duration is not finite");
+  } catch (const std::invalid_argument& e) {
+    std::ostringstream os;
+    os << std::setprecision(17) << sc.source_path
+       << ": 'maneuver.angle_deg' = " << sc.maneuver.angle_rad * 180 / 3.14159265358979323846
+       << ", 'maneuver.M_max_ftlb' = " << sc.maneuver.M_max_ftlb << " (about an axis of inertia "
+       << s.I_axis << " slug ft^2): " << e.what();
+    throw std::invalid_argument(os.str());
   }
+}
 
-  s.moment_node = st.node_index(sc.maneuver.moment_node);
-  // The distribution's mass error: each node's 6 entries of the Eq. (22) loads scaled by
-  // 1 +- error, the sign from the low bit of a fixed std::mt19937 sequence (the standard defines
-  // its output exactly, so the perturbation is the same everywhere).
+// The distribution's mass error: each node's 6 entries of the Eq. (22) loads scaled by
+// 1 +- error, the sign from the low bit of a fixed std::mt19937 sequence (the standard defines
+// its output exactly, so the perturbation is the same everywhere).
+void perturb_distribution(const Scenario& sc, RunSetup& s) {
   s.Fa_dist = s.rt.Fa;
   s.Fcen_dist = s.rt.Fcen;
   if (sc.maneuver.distribution_mass_error > 0) {
     std::mt19937 signs(15u);
-    for (int i = 0; i < dof / 6; ++i) {
+    for (int i = 0; i < s.fe.dof() / 6; ++i) {
       const double f = 1 + ((signs() & 1u) ? 1 : -1) * sc.maneuver.distribution_mass_error;
       s.Fa_dist.segment<6>(6 * i) *= f;
       s.Fcen_dist.segment<6>(6 * i) *= f;
     }
   }
+}
+
+// The actuators' and sensors' specs from their scenario entries, and the moment node's moment
+// actuators among them.
+void place_actuators_and_sensors(const Scenario& sc, RunSetup& s) {
+  const Structure& st = s.fe.structure;
   s.maneuver_actuators.assign(3, -1);
   // An actuator's or a sensor's name, node and direction, from its scenario entry.
   auto place = [&](auto& spec, const auto& e) {
@@ -108,32 +99,30 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
     k.bias = sc.sensor_bias;
     s.sensors.push_back(k);
   }
-  const int p = static_cast<int>(s.actuators.size());
-  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
-      sc.maneuver.discrete_switching) {
-    // Switched at samples, the Eq. (22) loads go through the actuators: one at every DOF.
-    s.dof_actuator.assign(dof, -1);
-    for (size_t i = 0; i < s.actuators.size(); ++i)
-      s.dof_actuator[6 * s.actuators[i].node + s.actuators[i].dir] = static_cast<int>(i);
-    for (int d = 0; d < dof; ++d)
-      if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
-        throw std::invalid_argument(
-            sc.source_path +
-            ": 'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
-            "at every DOF (actuators.set = \"distributed\")");
-  }
-  if (!full) return s;
+}
 
-  s.B = Eigen::MatrixXd::Zero(dof, p + 1);
-  s.B.leftCols(p) = actuator_matrix(dof, s.actuators);
-  if (sc.disturbance.enabled)
-    s.B(6 * st.node_index(sc.disturbance.node) + sc.disturbance.dir, p) = 1.0;
+// Switched at samples, the distributed maneuver's Eq. (22) loads go through the actuators: one
+// at every DOF that the loads reach.
+void map_dof_actuators(const Scenario& sc, RunSetup& s) {
+  const int dof = s.fe.dof();
+  s.dof_actuator.assign(dof, -1);
+  for (size_t i = 0; i < s.actuators.size(); ++i)
+    s.dof_actuator[6 * s.actuators[i].node + s.actuators[i].dir] = static_cast<int>(i);
+  for (int d = 0; d < dof; ++d)
+    if (s.dof_actuator[d] < 0 && (s.rt.Fa(d) != 0 || s.rt.Fcen(d) != 0))
+      throw std::invalid_argument(
+          sc.source_path +
+          ": 'maneuver.realization' = \"distributed\" with discrete switching needs an actuator "
+          "at every DOF (actuators.set = \"distributed\")");
+}
 
-  // The maneuver's applied load: the distributed Eq. (22) forces (equal to the inertial load of
-  // the rigid rotation), or a pure moment at the moment node (the shuttle unless
-  // maneuver.moment_node says otherwise) equal to that load's resultant about the centre of
-  // mass (continuous switching; so the rigid-body modes see no net load), or nothing here when
-  // that node's actuators apply the moment switched at samples.
+// The maneuver's applied load: the distributed Eq. (22) forces (equal to the inertial load of
+// the rigid rotation), or a pure moment at the moment node (the shuttle unless
+// maneuver.moment_node says otherwise) equal to that load's resultant about the centre of
+// mass (continuous switching; so the rigid-body modes see no net load), or nothing here when
+// that node's actuators apply the moment switched at samples.
+void maneuver_loads(const Scenario& sc, RunSetup& s) {
+  const int dof = s.fe.dof();
   s.Va = Eigen::VectorXd::Zero(dof);
   s.Vc = Eigen::VectorXd::Zero(dof);
   if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
@@ -141,7 +130,7 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
     s.Va = s.Fa_dist;
     s.Vc = s.Fcen_dist;
   } else if (sc.maneuver.enabled && !sc.maneuver.discrete_switching) {
-    const Eigen::MatrixXd R = rigid_body_modes(st);  // about the origin
+    const Eigen::MatrixXd R = rigid_body_modes(s.fe.structure);  // about the origin
     const Eigen::Vector3d& c = s.ma.mass.cm_ft;
     for (int d = 0; d < 3; ++d) {
       // Generalized force of the inertial load on the rotation about e_d through c.
@@ -151,12 +140,13 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
       s.Vc(6 * s.moment_node + 3 + d) = rot.dot(s.rt.Fcen);
     }
   }
+}
 
-  s.Xr = s.ma.X.leftCols(6);
-  s.MXr = s.fe.M * s.Xr;
-
-  // The design model the controllers are built from (what the plant publishes): the first
-  // design.modes premaneuver modes, which may be fewer than the plant integrates.
+// The design model the controllers are built from (what the plant publishes): the first
+// design.modes premaneuver modes, which may be fewer than the plant integrates.
+void design_model(const Scenario& sc, RunSetup& s) {
+  const Structure& st = s.fe.structure;
+  const int p = static_cast<int>(s.actuators.size());
   DesignModel& dm = s.design;
   const int nm = sc.design_modes_or_plant();
   const Eigen::MatrixXd X = s.ma.X.leftCols(nm);
@@ -202,6 +192,46 @@ RunSetup make_setup(const Scenario& sc, SetupParts parts) {
   dm.act_a_per_s = sc.act_a_per_s;
   dm.act_b = sc.act_b;
   dm.dt_s = sc.dt_s();
+}
+
+}  // namespace
+
+RunSetup make_setup(const Scenario& sc, SetupParts parts) {
+  const bool full = parts == SetupParts::Full;
+  RunSetup s;
+  s.parts = parts;
+  s.sc = sc;
+  const ModelFile mf = load_model_file(sc.model_path);
+  s.fe = assemble(build_structure(mf.params));
+  if (full)
+    s.ma = model_modal_analysis(s.fe, sc.model_path);
+  else
+    s.ma.mass = modal_mass_properties(s.fe);  // the same, without the modes
+  const Structure& st = s.fe.structure;
+  s.shuttle = st.node_index("shuttle");
+  s.hub = st.node_index("hub");
+  const Eigen::Vector3d n = sc.maneuver.axis.normalized();
+  s.rt = rotating_terms(s.fe, n, s.ma.mass.cm_ft, full ? RotatingParts::All : RotatingParts::Loads);
+  s.I_axis = n.dot(s.ma.mass.inertia_cm_slugft2 * n);
+  if (sc.maneuver.enabled) plan_maneuver(sc, n, s);
+  s.moment_node = st.node_index(sc.maneuver.moment_node);
+  perturb_distribution(sc, s);
+  place_actuators_and_sensors(sc, s);
+  if (sc.maneuver.enabled && sc.maneuver.realization == ManeuverRealization::Distributed &&
+      sc.maneuver.discrete_switching)
+    map_dof_actuators(sc, s);
+  if (!full) return s;
+
+  const int dof = s.fe.dof();
+  const int p = static_cast<int>(s.actuators.size());
+  s.B = Eigen::MatrixXd::Zero(dof, p + 1);
+  s.B.leftCols(p) = actuator_matrix(dof, s.actuators);
+  if (sc.disturbance.enabled)
+    s.B(6 * st.node_index(sc.disturbance.node) + sc.disturbance.dir, p) = 1.0;
+  maneuver_loads(sc, s);
+  s.Xr = s.ma.X.leftCols(6);
+  s.MXr = s.fe.M * s.Xr;
+  design_model(sc, s);
   return s;
 }
 
