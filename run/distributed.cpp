@@ -431,6 +431,45 @@ nlohmann::json registry_json(const Options& o, const std::string& run_id, int do
           {"secure_dir", secure_root}};
 }
 
+// The first grants: the swap list, the members' participants and, unless paced (then no step
+// is granted before its slot), the window.
+void first_grants(Pacer& pacer, Grants& grants, const Roster& roster, const Identities& ids,
+                  const Faults& faults) {
+  grants.set_swaps(roster);
+  if (pacer.enabled()) {
+    pacer.start(Clock::now());
+    grants.limit(0);
+  }
+  grants.set_members(ids);
+  if (!faults.failed()) grants.write();
+}
+
+// The options' numbers, before anything is read or started.
+void check_numbers(const Options& o) {
+  if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
+  lockstep::checked_record_batch(o.record_batch, "--record-batch");
+  // The RTPS port mapping ends past domain 230 (7400 + 250 d + offsets < 65536).
+  if (o.domain > 230)
+    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
+}
+
+void announce(const Options& o, const std::string& run_id, int domain) {
+  if (o.announce)
+    std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
+                 run_id.c_str(), domain, run_id.c_str());
+}
+
+// The summary's keys of a distributed run's options: the measurements kept, pacing, DDS
+// Security, the CPUs.
+void add_extras(nlohmann::json& extra, const MeasurementTap& measurements, const Pacer& pacer,
+                secure::Mode mode, const ChainAffinity& affinity) {
+  extra["measurement_rows"] = measurements.recorded() + 1;
+  if (pacer.enabled()) extra["realtime"] = pacer.summary();
+  if (mode != secure::Mode::None) extra["secure"] = secure::to_string(mode);
+  if (affinity.enabled())
+    extra["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
+}
+
 // Ends every process: the finish grant, then by PID whatever is still running.
 void end_run(const Faults& faults, Grants& grants, Members& members, StatusBoard& status,
              Processes& procs) {
@@ -448,11 +487,7 @@ nlohmann::json run_distributed(const Options& o) {
   const auto wall0 = Clock::now();
   const auto vendors = vendors_for(o.dds);
   const ChainAffinity affinity = chain_affinity(o.pin_chain);
-  if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
-  lockstep::checked_record_batch(o.record_batch, "--record-batch");
-  // The RTPS port mapping ends past domain 230 (7400 + 250 d + offsets < 65536).
-  if (o.domain > 230)
-    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
+  check_numbers(o);
   const std::string scenario_path = std::filesystem::absolute(o.scenario_path).string();
   const Scenario sc = load_for_run(scenario_path, o.steps);
   const RunSetup setup = make_setup(sc);
@@ -492,21 +527,13 @@ nlohmann::json run_distributed(const Options& o) {
 
   const auto t_run0 = Clock::now();
   lockstep::cost::begin();
-  grants.set_swaps(roster);
   Pacer pacer(o.realtime, sc.dt_ns);
-  if (pacer.enabled()) {
-    pacer.start(Clock::now());
-    grants.limit(0);
-  }
-  grants.set_members(ids);
-  if (!faults.failed()) grants.write();
+  first_grants(pacer, grants, roster, ids, faults);
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   RegistryEntry registry(run_id, lease);
   registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
                                scenario_path, sc, secured.root()));
-  if (o.announce)
-    std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
-                 run_id.c_str(), domain.domain(), run_id.c_str());
+  announce(o, run_id, domain.domain());
 
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
                   o.swap_startup_timeout_s},
@@ -528,11 +555,7 @@ nlohmann::json run_distributed(const Options& o) {
       summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
                      lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
                      faults.restarts(), record.shadow_rows(), &ids});
-  extra["measurement_rows"] = measurements.recorded() + 1;
-  if (pacer.enabled()) extra["realtime"] = pacer.summary();
-  if (mode != secure::Mode::None) extra["secure"] = secure::to_string(mode);
-  if (affinity.enabled())
-    extra["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
+  add_extras(extra, measurements, pacer, mode, affinity);
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra);
 }
