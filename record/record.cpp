@@ -241,15 +241,144 @@ const char* sensor_unit_csv(const SensorSpec& s) {
       {"ft", "rad"}, {"ft_per_s", "rad_per_s"}, {"ft_per_s2", "rad_per_s2"}};
   return u[static_cast<int>(s.kind)][s.dir < 3 ? 0 : 1];
 }
-Quantity scalar(const std::string& name, const std::string& unit, const std::string& what) {
-  return {name, what, {name}, {unit}};
-}
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) return "";
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// One column of a table: its name and unit in record.h5 and its name in the CSV header.
+struct Column {
+  std::string name, unit, csv;
+};
+// One quantity of a table (one dataset in record.h5) and its columns.
+struct QuantityColumns {
+  std::string name, what;
+  std::vector<Column> columns;
+};
+QuantityColumns scalar(const std::string& name, const std::string& unit, const std::string& what,
+                       const std::string& csv) {
+  return {name, what, {{name, unit, csv}}};
+}
+
+// The columns of one file described once: record.h5's quantities and the CSV header both
+// follow from the same list, so the two files cannot disagree on what a row holds.
+struct Layout {
+  std::vector<Quantity> quantities;
+  std::vector<std::string> header;
+  void add(const QuantityColumns& q) {
+    Quantity h{q.name, q.what, {}, {}};
+    for (const Column& c : q.columns) {
+      h.columns.push_back(c.name);
+      h.units.push_back(c.unit);
+      header.push_back(c.csv);
+    }
+    quantities.push_back(h);
+  }
+  // A quantity with a column per actuator, mode or sensor is left out when there are none.
+  void add_if_any(const QuantityColumns& q) {
+    if (!q.columns.empty()) add(q);
+  }
+};
+
+// Every table's first two columns.
+Layout step_and_time() {
+  Layout l;
+  l.add(scalar("step", "-", "step k", "step"));
+  l.add(scalar("t", "s", "t_k = k dt", "t_s"));
+  return l;
+}
+
+// A column per actuator: PREFIX_NAME_UNIT in the CSV, NAME in record.h5.
+QuantityColumns per_actuator(const RunSetup& s, const std::string& name, const std::string& what,
+                             const std::string& prefix) {
+  QuantityColumns q{name, what, {}};
+  for (const auto& a : s.actuators)
+    q.columns.push_back({a.name, force_unit_h5(a.dir), prefix + a.name + "_" + force_unit(a.dir)});
+  return q;
+}
+
+// record.csv and record.h5's root: the run's metrics, the actuators' commands and outputs, the
+// modal coordinates and energies of the nm modes and, with dofs, every node's displacement.
+Layout record_layout(const RunSetup& s, int nm, bool dofs) {
+  const std::string mixed = "lbf s (forces) + ft lbf s (moments)";
+  Layout l = step_and_time();
+  for (const QuantityColumns& q :
+       {scalar("theta_ref", "rad", "the maneuver's reference angle", "theta_ref_rad"),
+        scalar("theta_dot_ref", "rad/s", "its rate", "theta_dot_ref_rad_per_s"),
+        scalar("energy_total", "ft lbf", "1/2 x'^T M x' + 1/2 x^T K x", "energy_total_ftlbf"),
+        scalar("energy_elastic", "ft lbf", "less the rigid-body modes' kinetic energy",
+               "energy_elastic_ftlbf"),
+        scalar("effort", mixed, "integral of the vibration control's summed absolute commands",
+               "effort_lbf_s"),
+        scalar("effort_total", mixed, "the same with the maneuver's commands",
+               "effort_total_lbf_s"),
+        scalar("effort_force", "lbf s", "effort of the force actuators", "effort_force_lbf_s"),
+        scalar("effort_moment", "ft lbf s", "effort of the moment actuators",
+               "effort_moment_ftlbf_s"),
+        scalar("effort_total_force", "lbf s", "effort_total of the force actuators",
+               "effort_total_force_lbf_s"),
+        scalar("effort_total_moment", "ft lbf s", "effort_total of the moment actuators",
+               "effort_total_moment_ftlbf_s")})
+    l.add(q);
+  for (const auto& [name, what] :
+       {std::pair<std::string, std::string>{"antenna_rot",
+                                            "antenna (hub) rotation relative to the shuttle"},
+        {"shuttle_rot", "shuttle rotation"}}) {
+    QuantityColumns q{name, what, {}};
+    for (const char* axis : {"x0", "y0", "z0"})
+      q.columns.push_back({axis, "rad", name + "_" + axis + "_rad"});
+    l.add(q);
+  }
+  // cmd_*: the command in force over [t_{k-1}, t_k]; force_*: the actuator output at t_k.
+  l.add_if_any(
+      per_actuator(s, "cmd", "the command in force over [t_{k-1}, t_k], output units", "cmd_"));
+  l.add_if_any(per_actuator(s, "force", "the actuator output at t_k", "force_"));
+  QuantityColumns u{"u", "premaneuver modal coordinates (mass normalized)", {}};
+  QuantityColumns em{"E_mode", "1/2 (u_dot_r^2 + w_r^2 u_r^2) per mode", {}};
+  for (int r = 0; r < nm; ++r) {
+    const std::string n = std::to_string(r + 1);
+    u.columns.push_back({"u" + n, "-", "u" + n});
+    em.columns.push_back({"mode" + n, "ft lbf", "E_mode" + n + "_ftlbf"});
+  }
+  l.add_if_any(u);
+  l.add_if_any(em);
+  if (dofs) {
+    QuantityColumns x{"x", "every node DOF displacement", {}};
+    for (const auto& nd : s.fe.structure.nodes)
+      for (int d = 0; d < 6; ++d) {
+        const std::string c = nd.name + "_" + dir_name(d);
+        x.columns.push_back({c, unit_of_dir(d), "x_" + c + "_" + unit_of_dir(d)});
+      }
+    l.add(x);
+  }
+  return l;
+}
+
+// measurements.csv and record.h5's /measurement: every sensor channel's noisy measurement.
+Layout measurement_layout(const RunSetup& s) {
+  Layout l = step_and_time();
+  QuantityColumns y{"y",
+                    "the noisy measurement of every sensor channel at step k (NaN: read by no "
+                    "controller)",
+                    {}};
+  for (const auto& sp : s.sensors)
+    y.columns.push_back({sp.name, sensor_unit(sp), sp.name + "_" + sensor_unit_csv(sp)});
+  l.add_if_any(y);
+  return l;
+}
+
+// commands.csv and record.h5's /command: the controllers' feedback command per actuator.
+Layout command_layout(const RunSetup& s) {
+  Layout l = step_and_time();
+  l.add_if_any(per_actuator(s, "feedback",
+                            "the feedback command the active controllers gave at step k from "
+                            "the measurement of step k (before the command delay; 0 where no "
+                            "controller drives)",
+                            "fb_"));
+  return l;
 }
 }  // namespace
 
@@ -289,112 +418,18 @@ RecordComponent::RecordComponent(const RunSetup& s, const std::string& out_dir, 
       throw OutputError("cannot remove the earlier " + dir_ +
                         "/summary.json: " + std::strerror(errno));
   }
-  std::vector<std::string> cols = {"step",
-                                   "t_s",
-                                   "theta_ref_rad",
-                                   "theta_dot_ref_rad_per_s",
-                                   "energy_total_ftlbf",
-                                   "energy_elastic_ftlbf",
-                                   "effort_lbf_s",
-                                   "effort_total_lbf_s",
-                                   "effort_force_lbf_s",
-                                   "effort_moment_ftlbf_s",
-                                   "effort_total_force_lbf_s",
-                                   "effort_total_moment_ftlbf_s",
-                                   "antenna_rot_x0_rad",
-                                   "antenna_rot_y0_rad",
-                                   "antenna_rot_z0_rad",
-                                   "shuttle_rot_x0_rad",
-                                   "shuttle_rot_y0_rad",
-                                   "shuttle_rot_z0_rad"};
-  const std::string mixed = "lbf s (forces) + ft lbf s (moments)";
-  auto& q = quantities_;
-  q = {scalar("step", "-", "step k"),
-       scalar("t", "s", "t_k = k dt"),
-       scalar("theta_ref", "rad", "the maneuver's reference angle"),
-       scalar("theta_dot_ref", "rad/s", "its rate"),
-       scalar("energy_total", "ft lbf", "1/2 x'^T M x' + 1/2 x^T K x"),
-       scalar("energy_elastic", "ft lbf", "less the rigid-body modes' kinetic energy"),
-       scalar("effort", mixed, "integral of the vibration control's summed absolute commands"),
-       scalar("effort_total", mixed, "the same with the maneuver's commands"),
-       scalar("effort_force", "lbf s", "effort of the force actuators"),
-       scalar("effort_moment", "ft lbf s", "effort of the moment actuators"),
-       scalar("effort_total_force", "lbf s", "effort_total of the force actuators"),
-       scalar("effort_total_moment", "ft lbf s", "effort_total of the moment actuators"),
-       {"antenna_rot",
-        "antenna (hub) rotation relative to the shuttle",
-        {"x0", "y0", "z0"},
-        {"rad", "rad", "rad"}},
-       {"shuttle_rot", "shuttle rotation", {"x0", "y0", "z0"}, {"rad", "rad", "rad"}}};
-  // cmd_*: the command in force over [t_{k-1}, t_k]; force_*: the actuator output at t_k.
-  Quantity cmd{"cmd", "the command in force over [t_{k-1}, t_k], output units", {}, {}};
-  Quantity force{"force", "the actuator output at t_k", {}, {}};
-  for (const auto& a : s.actuators) {
-    cols.push_back("cmd_" + a.name + "_" + force_unit(a.dir));
-    cmd.columns.push_back(a.name);
-    cmd.units.push_back(force_unit_h5(a.dir));
-  }
-  for (const auto& a : s.actuators) cols.push_back("force_" + a.name + "_" + force_unit(a.dir));
-  force.columns = cmd.columns;
-  force.units = cmd.units;
-  if (p > 0) {
-    q.push_back(cmd);
-    q.push_back(force);
-  }
   const int nm = s.sc.plant.order == PlantOrder::Full ? std::min<int>(s.sc.plant.modes, s.fe.dof())
                                                       : s.sc.plant.modes;
-  Quantity u{"u", "premaneuver modal coordinates (mass normalized)", {}, {}};
-  Quantity em{"E_mode", "1/2 (u_dot_r^2 + w_r^2 u_r^2) per mode", {}, {}};
-  for (int r = 0; r < nm; ++r) {
-    cols.push_back("u" + std::to_string(r + 1));
-    u.columns.push_back("u" + std::to_string(r + 1));
-    u.units.push_back("-");
-  }
-  for (int r = 0; r < nm; ++r) {
-    cols.push_back("E_mode" + std::to_string(r + 1) + "_ftlbf");
-    em.columns.push_back("mode" + std::to_string(r + 1));
-    em.units.push_back("ft lbf");
-  }
-  if (nm > 0) {
-    q.push_back(u);
-    q.push_back(em);
-  }
-  if (dofs_) {
-    Quantity x{"x", "every node DOF displacement", {}, {}};
-    for (const auto& nd : s.fe.structure.nodes)
-      for (int d = 0; d < 6; ++d) {
-        cols.push_back("x_" + nd.name + "_" + dir_name(d) + "_" + unit_of_dir(d));
-        x.columns.push_back(nd.name + "_" + dir_name(d));
-        x.units.push_back(unit_of_dir(d));
-      }
-    q.push_back(x);
-  }
-  Quantity y{"y",
-             "the noisy measurement of every sensor channel at step k (NaN: read by no "
-             "controller)",
-             {},
-             {}};
-  std::vector<std::string> mcols = {"step", "t_s"};
-  for (const auto& sp : s.sensors) {
-    y.columns.push_back(sp.name);
-    y.units.push_back(sensor_unit(sp));
-    mcols.push_back(sp.name + "_" + sensor_unit_csv(sp));
-  }
-  meas_quantities_ = {scalar("step", "-", "step k"), scalar("t", "s", "t_k = k dt")};
-  if (!s.sensors.empty()) meas_quantities_.push_back(y);
-  Quantity fb{"feedback",
-              "the feedback command the active controllers gave at step k from the measurement "
-              "of step k (before the command delay; 0 where no controller drives)",
-              cmd.columns, cmd.units};
-  std::vector<std::string> ccols = {"step", "t_s"};
-  for (const auto& a : s.actuators) ccols.push_back("fb_" + a.name + "_" + force_unit(a.dir));
-  cmd_quantities_ = {scalar("step", "-", "step k"), scalar("t", "s", "t_k = k dt")};
-  if (p > 0) cmd_quantities_.push_back(fb);
+  const Layout record = record_layout(s, nm, dofs_), meas = measurement_layout(s),
+               cmd = command_layout(s);
+  quantities_ = record.quantities;
+  meas_quantities_ = meas.quantities;
+  cmd_quantities_ = cmd.quantities;
   if (dir_.empty()) return;
   if (has_csv(format_)) {
-    csv_ = std::make_unique<CsvWriter>(dir_ + "/record.csv", cols);
-    meas_csv_ = std::make_unique<CsvWriter>(dir_ + "/measurements.csv", mcols);
-    cmd_csv_ = std::make_unique<CsvWriter>(dir_ + "/commands.csv", ccols);
+    csv_ = std::make_unique<CsvWriter>(dir_ + "/record.csv", record.header);
+    meas_csv_ = std::make_unique<CsvWriter>(dir_ + "/measurements.csv", meas.header);
+    cmd_csv_ = std::make_unique<CsvWriter>(dir_ + "/commands.csv", cmd.header);
   }
   if (has_hdf5(format_)) {
     make_dirs(dir_);
