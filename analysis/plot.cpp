@@ -171,6 +171,73 @@ std::string label_text(std::string s) {
   return "\"" + s + "\"";
 }
 
+// The data of every line, one gnuplot index block each, written to `dat` and closed before
+// gnuplot starts. Returns each panel's blocks, line by line (-1: a line with no points).
+std::vector<std::vector<int>> write_data(const Figure& f, const std::string& dat) {
+  std::vector<std::vector<int>> index(f.panels.size());
+  std::string body;
+  int blocks = 0;
+  std::vector<double> xs, ys;
+  for (size_t p = 0; p < f.panels.size(); ++p)
+    for (const Line& l : f.panels[p].lines) {
+      if (l.labels.empty())
+        decimate(l.x, l.y, xs, ys);
+      else
+        xs = l.x, ys = l.y;
+      if (xs.empty()) {
+        index[p].push_back(-1);
+        continue;
+      }
+      body += "# " + l.title + "\n";
+      for (size_t i = 0; i < xs.size(); ++i) {
+        put(body, xs[i]);
+        body += ' ';
+        put(body, ys[i]);
+        if (!l.labels.empty()) body += ' ' + label_text(i < l.labels.size() ? l.labels[i] : "");
+        body += '\n';
+      }
+      body += "\n\n";
+      index[p].push_back(blocks++);
+    }
+  std::ofstream out(dat);
+  out << body;
+  out.close();
+  if (!out) throw OutputError("write failed: " + dat);
+  return index;
+}
+
+// One panel of the multiplot: its axes and a plot of its lines' blocks in `dat`.
+void panel_script(std::ostream& s, const Panel& pa, const std::vector<int>& blocks,
+                  const std::string& dat) {
+  s << "unset arrow\nunset label\nset xlabel " << quoted(pa.xlabel) << "\nset ylabel "
+    << quoted(pa.ylabel) << "\n";
+  if (pa.logy) {
+    double hi = 0, lo = INFINITY;
+    for (const Line& l : pa.lines)
+      for (double v : l.y)
+        if (v > 0 && std::isfinite(v)) hi = std::max(hi, v), lo = std::min(lo, v);
+    s << "set logscale y\nset format y '%.0e'\n";
+    if (hi > 0) s << "set yrange [" << std::max(lo, hi * 1e-10) / 2 << ":" << hi * 2 << "]\n";
+  } else {
+    s << "unset logscale y\nset format y '% h'\nset autoscale y\n";
+  }
+  s << pa.extra << "\nplot ";
+  bool first = true;
+  for (size_t i = 0; i < pa.lines.size(); ++i) {
+    const Line& l = pa.lines[i];
+    const int b = blocks[i];
+    if (b < 0) continue;
+    s << (first ? "" : ", \\\n  ") << quoted_file(dat) << " index " << b << " using 1:2 with "
+      << l.with << " " << l.style << " title " << quoted(l.title);
+    if (!l.labels.empty())
+      s << ", \\\n  " << quoted_file(dat) << " index " << b
+        << " using 1:2:3 with labels offset char " << l.label_offset << " left notitle";
+    first = false;
+  }
+  if (first) s << "NaN notitle";  // an empty panel keeps its place
+  s << "\n";
+}
+
 }  // namespace
 
 void draw(const Figure& f) {
@@ -178,38 +245,7 @@ void draw(const Figure& f) {
                                ? f.png.substr(0, f.png.size() - 4)
                                : f.png;
   const std::string dat = stem + ".dat", gp = stem + ".gp";
-  // The data, one gnuplot index block per line, closed before gnuplot starts.
-  std::vector<std::vector<int>> index(f.panels.size());
-  {
-    std::string body;
-    int blocks = 0;
-    std::vector<double> xs, ys;
-    for (size_t p = 0; p < f.panels.size(); ++p)
-      for (const Line& l : f.panels[p].lines) {
-        if (l.labels.empty())
-          decimate(l.x, l.y, xs, ys);
-        else
-          xs = l.x, ys = l.y;
-        if (xs.empty()) {
-          index[p].push_back(-1);
-          continue;
-        }
-        body += "# " + l.title + "\n";
-        for (size_t i = 0; i < xs.size(); ++i) {
-          put(body, xs[i]);
-          body += ' ';
-          put(body, ys[i]);
-          if (!l.labels.empty()) body += ' ' + label_text(i < l.labels.size() ? l.labels[i] : "");
-          body += '\n';
-        }
-        body += "\n\n";
-        index[p].push_back(blocks++);
-      }
-    std::ofstream out(dat);
-    out << body;
-    out.close();
-    if (!out) throw OutputError("write failed: " + dat);
-  }
+  const std::vector<std::vector<int>> index = write_data(f, dat);
   const int n = static_cast<int>(f.panels.size());
   // The legend sits right of the plots; it is made wide enough for the longest title (about
   // 7 px a character at font 10, and the line sample), the plots taking what is left.
@@ -226,36 +262,8 @@ void draw(const Figure& f) {
     << "set grid\nset key at screen " << key_x
     << ", graph 1 left top Left reverse samplen 2 width 1\n"
     << "set lmargin at screen 0.09\nset rmargin at screen " << key_x - 0.015 << "\n";
-  for (int p = 0; p < n; ++p) {
-    const Panel& pa = f.panels[static_cast<size_t>(p)];
-    s << "unset arrow\nunset label\nset xlabel " << quoted(pa.xlabel) << "\nset ylabel "
-      << quoted(pa.ylabel) << "\n";
-    if (pa.logy) {
-      double hi = 0, lo = INFINITY;
-      for (const Line& l : pa.lines)
-        for (double v : l.y)
-          if (v > 0 && std::isfinite(v)) hi = std::max(hi, v), lo = std::min(lo, v);
-      s << "set logscale y\nset format y '%.0e'\n";
-      if (hi > 0) s << "set yrange [" << std::max(lo, hi * 1e-10) / 2 << ":" << hi * 2 << "]\n";
-    } else {
-      s << "unset logscale y\nset format y '% h'\nset autoscale y\n";
-    }
-    s << pa.extra << "\nplot ";
-    bool first = true;
-    for (size_t i = 0; i < pa.lines.size(); ++i) {
-      const Line& l = pa.lines[i];
-      const int b = index[static_cast<size_t>(p)][i];
-      if (b < 0) continue;
-      s << (first ? "" : ", \\\n  ") << quoted_file(dat) << " index " << b << " using 1:2 with "
-        << l.with << " " << l.style << " title " << quoted(l.title);
-      if (!l.labels.empty())
-        s << ", \\\n  " << quoted_file(dat) << " index " << b
-          << " using 1:2:3 with labels offset char " << l.label_offset << " left notitle";
-      first = false;
-    }
-    if (first) s << "NaN notitle";  // an empty panel keeps its place
-    s << "\n";
-  }
+  for (int p = 0; p < n; ++p)
+    panel_script(s, f.panels[static_cast<size_t>(p)], index[static_cast<size_t>(p)], dat);
   s << "unset multiplot\n";
   run_script(s.str(), gp);
   check_png(f.png);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -241,55 +242,69 @@ std::vector<double> timelapse_times(const Run& r, int frames) {
   return times;
 }
 
-double timelapse(const Run& r, const TimelapseOptions& o) {
-  const RunSetup* s = r.setup();
-  if (!s) throw std::invalid_argument(r.dir() + "/summary.json: the scenario file is needed");
-  const Structure& st = s->fe.structure;
+namespace {
+
+// Each node's six displacement columns of the record (x, y, z in ft, rx, ry, rz in rad).
+using NodeColumns = std::vector<std::array<const std::vector<double>*, 6>>;
+NodeColumns node_columns(const Run& r, const Structure& st) {
   const int n = static_cast<int>(st.nodes.size());
-  std::vector<std::array<const std::vector<double>*, 6>> u(static_cast<std::size_t>(n));
+  NodeColumns u(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     for (int d = 0; d < 6; ++d)
       u[i][d] = &r.col("x_" + st.nodes[i].name + "_" + dir_name(d) + (d < 3 ? "_ft" : "_rad"));
-  const std::vector<double> times = o.times_s.empty() ? timelapse_times(r) : o.times_s;
-  const double dt = s->sc.dt_s();
-  std::vector<std::size_t> rows;
-  for (double t : times)
-    rows.push_back(std::min(r.rows() - 1, static_cast<std::size_t>(std::llround(t / dt))));
-  const Eigen::Vector3d c = s->ma.mass.cm_ft, axis = r.axis();
-  const View v = view_along(axis);
+  return u;
+}
 
-  // Exaggeration: the largest of 1, 2, 5, 10, 20, ... that draws the largest displacement of
-  // the frames at most 3 ft long.
+// Exaggeration: the largest of 1, 2, 5, 10, 20, ... that draws the largest displacement of
+// the frames at most 3 ft long.
+double exaggeration(const NodeColumns& u, const std::vector<std::size_t>& rows) {
+  const int n = static_cast<int>(u.size());
   double worst = 1e-12;
   for (std::size_t k : rows)
     for (int i = 0; i < n; ++i)
       worst = std::max(worst, std::hypot((*u[i][0])[k], (*u[i][1])[k], (*u[i][2])[k]));
-  double gain = o.gain;
-  if (!(gain > 0)) {
-    gain = 1;
-    for (double g = 1; g * worst <= 3.0 && g < 1e9; g *= 10)
-      for (double m : {1.0, 2.0, 5.0})
-        if (m * g * worst <= 3.0) gain = m * g;
-  }
+  double gain = 1;
+  for (double g = 1; g * worst <= 3.0 && g < 1e9; g *= 10)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * g * worst <= 3.0) gain = m * g;
+  return gain;
+}
 
-  // The shuttle plate: its planform from its inertia (Ixx = m b^2 / 12, Iyy = m a^2 / 12).
+// The shuttle plate's corners: its planform from its inertia (Ixx = m b^2 / 12,
+// Iyy = m a^2 / 12).
+std::vector<Eigen::Vector3d> plate_corners(const RunSetup& s) {
+  const Structure& st = s.fe.structure;
   double pa = 6, pb = 6;
   for (const auto& rb : st.rigid_bodies)
-    if (rb.node == s->shuttle) {
+    if (rb.node == s.shuttle) {
       pb = std::sqrt(12 * rb.inertia_cm_slugft2(0, 0) / rb.mass_slug);
       pa = std::sqrt(12 * rb.inertia_cm_slugft2(1, 1) / rb.mass_slug);
     }
-  const Eigen::Vector3d sp = st.nodes[s->shuttle].p_ft;
-  const std::vector<Eigen::Vector3d> corners = {
-      sp + Eigen::Vector3d(-pa / 2, -pb / 2, 0), sp + Eigen::Vector3d(pa / 2, -pb / 2, 0),
-      sp + Eigen::Vector3d(pa / 2, pb / 2, 0), sp + Eigen::Vector3d(-pa / 2, pb / 2, 0)};
+  const Eigen::Vector3d sp = st.nodes[s.shuttle].p_ft;
+  return {sp + Eigen::Vector3d(-pa / 2, -pb / 2, 0), sp + Eigen::Vector3d(pa / 2, -pb / 2, 0),
+          sp + Eigen::Vector3d(pa / 2, pb / 2, 0), sp + Eigen::Vector3d(-pa / 2, pb / 2, 0)};
+}
 
-  // Frame f: every element and the plate outline, in view coordinates about the centre of mass.
-  struct Seg {
-    Eigen::Vector2d a, b;
-  };
-  auto frame = [&](std::size_t k, double t, bool deformed) {
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(s->reference.theta(t), axis).toRotationMatrix();
+struct Seg {
+  Eigen::Vector2d a, b;
+};
+// One frame's drawing: every element, and the plate outline.
+using Drawing = std::pair<std::vector<Seg>, std::vector<Seg>>;
+
+// The structure at a record row, nominal or deformed, in view coordinates about the centre of
+// mass, rotated by the maneuver's reference angle at its time.
+struct Framer {
+  const RunSetup& s;
+  const NodeColumns& u;
+  const View& v;
+  Eigen::Vector3d c, axis;
+  double gain;
+  std::vector<Eigen::Vector3d> corners;
+
+  Drawing operator()(std::size_t k, double t, bool deformed) const {
+    const Structure& st = s.fe.structure;
+    const Eigen::Vector3d sp = st.nodes[s.shuttle].p_ft;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(s.reference.theta(t), axis).toRotationMatrix();
     auto place = [&](const Eigen::Vector3d& body) -> Eigen::Vector2d {
       const Eigen::Vector3d w = R * (body - c);
       return Eigen::Vector2d(w.dot(v.right), w.dot(v.up));
@@ -301,7 +316,7 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
     };
     std::vector<Seg> segs, plate;
     for (const auto& e : st.elements) segs.push_back({node(e.n1), node(e.n2)});
-    const int sh = s->shuttle;
+    const int sh = s.shuttle;
     const Eigen::Vector3d tr((*u[sh][0])[k], (*u[sh][1])[k], (*u[sh][2])[k]);
     const Eigen::Vector3d rot((*u[sh][3])[k], (*u[sh][4])[k], (*u[sh][5])[k]);
     for (std::size_t j = 0; j < corners.size(); ++j) {
@@ -311,66 +326,85 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
       plate.push_back({corner(corners[j]), corner(corners[(j + 1) % corners.size()])});
     }
     return std::make_pair(segs, plate);
-  };
+  }
+};
 
-  // The cell every frame fits in.
-  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-  std::vector<std::array<std::pair<std::vector<Seg>, std::vector<Seg>>, 2>> frames;
-  for (std::size_t f = 0; f < rows.size(); ++f) {
-    frames.push_back({frame(rows[f], times[f], false), frame(rows[f], times[f], true)});
-    for (const auto& fr : frames.back())
+// Every frame, rigid and deformed.
+using Frames = std::vector<std::array<Drawing, 2>>;
+
+// The cells of the frames: one cell every frame fits in, in the columns whose page is nearest
+// 1.9 times as wide as high.
+struct Grid {
+  Eigen::Vector2d lo{1e300, 1e300}, hi{-1e300, -1e300}, mid, ext;
+  double W = 0, H = 0;
+  int cols = 1, nrows = 1;
+  // Cell f's offset.
+  Eigen::Vector2d origin(int f) const {
+    return Eigen::Vector2d((f % cols) * W, -(f / cols) * H) - mid;
+  }
+};
+Grid grid_of(const Frames& frames) {
+  Grid g;
+  for (const auto& both : frames)
+    for (const auto& fr : both)
       for (const auto* group : {&fr.first, &fr.second})
         for (const Seg& sg : *group) {
           for (int d = 0; d < 2; ++d) {
-            lo(d) = std::min({lo(d), sg.a(d), sg.b(d)});
-            hi(d) = std::max({hi(d), sg.a(d), sg.b(d)});
+            g.lo(d) = std::min({g.lo(d), sg.a(d), sg.b(d)});
+            g.hi(d) = std::max({g.hi(d), sg.a(d), sg.b(d)});
           }
         }
-  }
-  const Eigen::Vector2d mid((lo(0) + hi(0)) / 2, (lo(1) + hi(1)) / 2);
-  const Eigen::Vector2d ext(std::max(1.0, hi(0) - lo(0)), std::max(1.0, hi(1) - lo(1)));
-  const double W = ext.x() * 1.2 + 1.0, H = ext.y() * 1.3 + 1.0;
+  g.mid = Eigen::Vector2d((g.lo(0) + g.hi(0)) / 2, (g.lo(1) + g.hi(1)) / 2);
+  g.ext = Eigen::Vector2d(std::max(1.0, g.hi(0) - g.lo(0)), std::max(1.0, g.hi(1) - g.lo(1)));
+  g.W = g.ext.x() * 1.2 + 1.0, g.H = g.ext.y() * 1.3 + 1.0;
   const int F = static_cast<int>(frames.size());
-  int cols = 1;
   double best = 1e300;
   for (int c2 = 1; c2 <= F; ++c2) {
     const int r2 = (F + c2 - 1) / c2;
-    const double d = std::abs(std::log((c2 * W) / (r2 * H) / 1.9));
-    if (d < best - 1e-9) best = d, cols = c2;
+    const double d = std::abs(std::log((c2 * g.W) / (r2 * g.H) / 1.9));
+    if (d < best - 1e-9) best = d, g.cols = c2;
   }
-  const int nrows = (F + cols - 1) / cols;
-  auto origin = [&](int f) -> Eigen::Vector2d {
-    return Eigen::Vector2d((f % cols) * W, -(f / cols) * H) - mid;
-  };
+  g.nrows = (F + g.cols - 1) / g.cols;
+  return g;
+}
 
-  const auto [lag, bounce] = motion_extremes(o.extremes_of ? *o.extremes_of : r);
-  const std::string of = o.extremes_of && !o.extremes_name.empty() ? ", " + o.extremes_name : "";
-  const std::string stem = o.png.substr(0, o.png.size() - 4);
-  const std::string dat = stem + ".dat", gp = stem + ".gp";
-  std::ostringstream labels;
-  {
-    std::ofstream out(dat);
-    out << std::setprecision(9);
-    for (int d = 0; d < 2; ++d) {
-      out << "# " << (d ? "deformed" : "rigid") << "\n";
-      for (int f = 0; f < F; ++f) {
-        const Eigen::Vector2d o0 = origin(f);  // the cell's offset
-        out << "# frame " << f << " t = " << times[f] << " s: structure\n";
-        for (const Seg& sg : frames[f][d].first)
-          out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
-              << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
-        out << "# frame " << f << " t = " << times[f] << " s: shuttle plate\n";
-        for (const Seg& sg : frames[f][d].second)
-          out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
-              << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
-      }
-      out << "\n";
+// The frames' segments, each in its cell: the rigid frames (index 0) and the deformed ones
+// (index 1) of gnuplot's data file.
+void write_frames(const std::string& dat, const Frames& frames, const Grid& g,
+                  const std::vector<double>& times) {
+  const int F = static_cast<int>(frames.size());
+  std::ofstream out(dat);
+  out << std::setprecision(9);
+  for (int d = 0; d < 2; ++d) {
+    out << "# " << (d ? "deformed" : "rigid") << "\n";
+    for (int f = 0; f < F; ++f) {
+      const Eigen::Vector2d o0 = g.origin(f);  // the cell's offset
+      out << "# frame " << f << " t = " << times[f] << " s: structure\n";
+      for (const Seg& sg : frames[f][d].first)
+        out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
+            << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
+      out << "# frame " << f << " t = " << times[f] << " s: shuttle plate\n";
+      for (const Seg& sg : frames[f][d].second)
+        out << (o0 + sg.a).x() << " " << (o0 + sg.a).y() << "\n"
+            << (o0 + sg.b).x() << " " << (o0 + sg.b).y() << "\n\n";
     }
-    out.close();
-    if (!out) throw OutputError("write failed: " + dat);
+    out << "\n";
   }
-  for (int f = 0; f < F; ++f) {
-    const Eigen::Vector2d o0(origin(f)(0) + mid(0), origin(f)(1) + mid(1));
+  out.close();
+  if (!out) throw OutputError("write failed: " + dat);
+}
+
+// Each frame's time above its cell (and, under it, the extreme the instant is, if it is one:
+// of the run named `of` when that is not this one); the axis triad and a scale bar in the
+// first cell's lower left corner.
+std::string frame_labels(const Grid& g, const View& v, const std::vector<double>& times,
+                         std::pair<double, double> extremes, const std::string& of, double dt) {
+  const auto [lag, bounce] = extremes;
+  const double W = g.W, H = g.H;
+  const Eigen::Vector2d &mid = g.mid, &ext = g.ext;
+  std::ostringstream labels;
+  for (int f = 0; f < static_cast<int>(times.size()); ++f) {
+    const Eigen::Vector2d o0(g.origin(f)(0) + mid(0), g.origin(f)(1) + mid(1));
     const std::string text = "t = " + fmt(times[f], 3) + " s";
     std::string what;  // under the time: the instant's extreme, if it is one
     if (std::abs(times[f] - lag) < dt / 2) what = "(largest lag" + of + ")";
@@ -381,9 +415,8 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
       labels << "set label " << 1000 + f << " " << quoted(what) << " at " << o0.x() << ","
              << o0.y() + ext.y() / 2 + 0.06 * H << " center font ',10'\n";
   }
-  // Axis triad and a scale bar in the first cell's lower left corner.
-  const Eigen::Vector2d base(origin(0)(0) + mid(0) - ext(0) / 2 - 0.05 * W,
-                             origin(0)(1) + mid(1) - ext(1) / 2 - 0.08 * H);
+  const Eigen::Vector2d base(g.origin(0)(0) + mid(0) - ext(0) / 2 - 0.05 * W,
+                             g.origin(0)(1) + mid(1) - ext(1) / 2 - 0.08 * H);
   const double L = std::max(1.0, std::round(ext.y() / 6));
   const double sx = v.right_sign;  // the right_name axis points to the right (1) or left (-1)
   labels << "set arrow 1 from " << base.x() + (sx < 0 ? L : 0) << "," << base.y() << " to "
@@ -395,24 +428,55 @@ double timelapse(const Run& r, const TimelapseOptions& o) {
          << "\n"
          << "set label 91 " << quoted(v.up_name + " (arrows " + fmt(L) + " ft)") << " at "
          << base.x() + (sx < 0 ? L : 0) << "," << base.y() + L + 0.4 << " center\n";
+  return labels.str();
+}
+
+}  // namespace
+
+double timelapse(const Run& r, const TimelapseOptions& o) {
+  const RunSetup* s = r.setup();
+  if (!s) throw std::invalid_argument(r.dir() + "/summary.json: the scenario file is needed");
+  const NodeColumns u = node_columns(r, s->fe.structure);
+  const std::vector<double> times = o.times_s.empty() ? timelapse_times(r) : o.times_s;
+  const double dt = s->sc.dt_s();
+  std::vector<std::size_t> rows;
+  for (double t : times)
+    rows.push_back(std::min(r.rows() - 1, static_cast<std::size_t>(std::llround(t / dt))));
+  const Eigen::Vector3d axis = r.axis();
+  const View v = view_along(axis);
+  const double gain = o.gain > 0 ? o.gain : exaggeration(u, rows);
+  const Framer frame{*s, u, v, s->ma.mass.cm_ft, axis, gain, plate_corners(*s)};
+  Frames frames;
+  for (std::size_t f = 0; f < rows.size(); ++f)
+    frames.push_back({frame(rows[f], times[f], false), frame(rows[f], times[f], true)});
+  const Grid g = grid_of(frames);
+
+  const auto extremes = motion_extremes(o.extremes_of ? *o.extremes_of : r);
+  const std::string of = o.extremes_of && !o.extremes_name.empty() ? ", " + o.extremes_name : "";
+  const std::string stem = o.png.substr(0, o.png.size() - 4);
+  const std::string dat = stem + ".dat", gp = stem + ".gp";
+  write_frames(dat, frames, g, times);
+  const std::string labels = frame_labels(g, v, times, extremes, of, dt);
   const int px_w = 1800;
-  const int px_h = std::clamp(static_cast<int>(px_w * nrows * H / (cols * W)) + 110, 420, 1600);
-  std::ostringstream g;
-  g << "set terminal pngcairo size " << px_w << "," << px_h << " noenhanced font ',10'\n"
-    << "set output " << quoted_file(o.png) << "\nset size ratio -1\nunset key\nunset border\n"
-    << "unset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset bmargin 1\n"
-    << "set title "
-    << quoted(o.title + "; " + v.text +
-              "; nominal rigid dashed, deformed solid, "
-              "deformation x" +
-              fmt(gain, 6))
-    << " font ',12'\n"
-    << labels.str() << "set xrange [" << origin(0).x() + lo.x() - 0.1 * W << ":"
-    << origin(cols - 1).x() + hi.x() + 0.1 * W << "]\nset yrange ["
-    << origin((nrows - 1) * cols).y() + lo.y() - 0.15 * H << ":" << origin(0).y() + hi.y() + 0.2 * H
-    << "]\nplot " << quoted_file(dat) << " index 0 with lines dt 2 lw 1 lc rgb 'gray50', "
-    << quoted_file(dat) << " index 1 with lines lw 2 lc rgb 'blue'\n";
-  plot::run_script(g.str(), gp);
+  const int px_h =
+      std::clamp(static_cast<int>(px_w * g.nrows * g.H / (g.cols * g.W)) + 110, 420, 1600);
+  std::ostringstream gs;
+  gs << "set terminal pngcairo size " << px_w << "," << px_h << " noenhanced font ',10'\n"
+     << "set output " << quoted_file(o.png) << "\nset size ratio -1\nunset key\nunset border\n"
+     << "unset xtics\nunset ytics\nset lmargin 1\nset rmargin 1\nset bmargin 1\n"
+     << "set title "
+     << quoted(o.title + "; " + v.text +
+               "; nominal rigid dashed, deformed solid, "
+               "deformation x" +
+               fmt(gain, 6))
+     << " font ',12'\n"
+     << labels << "set xrange [" << g.origin(0).x() + g.lo.x() - 0.1 * g.W << ":"
+     << g.origin(g.cols - 1).x() + g.hi.x() + 0.1 * g.W << "]\nset yrange ["
+     << g.origin((g.nrows - 1) * g.cols).y() + g.lo.y() - 0.15 * g.H << ":"
+     << g.origin(0).y() + g.hi.y() + 0.2 * g.H << "]\nplot " << quoted_file(dat)
+     << " index 0 with lines dt 2 lw 1 lc rgb 'gray50', " << quoted_file(dat)
+     << " index 1 with lines lw 2 lc rgb 'blue'\n";
+  plot::run_script(gs.str(), gp);
   return gain;
 }
 
@@ -523,169 +587,200 @@ Figure sensors_figure(const std::string& dir, const std::string& name) {
   return f;
 }
 
+// Draws a figure and reports it: `what` is the line `scole plot` prints for it.
+using Draw = std::function<void(const Figure& f, const std::string& what)>;
+
+void energy_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  Figure f{dir + "/energy.png", r.name() + ": energy of the perturbed motion", {}};
+  f.panels.push_back(
+      {"energy (ft lbf, log scale)",
+       {line(r, "total (rigid-body perturbation and elastic modes)", "energy_total_ftlbf"),
+        line(r, "vibrational (elastic modes)", "energy_elastic_ftlbf")},
+       true});
+  draw(f, "energy, total and vibrational");
+}
+
+// Forces and moments apart when the record keeps them apart (older records add them).
+void effort_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  Figure f{dir + "/effort.png", r.name() + ": command effort, integral of |command| dt", {}};
+  if (r.has("effort_force_lbf_s")) {
+    f.panels.push_back(
+        {"effort of the forces (lbf s)",
+         {line(r, "vibration control", "effort_force_lbf_s"),
+          line(r, "with the maneuver", "effort_total_force_lbf_s", 1, "lw 2 dt 2")}});
+    f.panels.push_back(
+        {"effort of the moments (ft lbf s)",
+         {line(r, "vibration control", "effort_moment_ftlbf_s"),
+          line(r, "with the maneuver", "effort_total_moment_ftlbf_s", 1, "lw 2 dt 2")}});
+  } else {
+    f.panels.push_back({"effort (lbf s and ft lbf s added)",
+                        {line(r, "vibration control", "effort_lbf_s"),
+                         line(r, "with the maneuver", "effort_total_lbf_s", 1, "lw 2 dt 2")}});
+  }
+  draw(f, "effort, forces and moments");
+}
+
+void antenna_rotation_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  Figure f{dir + "/antenna_rotation.png",
+           r.name() + ": antenna (hub) rotation relative to the shuttle",
+           {}};
+  f.panels.push_back(
+      {"antenna rotation (rad)",
+       {line(r, "about x0", "antenna_rot_x0_rad"), line(r, "about y0", "antenna_rot_y0_rad"),
+        line(r, "about z0", "antenna_rot_z0_rad")}});
+  draw(f, "antenna rotation about x0, y0, z0");
+}
+
+// "x0" of "x0 (roll)".
+std::string short_axis_name(const Run& r) {
+  const std::string ax = r.axis_name();
+  return ax.substr(0, ax.find(' '));
+}
+
+// The maneuver about its axis: the angle (reference, commanded, the shuttle's), the angle
+// less the reference and the moment.
+void maneuver_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  const RunSetup* s = r.setup();
+  const std::string ax = r.axis_name(), axis_short = short_axis_name(r);
+  const Profile p = command_profile(r);
+  const double deg = 180 / M_PI;
+  const std::vector<double> pert =
+      r.about_axis("shuttle_rot_x0_rad", "shuttle_rot_y0_rad", "shuttle_rot_z0_rad");
+  const std::vector<double>& ref = r.col("theta_ref_rad");
+  std::vector<double> actual(ref.size()), cmd_err(ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    actual[i] = ref[i] + pert[i];
+    cmd_err[i] = p.theta[i] - ref[i];
+  }
+  const std::string how =
+      s->sc.maneuver.discrete_switching ? "switched at samples" : "continuous switching";
+  Figure f{dir + "/maneuver.png",
+           r.name() + ": rotation about " + ax + ", " + fmt(s->sc.maneuver.angle_rad * deg) +
+               " deg at M_max " + fmt(s->sc.maneuver.M_max_ftlb) + " ft lbf, " + how,
+           {}};
+  f.panels.push_back({"angle about " + axis_short + " (deg)",
+                      {line(r, "reference (continuous)", ref, deg, "lw 2 dt 2"),
+                       line(r, "commanded profile", p.theta, deg),
+                       line(r, "shuttle (reference + perturbation)", actual, deg, "lw 1")}});
+  f.panels.push_back(
+      {"angle less the reference (deg)",
+       {line(r, "commanded profile", cmd_err, deg), line(r, "shuttle perturbation", pert, deg)}});
+  Panel m{"moment about " + axis_short + " (ft lbf)", {}};
+  Line lm = line(r, "maneuver moment commanded", p.moment);
+  lm.with = "steps";
+  m.lines.push_back(lm);
+  if (r.has("force_shuttle_rx_ftlbf"))
+    m.lines.push_back(line(
+        r, "shuttle actuators' output",
+        r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf", "force_shuttle_rz_ftlbf"),
+        1, "lw 1"));
+  f.panels.push_back(m);
+  draw(f, "maneuver about " + ax);
+}
+
+void shuttle_torque_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  const std::string ax = r.axis_name();
+  Figure f{dir + "/shuttle_torque.png", r.name() + ": torque on the shuttle about " + ax, {}};
+  Line c =
+      line(r, "command",
+           r.about_axis("cmd_shuttle_rx_ftlbf", "cmd_shuttle_ry_ftlbf", "cmd_shuttle_rz_ftlbf"));
+  c.with = "steps";
+  f.panels.push_back({"torque about " + short_axis_name(r) + " (ft lbf)",
+                      {c, line(r, "actuator output",
+                               r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf",
+                                            "force_shuttle_rz_ftlbf"),
+                               1, "lw 1")}});
+  draw(f, "torque on the shuttle about " + ax);
+}
+
+// Every actuator's output (the largest twelve of each kind when there are more).
+void actuators_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  const RunSetup* s = r.setup();
+  Figure f{dir + "/actuators.png", r.name() + ": actuator outputs", {}};
+  for (int moment = 0; moment < 2; ++moment) {
+    std::vector<std::pair<double, std::size_t>> peak;
+    for (std::size_t i = 0; i < s->actuators.size(); ++i) {
+      const ActuatorSpec& a = s->actuators[i];
+      if ((a.dir >= 3) != (moment == 1)) continue;
+      const std::string c = "force_" + a.name + "_" + unit(a.dir);
+      if (!r.has(c)) continue;
+      double m = 0;
+      for (double v : r.col(c)) m = std::max(m, std::abs(v));
+      peak.push_back({-m, i});
+    }
+    if (peak.empty()) continue;
+    std::stable_sort(peak.begin(), peak.end());
+    const bool some = peak.size() > 12;
+    if (some) peak.resize(12);
+    Panel pa{
+        std::string(moment ? "moment (ft lbf)" : "force (lbf)") + (some ? ", the 12 largest" : ""),
+        {}};
+    for (const auto& [m, i] : peak) {
+      const ActuatorSpec& a = s->actuators[i];
+      std::string t = a.name;
+      if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
+        t += a.failure == ActuatorSpec::Failure::Dead ? " (dead" : " (stuck";
+      if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
+        t += " from t = " + fmt(a.fail_step * s->sc.dt_s()) + " s)";
+      pa.lines.push_back(line(r, t, "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5"));
+    }
+    f.panels.push_back(pa);
+  }
+  if (!f.panels.empty()) draw(f, "actuator outputs, forces and moments");
+}
+
+// Each failed actuator: its command against its output.
+void failed_actuators_figure(const Run& r, const std::string& dir, const Draw& draw) {
+  const RunSetup* s = r.setup();
+  Figure ff{dir + "/failed_actuators.png", r.name() + ": failed actuators, command and output", {}};
+  for (const ActuatorSpec& a : s->actuators) {
+    if (a.failure == ActuatorSpec::Failure::None || a.fail_step < 0) continue;
+    const std::string u = a.dir < 3 ? "lbf" : "ft lbf";
+    const double tf = a.fail_step * s->sc.dt_s();
+    Line c = line(r, "command", "cmd_" + a.name + "_" + unit(a.dir));
+    c.with = "steps";
+    ff.panels.push_back({a.name + " (" + u + ")",
+                         {c, line(r, "output", "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5")},
+                         false,
+                         "time t (s)",
+                         "set arrow 1 from " + fmt(tf, 9) + ", graph 0 to " + fmt(tf, 9) +
+                             ", graph 1 nohead dt 3 lc rgb 'red'\nset label 1 " +
+                             quoted(a.failure == ActuatorSpec::Failure::Dead ? " dead" : " stuck") +
+                             " at " + fmt(tf, 9) + ", graph 0.92 tc rgb 'red'"});
+  }
+  if (!ff.panels.empty()) draw(ff, "failed actuators");
+}
+
 }  // namespace
 
 std::vector<std::string> plot_run(const std::string& dir, std::ostream* log) {
   const Run r(dir);
   std::vector<std::string> written;
-  auto draw = [&](const Figure& f, const std::string& what) {
+  const Draw draw = [&](const Figure& f, const std::string& what) {
     plot::draw(f);
     written.push_back(f.png);
     if (log) *log << "  " << f.png << ": " << what << std::endl;
   };
-  const std::string& name = r.name();
   const RunSetup* s = r.setup();
-  const std::string ax = r.axis_name();
-  const std::string axis_short = ax.substr(0, ax.find(' '));
-
-  {
-    Figure f{dir + "/energy.png", name + ": energy of the perturbed motion", {}};
-    f.panels.push_back(
-        {"energy (ft lbf, log scale)",
-         {line(r, "total (rigid-body perturbation and elastic modes)", "energy_total_ftlbf"),
-          line(r, "vibrational (elastic modes)", "energy_elastic_ftlbf")},
-         true});
-    draw(f, "energy, total and vibrational");
-  }
-  {
-    Figure f{dir + "/effort.png", name + ": command effort, integral of |command| dt", {}};
-    if (r.has("effort_force_lbf_s")) {
-      f.panels.push_back(
-          {"effort of the forces (lbf s)",
-           {line(r, "vibration control", "effort_force_lbf_s"),
-            line(r, "with the maneuver", "effort_total_force_lbf_s", 1, "lw 2 dt 2")}});
-      f.panels.push_back(
-          {"effort of the moments (ft lbf s)",
-           {line(r, "vibration control", "effort_moment_ftlbf_s"),
-            line(r, "with the maneuver", "effort_total_moment_ftlbf_s", 1, "lw 2 dt 2")}});
-    } else {
-      f.panels.push_back({"effort (lbf s and ft lbf s added)",
-                          {line(r, "vibration control", "effort_lbf_s"),
-                           line(r, "with the maneuver", "effort_total_lbf_s", 1, "lw 2 dt 2")}});
-    }
-    draw(f, "effort, forces and moments");
-  }
-  {
-    Figure f{dir + "/antenna_rotation.png",
-             name + ": antenna (hub) rotation relative to the shuttle",
-             {}};
-    f.panels.push_back(
-        {"antenna rotation (rad)",
-         {line(r, "about x0", "antenna_rot_x0_rad"), line(r, "about y0", "antenna_rot_y0_rad"),
-          line(r, "about z0", "antenna_rot_z0_rad")}});
-    draw(f, "antenna rotation about x0, y0, z0");
-  }
-  if (s && s->sc.maneuver.enabled) {
-    const Profile p = command_profile(r);
-    const double deg = 180 / M_PI;
-    const std::vector<double> pert =
-        r.about_axis("shuttle_rot_x0_rad", "shuttle_rot_y0_rad", "shuttle_rot_z0_rad");
-    const std::vector<double>& ref = r.col("theta_ref_rad");
-    std::vector<double> actual(ref.size()), cmd_err(ref.size());
-    for (std::size_t i = 0; i < ref.size(); ++i) {
-      actual[i] = ref[i] + pert[i];
-      cmd_err[i] = p.theta[i] - ref[i];
-    }
-    const std::string how =
-        s->sc.maneuver.discrete_switching ? "switched at samples" : "continuous switching";
-    Figure f{dir + "/maneuver.png",
-             name + ": rotation about " + ax + ", " + fmt(s->sc.maneuver.angle_rad * deg) +
-                 " deg at M_max " + fmt(s->sc.maneuver.M_max_ftlb) + " ft lbf, " + how,
-             {}};
-    f.panels.push_back({"angle about " + axis_short + " (deg)",
-                        {line(r, "reference (continuous)", ref, deg, "lw 2 dt 2"),
-                         line(r, "commanded profile", p.theta, deg),
-                         line(r, "shuttle (reference + perturbation)", actual, deg, "lw 1")}});
-    f.panels.push_back(
-        {"angle less the reference (deg)",
-         {line(r, "commanded profile", cmd_err, deg), line(r, "shuttle perturbation", pert, deg)}});
-    Panel m{"moment about " + axis_short + " (ft lbf)", {}};
-    Line lm = line(r, "maneuver moment commanded", p.moment);
-    lm.with = "steps";
-    m.lines.push_back(lm);
-    if (r.has("force_shuttle_rx_ftlbf"))
-      m.lines.push_back(line(r, "shuttle actuators' output",
-                             r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf",
-                                          "force_shuttle_rz_ftlbf"),
-                             1, "lw 1"));
-    f.panels.push_back(m);
-    draw(f, "maneuver about " + ax);
-  }
+  energy_figure(r, dir, draw);
+  effort_figure(r, dir, draw);
+  antenna_rotation_figure(r, dir, draw);
+  if (s && s->sc.maneuver.enabled) maneuver_figure(r, dir, draw);
   if (r.has("cmd_shuttle_rx_ftlbf") && r.has("cmd_shuttle_ry_ftlbf") &&
-      r.has("cmd_shuttle_rz_ftlbf")) {
-    Figure f{dir + "/shuttle_torque.png", name + ": torque on the shuttle about " + ax, {}};
-    Line c =
-        line(r, "command",
-             r.about_axis("cmd_shuttle_rx_ftlbf", "cmd_shuttle_ry_ftlbf", "cmd_shuttle_rz_ftlbf"));
-    c.with = "steps";
-    f.panels.push_back({"torque about " + axis_short + " (ft lbf)",
-                        {c, line(r, "actuator output",
-                                 r.about_axis("force_shuttle_rx_ftlbf", "force_shuttle_ry_ftlbf",
-                                              "force_shuttle_rz_ftlbf"),
-                                 1, "lw 1")}});
-    draw(f, "torque on the shuttle about " + ax);
-  }
+      r.has("cmd_shuttle_rz_ftlbf"))
+    shuttle_torque_figure(r, dir, draw);
   if (s && !s->actuators.empty()) {
-    // Every actuator's output (the largest twelve of each kind when there are more).
-    Figure f{dir + "/actuators.png", name + ": actuator outputs", {}};
-    for (int moment = 0; moment < 2; ++moment) {
-      std::vector<std::pair<double, std::size_t>> peak;
-      for (std::size_t i = 0; i < s->actuators.size(); ++i) {
-        const ActuatorSpec& a = s->actuators[i];
-        if ((a.dir >= 3) != (moment == 1)) continue;
-        const std::string c = "force_" + a.name + "_" + unit(a.dir);
-        if (!r.has(c)) continue;
-        double m = 0;
-        for (double v : r.col(c)) m = std::max(m, std::abs(v));
-        peak.push_back({-m, i});
-      }
-      if (peak.empty()) continue;
-      std::stable_sort(peak.begin(), peak.end());
-      const bool some = peak.size() > 12;
-      if (some) peak.resize(12);
-      Panel pa{std::string(moment ? "moment (ft lbf)" : "force (lbf)") +
-                   (some ? ", the 12 largest" : ""),
-               {}};
-      for (const auto& [m, i] : peak) {
-        const ActuatorSpec& a = s->actuators[i];
-        std::string t = a.name;
-        if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
-          t += a.failure == ActuatorSpec::Failure::Dead ? " (dead" : " (stuck";
-        if (a.failure != ActuatorSpec::Failure::None && a.fail_step >= 0)
-          t += " from t = " + fmt(a.fail_step * s->sc.dt_s()) + " s)";
-        pa.lines.push_back(line(r, t, "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5"));
-      }
-      f.panels.push_back(pa);
-    }
-    if (!f.panels.empty()) draw(f, "actuator outputs, forces and moments");
-    // Each failed actuator: its command against its output.
-    Figure ff{dir + "/failed_actuators.png", name + ": failed actuators, command and output", {}};
-    for (const ActuatorSpec& a : s->actuators) {
-      if (a.failure == ActuatorSpec::Failure::None || a.fail_step < 0) continue;
-      const std::string u = a.dir < 3 ? "lbf" : "ft lbf";
-      const double tf = a.fail_step * s->sc.dt_s();
-      Line c = line(r, "command", "cmd_" + a.name + "_" + unit(a.dir));
-      c.with = "steps";
-      ff.panels.push_back(
-          {a.name + " (" + u + ")",
-           {c, line(r, "output", "force_" + a.name + "_" + unit(a.dir), 1, "lw 1.5")},
-           false,
-           "time t (s)",
-           "set arrow 1 from " + fmt(tf, 9) + ", graph 0 to " + fmt(tf, 9) +
-               ", graph 1 nohead dt 3 lc rgb 'red'\nset label 1 " +
-               quoted(a.failure == ActuatorSpec::Failure::Dead ? " dead" : " stuck") + " at " +
-               fmt(tf, 9) + ", graph 0.92 tc rgb 'red'"});
-    }
-    if (!ff.panels.empty()) draw(ff, "failed actuators");
+    actuators_figure(r, dir, draw);
+    failed_actuators_figure(r, dir, draw);
   }
   if (std::ifstream(dir + "/measurements.csv").good()) {
-    const Figure f = sensors_figure(dir, name);
+    const Figure f = sensors_figure(dir, r.name());
     if (!f.panels.empty()) draw(f, "sensor channels as the controllers measured them");
   }
   if (s && r.has("x_" + s->fe.structure.nodes[0].name + "_x_ft")) {
     TimelapseOptions o;
     o.png = dir + "/timelapse.png";
-    o.title = name + ": time-lapse";
+    o.title = r.name() + ": time-lapse";
     const double g = timelapse(r, o);
     written.push_back(o.png);
     if (log) *log << "  " << o.png << ": time-lapse, deformation x" << g << std::endl;
