@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "analysis/report.hpp"
@@ -422,26 +423,33 @@ OrderComparison compare_orders(const std::string& name, const std::string& out, 
   return r;
 }
 
-int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
-  make_dirs(out);
-  int disagreements = 0;
+namespace {
+
+// The page as its sections write it, with what later sections compare with.
+struct Page {
+  Page(const std::string& o, std::ostream& l, const PaperOptions& p) : out(o), log(l), po(p) {}
+  const std::string& out;
+  std::ostream& log;
+  const PaperOptions& po;
   std::ostringstream md;
-  md << "# SCOLE: the numerical results of Sec. VII, measured\n\n"
-     << "Every case below was run in process by `scole paper` from the scenario files in "
-        "`scenarios/` on the calibrated model `models/scole.toml`. Energies are of the "
-        "first-order motion (ft lbf): *total* is the energy of the perturbed motion in all the "
-        "modes modeled (the 6 rigid-body modes' perturbation and the elastic modes: the paper's "
-        "\"total energy\", Figs. 7a and 12a), *vibrational* that of the elastic modes alone "
-        "(the paper's \"modal vibrational energy\", Fig. 11a). Effort is the integral of the "
-        "absolute commands of the vibration control: forces in lbf s and moments in ft lbf s, "
-        "drawn apart; the tables' `effort` adds the two as numbers, as the paper's does. "
-        "`energy integral` is the integral of the total energy over the run (ft lbf s). Each "
-        "claim of the paper stands beside what was measured.\n\n";
-  auto verdict = [&](bool ok) {
+  int disagreements = 0;             // claims not reproduced
+  std::vector<std::string> figures;  // the page's figures, in order
+  // The 30 deg roll's runs (Figs. 5-11), Fig. 5's exaggeration (Figs. 6 and 12 draw with it)
+  // and the comparisons at full order already made.
+  struct Roll30 {
+    Case none, udc, nat, pad, pco, sat;
+    Run rnone, rudc, rnat, rpad, rpco, rsat;
+  };
+  std::unique_ptr<Roll30> roll30;
+  double gain = 0;
+  std::map<std::string, OrderComparison> orders;  // full order against quasi-modal, by case
+
+  // A claim's verdict; a claim not reproduced is counted.
+  const char* verdict(bool ok) {
     if (!ok) ++disagreements;
     return ok ? "**reproduced**" : "**not reproduced** (measured numbers above)";
-  };
-  auto table = [&](const std::vector<Case>& cs) {
+  }
+  void table(const std::vector<Case>& cs) {
     md << "| case | final energy (ft lbf) | peak energy (ft lbf) | energy integral (ft lbf s) | "
           "effort of forces (lbf s) | effort of moments (ft lbf s) | antenna rotation peak x0 "
           "(rad) |\n|---|---|---|---|---|---|---|\n";
@@ -451,30 +459,88 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
          << fmt(num(c, "effort_force_lbf_s")) << " | " << fmt(num(c, "effort_moment_ftlbf_s"))
          << " | " << fmt(c.summary["antenna_rotation_peak"]["x0"].get<double>()) << " |\n";
     md << "\n";
-  };
-  std::vector<std::string> figures;  // the page's figures, in order
-  auto img = [&](const std::string& file, const std::string& alt) {
+  }
+  void img(const std::string& file, const std::string& alt) {
     md << "![" << alt << "](" << file << ")\n\n";
     figures.push_back(file);
-  };
-  const int stages = po.full_order ? 9 : 8;
-  int stage = 0;
-  auto begin = [&](const std::string& what) {
-    log << "[" << ++stage << "/" << stages << "] " << what << std::endl;
-  };
+  }
+  void imgs(std::initializer_list<std::pair<const char*, const char*>> files_and_alts) {
+    for (const auto& [file, alt] : files_and_alts) img(file, alt);
+  }
+  Case run(const std::string& name) { return run_case(name, out, log); }
+};
 
-  begin("Fig. 3: minimum-time maneuvers");
-  std::vector<Case> f3 = {run_case("fig3a_roll30_m20", out, log),
-                          run_case("fig3b_roll180_m20", out, log),
-                          run_case("fig3c_roll180_m60", out, log)};
+// Sec. VII after Fig. 4: the effect of actuator dynamics on the maneuver control, as for the
+// vibration control, grows with the ratio of the mean maneuver rate to the actuators' decay
+// rate |a|. Each Fig. 3 case is run with its moment through the shuttle's moment actuators
+// switched at samples (Figs. 3b, c switch continuously, which applies the moment as commanded
+// and leaves nothing to compare), once through Eq. 27 and once ideally. A lag of 1/|a| behind
+// a rate theta_dot leaves the attitude theta_dot / |a| behind: at the switch, where the rate
+// peaks at twice the mean, about 2 x mean rate / |a|.
+void maneuver_actuator_dynamics(Page& pg) {
+  std::ostringstream& md = pg.md;
+  md << "### The effect of actuator dynamics on the maneuver\n\nPaper (after Fig. 4): as "
+        "for the vibration control, the effect of actuator dynamics on the maneuver grows "
+        "with the ratio of the mean angular maneuver velocity to the actuator decay rate. "
+        "Measured: each Fig. 3 case with its moment switched at samples through the shuttle's "
+        "moment actuators (Figs. 3b and 3c switch continuously, a moment applied as commanded, "
+        "so both are rerun so), once through Eq. 27 (a = -10) and once ideally. The lag leaves "
+        "the shuttle's attitude behind the maneuver's reference: the peak of that error "
+        "(the rigid-body part of the roll's perturbation, from the rigid-body modal coordinates: "
+        "the shuttle's own rotation also carries the appendage's vibration) is the degradation; "
+        "a first-order "
+        "lag behind a rate theta_dot is theta_dot / abs(a), at the switch about 2 x mean rate / "
+        "abs(a).\n\n| case | mean rate / abs(a) (rad) | peak attitude error, Eq. 27 / ideal "
+        "(rad) | its growth over the ideal, / (mean rate / abs(a)) | final energy, Eq. 27 / "
+        "ideal (ft lbf) | peak elastic energy, Eq. 27 / ideal (ft lbf) |\n"
+        "|---|---|---|---|---|---|\n";
+  const char* names[] = {"fig3a_roll30_m20", "fig3b_roll180_m20", "fig3c_roll180_m60"};
+  std::vector<double> ratio, degradation;
+  auto peak_abs = [](const Case& c, const char*) { return peak_rigid_roll_error(Run(c.dir)); };
+  for (int i = 0; i < 3; ++i) {
+    Scenario sc = load_scenario(resolve_scenario(names[i]));
+    sc.maneuver.discrete_switching = true;
+    const Case lag =
+        run_case(names[i], pg.out, pg.log, &sc, std::string(names[i]) + "_sampled_eq27", false);
+    sc.act_dynamics = false;
+    const Case id =
+        run_case(names[i], pg.out, pg.log, &sc, std::string(names[i]) + "_sampled_ideal", false);
+    const double rate = sc.maneuver.angle_rad / num(lag, "maneuver_s");
+    ratio.push_back(rate / std::abs(sc.act_a_per_s));
+    const double el = peak_abs(lag, "shuttle_rot_x0_rad"), ei = peak_abs(id, "shuttle_rot_x0_rad");
+    degradation.push_back(el - ei);
+    md << "| " << names[i] << " | " << fmt(ratio.back()) << " | " << fmt(el) << " / " << fmt(ei)
+       << " | " << fmt((el - ei) / ratio.back()) << " | " << fmt(num(lag, "final_energy")) << " / "
+       << fmt(num(id, "final_energy")) << " | " << fmt(num(lag, "peak_energy_elastic")) << " / "
+       << fmt(num(id, "peak_energy_elastic")) << " |\n";
+  }
+  bool monotone = true;
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t j = 0; j < 3; ++j)
+      if (ratio[i] < ratio[j] && !(degradation[i] < degradation[j])) monotone = false;
+  md << "\nActuator dynamics degrades the maneuver (the attitude error above the ideal one) in "
+        "every case, and more as the ratio grows: "
+     << pg.verdict(monotone && *std::min_element(degradation.begin(), degradation.end()) > 0)
+     << ". The final energy is not the measure: the lag delays the moment's switching without "
+        "changing its impulse or its first moment, so the maneuver ends at the same angle and "
+        "rate, and the smoother moment excites less vibration than the ideal bang-bang (the "
+        "last columns).\n\n";
+}
+
+// Fig. 3: the three minimum-time maneuvers, the overshoot of switching at samples, the effect
+// of actuator dynamics on the maneuver and the uncontrolled 180 deg roll's deformation.
+void fig3_section(Page& pg) {
+  std::ostringstream& md = pg.md;
+  std::vector<Case> f3 = {pg.run("fig3a_roll30_m20"), pg.run("fig3b_roll180_m20"),
+                          pg.run("fig3c_roll180_m60")};
   {
     const char* tag[] = {"a", "b", "c"};
     const char* what[] = {"0 to 30 deg roll, M_max = 20 ft lbf, discrete-time switching",
                           "0 to 180 deg roll, M_max = 20 ft lbf, continuous-time switching",
                           "0 to 180 deg roll, M_max = 60 ft lbf, continuous-time switching"};
     for (int i = 0; i < 3; ++i)
-      fig3(Run(f3[i].dir), out + "/fig3" + tag[i] + ".png",
-           std::string("Fig. 3") + tag[i] + ": " + what[i], log);
+      fig3(Run(f3[i].dir), pg.out + "/fig3" + tag[i] + ".png",
+           std::string("Fig. 3") + tag[i] + ": " + what[i], pg.log);
   }
   const RunSetup s3 = make_setup(load_scenario(resolve_scenario("fig3a_roll30_m20")));
   const double over_deg = s3.command.final_error_rad() * 180 / M_PI;
@@ -491,161 +557,120 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
      << " deg past the target (Fig. 3a, lowest panel). Each "
         "figure shows the switching history (the commanded moment and the actuators' lagging "
         "output), the rate and the angle. "
-     << verdict(over_deg > 0 && num(f3[2], "maneuver_s") < 4) << "\n\n";
-  img("fig3a.png", "Fig. 3a");
-  img("fig3b.png", "Fig. 3b");
-  img("fig3c.png", "Fig. 3c");
-  {
-    // Sec. VII after Fig. 4: the effect of actuator dynamics on the maneuver control, as for
-    // the vibration control, grows with the ratio of the mean maneuver rate to the actuators'
-    // decay rate |a|. Each Fig. 3 case is run with its moment through the shuttle's moment
-    // actuators switched at samples (Figs. 3b, c switch continuously, which applies the moment
-    // as commanded and leaves nothing to compare), once through Eq. 27 and once ideally. A lag
-    // of 1/|a| behind a rate theta_dot leaves the attitude theta_dot / |a| behind: at the
-    // switch, where the rate peaks at twice the mean, about 2 x mean rate / |a|.
-    md << "### The effect of actuator dynamics on the maneuver\n\nPaper (after Fig. 4): as "
-          "for the vibration control, the effect of actuator dynamics on the maneuver grows "
-          "with the ratio of the mean angular maneuver velocity to the actuator decay rate. "
-          "Measured: each Fig. 3 case with its moment switched at samples through the shuttle's "
-          "moment actuators (Figs. 3b and 3c switch continuously, a moment applied as commanded, "
-          "so both are rerun so), once through Eq. 27 (a = -10) and once ideally. The lag leaves "
-          "the shuttle's attitude behind the maneuver's reference: the peak of that error "
-          "(the rigid-body part of the roll's perturbation, from the rigid-body modal coordinates: "
-          "the shuttle's own rotation also carries the appendage's vibration) is the degradation; "
-          "a first-order "
-          "lag behind a rate theta_dot is theta_dot / abs(a), at the switch about 2 x mean rate / "
-          "abs(a).\n\n| case | mean rate / abs(a) (rad) | peak attitude error, Eq. 27 / ideal "
-          "(rad) | its growth over the ideal, / (mean rate / abs(a)) | final energy, Eq. 27 / "
-          "ideal (ft lbf) | peak elastic energy, Eq. 27 / ideal (ft lbf) |\n"
-          "|---|---|---|---|---|---|\n";
-    const char* names[] = {"fig3a_roll30_m20", "fig3b_roll180_m20", "fig3c_roll180_m60"};
-    std::vector<double> ratio, degradation;
-    auto peak_abs = [](const Case& c, const char*) { return peak_rigid_roll_error(Run(c.dir)); };
-    for (int i = 0; i < 3; ++i) {
-      Scenario sc = load_scenario(resolve_scenario(names[i]));
-      sc.maneuver.discrete_switching = true;
-      const Case lag =
-          run_case(names[i], out, log, &sc, std::string(names[i]) + "_sampled_eq27", false);
-      sc.act_dynamics = false;
-      const Case id =
-          run_case(names[i], out, log, &sc, std::string(names[i]) + "_sampled_ideal", false);
-      const double rate = sc.maneuver.angle_rad / num(lag, "maneuver_s");
-      ratio.push_back(rate / std::abs(sc.act_a_per_s));
-      const double el = peak_abs(lag, "shuttle_rot_x0_rad"),
-                   ei = peak_abs(id, "shuttle_rot_x0_rad");
-      degradation.push_back(el - ei);
-      md << "| " << names[i] << " | " << fmt(ratio.back()) << " | " << fmt(el) << " / " << fmt(ei)
-         << " | " << fmt((el - ei) / ratio.back()) << " | " << fmt(num(lag, "final_energy"))
-         << " / " << fmt(num(id, "final_energy")) << " | " << fmt(num(lag, "peak_energy_elastic"))
-         << " / " << fmt(num(id, "peak_energy_elastic")) << " |\n";
-    }
-    bool monotone = true;
-    for (size_t i = 0; i < 3; ++i)
-      for (size_t j = 0; j < 3; ++j)
-        if (ratio[i] < ratio[j] && !(degradation[i] < degradation[j])) monotone = false;
-    md << "\nActuator dynamics degrades the maneuver (the attitude error above the ideal one) in "
-          "every case, and more as the ratio grows: "
-       << verdict(monotone && *std::min_element(degradation.begin(), degradation.end()) > 0)
-       << ". The final energy is not the measure: the lag delays the moment's switching without "
-          "changing its impulse or its first moment, so the maneuver ends at the same angle and "
-          "rate, and the smoother moment excites less vibration than the ideal bang-bang (the "
-          "last columns).\n\n";
-  }
+     << pg.verdict(over_deg > 0 && num(f3[2], "maneuver_s") < 4) << "\n\n";
+  pg.imgs({{"fig3a.png", "Fig. 3a"}, {"fig3b.png", "Fig. 3b"}, {"fig3c.png", "Fig. 3c"}});
+  maneuver_actuator_dynamics(pg);
   md << "The uncontrolled 180 deg roll at 60 ft-lb: the paper reports deformations exceeding the "
         "small-motion assumption. Measured: antenna rotation relative to the shuttle up to "
      << fmt(f3[2].summary["antenna_rotation_peak"]["x0"].get<double>()) << " rad, peak energy "
      << fmt(num(f3[2], "peak_energy"))
      << " ft lbf; the run stays within the configured small-motion limits (0.35 rad), so on the "
         "calibrated model the linear theory does not break down here.\n\n";
+}
 
-  begin("Fig. 4: impulse, natural control, sweep of a");
+// One panel of Fig. 4: the impulse case `base` under natural control with and without the
+// actuator dynamics in the law, over a sweep of a; its rows of the table. Returns whether the
+// law with the actuator dynamics did better at every a.
+bool fig4_case(Page& pg, const char* base) {
+  Line with, without;
+  with.title = "natural control with actuator dynamics";
+  with.with = "linespoints";
+  with.style = "pt 7 lw 2";
+  without.title = "classical natural control (+)";
+  without.with = "points";
+  without.style = "pt 1 ps 2 lw 2";
+  without.label_offset = "0.8,-0.8";
+  with.label_offset = "-3.5,0.9";
+  double R = 0;
+  bool ok = true;
+  for (double a : {-2.0, -5.0, -10.0, -20.0, -50.0}) {
+    Scenario sc = load_scenario(resolve_scenario(base));
+    sc.act_a_per_s = a;
+    sc.act_b = -a;
+    sc.controller.numbers["actuator_dynamics"] = 1;
+    R = sc.controller.numbers["R"];
+    std::ostringstream lab;
+    lab << base << "_a" << -a;
+    const Case w = run_case(base, pg.out, pg.log, &sc, lab.str() + "_with");
+    sc.controller.numbers["actuator_dynamics"] = 0;
+    const Case wo = run_case(base, pg.out, pg.log, &sc, lab.str() + "_classical");
+    const std::string a_text = fmt(a);
+    with.x.push_back(num(w, "effort"));
+    with.y.push_back(num(w, "energy_integral"));
+    with.labels.push_back(a_text);
+    without.x.push_back(num(wo, "effort"));
+    without.y.push_back(num(wo, "energy_integral"));
+    without.labels.push_back(a_text);
+    pg.md << "| " << R << " | " << a << " | " << fmt(num(w, "energy_integral")) << " / "
+          << fmt(num(wo, "energy_integral")) << " | " << fmt(num(w, "effort")) << " / "
+          << fmt(num(wo, "effort")) << " |\n";
+    ok = ok && num(w, "energy_integral") < num(wo, "energy_integral");
+  }
+  Figure f{pg.out + "/" + base + ".png",
+           std::string("Fig. 4") + (base[4] == 'a' ? "a" : "b") +
+               ": 5 lb impulse in y0, natural "
+               "control of 10 of 15 modes, R = " +
+               fmt(R) + ", q = 1; points labelled with a (1/s)",
+           {}};
+  f.panels.push_back({"energy integral (ft lbf s)",
+                      {with, without},
+                      false,
+                      "effort (lbf s of the forces + ft lbf s of the moments)",
+                      range_xy(with, without)});
+  f.panel_height_px = 520;
+  plot::draw(f);
+  pg.log << "  drew " << f.png << std::endl;
+  return ok;
+}
+
+void fig4_section(Page& pg) {
+  std::ostringstream& md = pg.md;
   md << "## Fig. 4: actuator dynamics in the law\n\nPaper: including actuator dynamics in the "
         "natural-control law improves the performance in all cases; the difference vanishes as "
         "a -> -inf and grows as R decreases.\n\n| R | a (1/s) | energy integral (ft lbf s), with / "
         "without | effort (lbf s + ft lbf s), with / without |\n|---|---|---|---|\n";
   bool f4ok = true;
-  for (const char* base : {"fig4a_impulse_r05", "fig4b_impulse_r01"}) {
-    Line with, without;
-    with.title = "natural control with actuator dynamics";
-    with.with = "linespoints";
-    with.style = "pt 7 lw 2";
-    without.title = "classical natural control (+)";
-    without.with = "points";
-    without.style = "pt 1 ps 2 lw 2";
-    without.label_offset = "0.8,-0.8";
-    with.label_offset = "-3.5,0.9";
-    double R = 0;
-    for (double a : {-2.0, -5.0, -10.0, -20.0, -50.0}) {
-      Scenario sc = load_scenario(resolve_scenario(base));
-      sc.act_a_per_s = a;
-      sc.act_b = -a;
-      sc.controller.numbers["actuator_dynamics"] = 1;
-      R = sc.controller.numbers["R"];
-      std::ostringstream lab;
-      lab << base << "_a" << -a;
-      const Case w = run_case(base, out, log, &sc, lab.str() + "_with");
-      sc.controller.numbers["actuator_dynamics"] = 0;
-      const Case wo = run_case(base, out, log, &sc, lab.str() + "_classical");
-      const std::string a_text = fmt(a);
-      with.x.push_back(num(w, "effort"));
-      with.y.push_back(num(w, "energy_integral"));
-      with.labels.push_back(a_text);
-      without.x.push_back(num(wo, "effort"));
-      without.y.push_back(num(wo, "energy_integral"));
-      without.labels.push_back(a_text);
-      md << "| " << R << " | " << a << " | " << fmt(num(w, "energy_integral")) << " / "
-         << fmt(num(wo, "energy_integral")) << " | " << fmt(num(w, "effort")) << " / "
-         << fmt(num(wo, "effort")) << " |\n";
-      f4ok = f4ok && num(w, "energy_integral") < num(wo, "energy_integral");
-    }
-    Figure f{out + "/" + base + ".png",
-             std::string("Fig. 4") + (base[4] == 'a' ? "a" : "b") +
-                 ": 5 lb impulse in y0, natural "
-                 "control of 10 of 15 modes, R = " +
-                 fmt(R) + ", q = 1; points labelled with a (1/s)",
-             {}};
-    f.panels.push_back({"energy integral (ft lbf s)",
-                        {with, without},
-                        false,
-                        "effort (lbf s of the forces + ft lbf s of the moments)",
-                        range_xy(with, without)});
-    f.panel_height_px = 520;
-    plot::draw(f);
-    log << "  drew " << f.png << std::endl;
-  }
-  md << "\n" << verdict(f4ok) << "\n\n";
-  img("fig4a_impulse_r05.png", "Fig. 4a");
-  img("fig4b_impulse_r01.png", "Fig. 4b");
+  for (const char* base : {"fig4a_impulse_r05", "fig4b_impulse_r01"})
+    f4ok = fig4_case(pg, base) && f4ok;
+  md << "\n" << pg.verdict(f4ok) << "\n\n";
+  pg.imgs({{"fig4a_impulse_r05.png", "Fig. 4a"}, {"fig4b_impulse_r01.png", "Fig. 4b"}});
+}
 
-  begin("Fig. 5-11: 30 deg roll, four vibration controls, saturation");
-  const Case none = run_case("fig5_roll30_none", out, log);
-  const Case udc = run_case("fig6_roll30_udc10", out, log);
-  const Case nat = run_case("fig7_roll30_natural_distributed", out, log);
-  const Case pad = run_case("fig7_roll30_projact_distsense", out, log);
-  const Case pco = run_case("fig7_roll30_projected_collocated", out, log);
-  const Case sat = run_case("fig10_roll30_udc10_saturated", out, log);
+// The six runs of the 30 deg roll that Figs. 5-11 and Sec. VIII compare, each one's figures.
+void roll30_runs(Page& pg) {
+  const Case none = pg.run("fig5_roll30_none");
+  const Case udc = pg.run("fig6_roll30_udc10");
+  const Case nat = pg.run("fig7_roll30_natural_distributed");
+  const Case pad = pg.run("fig7_roll30_projact_distsense");
+  const Case pco = pg.run("fig7_roll30_projected_collocated");
+  const Case sat = pg.run("fig10_roll30_udc10_saturated");
   for (const Case* c : {&none, &udc, &nat, &pad, &pco, &sat}) {
-    log << "  plotting " << c->dir << std::endl;
+    pg.log << "  plotting " << c->dir << std::endl;
     plot_run(c->dir);
   }
-  const Run rnone(none.dir), rudc(udc.dir), rnat(nat.dir), rpad(pad.dir), rpco(pco.dir),
-      rsat(sat.dir);
+  pg.roll30 = std::make_unique<Page::Roll30>(
+      Page::Roll30{none, udc, nat, pad, pco, sat, Run(none.dir), Run(udc.dir), Run(nat.dir),
+                   Run(pad.dir), Run(pco.dir), Run(sat.dir)});
+}
 
-  begin("Fig. 5, 6: time-lapses of the 30 deg roll");
+void fig5_6_section(Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
   // One exaggeration and the same instants for the compared time-lapses.
   TimelapseOptions t5;
-  t5.png = out + "/fig5.png";
+  t5.png = pg.out + "/fig5.png";
   t5.title = "Fig. 5: 30 deg roll, no vibration control";
-  t5.times_s = timelapse_times(rnone);
-  const double gain = timelapse(rnone, t5);
+  t5.times_s = timelapse_times(r.rnone);
+  pg.gain = timelapse(r.rnone, t5);
+  const double gain = pg.gain;
   TimelapseOptions t6 = t5;
-  t6.png = out + "/fig6.png";
+  t6.png = pg.out + "/fig6.png";
   t6.title = "Fig. 6: 30 deg roll, uniform damping control, 10 actuators";
   t6.gain = gain;
-  t6.extremes_of = &rnone;
+  t6.extremes_of = &r.rnone;
   t6.extremes_name = "no control";
-  timelapse(rudc, t6);
-  log << "  drew " << t5.png << ", " << t6.png << " (deformation x" << gain << ")" << std::endl;
+  timelapse(r.rudc, t6);
+  pg.log << "  drew " << t5.png << ", " << t6.png << " (deformation x" << gain << ")" << std::endl;
+  std::ostringstream& md = pg.md;
   std::string times;
   for (double x : t5.times_s) times += (times.empty() ? "" : ", ") + fmt(x);
   md << "## Fig. 5 and 6: time-lapse of the 30 deg roll\n\nPaper: without vibration control the "
@@ -661,75 +686,86 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
      << times
      << " s), the largest lag and the largest forward bounce "
         "among them.\n\n";
-  table({none, udc});
-  md << verdict(num(udc, "final_energy") < 1e-3 * num(none, "final_energy")) << "\n\n";
-  img("fig5.png", "Fig. 5");
-  img("fig6.png", "Fig. 6");
+  pg.table({r.none, r.udc});
+  md << pg.verdict(num(r.udc, "final_energy") < 1e-3 * num(r.none, "final_energy")) << "\n\n";
+  pg.imgs({{"fig5.png", "Fig. 5"}, {"fig6.png", "Fig. 6"}});
+}
 
-  begin("Fig. 7-11: energy, effort, antenna rotation, torque, saturation");
-  const std::vector<Compared> four = {{"natural, distributed", &rnat},
-                                      {"projected actuating, distributed sensing", &rpad},
-                                      {"projected sensing and actuating (10 collocated)", &rpco},
-                                      {"uniform damping (10 collocated)", &rudc}};
-  {
-    Figure f{out + "/fig7a.png", "Fig. 7a: total energy, 30 deg roll", {}};
-    f.panels.push_back(
-        compare(four, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
-    plot::draw(f);
-    Figure e{out + "/fig7b.png", "Fig. 7b: command effort of the vibration control, 30 deg roll",
-             effort_panels(four)};
-    plot::draw(e);
-    Figure a{
-        out + "/fig8.png", "Fig. 8: antenna rotation relative to the shuttle, 30 deg roll", {}};
-    for (const char* axn : {"x0", "y0", "z0"})
-      a.panels.push_back(compare(four, std::string("antenna_rot_") + axn + "_rad",
-                                 std::string(axn[0] == 'x'   ? "a) "
-                                             : axn[0] == 'y' ? "b) "
-                                                             : "c) ") +
-                                     "rotation about " + axn + " (rad)"));
-    a.panel_height_px = 300;
-    plot::draw(a);
-    Figure q{out + "/fig9.png",
-             "Fig. 9: torque on the shuttle about x0, 30 deg roll, uniform damping",
-             {}};
-    Line c = line(rudc, "command (maneuver and vibration control)", "cmd_shuttle_rx_ftlbf");
-    c.with = "steps";
-    q.panels.push_back({"torque about x0 (ft lbf)",
-                        {c, line(rudc, "actuator output", "force_shuttle_rx_ftlbf", 1, "lw 1")}});
-    plot::draw(q);
-    // Fig. 10: the y0 thruster at the hub, unlimited and clipped.
-    double limit = INFINITY;
-    for (const auto& a2 : rsat.setup()->actuators)
-      if (a2.name == "hub_y") limit = a2.saturation;
-    std::vector<double> clipped = rsat.col("cmd_hub_y_lbf");
-    for (double& v : clipped) v = std::clamp(v, -limit, limit);
-    Figure s10{
-        out + "/fig10.png", "Fig. 10: force command of the y0 thruster at the antenna hub", {}};
-    Line lu = line(rudc, "unlimited", "cmd_hub_y_lbf");
-    Line lr = line(rsat, "saturated run: the law's command", "cmd_hub_y_lbf", 1,
-                   "lw 1 dt 2 lc rgb 'gray40'");
-    Line lc = line(rsat, "saturated run: clipped to +-" + fmt(limit) + " lbf (applied)", clipped);
-    for (Line* l : {&lu, &lr, &lc}) l->with = "steps";
-    s10.panels.push_back({"force command (lbf)", {lu, lr, lc}});
-    s10.panels.back().extra = "set xrange [0:6]";
-    plot::draw(s10);
-    Figure e11{out + "/fig11a.png", "Fig. 11a: vibrational energy with and without saturation", {}};
-    e11.panels.push_back(compare({{"unlimited", &rudc}, {"saturated", &rsat}},
-                                 "energy_elastic_ftlbf", "vibrational energy (ft lbf, log scale)",
-                                 true));
-    plot::draw(e11);
-    Figure f11{out + "/fig11b.png", "Fig. 11b: effort with and without saturation",
-               effort_panels({{"unlimited", &rudc}, {"saturated", &rsat}})};
-    plot::draw(f11);
-    log << "  drew fig7a, fig7b, fig8, fig9, fig10, fig11a, fig11b" << std::endl;
-  }
+// Fig. 10: the y0 thruster at the hub, unlimited and clipped.
+void draw_fig10(const Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
+  double limit = INFINITY;
+  for (const auto& a2 : r.rsat.setup()->actuators)
+    if (a2.name == "hub_y") limit = a2.saturation;
+  std::vector<double> clipped = r.rsat.col("cmd_hub_y_lbf");
+  for (double& v : clipped) v = std::clamp(v, -limit, limit);
+  Figure s10{
+      pg.out + "/fig10.png", "Fig. 10: force command of the y0 thruster at the antenna hub", {}};
+  Line lu = line(r.rudc, "unlimited", "cmd_hub_y_lbf");
+  Line lr = line(r.rsat, "saturated run: the law's command", "cmd_hub_y_lbf", 1,
+                 "lw 1 dt 2 lc rgb 'gray40'");
+  Line lc = line(r.rsat, "saturated run: clipped to +-" + fmt(limit) + " lbf (applied)", clipped);
+  for (Line* l : {&lu, &lr, &lc}) l->with = "steps";
+  s10.panels.push_back({"force command (lbf)", {lu, lr, lc}});
+  s10.panels.back().extra = "set xrange [0:6]";
+  plot::draw(s10);
+}
+
+// Figs. 7-11 of the 30 deg roll: energy, effort, antenna rotation, torque, saturation.
+void draw_fig7_11(const Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
+  const std::string& out = pg.out;
+  const std::vector<Compared> four = {{"natural, distributed", &r.rnat},
+                                      {"projected actuating, distributed sensing", &r.rpad},
+                                      {"projected sensing and actuating (10 collocated)", &r.rpco},
+                                      {"uniform damping (10 collocated)", &r.rudc}};
+  Figure f{out + "/fig7a.png", "Fig. 7a: total energy, 30 deg roll", {}};
+  f.panels.push_back(compare(four, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
+  plot::draw(f);
+  Figure e{out + "/fig7b.png", "Fig. 7b: command effort of the vibration control, 30 deg roll",
+           effort_panels(four)};
+  plot::draw(e);
+  Figure a{out + "/fig8.png", "Fig. 8: antenna rotation relative to the shuttle, 30 deg roll", {}};
+  for (const char* axn : {"x0", "y0", "z0"})
+    a.panels.push_back(compare(four, std::string("antenna_rot_") + axn + "_rad",
+                               std::string(axn[0] == 'x'   ? "a) "
+                                           : axn[0] == 'y' ? "b) "
+                                                           : "c) ") +
+                                   "rotation about " + axn + " (rad)"));
+  a.panel_height_px = 300;
+  plot::draw(a);
+  Figure q{out + "/fig9.png",
+           "Fig. 9: torque on the shuttle about x0, 30 deg roll, uniform damping",
+           {}};
+  Line c = line(r.rudc, "command (maneuver and vibration control)", "cmd_shuttle_rx_ftlbf");
+  c.with = "steps";
+  q.panels.push_back({"torque about x0 (ft lbf)",
+                      {c, line(r.rudc, "actuator output", "force_shuttle_rx_ftlbf", 1, "lw 1")}});
+  plot::draw(q);
+  draw_fig10(pg);
+  Figure e11{out + "/fig11a.png", "Fig. 11a: vibrational energy with and without saturation", {}};
+  e11.panels.push_back(compare({{"unlimited", &r.rudc}, {"saturated", &r.rsat}},
+                               "energy_elastic_ftlbf", "vibrational energy (ft lbf, log scale)",
+                               true));
+  plot::draw(e11);
+  Figure f11{out + "/fig11b.png", "Fig. 11b: effort with and without saturation",
+             effort_panels({{"unlimited", &r.rudc}, {"saturated", &r.rsat}})};
+  plot::draw(f11);
+  pg.log << "  drew fig7a, fig7b, fig8, fig9, fig10, fig11a, fig11b" << std::endl;
+}
+
+// Fig. 7 and 8's claims: the four implementations against each other and no control.
+void fig7_8_text(Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
+  const Case &none = r.none, &udc = r.udc, &nat = r.nat, &pad = r.pad, &pco = r.pco;
+  std::ostringstream& md = pg.md;
   md << "## Fig. 7 and 8: four implementations, 30 deg roll\n\nPaper: energy is lower than "
         "without control in all four; distributed sensors and actuators are best by far; UDC "
         "performs almost as well as projected actuating with distributed sensing; projected "
         "sensing and actuating with the same collocated sensors is clearly inferior to UDC. "
         "Fig. 7a draws the total energy (the paper: \"the total energy in the system\"); the "
         "uncontrolled case is in the table, not in the figure, as in the paper (its Ref. 2).\n\n";
-  table({nat, pad, udc, pco, none});
+  pg.table({nat, pad, udc, pco, none});
   const bool f7a = num(nat, "energy_integral") <
                    std::min({num(pad, "energy_integral"), num(udc, "energy_integral"),
                              num(pco, "energy_integral")});
@@ -738,146 +774,158 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
   const bool f7c =
       std::max({num(nat, "final_energy"), num(pad, "final_energy"), num(udc, "final_energy"),
                 num(pco, "final_energy")}) < num(none, "final_energy");
-  md << "- all controlled cases below the uncontrolled one: " << verdict(f7c) << "\n"
-     << "- distributed natural control best: " << verdict(f7a) << "\n"
-     << "- UDC better than projected sensing and actuating: " << verdict(f7b) << "\n"
+  md << "- all controlled cases below the uncontrolled one: " << pg.verdict(f7c) << "\n"
+     << "- distributed natural control best: " << pg.verdict(f7a) << "\n"
+     << "- UDC better than projected sensing and actuating: " << pg.verdict(f7b) << "\n"
      << "- UDC compared with projected actuating and distributed sensing: energy integral "
      << fmt(num(udc, "energy_integral")) << " vs " << fmt(num(pad, "energy_integral"))
      << ", final energy " << fmt(num(udc, "final_energy")) << " vs "
      << fmt(num(pad, "final_energy")) << " (the paper: almost as good).\n\n";
-  img("fig7a.png", "Fig. 7a");
-  img("fig7b.png", "Fig. 7b");
-  img("fig8.png", "Fig. 8");
-  truth_richer_than_design(md, out, log,
-                           {{"none", &none},
-                            {"UDC, 10 pairs", &udc},
-                            {"natural, distributed", &nat},
-                            {"projected, collocated", &pco}});
-  std::map<std::string, OrderComparison> orders;  // full order against quasi-modal, by case
-  if (po.full_order) {
-    // The richest truth of all: every DOF of the mesh against the 15-mode design.
-    const std::string pc = "fig7_roll30_projected_collocated";
-    orders.emplace(pc, compare_orders(pc, out, log));
-    const OrderComparison& c = orders.at(pc);
-    md << "At full order (every DOF of the mesh, " << c.dof << ", against the same 15-mode "
-       << "design; the table of full order against quasi-modal below), projected sensing and "
-          "actuating with the 10 collocated pairs ";
-    if (!c.full_failure.empty())
-      md << "does not survive: the run " << c.full_failure << ", the peak energy "
-         << fmt(c.full.peak_energy) << " ft lbf against " << fmt(c.quasi.peak_energy)
-         << " quasi-modal. The same law on the 30-mode plant above stays bounded, so what "
-            "grows is in the modes past the 30th: spillover, the 10 sensors' pseudo-inverse "
-            "estimates of the 15 design modes seeing the unmodeled ones and the projected forces "
-            "feeding them back.\n\n";
-    else
-      md << "runs to the end, final energy " << fmt(c.full.final_energy) << " against "
-         << fmt(c.quasi.final_energy) << " ft lbf quasi-modal.\n\n";
-  }
+  pg.imgs({{"fig7a.png", "Fig. 7a"}, {"fig7b.png", "Fig. 7b"}, {"fig8.png", "Fig. 8"}});
+}
+
+// The richest truth of all: every DOF of the mesh against the 15-mode design, for projected
+// sensing and actuating with the 10 collocated pairs.
+void full_order_projected(Page& pg) {
+  std::ostringstream& md = pg.md;
+  const std::string pc = "fig7_roll30_projected_collocated";
+  pg.orders.emplace(pc, compare_orders(pc, pg.out, pg.log));
+  const OrderComparison& c = pg.orders.at(pc);
+  md << "At full order (every DOF of the mesh, " << c.dof << ", against the same 15-mode "
+     << "design; the table of full order against quasi-modal below), projected sensing and "
+        "actuating with the 10 collocated pairs ";
+  if (!c.full_failure.empty())
+    md << "does not survive: the run " << c.full_failure << ", the peak energy "
+       << fmt(c.full.peak_energy) << " ft lbf against " << fmt(c.quasi.peak_energy)
+       << " quasi-modal. The same law on the 30-mode plant above stays bounded, so what "
+          "grows is in the modes past the 30th: spillover, the 10 sensors' pseudo-inverse "
+          "estimates of the 15 design modes seeing the unmodeled ones and the projected forces "
+          "feeding them back.\n\n";
+  else
+    md << "runs to the end, final energy " << fmt(c.full.final_energy) << " against "
+       << fmt(c.quasi.final_energy) << " ft lbf quasi-modal.\n\n";
+}
+
+void fig7_11_section(Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
+  std::ostringstream& md = pg.md;
+  draw_fig7_11(pg);
+  fig7_8_text(pg);
+  truth_richer_than_design(md, pg.out, pg.log,
+                           {{"none", &r.none},
+                            {"UDC, 10 pairs", &r.udc},
+                            {"natural, distributed", &r.nat},
+                            {"projected, collocated", &r.pco}});
+  if (pg.po.full_order) full_order_projected(pg);
 
   md << "## Fig. 9: torque on the shuttle about x0 (UDC, 30 deg)\n\nThe command (the maneuver's "
         "moment switched at samples plus the vibration control's) and the actuator's output "
         "through Eq. 27.\n\n";
-  img("fig9.png", "Fig. 9");
+  pg.img("fig9.png", "Fig. 9");
 
   md << "## Fig. 10 and 11: saturation\n\nPaper: truncating the commands (shuttle 2 lb and 20 "
         "ft-lb, thrusters 0.15 lb) increases the vibrational energy and the overall effort, "
         "though the control remains effective. Fig. 10 shows the hub's y0 thruster: the "
         "unlimited run's command, and in the saturated run the law's command and what is "
         "applied after clipping.\n\n";
-  table({udc, sat});
-  md << "Vibrational energy at the end: " << fmt(num(udc, "final_energy_elastic"))
-     << " (unlimited) vs " << fmt(num(sat, "final_energy_elastic")) << " ft lbf (saturated). "
-     << verdict(num(sat, "energy_integral") > num(udc, "energy_integral") &&
-                num(sat, "effort") > num(udc, "effort"))
+  pg.table({r.udc, r.sat});
+  md << "Vibrational energy at the end: " << fmt(num(r.udc, "final_energy_elastic"))
+     << " (unlimited) vs " << fmt(num(r.sat, "final_energy_elastic")) << " ft lbf (saturated). "
+     << pg.verdict(num(r.sat, "energy_integral") > num(r.udc, "energy_integral") &&
+                   num(r.sat, "effort") > num(r.udc, "effort"))
      << "\n\n";
-  img("fig10.png", "Fig. 10");
-  img("fig11a.png", "Fig. 11a");
-  img("fig11b.png", "Fig. 11b");
+  pg.imgs({{"fig10.png", "Fig. 10"}, {"fig11a.png", "Fig. 11a"}, {"fig11b.png", "Fig. 11b"}});
+}
 
-  begin("Fig. 12: 180 deg roll at 60 ft-lb");
-  const Case n12 = run_case("fig12_roll180_natural_distributed", out, log);
-  const Case u10 = run_case("fig12_roll180_udc10", out, log);
-  const Case u12 = run_case("fig12_roll180_udc12", out, log);
-  const Run rn12(n12.dir), ru10(u10.dir), ru12(u12.dir);
-  const std::vector<Compared> three = {{"natural, distributed", &rn12},
-                                       {"uniform damping, 10 actuators", &ru10},
-                                       {"uniform damping, 12 actuators", &ru12}};
-  {
-    Figure f{out + "/fig12a.png", "Fig. 12a: total modal energy, 180 deg roll at 60 ft lbf", {}};
-    f.panels.push_back(
-        compare(three, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
-    plot::draw(f);
-    Figure e{out + "/fig12b.png", "Fig. 12b: command effort, 180 deg roll", effort_panels(three)};
-    plot::draw(e);
-    Figure a{out + "/fig12c.png", "Fig. 12c: antenna hub rotation about x0, 180 deg roll", {}};
-    a.panels.push_back(compare(three, "antenna_rot_x0_rad", "rotation about x0 (rad)"));
-    plot::draw(a);
-    TimelapseOptions t;
-    t.gain = gain;
-    t.times_s = timelapse_times(rn12);
-    const char* files[] = {"fig12_natural.png", "fig12_udc10.png", "fig12_udc12.png"};
-    for (int i = 0; i < 3; ++i) {
-      t.png = out + "/" + files[i];
-      t.title =
-          "Fig. 12 (time-lapse): 180 deg roll at 60 ft lbf, " + three[static_cast<size_t>(i)].title;
-      if (i > 0) {
-        t.extremes_of = &rn12;
-        t.extremes_name = three[0].title;
-      }
-      timelapse(*three[static_cast<size_t>(i)].run, t);
+// Fig. 12's energy, effort and rotation, and its three time-lapses at Fig. 5's exaggeration.
+void draw_fig12(const Page& pg, const std::vector<Compared>& three) {
+  const std::string& out = pg.out;
+  Figure f{out + "/fig12a.png", "Fig. 12a: total modal energy, 180 deg roll at 60 ft lbf", {}};
+  f.panels.push_back(
+      compare(three, "energy_total_ftlbf", "total energy (ft lbf, log scale)", true));
+  plot::draw(f);
+  Figure e{out + "/fig12b.png", "Fig. 12b: command effort, 180 deg roll", effort_panels(three)};
+  plot::draw(e);
+  Figure a{out + "/fig12c.png", "Fig. 12c: antenna hub rotation about x0, 180 deg roll", {}};
+  a.panels.push_back(compare(three, "antenna_rot_x0_rad", "rotation about x0 (rad)"));
+  plot::draw(a);
+  TimelapseOptions t;
+  t.gain = pg.gain;
+  t.times_s = timelapse_times(*three[0].run);
+  const char* files[] = {"fig12_natural.png", "fig12_udc10.png", "fig12_udc12.png"};
+  for (int i = 0; i < 3; ++i) {
+    t.png = out + "/" + files[i];
+    t.title =
+        "Fig. 12 (time-lapse): 180 deg roll at 60 ft lbf, " + three[static_cast<size_t>(i)].title;
+    if (i > 0) {
+      t.extremes_of = three[0].run;
+      t.extremes_name = three[0].title;
     }
-    log << "  drew fig12a, fig12b, fig12c and the three time-lapses" << std::endl;
+    timelapse(*three[static_cast<size_t>(i)].run, t);
   }
+  pg.log << "  drew fig12a, fig12b, fig12c and the three time-lapses" << std::endl;
+}
+
+void fig12_section(Page& pg) {
+  std::ostringstream& md = pg.md;
+  const Case n12 = pg.run("fig12_roll180_natural_distributed");
+  const Case u10 = pg.run("fig12_roll180_udc10");
+  const Case u12 = pg.run("fig12_roll180_udc12");
+  const Run rn12(n12.dir), ru10(u10.dir), ru12(u12.dir);
+  draw_fig12(pg, {{"natural, distributed", &rn12},
+                  {"uniform damping, 10 actuators", &ru10},
+                  {"uniform damping, 12 actuators", &ru12}});
   md << "## Fig. 12: 180 deg roll at 60 ft-lb\n\nPaper: the time-lapse plots show no discernible "
         "deformation with any of the three; the two more thrusters give much better performance "
         "and about 50 % less effort. The time-lapses below use Fig. 5's exaggeration x"
-     << fmt(gain) << ".\n\n";
-  table({n12, u10, u12});
+     << fmt(pg.gain) << ".\n\n";
+  pg.table({n12, u10, u12});
   const double ratio = num(u12, "effort") / num(u10, "effort");
   md << "- better performance with 12 actuators (energy integral "
      << fmt(num(u12, "energy_integral")) << " vs " << fmt(num(u10, "energy_integral")) << ", final "
      << fmt(num(u12, "final_energy")) << " vs " << fmt(num(u10, "final_energy"))
-     << "): " << verdict(num(u12, "final_energy") < num(u10, "final_energy"))
+     << "): " << pg.verdict(num(u12, "final_energy") < num(u10, "final_energy"))
      << "\n- effort with 12 / with 10: " << fmt(ratio)
-     << " (the paper: about 0.5): " << verdict(ratio < 0.75)
+     << " (the paper: about 0.5): " << pg.verdict(ratio < 0.75)
      << ". On the calibrated model the vibration-control effort is spent almost entirely by the "
         "shuttle's actuators correcting the rigid-body error of the sampled maneuver, which the "
         "two thrusters do not change.\n\n";
-  img("fig12a.png", "Fig. 12a");
-  img("fig12b.png", "Fig. 12b");
-  img("fig12c.png", "Fig. 12c");
-  img("fig12_natural.png", "Fig. 12, time-lapse, natural control");
-  img("fig12_udc10.png", "Fig. 12, time-lapse, UDC 10");
-  img("fig12_udc12.png", "Fig. 12, time-lapse, UDC 12");
+  pg.imgs({{"fig12a.png", "Fig. 12a"},
+           {"fig12b.png", "Fig. 12b"},
+           {"fig12c.png", "Fig. 12c"},
+           {"fig12_natural.png", "Fig. 12, time-lapse, natural control"},
+           {"fig12_udc10.png", "Fig. 12, time-lapse, UDC 10"},
+           {"fig12_udc12.png", "Fig. 12, time-lapse, UDC 12"}});
+}
 
-  begin("Sec. VIII: mass-matrix distributions, actuator locations");
-  md << verdict(mass_distribution_section(md, out, log, none)) << "\n\n";
-  {
-    const auto [man_ok, udc_ok] = placement_section(md, out, log, none, udc);
-    md << "\n\n- the maneuver: " << verdict(man_ok)
-       << "\n- the vibration control: " << verdict(udc_ok) << "\n\n";
-  }
+void sec8_section(Page& pg) {
+  const Page::Roll30& r = *pg.roll30;
+  pg.md << pg.verdict(mass_distribution_section(pg.md, pg.out, pg.log, r.none)) << "\n\n";
+  const auto [man_ok, udc_ok] = placement_section(pg.md, pg.out, pg.log, r.none, r.udc);
+  pg.md << "\n\n- the maneuver: " << pg.verdict(man_ok)
+        << "\n- the vibration control: " << pg.verdict(udc_ok) << "\n\n";
+}
 
-  if (po.full_order) {
-    begin("full order against quasi-modal");
-    full_order_section(md, out, log, orders);
-  }
-  begin("writing paper.md");
-  md << "## Reproduce\n\n    build/bin/scole paper" << (po.full_order ? " --full-order" : "")
-     << " --out " << out << (po.page.empty() ? "" : " --page " + po.page)
-     << "\n\nClaims not reproduced: " << disagreements << ".\n";
+void full_order_stage(Page& pg) { full_order_section(pg.md, pg.out, pg.log, pg.orders); }
+
+// OUT/paper.md and, with --page, the same page elsewhere, its figures copied into the folder
+// named after it and every link into that folder.
+void write_page(Page& pg) {
+  const PaperOptions& po = pg.po;
+  const std::string& out = pg.out;
+  pg.md << "## Reproduce\n\n    build/bin/scole paper" << (po.full_order ? " --full-order" : "")
+        << " --out " << out << (po.page.empty() ? "" : " --page " + po.page)
+        << "\n\nClaims not reproduced: " << pg.disagreements << ".\n";
   std::ofstream page(out + "/paper.md");
-  page << md.str();
+  page << pg.md.str();
   page.close();
   if (!po.page.empty()) {
-    // The same page elsewhere, its figures copied into the folder named after it and every
-    // link into that folder.
     namespace fs = std::filesystem;
     const fs::path at(po.page);
     const fs::path dir = at.parent_path() / at.stem();
     fs::create_directories(dir);
-    std::string text = md.str();
-    for (const std::string& f : figures) {
+    std::string text = pg.md.str();
+    for (const std::string& f : pg.figures) {
       fs::copy_file(fs::path(out) / f, dir / f, fs::copy_options::overwrite_existing);
       const std::string from = "](" + f + ")", to = "](" + at.stem().string() + "/" + f + ")";
       for (size_t p = text.find(from); p != std::string::npos; p = text.find(from, p + to.size()))
@@ -886,11 +934,55 @@ int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
     std::ofstream copy(po.page);
     copy << text;
     if (!copy) throw std::runtime_error("cannot write " + po.page);
-    log << "written: " << po.page << " (figures in " << dir.string() << ")" << std::endl;
+    pg.log << "written: " << po.page << " (figures in " << dir.string() << ")" << std::endl;
   }
-  log << "written: " << out << "/paper.md (" << disagreements << " claims not reproduced)"
-      << std::endl;
-  return disagreements;
+  pg.log << "written: " << out << "/paper.md (" << pg.disagreements << " claims not reproduced)"
+         << std::endl;
+}
+
+// The page's stages in order: the progress line of each and what it runs and writes.
+struct Section {
+  const char* stage;
+  void (*write)(Page&);
+  bool full_order_only;  // only with --full-order
+};
+const Section kSections[] = {
+    {"Fig. 3: minimum-time maneuvers", fig3_section, false},
+    {"Fig. 4: impulse, natural control, sweep of a", fig4_section, false},
+    {"Fig. 5-11: 30 deg roll, four vibration controls, saturation", roll30_runs, false},
+    {"Fig. 5, 6: time-lapses of the 30 deg roll", fig5_6_section, false},
+    {"Fig. 7-11: energy, effort, antenna rotation, torque, saturation", fig7_11_section, false},
+    {"Fig. 12: 180 deg roll at 60 ft-lb", fig12_section, false},
+    {"Sec. VIII: mass-matrix distributions, actuator locations", sec8_section, false},
+    {"full order against quasi-modal", full_order_stage, true},
+    {"writing paper.md", write_page, false},
+};
+
+}  // namespace
+
+int paper(const std::string& out, std::ostream& log, const PaperOptions& po) {
+  make_dirs(out);
+  Page pg{out, log, po};
+  std::ostringstream& md = pg.md;
+  md << "# SCOLE: the numerical results of Sec. VII, measured\n\n"
+     << "Every case below was run in process by `scole paper` from the scenario files in "
+        "`scenarios/` on the calibrated model `models/scole.toml`. Energies are of the "
+        "first-order motion (ft lbf): *total* is the energy of the perturbed motion in all the "
+        "modes modeled (the 6 rigid-body modes' perturbation and the elastic modes: the paper's "
+        "\"total energy\", Figs. 7a and 12a), *vibrational* that of the elastic modes alone "
+        "(the paper's \"modal vibrational energy\", Fig. 11a). Effort is the integral of the "
+        "absolute commands of the vibration control: forces in lbf s and moments in ft lbf s, "
+        "drawn apart; the tables' `effort` adds the two as numbers, as the paper's does. "
+        "`energy integral` is the integral of the total energy over the run (ft lbf s). Each "
+        "claim of the paper stands beside what was measured.\n\n";
+  int stages = 0, stage = 0;
+  for (const Section& s : kSections) stages += !s.full_order_only || po.full_order;
+  for (const Section& s : kSections) {
+    if (s.full_order_only && !po.full_order) continue;
+    log << "[" << ++stage << "/" << stages << "] " << s.stage << std::endl;
+    s.write(pg);
+  }
+  return pg.disagreements;
 }
 
 }  // namespace scole::report
