@@ -257,25 +257,10 @@ void check_run_length(const RunOptions& o, const Scenario& sc) {
 }
 }  // namespace
 
-int run(const RunOptions& o, std::ostream& out) {
-  const std::string path =
-      resolve_scenario(o.scenario.empty() ? default_scenario_name() : o.scenario);
-  check_run_options(o);
-  Scenario sc = load_scenario(path);
-  if (o.steps > 0) sc.steps = o.steps;
-  check_run_length(o, sc);
-  if (sc.plant.order == PlantOrder::Full &&
-      sc.plant.full_integrator == FullOrderIntegrator::Cvode && sc.steps > 100)
-    std::cerr << "scole: note: 'plant.integrator' = \"cvode\" at full order integrates every DOF "
-                 "with BDF, about a second a step on 2 cores: "
-              << sc.steps << " steps may take " << std::setprecision(2)
-              << static_cast<double>(sc.steps) / 3600 << " h or more\n";
-  if (!(o.realtime >= 0) || o.realtime > 1e6)
-    throw std::invalid_argument("--realtime " + std::to_string(o.realtime) +
-                                ": expected a factor > 0 (simulated seconds per wall second)");
-  const RecordFormat record = record_format_from_string(o.record);
-  const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
-  nlohmann::json j;
+namespace {
+// Runs the scenario in process or distributed into dir; the run's summary.
+nlohmann::json start_run(const RunOptions& o, const Scenario& sc, const std::string& path,
+                         const std::string& dir, RecordFormat record) {
   if (o.inprocess) {
     const RunSetup setup = make_setup(sc);
     check_controllers(sc, setup.design);
@@ -286,20 +271,25 @@ int run(const RunOptions& o, std::ostream& out) {
     ro.record_batch = o.d.record_batch;
     ro.record = record;
     ro.realtime = o.realtime;
-    j = run_inprocess(setup, ro);
-  } else {
-    distributed::Options d = o.d;
-    d.scenario_path = path;
-    d.out_dir = dir;
-    d.record_dofs = !o.no_dofs;
-    d.record = record;
-    d.realtime = o.realtime;
-    d.steps = o.steps;
-    d.dds = o.dds;
-    d.progress = true;
-    d.announce = true;
-    j = distributed::run_distributed(d);
+    return run_inprocess(setup, ro);
   }
+  distributed::Options d = o.d;
+  d.scenario_path = path;
+  d.out_dir = dir;
+  d.record_dofs = !o.no_dofs;
+  d.record = record;
+  d.realtime = o.realtime;
+  d.steps = o.steps;
+  d.dds = o.dds;
+  d.progress = true;
+  d.announce = true;
+  return distributed::run_distributed(d);
+}
+
+// The run's outcome: its speed, energies and effort, its pacing, its swaps, its digest and
+// where its record is.
+void print_run(std::ostream& out, nlohmann::json& j, const Scenario& sc, const std::string& dir,
+               RecordFormat record) {
   out << "scenario " << sc.name << " (" << j["transport"].get<std::string>()
       << "): " << j["steps"].get<long long>() << " steps of " << sc.dt_s() << " s in "
       << j["wall_s"].get<double>() << " s wall\n"
@@ -322,8 +312,12 @@ int run(const RunOptions& o, std::ostream& out) {
   if (has_csv(record)) out << dir << "/record.csv, ";
   if (has_hdf5(record)) out << dir << "/record.h5, ";
   out << dir << "/summary.json\n";
-  int rc = 0;
-  const bool failed = !j["failure"].is_null();
+}
+
+// The run's figures unless --no-plots: 0 when drawn (or not asked for), 1 when drawing
+// failed, 4 when they could not be written.
+int plot_after_run(const RunOptions& o, bool failed, const std::string& dir, RecordFormat record,
+                   std::ostream& out) {
   // A failed run ends at once: its figures (a second or more of gnuplot) are drawn on request.
   if (!o.no_plots && failed)
     out << "plots: not drawn (the run failed; scole plot " << dir << " draws them)\n";
@@ -339,10 +333,36 @@ int run(const RunOptions& o, std::ostream& out) {
     } catch (const std::exception& e) {
       // The record is complete regardless; the run's outcome says the figures are missing.
       std::cerr << "scole: failed: plots not drawn: " << e.what() << "\n";
-      rc = 1;
+      return 1;
     }
   }
-  if (!j["failure"].is_null()) {
+  return 0;
+}
+}  // namespace
+
+int run(const RunOptions& o, std::ostream& out) {
+  const std::string path =
+      resolve_scenario(o.scenario.empty() ? default_scenario_name() : o.scenario);
+  check_run_options(o);
+  Scenario sc = load_scenario(path);
+  if (o.steps > 0) sc.steps = o.steps;
+  check_run_length(o, sc);
+  if (sc.plant.order == PlantOrder::Full &&
+      sc.plant.full_integrator == FullOrderIntegrator::Cvode && sc.steps > 100)
+    std::cerr << "scole: note: 'plant.integrator' = \"cvode\" at full order integrates every DOF "
+                 "with BDF, about a second a step on 2 cores: "
+              << sc.steps << " steps may take " << std::setprecision(2)
+              << static_cast<double>(sc.steps) / 3600 << " h or more\n";
+  if (!(o.realtime >= 0) || o.realtime > 1e6)
+    throw std::invalid_argument("--realtime " + std::to_string(o.realtime) +
+                                ": expected a factor > 0 (simulated seconds per wall second)");
+  const RecordFormat record = record_format_from_string(o.record);
+  const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
+  nlohmann::json j = start_run(o, sc, path, dir, record);
+  print_run(out, j, sc, dir, record);
+  const bool failed = !j["failure"].is_null();
+  const int rc = plot_after_run(o, failed, dir, record, out);
+  if (failed) {
     out << "FAILED: " << j["failure"].dump() << "\n";
     return 4;
   }
@@ -503,125 +523,146 @@ void print_bench_verdicts(const nlohmann::json& j, std::ostream& err) {
   err << std::flush;
 }
 
-// The spreads of the rings and the lockstep runs, and the cost of a step per process.
-void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
-  auto num = [](const nlohmann::json& x, const char* k) {
-    return x.contains(k) && x[k].is_number() ? x[k].get<double>() : 0.0;
-  };
-  auto fixed = [](double v, int prec) {
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(prec) << v;
-    return s.str();
-  };
+// A number of the bench's JSON, 0 where it has none.
+double field(const nlohmann::json& x, const char* k) {
+  return x.contains(k) && x[k].is_number() ? x[k].get<double>() : 0.0;
+}
+std::string fixed(double v, int prec) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(prec) << v;
+  return s.str();
+}
+
+// One row of a spread: min, median and max us and the rate of the median, then `extra`.
+void spread_row(std::ostream& err, const std::string& what, const nlohmann::json& us,
+                const std::string& extra) {
+  if (!us.is_object()) return;
+  err << "  " << std::left << std::setw(40) << what << std::right << std::setw(8)
+      << fixed(field(us, "min"), 0) << std::setw(8) << fixed(field(us, "median"), 0) << std::setw(8)
+      << fixed(field(us, "max"), 0) << "  " << fixed(1e6 / std::max(1e-9, field(us, "median")), 0)
+      << "/s" << extra << "\n";
+}
+
+// "  x1.23 ring4" for the ratio "ratio_to_ring4" of x, when it has it.
+std::string ratio_text(const nlohmann::json& x, const std::string& k) {
+  return x.contains(k) ? "  x" + fixed(x[k].get<double>(), 2) + " " + k.substr(9) : std::string();
+}
+
+// The min-max of a lockstep run's ratios to the ring of 4 run just before each of its runs.
+std::string paired_text(const nlohmann::json& x) {
+  if (!x.contains("paired_ring4") || !x["paired_ring4"].contains("ratio")) return std::string();
+  const nlohmann::json& p = x["paired_ring4"];
+  return "  x" + fixed(field(p["ratio"], "min"), 2) + "-" + fixed(field(p["ratio"], "max"), 2) +
+         " ring4 just before (" + fixed(field(p["ring_us_per_lap"], "median"), 0) + " us)";
+}
+
+// The spreads of the rings, the lockstep runs (plain and secure) and the per-node run.
+void print_spreads(const nlohmann::json& j, std::ostream& err) {
   err << "bench: us per lap (ring) and per step (lockstep), min / median / max; the machine's "
          "load counts\n";
-  auto spread_row = [&](const std::string& what, const nlohmann::json& us,
-                        const std::string& extra) {
-    if (!us.is_object()) return;
-    err << "  " << std::left << std::setw(40) << what << std::right << std::setw(8)
-        << fixed(num(us, "min"), 0) << std::setw(8) << fixed(num(us, "median"), 0) << std::setw(8)
-        << fixed(num(us, "max"), 0) << "  " << fixed(1e6 / std::max(1e-9, num(us, "median")), 0)
-        << "/s" << extra << "\n";
-  };
   if (j.contains("ring"))
     for (const auto& [v, by_n] : j["ring"].items())
       for (const auto& [n, r] : by_n.items())
-        spread_row("ring of " + n + ", " + v, r.value("us_per_lap", nlohmann::json()),
-                   "  cpu " + fixed(num(r, "cpu_us_per_lap_all"), 0) + " us/lap");
-  auto ratio = [&](const nlohmann::json& x, const std::string& k) {
-    return x.contains(k) ? "  x" + fixed(x[k].get<double>(), 2) + " " + k.substr(9) : std::string();
-  };
-  // The min-max of a lockstep run's ratios to the ring of 4 run just before each of its runs.
-  auto paired = [&](const nlohmann::json& x) {
-    if (!x.contains("paired_ring4") || !x["paired_ring4"].contains("ratio")) return std::string();
-    const nlohmann::json& p = x["paired_ring4"];
-    return "  x" + fixed(num(p["ratio"], "min"), 2) + "-" + fixed(num(p["ratio"], "max"), 2) +
-           " ring4 just before (" + fixed(num(p["ring_us_per_lap"], "median"), 0) + " us)";
-  };
+        spread_row(err, "ring of " + n + ", " + v, r.value("us_per_lap", nlohmann::json()),
+                   "  cpu " + fixed(field(r, "cpu_us_per_lap_all"), 0) + " us/lap");
   if (j.contains("lockstep"))
     for (const auto& [v, r] : j["lockstep"].items())
-      spread_row("lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
-                 r["us_per_step"],
-                 ratio(r, "ratio_to_ring4") + ratio(r, "ratio_to_ring5") + paired(r));
+      spread_row(
+          err, "lockstep, " + v + " (" + std::to_string(r.value("processes", 0)) + " processes)",
+          r["us_per_step"],
+          ratio_text(r, "ratio_to_ring4") + ratio_text(r, "ratio_to_ring5") + paired_text(r));
   if (j.contains("secure"))
     for (const auto& [v, r] : j["secure"].items()) {
       nlohmann::json us;  // steps/s spread as us per step (min and max swap)
       const auto& s = r["steps_per_s"];
       for (const auto& [k, from] : {std::pair{"min", "max"}, {"median", "median"}, {"max", "min"}})
-        us[k] = num(s, from) > 0 ? 1e6 / num(s, from) : 0.0;
-      spread_row("lockstep, " + v + " --secure", us,
-                 "  x" + fixed(num(r, "ratio_to_plain"), 2) + " plain");
+        us[k] = field(s, from) > 0 ? 1e6 / field(s, from) : 0.0;
+      spread_row(err, "lockstep, " + v + " --secure", us,
+                 "  x" + fixed(field(r, "ratio_to_plain"), 2) + " plain");
     }
   if (j.contains("per_node"))
-    spread_row("lockstep, 12 per-node controllers", j["per_node"]["us_per_step"],
-               ratio(j["per_node"],
-                     "ratio_to_ring" + std::to_string(j["per_node"].value("ring_processes", 17))));
-  auto cost = [&](const std::string& what, const nlohmann::json& c) {
-    if (!c.is_object() || !c.contains("processes")) return;
-    err << "bench: cost of a step, " << what
-        << " (CPU us, context switches (involuntary), samples written, taken, take calls)\n";
-    for (const auto& p : c["processes"])
-      err << "  " << std::left << std::setw(16) << p["process"].get<std::string>() << std::right
-          << std::setw(8) << fixed(num(p, "cpu_us_per_step"), 1) << std::setw(8)
-          << fixed(num(p, "switches_per_step"), 2) << " ("
-          << fixed(num(p, "involuntary_per_step"), 2) << ")" << std::setw(8)
-          << fixed(num(p, "written_per_step"), 2) << std::setw(8)
-          << fixed(num(p, "taken_per_step"), 2) << std::setw(8)
-          << fixed(num(p, "take_calls_per_step"), 2) << "\n";
-    const auto& t = c["total"];
-    err << "  " << std::left << std::setw(16) << "all" << std::right << std::setw(8)
-        << fixed(num(t, "cpu_us_per_step"), 1) << std::setw(8)
-        << fixed(num(t, "switches_per_step"), 2) << "       " << std::setw(8)
-        << fixed(num(t, "written_per_step"), 2) << std::setw(8)
-        << fixed(num(t, "taken_per_step"), 2) << "\n";
+    spread_row(err, "lockstep, 12 per-node controllers", j["per_node"]["us_per_step"],
+               ratio_text(j["per_node"], "ratio_to_ring" + std::to_string(j["per_node"].value(
+                                                               "ring_processes", 17))));
+}
+
+// A lockstep run's cost of a step per process and in all.
+void print_cost(std::ostream& err, const std::string& what, const nlohmann::json& c) {
+  if (!c.is_object() || !c.contains("processes")) return;
+  err << "bench: cost of a step, " << what
+      << " (CPU us, context switches (involuntary), samples written, taken, take calls)\n";
+  for (const auto& p : c["processes"])
+    err << "  " << std::left << std::setw(16) << p["process"].get<std::string>() << std::right
+        << std::setw(8) << fixed(field(p, "cpu_us_per_step"), 1) << std::setw(8)
+        << fixed(field(p, "switches_per_step"), 2) << " ("
+        << fixed(field(p, "involuntary_per_step"), 2) << ")" << std::setw(8)
+        << fixed(field(p, "written_per_step"), 2) << std::setw(8)
+        << fixed(field(p, "taken_per_step"), 2) << std::setw(8)
+        << fixed(field(p, "take_calls_per_step"), 2) << "\n";
+  const auto& t = c["total"];
+  err << "  " << std::left << std::setw(16) << "all" << std::right << std::setw(8)
+      << fixed(field(t, "cpu_us_per_step"), 1) << std::setw(8)
+      << fixed(field(t, "switches_per_step"), 2) << "       " << std::setw(8)
+      << fixed(field(t, "written_per_step"), 2) << std::setw(8)
+      << fixed(field(t, "taken_per_step"), 2) << "\n";
+}
+
+// Where each process's CPU goes: its main thread's compute, writes, takes and runtime, and its
+// other threads (DDS's receive and event threads).
+void print_split(std::ostream& err, const std::string& what, const nlohmann::json& c) {
+  if (!c.is_object() || !c.contains("processes")) return;
+  const auto& t = c["total"];
+  static const char* kParts[] = {"compute", "write", "take", "runtime", "other_threads"};
+  err << "bench: CPU us of a step split, " << what << " (a run of its own, "
+      << fixed(field(c, "steps_per_s"), 0) << " steps/s; compute, write, take, runtime: the"
+      << " main thread; other threads; all)\n";
+  auto split_row = [&](const std::string& name, const nlohmann::json& s) {
+    if (!s.is_object() || s.empty()) return;
+    err << "  " << std::left << std::setw(16) << name << std::right;
+    double all = 0;
+    for (const char* k : kParts) {
+      err << std::setw(8) << fixed(field(s, k), 1);
+      all += field(s, k);
+    }
+    err << std::setw(8) << fixed(all, 1) << "\n";
   };
-  auto split = [&](const std::string& what, const nlohmann::json& c) {
-    if (!c.is_object() || !c.contains("processes")) return;
-    const auto& t = c["total"];
-    // Where each process's CPU goes: its main thread's compute, writes, takes and runtime,
-    // and its other threads (DDS's receive and event threads).
-    static const char* kParts[] = {"compute", "write", "take", "runtime", "other_threads"};
-    err << "bench: CPU us of a step split, " << what << " (a run of its own, "
-        << fixed(num(c, "steps_per_s"), 0) << " steps/s; compute, write, take, runtime: the"
-        << " main thread; other threads; all)\n";
-    auto split_row = [&](const std::string& name, const nlohmann::json& s) {
-      if (!s.is_object() || s.empty()) return;
-      err << "  " << std::left << std::setw(16) << name << std::right;
-      double all = 0;
-      for (const char* k : kParts) {
-        err << std::setw(8) << fixed(num(s, k), 1);
-        all += num(s, k);
-      }
-      err << std::setw(8) << fixed(all, 1) << "\n";
-    };
-    for (const auto& p : c["processes"])
-      split_row(p["process"].get<std::string>(),
-                p.value("cpu_split_us_per_step", nlohmann::json()));
-    split_row("all", t.value("cpu_split_us_per_step", nlohmann::json()));
-  };
+  for (const auto& p : c["processes"])
+    split_row(p["process"].get<std::string>(), p.value("cpu_split_us_per_step", nlohmann::json()));
+  split_row("all", t.value("cpu_split_us_per_step", nlohmann::json()));
+}
+
+// Each ring member's cost of a lap.
+void print_ring_costs(const nlohmann::json& j, std::ostream& err) {
+  if (!j.contains("ring")) return;
+  for (const auto& [v, by_n] : j["ring"].items())
+    for (const auto& [n, r] : by_n.items()) {
+      if (!r.contains("members")) continue;
+      err << "bench: cost of a lap, ring of " << n << ", " << v
+          << " (CPU us, context switches (involuntary), written, taken)\n";
+      for (const auto& m : r["members"])
+        err << "  member " << std::left << std::setw(9) << m["member"].get<int>() << std::right
+            << std::setw(8) << fixed(field(m, "cpu_us_per_lap"), 1) << std::setw(8)
+            << fixed(field(m, "switches_per_lap"), 2) << " ("
+            << fixed(field(m, "involuntary_per_lap"), 2) << ")" << std::setw(8)
+            << fixed(field(m, "written_per_lap"), 2) << std::setw(8)
+            << fixed(field(m, "taken_per_lap"), 2) << "\n";
+    }
+}
+
+// The spreads of the rings and the lockstep runs, and the cost of a step per process.
+void print_bench_tables(const nlohmann::json& j, std::ostream& err) {
+  print_spreads(j, err);
   if (j.contains("lockstep"))
     for (const auto& [v, r] : j["lockstep"].items()) {
-      cost("lockstep over " + v + " (median run)", r["cost"]);
-      split("lockstep over " + v, r.value("cost_split", nlohmann::json()));
+      print_cost(err, "lockstep over " + v + " (median run)", r["cost"]);
+      print_split(err, "lockstep over " + v, r.value("cost_split", nlohmann::json()));
     }
   if (j.contains("per_node")) {
-    cost("12 per-node controllers (median run)", j["per_node"]["cost"]);
-    split("12 per-node controllers", j["per_node"].value("cost_split", nlohmann::json()));
+    print_cost(err, "12 per-node controllers (median run)", j["per_node"]["cost"]);
+    print_split(err, "12 per-node controllers",
+                j["per_node"].value("cost_split", nlohmann::json()));
   }
-  if (j.contains("ring"))
-    for (const auto& [v, by_n] : j["ring"].items())
-      for (const auto& [n, r] : by_n.items()) {
-        if (!r.contains("members")) continue;
-        err << "bench: cost of a lap, ring of " << n << ", " << v
-            << " (CPU us, context switches (involuntary), written, taken)\n";
-        for (const auto& m : r["members"])
-          err << "  member " << std::left << std::setw(9) << m["member"].get<int>() << std::right
-              << std::setw(8) << fixed(num(m, "cpu_us_per_lap"), 1) << std::setw(8)
-              << fixed(num(m, "switches_per_lap"), 2) << " ("
-              << fixed(num(m, "involuntary_per_lap"), 2) << ")" << std::setw(8)
-              << fixed(num(m, "written_per_lap"), 2) << std::setw(8)
-              << fixed(num(m, "taken_per_lap"), 2) << "\n";
-      }
+  print_ring_costs(j, err);
   err << std::flush;
 }
 }  // namespace
