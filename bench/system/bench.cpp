@@ -18,6 +18,7 @@
 #include "common/dds/config.hpp"
 #include "common/lockstep/lockstep.hpp"
 #include "nodes/actuators/actuator_samples.hpp"
+#include "nodes/components.hpp"
 #include "nodes/plant/plant_samples.hpp"
 #include "run/affinity.hpp"
 #include "run/distributed.hpp"
@@ -677,12 +678,18 @@ void swap_stage(Bench& b) {
   while (!std::filesystem::exists(reg) && Clock::now() - t0 < 60s)
     ::usleep(20000);  // polling a file
   nlohmann::json sw;
-  auto ask = [&](const std::string& to) {
+  // A request that cannot be made (the run never came up, or ended) is a result of the stage,
+  // not the end of the bench: the thread running the child is joined all the same.
+  auto ask = [&](const std::string& to) -> nlohmann::json {
     SwapRequestOptions q;
     q.run_id = run_id;
     q.to = to;
     q.timeout_s = 60;
-    return request_swap(q);
+    try {
+      return request_swap(q);
+    } catch (const std::exception& e) {
+      return {{"state", "error"}, {"step", -1}, {"reason", e.what()}};
+    }
   };
   // Let the shadow standby come up (the run goes on meanwhile).
   const nlohmann::json a = ask("udc_shadow");
@@ -741,8 +748,9 @@ void memory_stage(Bench& b) {
   std::filesystem::remove_all(dir, ec);
   nlohmann::json m;
   bool ok = small["failure"].is_null() && big["failure"].is_null();
-  for (const char* comp :
-       {"orchestrator", "plant", "sensors", "controller", "maneuver", "actuators"}) {
+  std::vector<std::string> processes{"orchestrator"};
+  for (const auto& k : component_names()) processes.push_back(k);
+  for (const std::string& comp : processes) {
     const long a = small["peak_rss_kb"].value(comp, 0L), bg = big["peak_rss_kb"].value(comp, 0L);
     m[comp] = {{"peak_rss_kb_1000", a},
                {"peak_rss_kb_100000", bg},
