@@ -4,6 +4,7 @@ add_library(scole_analysis STATIC
   plot.cpp
   report.cpp
   paper.cpp
+  model_modes.cpp  # a model file's modes (scole modes, Python)
   replay.cpp  # a recorded run's measurements fed to its controllers alone, compared
 )
 target_link_libraries(scole_analysis PUBLIC scole_run scole_record nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/model_modes.hpp"
 #include "analysis/report.hpp"
 #include "bench/system/bench.hpp"
 #include "campaigns/sweep.hpp"
@@ -107,41 +108,19 @@ int modes_refine(const ModesOptions& o, const std::string& path, const ModelFile
 
 int modes(const ModesOptions& o, std::ostream& out) {
   const std::string path = o.model_path.empty() ? default_model_path() : o.model_path;
-  const ModelFile mf = load_model_file(path);
-  if (o.refine) return modes_refine(o, path, mf, out);
-  const FEModel fe = assemble(build_structure(mf.params));
-  // The modes listed and no more: a fine mesh goes to the sparse solver.
-  const ModalAnalysis ma = model_modal_analysis(fe, path, std::min(fe.dof() - 1, 6 + o.count));
-  const std::vector<double>& t1 = table1_hz();
-  const int n_el = std::min<int>(o.count, static_cast<int>(ma.freq_hz.size()) - 6);
-  std::vector<double> rigid(6), elastic(n_el), rel;
-  for (int i = 0; i < 6; ++i) rigid[i] = ma.freq_hz(i);
-  for (int i = 0; i < n_el; ++i) elastic[i] = ma.freq_hz(6 + i);
-  for (size_t i = 0; i < t1.size() && i < elastic.size(); ++i)
-    rel.push_back((elastic[i] - t1[i]) / t1[i]);
-  const Eigen::Matrix3d& I = ma.mass.inertia_cm_slugft2;
-
+  if (o.refine) return modes_refine(o, path, load_model_file(path), out);
+  const ModelModes m = model_modes(path, o.count);
   if (o.json) {
-    nlohmann::json j;
-    j["model"] = path;
-    j["rigid_hz"] = rigid;
-    j["elastic_hz"] = elastic;
-    j["table1_hz"] = t1;
-    j["rel_err"] = rel;
-    j["dof"] = fe.dof();
-    j["nodes"] = fe.structure.nodes.size();
-    j["elements"] = fe.structure.elements.size();
-    j["mass"] = ma.mass.mass_slug;
-    j["mass_unit"] = "slug";
-    j["cm_ft"] = {ma.mass.cm_ft.x(), ma.mass.cm_ft.y(), ma.mass.cm_ft.z()};
-    j["inertia_cm"] = {
-        {I(0, 0), I(0, 1), I(0, 2)}, {I(1, 0), I(1, 1), I(1, 2)}, {I(2, 0), I(2, 1), I(2, 2)}};
-    j["inertia_unit"] = "slug ft^2";
-    j["calibrated"] = mf.calibration.has_value();
-    out << j.dump(2) << "\n";
+    out << to_json(m).dump(2) << "\n";
     return 0;
   }
-  out << "model: " << path << (mf.calibration ? " (calibrated to Table 1)" : "") << "\n";
+  const FEModel& fe = m.fe;
+  const ModalAnalysis& ma = m.ma;
+  const std::vector<double>& t1 = table1_hz();
+  const std::vector<double>&elastic = m.elastic_hz, &rel = m.rel_err;
+  const int n_el = static_cast<int>(elastic.size());
+  const Eigen::Matrix3d& I = ma.mass.inertia_cm_slugft2;
+  out << "model: " << path << (m.file.calibration ? " (calibrated to Table 1)" : "") << "\n";
   out << "DOF " << fe.dof() << ", " << fe.structure.nodes.size() << " nodes, "
       << fe.structure.elements.size() << " elements\n";
   out << std::setprecision(6) << "mass " << ma.mass.mass_slug << " slug, centre of mass ("
@@ -151,7 +130,7 @@ int modes(const ModesOptions& o, std::ostream& out) {
     out << "  " << std::setw(12) << I(r, 0) << " " << std::setw(12) << I(r, 1) << " "
         << std::setw(12) << I(r, 2) << "\n";
   out << "\nrigid-body modes (Hz):";
-  for (double f : rigid) out << " " << std::scientific << std::setprecision(2) << f;
+  for (double f : m.rigid_hz) out << " " << std::scientific << std::setprecision(2) << f;
   out << std::defaultfloat << "\n\n mode   model (Hz)   Table 1 (Hz)   rel. error\n";
   for (int i = 0; i < n_el; ++i) {
     out << std::setw(5) << i + 1 << "  " << std::fixed << std::setprecision(6) << std::setw(11)

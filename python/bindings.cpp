@@ -1,6 +1,6 @@
 // scole._scole: the C++ side of the Python package (python/scole/__init__.py is the API).
 //
-//   modes_json(model, count)            `scole modes --json` (cli::modes), as its JSON text
+//   modes_json(model, count)            `scole modes --json` (analysis/model_modes), as its text
 //   set_key / get_key                   scenario_edit: a dotted key of a scenario's text
 //   check_scenario(text, path)          parse_scenario: the parsed scenario's name, steps, ...
 //   run_inprocess(text, path, ...)      the in-process run: summary.json's text and the record
@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "analysis/model_modes.hpp"
 #include "nodes/controller/controller_node.hpp"
 #include "record/record.hpp"
 #include "run/inprocess.hpp"
@@ -41,18 +41,9 @@ namespace {
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 std::string modes_json(const std::string& model, int count) {
-  scole::cli::ModesOptions o;
-  o.model_path = model;
-  o.json = true;
-  o.count = count;
-  std::ostringstream os;
-  int rc = 0;
-  {
-    py::gil_scoped_release nogil;
-    rc = scole::cli::modes(o, os);
-  }
-  if (rc != 0) throw std::runtime_error("modes: exit code " + std::to_string(rc));
-  return os.str();
+  py::gil_scoped_release nogil;
+  const std::string path = model.empty() ? scole::default_model_path() : model;
+  return scole::to_json(scole::model_modes(path, count)).dump(2) + "\n";
 }
 
 py::dict scenario_facts(const std::string& text, const std::string& path) {
