@@ -107,28 +107,12 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
     lam_diag_ = m.lambda;
     for (int r = 0; r < 6; ++r) lam_diag_(r) = 0.0;
     nq_ = n_dof_;
-    identity_mass_ = true;
-    Minv_ = Eigen::MatrixXd::Identity(nq_, nq_);
-    K_ = lam_diag_.asDiagonal();
-    G1_ = Xall_.transpose() * rt.G1 * Xall_;
-    Kc1_ = Xall_.transpose() * rt.Kc1 * Xall_;
-    Kns1_ = Xall_.transpose() * rt.Kns1 * Xall_;
-    B_ = Xall_.transpose() * B;
-    Fa_ = Xall_.transpose() * Wa;
-    Fcen_ = Xall_.transpose() * Wc;
+    project_on_modes(Xall_, rt, B, Wa, Wc);
   } else if (opt.order == PlantOrder::QuasiModal) {
     // Eq. (23)-(24): X^T M X = I, X^T K X = Lambda, G_bar = X^T G X, K_bar = X^T K_t X.
     nq_ = n_modes_;
-    identity_mass_ = true;
-    Minv_ = Eigen::MatrixXd::Identity(nq_, nq_);
-    K_ = lam_k_.asDiagonal();
     lam_diag_ = lam_k_;
-    G1_ = Xk_.transpose() * rt.G1 * Xk_;
-    Kc1_ = Xk_.transpose() * rt.Kc1 * Xk_;
-    Kns1_ = Xk_.transpose() * rt.Kns1 * Xk_;
-    B_ = Xk_.transpose() * B;    // Eq. (26)
-    Fa_ = Xk_.transpose() * Wa;  // Eq. (24f)
-    Fcen_ = Xk_.transpose() * Wc;
+    project_on_modes(Xk_, rt, B, Wa, Wc);
   } else {
     nq_ = n_dof_;
     Minv_ = fe.M.llt().solve(Eigen::MatrixXd::Identity(n_dof_, n_dof_));
@@ -142,40 +126,59 @@ Plant::Plant(const FEModel& fe, const ModalAnalysis& ma, const RotatingTerms& rt
   }
   if (opt.orbit_rate2_per_s2 < 0 || !std::isfinite(opt.orbit_rate2_per_s2))
     throw std::invalid_argument("plant: the orbital rate squared must be >= 0");
-  if (opt.orbit_rate2_per_s2 > 0) {
-    gg_ = true;
-    gg_axis_ = rt.axis;
-    if (!(opt.local_vertical.norm() > 0))
-      throw std::invalid_argument("plant: the local vertical must not be zero");
-    if (!ref_.theta) throw std::invalid_argument("plant: the gravity gradient needs theta(t)");
-    const GravityGradientBasis g = gravity_gradient_basis(fe, rt.centre_ft);
-    const bool modal = opt.order == PlantOrder::QuasiModal || modal_full_;
-    const Eigen::MatrixXd& X = modal_full_ ? Xall_ : Xk_;
-    for (int j = 0; j < 6; ++j) {
-      GGK_[j] = modal ? Eigen::MatrixXd(X.transpose() * g.K[j] * X) : g.K[j];
-      GGF_[j] = modal ? Eigen::VectorXd(X.transpose() * g.F[j]) : g.F[j];
-    }
-    GGKI_ = modal ? Eigen::MatrixXd(X.transpose() * g.K_I * X) : g.K_I;
-    GGFI_ = modal ? Eigen::VectorXd(X.transpose() * g.F_I) : g.F_I;
-  }
+  if (opt.orbit_rate2_per_s2 > 0) set_gravity_gradient(fe, rt);
   y_ = Eigen::VectorXd::Zero(2 * nq_);
   profile_.F_start = profile_.Fc_applied = profile_.a_per_s = profile_.b =
       Eigen::VectorXd::Zero(B.cols());
   profile_.dt_s = 0;
   if (modal_full_) return;  // no CVODE
+  start_cvode();
+}
 
+void Plant::project_on_modes(const Eigen::MatrixXd& X, const RotatingTerms& rt,
+                             const Eigen::MatrixXd& B, const Eigen::VectorXd& Wa,
+                             const Eigen::VectorXd& Wc) {
+  identity_mass_ = true;
+  Minv_ = Eigen::MatrixXd::Identity(nq_, nq_);
+  K_ = lam_diag_.asDiagonal();
+  G1_ = X.transpose() * rt.G1 * X;
+  Kc1_ = X.transpose() * rt.Kc1 * X;
+  Kns1_ = X.transpose() * rt.Kns1 * X;
+  B_ = X.transpose() * B;    // Eq. (26)
+  Fa_ = X.transpose() * Wa;  // Eq. (24f)
+  Fcen_ = X.transpose() * Wc;
+}
+
+void Plant::set_gravity_gradient(const FEModel& fe, const RotatingTerms& rt) {
+  gg_ = true;
+  gg_axis_ = rt.axis;
+  if (!(opt_.local_vertical.norm() > 0))
+    throw std::invalid_argument("plant: the local vertical must not be zero");
+  if (!ref_.theta) throw std::invalid_argument("plant: the gravity gradient needs theta(t)");
+  const GravityGradientBasis g = gravity_gradient_basis(fe, rt.centre_ft);
+  const bool modal = opt_.order == PlantOrder::QuasiModal || modal_full_;
+  const Eigen::MatrixXd& X = modal_full_ ? Xall_ : Xk_;
+  for (int j = 0; j < 6; ++j) {
+    GGK_[j] = modal ? Eigen::MatrixXd(X.transpose() * g.K[j] * X) : g.K[j];
+    GGF_[j] = modal ? Eigen::VectorXd(X.transpose() * g.F[j]) : g.F[j];
+  }
+  GGKI_ = modal ? Eigen::MatrixXd(X.transpose() * g.K_I * X) : g.K_I;
+  GGFI_ = modal ? Eigen::VectorXd(X.transpose() * g.F_I) : g.F_I;
+}
+
+void Plant::start_cvode() {
   cv_ = std::make_unique<Cvode>();
   check(SUNContext_Create(nullptr, &cv_->ctx), "SUNContext_Create");
   cv_->y = N_VNew_Serial(2 * nq_, cv_->ctx);
-  const bool stiff = opt.order == PlantOrder::Full || opt.stiff;
+  const bool stiff = opt_.order == PlantOrder::Full || opt_.stiff;
   cv_->mem = CVodeCreate(stiff ? CV_BDF : CV_ADAMS, cv_->ctx);
   if (!cv_->y || !cv_->mem) throw std::runtime_error("CVODE allocation failed");
   check(CVodeSetErrHandlerFn(cv_->mem, err_cb, &cv_->last_error), "SetErrHandlerFn");
   std::copy(y_.data(), y_.data() + y_.size(), N_VGetArrayPointer(cv_->y));
   check(CVodeInit(cv_->mem, rhs_cb, 0.0, cv_->y), "CVodeInit");
-  check(CVodeSStolerances(cv_->mem, opt.rtol, opt.atol), "SStolerances");
+  check(CVodeSStolerances(cv_->mem, opt_.rtol, opt_.atol), "SStolerances");
   check(CVodeSetUserData(cv_->mem, this), "SetUserData");
-  check(CVodeSetMaxNumSteps(cv_->mem, opt.max_internal_steps), "SetMaxNumSteps");
+  check(CVodeSetMaxNumSteps(cv_->mem, opt_.max_internal_steps), "SetMaxNumSteps");
   if (stiff) {
     // Full order: frequencies up to ~1e4 Hz make the system stiff; BDF, Newton, dense
     // analytic Jacobian.

@@ -124,6 +124,13 @@ class Plant {
   void jacobian(double t, Eigen::Ref<Eigen::MatrixXd> J) const;
 
  private:
+  // Construction: the system matrices in the modal coordinates of X (nq_ and lam_diag_ set),
+  // the gravity-gradient terms, the CVODE integrator.
+  void project_on_modes(const Eigen::MatrixXd& X, const RotatingTerms& rt, const Eigen::MatrixXd& B,
+                        const Eigen::VectorXd& Wa, const Eigen::VectorXd& Wc);
+  void set_gravity_gradient(const FEModel& fe, const RotatingTerms& rt);
+  void start_cvode();
+
   void accel(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
              const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::VectorXd& f_act,
              Eigen::Ref<Eigen::VectorXd> qdd) const;

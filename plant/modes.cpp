@@ -184,6 +184,78 @@ int count_below(const SpMat& K, const SpMat& M, double c) {
   return static_cast<int>((f.vectorD().array() < 0).count());
 }
 
+// The eigenpairs the Lanczos passes have found, in the order found.
+struct FoundModes {
+  std::vector<double> lam;
+  std::vector<Eigen::VectorXd> vec;
+};
+
+// The indices of `lam` in ascending order of the eigenvalue.
+std::vector<int> ascending(const std::vector<double>& lam) {
+  std::vector<int> idx(lam.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return lam[a] < lam[b]; });
+  return idx;
+}
+
+// One shift-invert Lanczos run for nev modes on the M-orthogonal complement of D; the modes
+// found are appended to f.
+void lanczos_pass(const SparseFEModel& fe, const Eigen::MatrixXd& D, const Eigen::MatrixXd& MD,
+                  int nev, int ncv, const ModalOptions& opt, FoundModes& f) {
+  ShiftInvertDeflated op(fe.K, fe.M, D, MD);
+  Spectra::SparseSymMatProd<double> bop(fe.M);
+  Spectra::SymGEigsShiftSolver<ShiftInvertDeflated, Spectra::SparseSymMatProd<double>,
+                               Spectra::GEigsMode::ShiftInvert>
+      eigs(op, bop, nev, ncv, opt.shift_rad2_per_s2);
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, 10000, opt.tolerance,
+               Spectra::SortRule::SmallestAlge);
+  if (eigs.info() != Spectra::CompInfo::Successful)
+    throw std::runtime_error("sparse eigen-analysis did not converge (" + std::to_string(nev) +
+                             " modes at " + std::to_string(fe.dof()) + " DOF)");
+  const Eigen::VectorXd ev = eigs.eigenvalues();
+  const Eigen::MatrixXd V = eigs.eigenvectors();
+  for (Eigen::Index k = 0; k < ev.size(); ++k) {
+    f.lam.push_back(ev(k));
+    f.vec.push_back(V.col(k));
+  }
+}
+
+// How many elastic modes below the wanted ones are still missing. The Sturm count at the
+// middle of the gap above the wanted modes proves that none below was missed (a degenerate
+// pair's second vector, which a single Krylov sequence need not contain).
+int missing_modes(const SparseFEModel& fe, const FoundModes& f, int want) {
+  const std::vector<double>& lam = f.lam;
+  const std::vector<int> idx = ascending(lam);
+  const int top = std::min<int>(want, static_cast<int>(idx.size())) - 1;
+  const double hi = lam[idx[top]];
+  const double cut = top + 1 < static_cast<int>(idx.size()) ? 0.5 * (hi + lam[idx[top + 1]])
+                                                            : hi * (1 + 1e-6) + 1e-12;
+  int below = 0;
+  for (double l : lam) below += l < cut;
+  const int sturm = count_below(fe.K, fe.M, cut) - 6;
+  if (sturm < below)
+    throw std::runtime_error("sparse eigen-analysis: " + std::to_string(below) +
+                             " modes found below the Sturm cut, which counts " +
+                             std::to_string(sturm));
+  int missing = sturm - below;
+  if (static_cast<int>(lam.size()) < want) missing = std::max(missing, want - (int)lam.size());
+  return missing;
+}
+
+// D: the rigid modes Xr and every mode found, M-orthonormalized; MD = M D.
+void deflate_found(const SparseFEModel& fe, const Eigen::MatrixXd& Xr, const Eigen::MatrixXd& MXr,
+                   const FoundModes& f, Eigen::MatrixXd& D, Eigen::MatrixXd& MD) {
+  const std::vector<Eigen::VectorXd>& vec = f.vec;
+  D.conservativeResize(fe.dof(), 6 + static_cast<Eigen::Index>(vec.size()));
+  for (size_t k = 0; k < vec.size(); ++k) {
+    Eigen::VectorXd v = vec[k] - Xr * (MXr.transpose() * vec[k]);
+    for (size_t j = 0; j < k; ++j) v -= D.col(6 + j) * (D.col(6 + j).dot(fe.M * v));
+    D.col(6 + k) = v / std::sqrt(v.dot(fe.M * v));
+  }
+  MD = fe.M * D;
+}
+
 ModalAnalysis sparse_analysis(const SparseFEModel& fe, int n_modes, const ModalOptions& opt) {
   const int n = fe.dof();
   if (n_modes < 7 || n_modes > n - 1)
@@ -197,8 +269,7 @@ ModalAnalysis sparse_analysis(const SparseFEModel& fe, int n_modes, const ModalO
   const int want = n_modes - 6;
   const int margin = std::min(4, n - n_modes);  // modes beyond the wanted: the Sturm cut's gap
 
-  std::vector<double> lam;
-  std::vector<Eigen::VectorXd> vec;
+  FoundModes found;
   Eigen::MatrixXd D = Xr, MD = MXr;
   int missing = want + margin;
   for (int pass = 0; pass < 4 && missing > 0; ++pass) {
@@ -206,65 +277,23 @@ ModalAnalysis sparse_analysis(const SparseFEModel& fe, int n_modes, const ModalO
     const int nev = std::min(missing, free_dim - 1);
     const int ncv = std::min(free_dim, std::max(2 * nev + 1, nev + 20));
     if (nev < 1) break;
-    ShiftInvertDeflated op(fe.K, fe.M, D, MD);
-    Spectra::SparseSymMatProd<double> bop(fe.M);
-    Spectra::SymGEigsShiftSolver<ShiftInvertDeflated, Spectra::SparseSymMatProd<double>,
-                                 Spectra::GEigsMode::ShiftInvert>
-        eigs(op, bop, nev, ncv, opt.shift_rad2_per_s2);
-    eigs.init();
-    eigs.compute(Spectra::SortRule::LargestMagn, 10000, opt.tolerance,
-                 Spectra::SortRule::SmallestAlge);
-    if (eigs.info() != Spectra::CompInfo::Successful)
-      throw std::runtime_error("sparse eigen-analysis did not converge (" + std::to_string(nev) +
-                               " modes at " + std::to_string(n) + " DOF)");
-    const Eigen::VectorXd ev = eigs.eigenvalues();
-    const Eigen::MatrixXd V = eigs.eigenvectors();
-    for (Eigen::Index k = 0; k < ev.size(); ++k) {
-      lam.push_back(ev(k));
-      vec.push_back(V.col(k));
-    }
-    // Sorted so far; the Sturm count at the middle of the gap above the wanted modes proves
-    // that none below was missed (a degenerate pair's second vector, which a single Krylov
-    // sequence need not contain).
-    std::vector<int> idx(lam.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return lam[a] < lam[b]; });
-    const int top = std::min<int>(want, static_cast<int>(idx.size())) - 1;
-    const double hi = lam[idx[top]];
-    const double cut = top + 1 < static_cast<int>(idx.size()) ? 0.5 * (hi + lam[idx[top + 1]])
-                                                              : hi * (1 + 1e-6) + 1e-12;
-    int below = 0;
-    for (double l : lam) below += l < cut;
-    const int sturm = count_below(fe.K, fe.M, cut) - 6;
-    if (sturm < below)
-      throw std::runtime_error("sparse eigen-analysis: " + std::to_string(below) +
-                               " modes found below the Sturm cut, which counts " +
-                               std::to_string(sturm));
-    missing = sturm - below;
-    if (static_cast<int>(lam.size()) < want) missing = std::max(missing, want - (int)lam.size());
+    lanczos_pass(fe, D, MD, nev, ncv, opt, found);
+    missing = missing_modes(fe, found, want);
     if (missing > 0) {
       // Deflate everything found and look again.
-      D.conservativeResize(n, 6 + static_cast<Eigen::Index>(vec.size()));
-      for (size_t k = 0; k < vec.size(); ++k) {
-        Eigen::VectorXd v = vec[k] - Xr * (MXr.transpose() * vec[k]);
-        for (size_t j = 0; j < k; ++j) v -= D.col(6 + j) * (D.col(6 + j).dot(fe.M * v));
-        D.col(6 + k) = v / std::sqrt(v.dot(fe.M * v));
-      }
-      MD = fe.M * D;
+      deflate_found(fe, Xr, MXr, found, D, MD);
       missing += margin;
     }
   }
-  if (missing > 0 || static_cast<int>(lam.size()) < want)
+  if (missing > 0 || static_cast<int>(found.lam.size()) < want)
     throw std::runtime_error("sparse eigen-analysis: modes still missing after four passes");
 
-  std::vector<int> idx(lam.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return lam[a] < lam[b]; });
+  const std::vector<int> idx = ascending(found.lam);
   r.X.resize(n, n_modes);
   r.lambda.resize(n_modes);
   r.X.leftCols(6) = Xr;
   for (int k = 0; k < 6; ++k) r.lambda(k) = Xr.col(k).dot(fe.K * Xr.col(k));
-  for (int k = 0; k < want; ++k) put_elastic(r, 6 + k, vec[idx[k]], fe.M, fe.K, Xr, MXr);
+  for (int k = 0; k < want; ++k) put_elastic(r, 6 + k, found.vec[idx[k]], fe.M, fe.K, Xr, MXr);
   check_mechanisms(r);
   finish(r);
   return r;
