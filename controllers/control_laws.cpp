@@ -407,9 +407,11 @@ ClassicalGains classical_natural_gains(double omega, double q, double R) {
 
 // ---- Riccati solver ---------------------------------------------------------------------
 
-Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                           const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
-  const char* fn = "care_solve";
+namespace {
+
+// Shapes, finite entries and a symmetric Q, as care_solve requires them.
+void check_care_inputs(const char* fn, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                       const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   const Eigen::Index n = A.rows();
   auto shape = [](const Eigen::MatrixXd& X) {
     return std::to_string(X.rows()) + "x" + std::to_string(X.cols());
@@ -429,21 +431,16 @@ Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     bad(fn, "Q", "(asymmetric, ||Q - Q^T|| = " + num((Q - Q.transpose()).norm()) + ")",
         "a symmetric matrix");
   }
-  Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (R + R.transpose()));
-  if ((R - R.transpose()).norm() > 1e-12 * R.norm() || llt.info() != Eigen::Success) {
-    bad(fn, "R", m == 1 ? num(R(0, 0)) : "(not symmetric positive definite)",
-        "a symmetric positive definite weight");
-  }
-  Eigen::MatrixXd Ab = A;
-  Eigen::MatrixXd Gb = B * llt.solve(B.transpose());  // B R^-1 B^T
-  Gb = 0.5 * (Gb + Gb.transpose());
-  Eigen::MatrixXd Qb = 0.5 * (Q + Q.transpose());
-  const Eigen::VectorXd d = balance_hamiltonian(Ab, Gb, Qb);
+}
 
+// The stabilizing solution from the eigenvectors of the n stable eigenvalues of the
+// Hamiltonian [[A, -G], [-Q, -A^T]].
+Eigen::MatrixXd stabilizing_solution(const char* fn, const Eigen::MatrixXd& Ab,
+                                     const Eigen::MatrixXd& Gb, const Eigen::MatrixXd& Qb) {
+  const Eigen::Index n = Ab.rows();
   Eigen::MatrixXd H(2 * n, 2 * n);
   H << Ab, -Gb, -Qb, -Ab.transpose();
 
-  // Stable invariant subspace from the eigenvectors of the n stable eigenvalues.
   Eigen::EigenSolver<Eigen::MatrixXd> es(H);
   const double axis_tol = 1e3 * std::numeric_limits<double>::epsilon() * H.norm();
   std::vector<Eigen::Index> stable;
@@ -464,7 +461,7 @@ Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     K = riccati_from_subspace(U.topRows(n), U.bottomRows(n));
   }
   // At a defective (Jordan) eigenvalue the eigenvectors are accurate to ~sqrt(eps) only, yet
-  // still independent in floating point; the Newton steps below restore full accuracy.
+  // still independent in floating point; the Newton steps of care_solve restore full accuracy.
   if (K.size() == 0 || !K.allFinite() || !hurwitz_matrix(Ab - Gb * K)) {
     // The stable invariant subspace has no graph form [I; K] (e.g. an uncontrollable
     // unstable mode, whose Hamiltonian eigenvalues stay off the imaginary axis).
@@ -473,8 +470,12 @@ Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                 "the Hamiltonian is not of the form [I; K]); expected (A, B) "
                                 "stabilizable and (A, Q) detectable");
   }
+  return K;
+}
 
-  // Newton (Kleinman) defect correction: (A - G K)^T dK + dK (A - G K) = -Res(K).
+// Newton (Kleinman) defect correction: (A - G K)^T dK + dK (A - G K) = -Res(K).
+void newton_refine(const Eigen::MatrixXd& Ab, const Eigen::MatrixXd& Gb, const Eigen::MatrixXd& Qb,
+                   Eigen::MatrixXd& K) {
   double res = relative_residual(Ab, Gb, Qb, K);
   for (int it = 0; it < 20 && res > 0.0; ++it) {
     const Eigen::MatrixXd Kn = K + lyapunov(Ab - Gb * K, care_residual(Ab, Gb, Qb, K));
@@ -485,6 +486,28 @@ Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     res = resn;
     if (slow && res < 1e-14) break;
   }
+}
+
+}  // namespace
+
+Eigen::MatrixXd care_solve(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                           const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
+  const char* fn = "care_solve";
+  check_care_inputs(fn, A, B, Q, R);
+  const Eigen::Index m = B.cols();
+  Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (R + R.transpose()));
+  if ((R - R.transpose()).norm() > 1e-12 * R.norm() || llt.info() != Eigen::Success) {
+    bad(fn, "R", m == 1 ? num(R(0, 0)) : "(not symmetric positive definite)",
+        "a symmetric positive definite weight");
+  }
+  Eigen::MatrixXd Ab = A;
+  Eigen::MatrixXd Gb = B * llt.solve(B.transpose());  // B R^-1 B^T
+  Gb = 0.5 * (Gb + Gb.transpose());
+  Eigen::MatrixXd Qb = 0.5 * (Q + Q.transpose());
+  const Eigen::VectorXd d = balance_hamiltonian(Ab, Gb, Qb);
+
+  Eigen::MatrixXd K = stabilizing_solution(fn, Ab, Gb, Qb);
+  newton_refine(Ab, Gb, Qb, K);
   // Back to the original coordinates: K = D^-1 Khat D^-1.
   const Eigen::VectorXd dinv = d.cwiseInverse();
   K = dinv.asDiagonal() * K * dinv.asDiagonal();

@@ -74,51 +74,85 @@ class ModalController : public Controller {
       throw std::invalid_argument("'" + p.key + ".modes_controlled' = " + std::to_string(c) +
                                   ": expected 1 to the " + std::to_string(n) + " modes modeled");
     if (d.actuators.empty()) throw std::invalid_argument(p.type + " needs actuators");
-    const double a = d.act_a_per_s, b = d.act_b;
     with_dynamics_ = num(p, "actuator_dynamics", 1) != 0;
     gains_.resize(c);
-    for (int r = 0; r < c; ++r) {
-      const double w = d.omega_rad_s(r);
-      if (p.type == "natural") {
-        const double R = num(p, "R", 0.01), q = num(p, "q", 1.0), qr = num(p, "q_rigid", 1.0);
-        if (!(R > 0)) throw std::invalid_argument("'" + p.key + ".R' must be positive");
-        if (!(q > 0) || !(qr > 0))
-          throw std::invalid_argument("'" + p.key + ".q' and '" + p.key +
-                                      ".q_rigid' must be positive");
-        // Eq. 36: q_r = omega_r^2 for elastic modes (times the scenario's q), q_rigid for the
-        // rigid-body modes.
-        const double q_r = w > 0 ? q * w * w : qr;
-        try {
-          if (with_dynamics_) {
-            gains_[r] = natural_gains_closed_form(w, a, b, q_r, R);
-          } else {
-            const ClassicalGains g = classical_natural_gains(w, q_r, R);
-            gains_[r] = {g.g1, g.g2, 0.0};
-          }
-        } catch (const std::exception& e) {
-          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": mode " +
-                                      std::to_string(r + 1) + ": " + e.what());
-        }
-        if (!finite_gains(gains_[r]))
-          throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": the gains of mode " +
-                                      std::to_string(r + 1) + " are not finite");
-      } else {  // pole_allocation
-        const double alpha = num(p, "alpha_per_s", -1.0), gamma = num(p, "gamma_per_s", a);
-        const double beta = w > 0 ? w : num(p, "beta_rigid_per_s", 1.0);
-        try {
-          gains_[r] = pole_allocation_gains(w, a, b, alpha, beta, gamma);
-        } catch (const std::exception& e) {
-          throw std::invalid_argument(
-              given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) + ": mode " +
-              std::to_string(r + 1) + ": " + e.what());
-        }
-        if (!finite_gains(gains_[r]))
-          throw std::invalid_argument(
-              given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) +
-              ": the gains of mode " + std::to_string(r + 1) + " are not finite");
+    for (int r = 0; r < c; ++r)
+      gains_[r] = p.type == "natural" ? natural_mode_gains(d, p, r) : pole_mode_gains(d, p, r);
+    const std::string est = set_estimation(d, p, c);
+    const std::string act = set_actuation(d, p, c);
+    name_ = p.type + (with_dynamics_ ? "" : "_classical") + "(" + est + "," + act + "," +
+            std::to_string(c) + " modes)";
+  }
+  std::string name() const override { return name_; }
+  Eigen::VectorXd command(long long, const Eigen::VectorXd& y) override {
+    auto pick = [&](const std::vector<int>& idx) {
+      Eigen::VectorXd v(idx.size());
+      for (size_t i = 0; i < idx.size(); ++i) v(i) = y(idx[i]);
+      return v;
+    };
+    const Eigen::VectorXd u = est_[0] * pick(disp_);
+    const Eigen::VectorXd ud = est_[1] * pick(vel_);
+    const Eigen::VectorXd udd =
+        acc_.empty() ? Eigen::VectorXd::Zero(u.size()) : Eigen::VectorXd(est_[2] * pick(acc_));
+    Eigen::VectorXd fc(u.size());
+    for (int r = 0; r < u.size(); ++r)
+      fc(r) = modal_command(gains_[r], u(r), ud(r), with_dynamics_ ? udd(r) : 0.0);  // Eq. 43
+    return T_ * fc;
+  }
+
+ private:
+  // Natural control of mode r: Eq. 36's weights, the gains with or without actuator dynamics.
+  ModalGains natural_mode_gains(const DesignModel& d, const ControllerParams& p, int r) const {
+    const double a = d.act_a_per_s, b = d.act_b;
+    const double w = d.omega_rad_s(r);
+    const double R = num(p, "R", 0.01), q = num(p, "q", 1.0), qr = num(p, "q_rigid", 1.0);
+    if (!(R > 0)) throw std::invalid_argument("'" + p.key + ".R' must be positive");
+    if (!(q > 0) || !(qr > 0))
+      throw std::invalid_argument("'" + p.key + ".q' and '" + p.key + ".q_rigid' must be positive");
+    // Eq. 36: q_r = omega_r^2 for elastic modes (times the scenario's q), q_rigid for the
+    // rigid-body modes.
+    const double q_r = w > 0 ? q * w * w : qr;
+    ModalGains g;
+    try {
+      if (with_dynamics_) {
+        g = natural_gains_closed_form(w, a, b, q_r, R);
+      } else {
+        const ClassicalGains cg = classical_natural_gains(w, q_r, R);
+        g = {cg.g1, cg.g2, 0.0};
       }
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": mode " +
+                                  std::to_string(r + 1) + ": " + e.what());
     }
-    // Estimation.
+    if (!finite_gains(g))
+      throw std::invalid_argument(given(p, {"R", "q", "q_rigid"}, d) + ": the gains of mode " +
+                                  std::to_string(r + 1) + " are not finite");
+    return g;
+  }
+
+  // Pole allocation of mode r (Eq. 48).
+  static ModalGains pole_mode_gains(const DesignModel& d, const ControllerParams& p, int r) {
+    const double a = d.act_a_per_s, b = d.act_b;
+    const double w = d.omega_rad_s(r);
+    const double alpha = num(p, "alpha_per_s", -1.0), gamma = num(p, "gamma_per_s", a);
+    const double beta = w > 0 ? w : num(p, "beta_rigid_per_s", 1.0);
+    ModalGains g;
+    try {
+      g = pole_allocation_gains(w, a, b, alpha, beta, gamma);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) +
+                                  ": mode " + std::to_string(r + 1) + ": " + e.what());
+    }
+    if (!finite_gains(g))
+      throw std::invalid_argument(given(p, {"alpha_per_s", "beta_rigid_per_s", "gamma_per_s"}, d) +
+                                  ": the gains of mode " + std::to_string(r + 1) +
+                                  " are not finite");
+    return g;
+  }
+
+  // The sensor channels of each kind and their estimators of the c modes; returns the
+  // estimation's name.
+  std::string set_estimation(const DesignModel& d, const ControllerParams& p, int c) {
     disp_ = channels_of_kind(d, 0);
     vel_ = channels_of_kind(d, 1);
     acc_ = channels_of_kind(d, 2);
@@ -154,7 +188,11 @@ class ModalController : public Controller {
                                     "\": expected \"modal_filter\" or \"pseudo_inverse\"");
       }
     }
-    // Actuation.
+    return est;
+  }
+
+  // The actuation matrix T_ of the c modes; returns the actuation's name.
+  std::string set_actuation(const DesignModel& d, const ControllerParams& p, int c) {
     const std::string act = word(p, "actuation", "projection");
     const int pa = static_cast<int>(d.actuators.size());
     if (act == "projection") {
@@ -168,27 +206,9 @@ class ModalController : public Controller {
       throw std::invalid_argument("'" + p.key + ".actuation' = \"" + act +
                                   "\": expected \"projection\" or \"inversion\"");
     }
-    name_ = p.type + (with_dynamics_ ? "" : "_classical") + "(" + est + "," + act + "," +
-            std::to_string(c) + " modes)";
-  }
-  std::string name() const override { return name_; }
-  Eigen::VectorXd command(long long, const Eigen::VectorXd& y) override {
-    auto pick = [&](const std::vector<int>& idx) {
-      Eigen::VectorXd v(idx.size());
-      for (size_t i = 0; i < idx.size(); ++i) v(i) = y(idx[i]);
-      return v;
-    };
-    const Eigen::VectorXd u = est_[0] * pick(disp_);
-    const Eigen::VectorXd ud = est_[1] * pick(vel_);
-    const Eigen::VectorXd udd =
-        acc_.empty() ? Eigen::VectorXd::Zero(u.size()) : Eigen::VectorXd(est_[2] * pick(acc_));
-    Eigen::VectorXd fc(u.size());
-    for (int r = 0; r < u.size(); ++r)
-      fc(r) = modal_command(gains_[r], u(r), ud(r), with_dynamics_ ? udd(r) : 0.0);  // Eq. 43
-    return T_ * fc;
+    return act;
   }
 
- private:
   std::string type_, name_;
   bool with_dynamics_ = true;
   std::vector<ModalGains> gains_;
