@@ -171,6 +171,8 @@ void define_swap(CLI::App& swap, Parsed& p) {
                   "DDS configuration (default: the run's)");
   swap.add_option("--timeout-s", so.request.timeout_s, "give up waiting after this")
       ->check(CLI::Range(0.1, 3600.0));
+  swap.add_option("--key-file", so.request.key_file,
+                  "a file holding the run's swap key (default: its registry entry's)");
   swap.add_flag("--no-wait", so.no_wait, "return once the swap is scheduled");
   swap.add_flag("--json", so.json, "print the outcome as JSON");
 }

@@ -32,6 +32,7 @@
 #include "run/summary.hpp"
 #include "run/swaps.hpp"
 #include "scenario/roster.hpp"
+#include "security/proof.hpp"
 #include "security/secure.hpp"
 
 namespace scole::distributed {
@@ -417,8 +418,11 @@ void start_up(const Options& o, Clock::time_point wall0, Members& members, Statu
 // What `scole swap` finds the run by (the registry entry).
 nlohmann::json registry_json(const Options& o, const std::string& run_id, int domain,
                              dds::Vendor vendor, const std::string& scenario_path,
-                             const Scenario& sc, const std::string& secure_root) {
+                             const Scenario& sc, const std::string& secure_root,
+                             const std::string& swap_key, const dds::Source& orchestrator) {
   return {{"run_id", run_id},
+          {"swap_key", swap_key},
+          {"orchestrator_id", orchestrator.hex()},
           {"domain", domain},
           {"dds", std::string(dds::to_string(vendor))},
           {"dds_profile", o.dds_profile},
@@ -448,9 +452,9 @@ void first_grants(Pacer& pacer, Grants& grants, const Roster& roster, const Iden
 void check_numbers(const Options& o) {
   if (o.grant_window < 1) throw std::invalid_argument("grant window: expected >= 1");
   lockstep::checked_record_batch(o.record_batch, "--record-batch");
-  // The RTPS port mapping ends past domain 230 (7400 + 250 d + offsets < 65536).
-  if (o.domain > 230)
-    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0..230");
+  if (o.domain > lockstep::kMaxDomain)
+    throw std::invalid_argument("--domain " + std::to_string(o.domain) + ": expected 0.." +
+                                std::to_string(lockstep::kMaxDomain));
 }
 
 void announce(const Options& o, const std::string& run_id, int domain) {
@@ -531,12 +535,14 @@ nlohmann::json run_distributed(const Options& o) {
   first_grants(pacer, grants, roster, ids, faults);
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   RegistryEntry registry(run_id, lease);
+  // The key a swap request proves its owner with: in the registry entry only.
+  const std::string swap_key = secure::new_key();
   registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
-                               scenario_path, sc, secured.root()));
+                               scenario_path, sc, secured.root(), swap_key, ep.part->id()));
   announce(o, run_id, domain.domain());
 
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
-                  o.swap_startup_timeout_s},
+                  o.swap_startup_timeout_s, swap_key},
                  std::move(ep.r_swap), std::move(ep.w_reply));
   Parts parts{sc,  roster, members, status,       grants, record,
               ids, swaps,  faults,  measurements, pacer,  registry};
@@ -556,6 +562,7 @@ nlohmann::json run_distributed(const Options& o) {
                      lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
                      faults.restarts(), record.shadow_rows(), &ids});
   add_extras(extra, measurements, pacer, mode, affinity);
+  extra["swap_requests_unproven"] = swaps.unproven();
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra);
 }
@@ -617,11 +624,56 @@ std::pair<std::string, nlohmann::json> find_run(const SwapRequestOptions& o) {
   return {run_id, reg};
 }
 
+// Until the request's writer and the reply's reader have matched the orchestrator's
+// participant (known from the registry entry; another participant's endpoints on the topics
+// do not count), or, without it or where the transport cannot tell, any one; false at the
+// deadline.
+bool orchestrator_matched(dds::Writer<dds::SwapRequestSample>& w,
+                          dds::Reader<dds::SwapReplySample>& r, const dds::Source& orchestrator,
+                          Clock::time_point deadline) {
+  auto has = [&](const std::optional<std::vector<dds::Source>>& s) {
+    return std::find(s->begin(), s->end(), orchestrator) != s->end();
+  };
+  if (!orchestrator.known() || !w.matched_sources() || !r.matched_sources())
+    return w.wait_for_readers(1, deadline - Clock::now()) &&
+           r.wait_for_writers(1, deadline - Clock::now());
+  while (!(has(w.matched_sources()) && has(r.matched_sources()))) {
+    if (Clock::now() > deadline) return false;
+    w.wait_for_readers(w.matched_readers() + 1, 10ms);  // until the next match, or 10 ms
+  }
+  return true;
+}
+
+// The run's swap key: --key-file's, else the registry entry's.
+std::string swap_key_of(const SwapRequestOptions& o, const std::string& run_id,
+                        const nlohmann::json& reg) {
+  std::string key;
+  if (!o.key_file.empty()) {
+    std::ifstream in(o.key_file);
+    if (!(in >> key)) throw std::invalid_argument("--key-file " + o.key_file + ": cannot read it");
+  } else if (reg.is_object() && reg.contains("swap_key") && reg["swap_key"].is_string()) {
+    key = reg["swap_key"].get<std::string>();
+  } else {
+    throw std::invalid_argument("run '" + run_id +
+                                "': no swap key (not in this host's registry: give --key-file, "
+                                "a file holding the 'swap_key' of the run's registry entry)");
+  }
+  try {
+    (void)secure::proof(key, {});
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument((o.key_file.empty()
+                                     ? "run '" + run_id + "': the registry entry's swap_key"
+                                     : "--key-file " + o.key_file) +
+                                ": expected 64 hex digits");
+  }
+  return key;
+}
+
 // Takes the orchestrator's replies to `req` (written at t_req) until it refused or did the swap (or
 // scheduled it, without wait_done), the run ended, or the time is up; `out` says which.
-void await_reply(const SwapRequestOptions& o, const dds::SwapRequestSample& req,
-                 dds::Reader<dds::SwapReplySample>& replies, Clock::time_point t0,
-                 Clock::time_point t_req, nlohmann::json& out) {
+void await_reply(const SwapRequestOptions& o, const std::string& key,
+                 const dds::SwapRequestSample& req, dds::Reader<dds::SwapReplySample>& replies,
+                 Clock::time_point t0, Clock::time_point t_req, nlohmann::json& out) {
   namespace fs = std::filesystem;
   const auto limit =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
@@ -637,6 +689,11 @@ void await_reply(const SwapRequestOptions& o, const dds::SwapRequestSample& req,
     replies.take(buf, ended ? 200ms : 100ms);
     for (const auto& r : buf) {
       if (r.run_id != req.run_id || r.request_id != req.request_id) continue;
+      // A reply without the orchestrator's proof is no answer (anyone can write one).
+      if (!reply_proven(key, r)) {
+        out["replies_unproven"] = out.value("replies_unproven", 0) + 1;
+        continue;
+      }
       const double after = std::chrono::duration<double>(Clock::now() - t_req).count();
       out["step"] = r.step;
       out["from"] = r.from;
@@ -672,6 +729,7 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
                               : reg.contains("dds_profile") ? reg["dds_profile"].get<std::string>()
                                                             : "loopback";
   if (o.to.empty()) throw std::invalid_argument("--to: the controller to swap in is required");
+  const std::string key = swap_key_of(o, run_id, reg);
   dds::apply_config(profile);
   // A secured run: the request goes out under the run's `swap` identity.
   const std::string secure_root = reg.is_object() ? reg.value("secure_dir", std::string()) : "";
@@ -689,21 +747,24 @@ nlohmann::json request_swap(const SwapRequestOptions& o) {
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   nlohmann::json out{{"run_id", run_id}, {"to", o.to}, {"state", "no reply"},
                      {"step", -1},       {"from", ""}, {"reason", ""}};
-  if (!w_req->wait_for_readers(1, limit) || !r_reply->wait_for_writers(1, limit)) {
+  const dds::Source orchestrator =
+      dds::Source::from_hex(reg.is_object() ? reg.value("orchestrator_id", std::string()) : "");
+  if (!orchestrator_matched(*w_req, *r_reply, orchestrator, t0 + limit)) {
     out["reason"] = "the orchestrator of run '" + run_id + "' did not answer on DDS domain " +
                     std::to_string(domain);
     return out;
   }
-  const dds::SwapRequestSample req{
+  dds::SwapRequestSample req{
       run_id,
       std::to_string(::getpid()) + "-" +
           std::to_string(std::chrono::duration_cast<std::chrono::microseconds>(
                              std::chrono::system_clock::now().time_since_epoch())
                              .count()),
-      o.to, o.at_step};
+      o.to, o.at_step, ""};
   const auto t_req = Clock::now();
+  req.proof = request_proof(key, req);
   w_req->write(req);
-  await_reply(o, req, *r_reply, t0, t_req, out);
+  await_reply(o, key, req, *r_reply, t0, t_req, out);
   return out;
 }
 

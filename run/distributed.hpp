@@ -80,10 +80,14 @@ struct SwapRequestOptions {
   std::string dds_profile;  // empty: from the registry (else loopback)
   double timeout_s = 60;    // give up waiting for the reply after this
   bool wait_done = true;    // wait for the takeover, not only for the schedule
+  std::string key_file;     // the run's swap key (its registry entry's swap_key); empty: the
+                            // entry's, from this host's registry
 };
+// The request proves its owner with the run's swap key; a reply counts only with the
+// orchestrator's proof (replies_unproven: those that had none).
 // Returns {run_id, state: "refused" | "scheduled" | "done" | "no reply", step, from, to,
-// reason, scheduled_after_s, done_after_s}; throws std::invalid_argument naming a run that is
-// not found or an ambiguous choice.
+// reason, scheduled_after_s, done_after_s, replies_unproven}; throws std::invalid_argument naming a
+// run that is not found or an ambiguous choice.
 nlohmann::json request_swap(const SwapRequestOptions& o);
 
 // Runs the scenario distributed. Returns summary.json's content (failure null on success);

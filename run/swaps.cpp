@@ -2,10 +2,32 @@
 
 #include <algorithm>
 
+#include "security/proof.hpp"
+
 namespace scole::distributed {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+
+std::string reply_proof(const std::string& key, const dds::SwapReplySample& s) {
+  return secure::proof(key, {s.run_id, s.request_id, std::to_string(s.state),
+                             std::to_string(s.step), s.from, s.to, s.reason});
+}
+
+bool request_proven(const std::string& key, const dds::SwapRequestSample& r) {
+  return secure::proven(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)}, r.proof);
+}
+
+std::string request_proof(const std::string& key, const dds::SwapRequestSample& r) {
+  return secure::proof(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)});
+}
+
+bool reply_proven(const std::string& key, const dds::SwapReplySample& s) {
+  return secure::proven(key,
+                        {s.run_id, s.request_id, std::to_string(s.state), std::to_string(s.step),
+                         s.from, s.to, s.reason},
+                        s.proof);
+}
 
 // A reply that cannot be written (the requester gone) must not stop the run.
 void SwapDesk::send_reply(const dds::SwapReplySample& s) {
@@ -18,7 +40,8 @@ void SwapDesk::send_reply(const dds::SwapReplySample& s) {
 dds::SwapReplySample SwapDesk::reply(const dds::SwapRequestSample& r, int state, long long step,
                                      const std::string& from, const std::string& to,
                                      const std::string& reason) {
-  dds::SwapReplySample s{c_.run_id, r.request_id, state, step, from, to, reason};
+  dds::SwapReplySample s{c_.run_id, r.request_id, state, step, from, to, reason, ""};
+  s.proof = reply_proof(c_.key, s);
   send_reply(s);
   return s;
 }
@@ -29,11 +52,26 @@ void SwapDesk::refuse(const dds::SwapRequestSample& r, const std::string& from,
   refused_.push_back({{"to", r.to}, {"at_step", r.at_step}, {"reason", why}});
 }
 
+nlohmann::json SwapDesk::unproven() const {
+  return unproven_.empty() ? nlohmann::json::object() : nlohmann::json(unproven_);
+}
+
 void SwapDesk::poll(bool fallback_pending, long long recorded) {
   rqbuf_.clear();
-  r_swap_->take(rqbuf_, 0ns);
-  for (auto& r : rqbuf_)
-    if (r.run_id == c_.run_id) requests_.push_back(r);
+  rqfrom_.clear();
+  r_swap_->take_from(rqbuf_, &rqfrom_, 0ns);
+  for (std::size_t i = 0; i < rqbuf_.size(); ++i) {
+    const auto& r = rqbuf_[i];
+    if (r.run_id != c_.run_id) continue;
+    if (!request_proven(c_.key, r)) {
+      const std::string who = rqfrom_[i].hex();
+      ++unproven_[unproven_.count(who) || unproven_.size() < kMaxSources ? who : "others"];
+    } else if (requests_.size() >= kMaxPending) {
+      refuse(r, "", std::to_string(kMaxPending) + " requests wait already");
+    } else {
+      requests_.push_back(r);
+    }
+  }
   if (!live_ && !requests_.empty() && !fallback_pending) {
     auto r = requests_.front();
     requests_.pop_front();
@@ -43,6 +81,7 @@ void SwapDesk::poll(bool fallback_pending, long long recorded) {
   for (auto it = awaiting_done_.begin(); it != awaiting_done_.end();)
     if (recorded > it->first) {  // ActuatorForce(step) is recorded: the new command applied
       it->second.state = 2;
+      it->second.proof = reply_proof(c_.key, it->second);
       send_reply(it->second);
       it = awaiting_done_.erase(it);
     } else {

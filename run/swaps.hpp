@@ -7,10 +7,17 @@
 //
 //   in   scole/swap_request    SwapRequest     from scole swap
 //   out  scole/swap_reply      SwapReply       refused, scheduled (step), done
+//
+// Only a request that proves it comes from the run's owner is taken on: its proof is made
+// with the run's swap key (security/proof.hpp), which is in the run's registry entry. Any
+// other is dropped and counted by the participant that wrote it (at most kMaxSources of
+// them; the rest together), never kept; every reply carries the orchestrator's proof. At
+// most kMaxPending proven requests wait their turn; one more is refused.
 #pragma once
 
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,6 +33,13 @@
 
 namespace scole::distributed {
 
+// The proofs of a swap request (by `scole swap`) and of a reply (by the orchestrator) under
+// the run's swap key, and their checks.
+std::string request_proof(const std::string& key, const dds::SwapRequestSample& r);
+bool request_proven(const std::string& key, const dds::SwapRequestSample& r);
+std::string reply_proof(const std::string& key, const dds::SwapReplySample& s);
+bool reply_proven(const std::string& key, const dds::SwapReplySample& s);
+
 // What a swap needs of the run.
 struct SwapContext {
   const Scenario& sc;
@@ -38,6 +52,7 @@ struct SwapContext {
   Grants& grants;
   std::string run_id;
   double startup_timeout_s;  // a swapped-in controller must be ready in this time
+  std::string key;           // the run's swap key (64 hex digits)
 };
 
 class SwapDesk {
@@ -51,6 +66,10 @@ class SwapDesk {
   // Refuses every request still open: the run ended.
   void end_of_run();
   const nlohmann::json& refused() const { return refused_; }
+  // The requests dropped without a valid proof, by the participant that wrote them (GUID
+  // prefix; "others" past kMaxSources).
+  nlohmann::json unproven() const;
+  static constexpr std::size_t kMaxSources = 64, kMaxPending = 64;
 
  private:
   struct LiveSwap {
@@ -75,6 +94,8 @@ class SwapDesk {
   std::deque<dds::SwapRequestSample> requests_;
   std::optional<LiveSwap> live_;
   std::vector<dds::SwapRequestSample> rqbuf_;
+  std::vector<dds::Source> rqfrom_;
+  std::map<std::string, long long> unproven_;
   std::vector<std::pair<long long, dds::SwapReplySample>> awaiting_done_;  // takeover step
   nlohmann::json refused_ = nlohmann::json::array();
 };

@@ -72,3 +72,14 @@ add_test(NAME security.secure.bad_input
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
 set_tests_properties(security.secure.bad_input PROPERTIES TIMEOUT 60
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# Swap requests and replies from an outsider built from the IDL and Cyclone DDS's C API alone
+# (swap_forger.c): the owner's swap done, the forgeries dropped and counted, the digest the
+# clean run's. DDS domain 40, in a network namespace of its own.
+add_executable(scole-swap-forger swap_forger.c)
+target_link_libraries(scole-swap-forger PRIVATE scole_idl_cyclone)
+add_test(NAME security.swap_forgery.cyclone
+  COMMAND unshare -Urn bash ${CMAKE_CURRENT_SOURCE_DIR}/swap_forgery_test.sh $<TARGET_FILE:scole>
+          $<TARGET_FILE:scole-swap-forger> ${SCOLE_SOURCE_DIR}/scenarios/swap_roll30_natural_to_udc.toml 40)
+set_tests_properties(security.swap_forgery.cyclone PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")

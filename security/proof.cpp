@@ -1,0 +1,80 @@
+#include "security/proof.hpp"
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <openssl/hmac.h>
+#include <sys/random.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace scole::secure {
+
+namespace {
+
+std::string hex(const unsigned char* p, std::size_t n) {
+  static const char* digits = "0123456789abcdef";
+  std::string s(2 * n, '0');
+  for (std::size_t i = 0; i < n; ++i) {
+    s[2 * i] = digits[p[i] >> 4];
+    s[2 * i + 1] = digits[p[i] & 15];
+  }
+  return s;
+}
+
+bool key_bytes(const std::string& key, std::vector<unsigned char>& out) {
+  if (key.size() != 64) return false;
+  out.assign(32, 0);
+  for (std::size_t i = 0; i < 64; ++i) {
+    const char c = key[i];
+    const int v = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+    if (v < 0) return false;
+    out[i / 2] = static_cast<unsigned char>(out[i / 2] | (i % 2 ? v : v << 4));
+  }
+  return true;
+}
+
+std::string mac(const std::vector<unsigned char>& k, std::initializer_list<std::string> fields) {
+  std::string msg;
+  for (const std::string& f : fields) {
+    const std::uint64_t n = f.size();
+    for (int b = 0; b < 8; ++b) msg.push_back(static_cast<char>((n >> (8 * b)) & 0xff));
+    msg += f;
+  }
+  unsigned char out[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (HMAC(EVP_sha256(), k.data(), static_cast<int>(k.size()),
+           reinterpret_cast<const unsigned char*>(msg.data()), msg.size(), out, &len) == nullptr)
+    throw std::runtime_error("HMAC-SHA256 failed");
+  return hex(out, len);
+}
+
+}  // namespace
+
+std::string new_key() {
+  unsigned char k[32];
+  std::size_t got = 0;
+  while (got < sizeof k) {
+    const ssize_t n = ::getrandom(k + got, sizeof k - got, 0);
+    if (n <= 0) throw std::runtime_error("getrandom failed: no secret for the run");
+    got += static_cast<std::size_t>(n);
+  }
+  return hex(k, sizeof k);
+}
+
+std::string proof(const std::string& key, std::initializer_list<std::string> fields) {
+  std::vector<unsigned char> k;
+  if (!key_bytes(key, k)) throw std::invalid_argument("a run's key is 64 hex digits");
+  return mac(k, fields);
+}
+
+bool proven(const std::string& key, std::initializer_list<std::string> fields,
+            const std::string& given) {
+  std::vector<unsigned char> k;
+  if (!key_bytes(key, k) || given.size() != 64) return false;
+  const std::string want = mac(k, fields);
+  return CRYPTO_memcmp(want.data(), given.data(), 64) == 0;
+}
+
+}  // namespace scole::secure
