@@ -6,8 +6,8 @@
 #   - the run's owner asks for a swap at a given step with `scole swap`.
 # The owner's swap must be done at its step, the forged replies ignored (and counted by
 # scole swap), the forged requests dropped and counted by their writer in the summary
-# (swap_requests_unproven), and the run's digest the same as that of the same swap asked for
-# with no outsider on the domain.
+# (swap_requests_unproven), the orchestrator's peak memory within 1.5 x, and the run's digest
+# the same as that of the same swap asked for with no outsider on the domain.
 # Usage: swap_forgery_test.sh SCOLE FORGER SCENARIO DOMAIN
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
@@ -78,6 +78,11 @@ check(forger["requests"] > 0 and sum(unproven.values()) > 0, "no forged request 
 check(len(hit.get("swaps_refused", [])) == 0, "forged requests were answered as refusals")
 check(forger["replies"] == 0 or swap.get("replies_unproven", 0) > 0,
       "forged replies were written but scole swap counted none")
+# The forged requests are dropped as they come: the orchestrator's peak memory stays within
+# 1.5 x that of the clean run.
+rss = lambda x: next(p["peak_rss_kb"] for p in x["processes"] if p["component"] == "orchestrator")
+print(f"orchestrator peak RSS: clean {rss(clean)} kB, attacked {rss(hit)} kB")
+check(rss(hit) <= 1.5 * rss(clean), "the orchestrator's memory grew past 1.5 x under the flood")
 print("PASS" if ok else "FAIL")
 sys.exit(0 if ok else 1)
 PY
