@@ -220,6 +220,15 @@ void check_run_options(const RunOptions& o) {
                                     "DDS, run id or step deadline (leave out --inprocess)");
 }
 
+// Throws std::invalid_argument when the output folder `dir` is, or passes through, a symlink
+// owned by a user other than this one or root: that user could point it anywhere this user
+// may write (docs/security.md, "The run's files").
+void check_out_dir(const std::string& dir, bool given) {
+  if (const std::string bad = foreign_symlink_on(dir); !bad.empty())
+    throw std::invalid_argument((given ? "--out " : "the output folder ") + dir + ": " + bad +
+                                ": refused (it could point anywhere this user may write)");
+}
+
 // Throws std::invalid_argument when the run is longer than kLongRunSteps and --allow-long is
 // not given, with what it would take.
 void check_run_length(const RunOptions& o, const Scenario& sc) {
@@ -337,6 +346,7 @@ int run(const RunOptions& o, std::ostream& out) {
                                 ": expected a factor > 0 (simulated seconds per wall second)");
   const RecordFormat record = record_format_from_string(o.record);
   const std::string dir = o.out_dir.empty() ? "out/" + sc.name : o.out_dir;
+  check_out_dir(dir, !o.out_dir.empty());
   nlohmann::json j = start_run(o, sc, path, dir, record);
   print_run(out, j, sc, dir, record);
   const bool failed = !j["failure"].is_null();
@@ -352,6 +362,7 @@ int sweep(const SweepOptions& o, std::ostream& out) {
   const sweep::Sweep s = sweep::load(o.file);
   const std::string dir =
       o.out_dir.empty() ? "out/sweep_" + std::filesystem::path(o.file).stem().string() : o.out_dir;
+  check_out_dir(dir, !o.out_dir.empty());
   make_dirs(dir);
   if (o.case_index >= 0) {
     const nlohmann::json j = sweep::run_case(s, o.case_index, dir);
@@ -401,6 +412,7 @@ int paper(const std::string& dir, std::ostream& out, bool full_order, const std:
   report::PaperOptions po;
   po.full_order = full_order;
   po.page = page;
+  check_out_dir(dir, true);
   const int disagreements = report::paper(dir, out, po);
   (void)disagreements;  // reported on the page; measured disagreement is not a failure
   return 0;

@@ -17,7 +17,8 @@ set(scole_py_dir ${CMAKE_BINARY_DIR}/python/scole)
 pybind11_add_module(scole_python MODULE NO_EXTRAS bindings.cpp)
 set_target_properties(scole_python PROPERTIES OUTPUT_NAME _scole CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON LIBRARY_OUTPUT_DIRECTORY ${scole_py_dir})
-target_link_libraries(scole_python PRIVATE scole_analysis scole_run scole_controller_node)
+target_link_libraries(scole_python PRIVATE scole_analysis scole_run scole_controller_node
+                      scole_paths)
 target_compile_definitions(scole_python PRIVATE SCOLE_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python modules, copied beside the extension; _paths.py says where the programs and

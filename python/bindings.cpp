@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "analysis/model_modes.hpp"
+#include "common/paths/paths.hpp"
 #include "nodes/controller/controller_node.hpp"
 #include "record/record.hpp"
 #include "run/inprocess.hpp"
@@ -296,6 +297,7 @@ PYBIND11_MODULE(_scole, m) {
   m.doc() = "SCOLE co-simulation: the C++ side of the scole package";
   m.attr("version") = scole::project_version();
   m.def("modes_json", &modes_json, py::arg("model") = "", py::arg("count") = 20);
+  m.def("run_registry_dir", &scole::run_registry_dir);
   m.def(
       "set_key",
       [](const std::string& text, const std::string& key, const std::string& value_toml,

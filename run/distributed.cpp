@@ -496,14 +496,22 @@ nlohmann::json run_distributed(const Options& o) {
   check_before_start(o, sc, setup, bin);
   remove_stale_entries();
   const secure::Mode mode = secure_mode(o, sc);
-  DomainLock domain(o.domain);
+  const std::chrono::milliseconds lease = lease_of(o, sc);
   const std::string run_id = make_run_id(o, sc);
+  // The run id claimed before anything is started (a run of that id going on here is refused);
+  // the entry is written once the run goes on.
+  RegistryEntry registry(run_id, lease);
+  DomainLock domain(o.domain);
+  if (domain.shared())
+    std::fprintf(stderr,
+                 "scole: note: every DDS domain of 100..149 that this user's runs leave free is "
+                 "claimed by another process on this host; run %s shares domain %d\n",
+                 run_id.c_str(), domain.domain());
   const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;
   // The orchestrator (and every thread it makes from now on: its DDS participant's) off the
   // chain's CPU, until the run is over.
   const ProcessBinding bound(affinity);
-  const std::chrono::milliseconds lease = lease_of(o, sc);
   Endpoints ep(vendors.at("orchestrator"), domain.domain(), secured.of(secure::kOrchestrator),
                lease);
   RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
@@ -530,7 +538,6 @@ nlohmann::json run_distributed(const Options& o) {
   Pacer pacer(o.realtime, sc.dt_ns);
   first_grants(pacer, grants, roster, ids, faults);
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
-  RegistryEntry registry(run_id, lease);
   registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
                                scenario_path, sc, secured.root()));
   announce(o, run_id, domain.domain());
@@ -562,24 +569,12 @@ nlohmann::json run_distributed(const Options& o) {
 
 namespace {
 
-// The registry entries of the runs going on here (their orchestrator's pid alive).
+// The registry entries of the runs going on here (their orchestrator's pid alive), trusted
+// alone (registry_entries()).
 std::vector<nlohmann::json> runs_going_on() {
-  namespace fs = std::filesystem;
   std::vector<nlohmann::json> found;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(registry_dir(), ec)) {
-    if (e.path().extension() != ".json") continue;
-    std::ifstream in(e.path());
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const std::exception&) {
-      continue;
-    }
-    if (j.is_object() && j.contains("run_id") && j.contains("pid") &&
-        ::kill(j["pid"].get<int>(), 0) == 0)
-      found.push_back(j);
-  }
+  for (auto& [path, j] : registry_entries())
+    if (::kill(j["pid"].get<int>(), 0) == 0) found.push_back(std::move(j));
   return found;
 }
 
@@ -587,6 +582,7 @@ std::vector<nlohmann::json> runs_going_on() {
 // host, given by --run and --domain)}.
 std::pair<std::string, nlohmann::json> find_run(const SwapRequestOptions& o) {
   std::string run_id = o.run_id;
+  if (!run_id.empty()) checked_run_id(run_id, "--run");
   // A run whose orchestrator is gone cannot swap: say so, and clean its entry.
   std::string stale_target;
   remove_stale_entries([&](const StaleEntry& e) {
@@ -611,9 +607,17 @@ std::pair<std::string, nlohmann::json> find_run(const SwapRequestOptions& o) {
   }
   for (const auto& j : found)
     if (j["run_id"] == run_id) reg = j;
-  if (reg.is_null() && o.domain < 0)
+  if (reg.is_null() && o.domain < 0) {
+    // An entry there that is not trusted (not a file of this user's alone): said, never used.
+    try {
+      read_private_file(registry_dir() + "/" + run_id + ".json");
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("run '" + run_id +
+                                  "': its registry entry is not used: " + e.what());
+    }
     throw std::invalid_argument("run '" + run_id + "' is not going on here (" + registry_dir() +
                                 "); for a run on another host give --domain");
+  }
   return {run_id, reg};
 }
 

@@ -59,8 +59,8 @@ struct Options {
                                             // others (affinity.hpp); -1: none
 };
 
-// Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid):
-// SCOLE_RUN_REGISTRY, else /tmp/scole-runs.
+// Where running orchestrators register (<dir>/<run_id>.json: domain, vendor, pid): the user's
+// private run directory (run_registry_dir(), common/paths/paths.hpp), the path alone.
 std::string registry_dir();
 
 // The vendor of each kind of component (and "orchestrator") for --dds cyclone|fastdds|mixed;

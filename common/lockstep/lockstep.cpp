@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "common/lockstep/record_batch.hpp"
@@ -65,14 +64,22 @@ namespace {
 // steps); options given on the command line win.
 void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_domain,
                         std::string& secure_root) {
-  const std::string path = run_registry_dir() + "/" + id + ".json";
-  std::ifstream f(path);
-  if (!f)
-    throw std::invalid_argument("--join " + id + ": no run " + id + " registered (" + path + ")");
+  // Only an entry of the user's private registry, a file of the user's that no one else may
+  // write (common/paths/paths.hpp): what it names (a scenario, a DDS configuration, a DDS
+  // Security folder) is loaded as is.
+  std::string path, text;
+  try {
+    path = private_run_dir(false) + "/" + checked_run_id(id, "run id") + ".json";
+    const auto read = read_private_file(path);
+    if (!read) throw std::invalid_argument("no run " + id + " registered (" + path + ")");
+    text = *read;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--join " + id + ": " + e.what());
+  }
   nlohmann::json j;
   long long pid = 0;
   try {
-    j = nlohmann::json::parse(f);
+    j = nlohmann::json::parse(text);
     o.run_id = j.at("run_id").get<std::string>();
     if (!j.contains("domain")) throw std::invalid_argument("'domain' is missing");
     o.domain = static_cast<std::uint32_t>(

@@ -295,7 +295,9 @@ class DistributedRun:
         self.domain, self.steps, self.dds = domain, steps, dds
         self.record_dofs = record_dofs
         self.extra_args = list(extra_args)
-        self.registry = registry or _os.environ.get("SCOLE_RUN_REGISTRY", "/tmp/scole-runs")
+        # The user's private registry (SCOLE_RUN_REGISTRY, else the user's own folder: the
+        # C++ side says which), where the run's entry is; scole makes it 0700.
+        self.registry = registry or _scole.run_registry_dir()
         self.proc = None
         self.log_path = _os.path.join(self.out_dir, "scole-run.log")
 

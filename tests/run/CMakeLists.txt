@@ -39,6 +39,14 @@ add_dependencies(run_swap_test scole)
 gtest_discover_tests(run_swap_test TEST_PREFIX "swap." NO_PRETTY_VALUES
   PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
 
+# The run's files in the user's private registry (registry_test.cpp): in one process, on a
+# registry folder of its own; no DDS (domain 57 is taken by number, never joined).
+add_executable(run_registry_test registry_test.cpp)
+target_link_libraries(run_registry_test PRIVATE scole_run scole_paths nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+gtest_discover_tests(run_registry_test TEST_PREFIX "registry." NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 60)
+
 add_subdirectory(pinned)
 add_subdirectory(netns)
 

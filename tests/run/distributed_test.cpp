@@ -457,6 +457,8 @@ TEST(Distributed, RecordWriteFailureEndsEveryProcess) {
   const std::string dir = out_dir("write-fails");
   const std::string registry = out_dir("write-fails-registry");
   std::filesystem::create_directories(registry);
+  // The user's alone: a registry others may write is refused.
+  std::filesystem::permissions(registry, std::filesystem::perms::owner_all);
   ::setenv("SCOLE_RUN_REGISTRY", registry.c_str(), 1);
   ASSERT_EQ(::prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
   const std::string run_id = "write-fails-" + std::to_string(::getpid());

@@ -163,7 +163,7 @@ PY
   [ ! -f "$reg" ] || fail "the stale entry is still there"
   ;;
 stale)
-  mkdir -p "$SCOLE_RUN_REGISTRY"
+  mkdir -p -m 0700 "$SCOLE_RUN_REGISTRY"  # the user's alone: a registry any other may write is refused
   sh -c 'exit 0' &
   dead=$!
   wait "$dead"

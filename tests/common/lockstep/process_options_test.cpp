@@ -1,7 +1,10 @@
 // A member's options: the command line and a run's registry entry (--join), every bound
-// refused with the option's or the key's name and nothing converted on the way.
+// refused with the option's or the key's name and nothing converted on the way; an entry
+// trusted only in the user's private registry, as a file of the user's alone.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -73,6 +76,8 @@ class RegistryEntry : public ::testing::Test {
            ("scole_registry_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
+    // The user's alone: a registry others may write is refused.
+    std::filesystem::permissions(dir_, std::filesystem::perms::owner_all);
     ::setenv("SCOLE_RUN_REGISTRY", dir_.c_str(), 1);
     good_ = {{"run_id", "run-1"}, {"domain", 9},        {"dds", "cyclone"},  {"scenario", "s.toml"},
              {"steps", 40},       {"grant_window", 32}, {"record_batch", 4}, {"lease_ms", 2000}};
@@ -83,7 +88,16 @@ class RegistryEntry : public ::testing::Test {
   }
   // Writes the entry of run "run-1" and joins it; the error, or "" with `out` set.
   std::string join(const nlohmann::json& entry, ProcessOptions* out = nullptr) {
+    write(entry);
+    return join_only(out);
+  }
+  void write(const nlohmann::json& entry) {
+    std::filesystem::remove(dir_ / "run-1.json");
     std::ofstream(dir_ / "run-1.json") << entry.dump();
+    ::chmod((dir_ / "run-1.json").c_str(), 0600);
+  }
+  // Joins run "run-1" as its entry is now.
+  std::string join_only(ProcessOptions* out = nullptr) {
     try {
       const ProcessOptions o = parse({"--join", "run-1"});
       if (out) *out = o;
@@ -147,6 +161,53 @@ TEST_F(RegistryEntry, EveryBadNumberIsRefusedNamingFileAndKey) {
   nlohmann::json no_domain = good_;
   no_domain.erase("domain");
   EXPECT_NE(join(no_domain).find("'domain'"), std::string::npos);
+}
+
+// Only a file of the user's alone, in a registry of the user's alone, is an entry: what it
+// names (a scenario, a DDS configuration, a DDS Security folder) is loaded as it is.
+TEST_F(RegistryEntry, AnEntryOthersMayWriteIsNotTrusted) {
+  write(good_);
+  ::chmod((dir_ / "run-1.json").c_str(), 0666);
+  const std::string err = join_only();
+  EXPECT_NE(err.find("run-1.json: writable by group or others (mode 0666): not trusted"),
+            std::string::npos)
+      << err;
+}
+
+TEST_F(RegistryEntry, ASymlinkIsNotFollowed) {
+  const auto target = dir_ / "elsewhere";
+  std::ofstream(target) << good_.dump();
+  ::chmod(target.c_str(), 0600);
+  std::filesystem::create_symlink(target, dir_ / "run-1.json");
+  const std::string err = join_only();
+  EXPECT_NE(err.find("run-1.json: a symlink (not followed)"), std::string::npos) << err;
+}
+
+TEST_F(RegistryEntry, AnEntryOfAnotherUserIsNotTrusted) {
+  if (::geteuid() != 0) GTEST_SKIP() << "giving a file to another user needs root";
+  write(good_);
+  ASSERT_EQ(::chown((dir_ / "run-1.json").c_str(), 65534, 65534), 0);
+  const std::string err = join_only();
+  EXPECT_NE(err.find("run-1.json: owned by uid 65534, not by this user (uid 0): not trusted"),
+            std::string::npos)
+      << err;
+}
+
+TEST_F(RegistryEntry, ARegistryOthersMayWriteIsRefused) {
+  write(good_);
+  ::chmod(dir_.c_str(), 0777);
+  const std::string err = join_only();
+  EXPECT_NE(err.find("--join run-1: the run registry " + dir_.string() +
+                     ": writable by group or others (mode 0777"),
+            std::string::npos)
+      << err;
+}
+
+TEST_F(RegistryEntry, ARunIdNamingAnotherFolderIsRefused) {
+  for (const std::string id : {"../run-1", "a/b", "..", ""}) {
+    const std::string err = error_of({"--join", id});
+    EXPECT_NE(err.find("run id '" + id + "': expected a name"), std::string::npos) << err;
+  }
 }
 
 }  // namespace
