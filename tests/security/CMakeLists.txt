@@ -72,3 +72,14 @@ add_test(NAME security.secure.bad_input
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
 set_tests_properties(security.secure.bad_input PROPERTIES TIMEOUT 60
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# The run's files attacked by another local user (shared_files_test.sh): domain locks, the run
+# registry and its entries, the output folder, the same run id twice. As root, in a mount and a
+# network namespace of its own (tmpfs /tmp and /run), the other user being nobody; skipped
+# (77) when not root or when the namespaces cannot be made. DDS domains: its own network
+# namespace's (47 is named by a planted entry, never joined).
+add_test(NAME security.files
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shared_files_test.sh $<TARGET_FILE:scole>
+          $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios)
+set_tests_properties(security.files PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
