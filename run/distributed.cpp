@@ -457,6 +457,15 @@ void check_numbers(const Options& o) {
                                 std::to_string(lockstep::kMaxDomain));
 }
 
+// Says so when the run's domain is one another process on this host claims too.
+void note_shared(const DomainLock& domain, const std::string& run_id) {
+  if (domain.shared())
+    std::fprintf(stderr,
+                 "scole: note: every DDS domain of 100..149 that this user's runs leave free is "
+                 "claimed by another process on this host; run %s shares domain %d\n",
+                 run_id.c_str(), domain.domain());
+}
+
 void announce(const Options& o, const std::string& run_id, int domain) {
   if (o.announce)
     std::fprintf(stderr, "run %s on DDS domain %d (swap: scole swap --run %s --to CONTROLLER)\n",
@@ -475,14 +484,18 @@ void add_extras(nlohmann::json& extra, const MeasurementTap& measurements, const
 }
 
 // Ends every process: the finish grant, then by PID whatever is still running.
-void end_run(const Faults& faults, Grants& grants, Members& members, StatusBoard& status,
-             Processes& procs) {
-  grants.finish();
-  end_processes(!faults.failed(), members, status, procs);
+// What the record still takes once the steps are done (the shadow commands, the last
+// measurements, the swap requests still open: refused), then the end of every process.
+void end_run(Parts& p, RecordComponent& recorder, Processes& procs) {
+  p.record.write_shadow(p.sc.steps, nullptr);
+  p.measurements.drain(recorder);
+  p.swaps.end_of_run();
+  p.grants.finish();
+  end_processes(!p.faults.failed(), p.members, p.status, procs);
   // Joined members end on the finish grant: it must reach them before the writer goes.
-  if (!faults.failed() && std::any_of(members.list.begin(), members.list.end(),
-                                      [](const Member& m) { return m.joined; }))
-    grants.acknowledged(3s);
+  if (!p.faults.failed() && std::any_of(p.members.list.begin(), p.members.list.end(),
+                                        [](const Member& m) { return m.joined; }))
+    p.grants.acknowledged(3s);
 }
 
 }  // namespace
@@ -506,11 +519,7 @@ nlohmann::json run_distributed(const Options& o) {
   // the entry is written once the run goes on.
   RegistryEntry registry(run_id, lease);
   DomainLock domain(o.domain);
-  if (domain.shared())
-    std::fprintf(stderr,
-                 "scole: note: every DDS domain of 100..149 that this user's runs leave free is "
-                 "claimed by another process on this host; run %s shares domain %d\n",
-                 run_id.c_str(), domain.domain());
+  note_shared(domain, run_id);
   const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;
   // The orchestrator (and every thread it makes from now on: its DDS participant's) off the
@@ -557,10 +566,7 @@ nlohmann::json run_distributed(const Options& o) {
   lockstep::cost::end();
   lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
   const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
-  record.write_shadow(sc.steps, nullptr);
-  measurements.drain(recorder);
-  swaps.end_of_run();  // requests still open when the run ends
-  end_run(faults, grants, members, status, procs);
+  end_run(parts, recorder, procs);
   signals.restore();
   registry.remove();
 
