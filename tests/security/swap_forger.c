@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) {
       const scole_SwapRequest* seen = (const scole_SwapRequest*)buf[i];
       if (!info[i].valid_data || strncmp(seen->request_id, "forged-", 7) == 0) continue;
-      scole_SwapReply r = {seen->run_id, seen->request_id, 0, -1, "", seen->to,
-                           "refused by a forger", fake};
+      scole_SwapReply r = {seen->run_id, seen->request_id,      0,   -1, "",
+                           seen->to,     "refused by a forger", fake};
       if (dds_write(w_rep, &r) == DDS_RETCODE_OK) ++replies;
     }
     if (n > 0) dds_return_loan(r_req, buf, n);
