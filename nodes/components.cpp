@@ -18,9 +18,9 @@ NodeFactory from_setup() {
   return [](const NodeBuild& b) { return std::make_unique<N>(b.ctx, b.setup); };
 }
 
-std::vector<ComponentKind>& table() {
-  static std::vector<ComponentKind> kinds = [] {
-    std::vector<ComponentKind> k;
+std::deque<ComponentKind>& table() {
+  static std::deque<ComponentKind> kinds = [] {
+    std::deque<ComponentKind> k;
     // name         factory                 per_instance  ahead  closes_loop  mixed_on_fastdds
     k.push_back({"plant", from_setup<PlantNode>(), false, false, true, false});
     k.push_back({"sensors", from_setup<SensorsNode>(), false, false, false, false});
@@ -46,7 +46,13 @@ bool plain_name(const std::string& s) {
 
 }  // namespace
 
-const std::vector<ComponentKind>& component_kinds() { return table(); }
+const std::deque<ComponentKind>& component_kinds() { return table(); }
+
+std::size_t place_of(const ComponentKind& kind) {
+  for (std::size_t i = 0; i < table().size(); ++i)
+    if (&table()[i] == &kind) return i;
+  throw std::logic_error("component kind '" + kind.name + "' is not in the table");
+}
 
 const ComponentKind& component_kind(const std::string& name) {
   for (const auto& k : table())

@@ -10,6 +10,8 @@
 // nodes/topics.hpp: a kind that writes a topic another kind reads adds it there.
 #pragma once
 
+#include <cstddef>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -48,8 +50,10 @@ struct ComponentKind {
 };
 
 // The kinds, in data-flow order: plant, sensors, controller, maneuver, actuators, then any
-// added.
-const std::vector<ComponentKind>& component_kinds();
+// added (a deque: a kind added later leaves every reference to the others valid).
+const std::deque<ComponentKind>& component_kinds();
+// A kind's place in that order (0: the first).
+std::size_t place_of(const ComponentKind& kind);
 // Throws std::invalid_argument naming an unknown kind.
 const ComponentKind& component_kind(const std::string& name);
 // The kind whose members are the scenario's controller instances (per_instance).

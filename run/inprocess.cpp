@@ -266,20 +266,11 @@ class Nodes {
   // Where a node of `kind` started anew goes in the stepping order: before the first node of
   // a later kind on the chain (the actuators), else before the loop's closers.
   size_t insert_at(const ComponentKind& kind) const {
-    const auto& kinds = component_kinds();
-    size_t at = order_.size();
-    for (size_t i = order_.size(); i-- > 0;) {
+    for (size_t i = 0; i < order_.size(); ++i) {
       const auto& k = component_kind(order_[i]->node().options().component);
-      const auto later = [&] {
-        for (const auto& x : kinds) {
-          if (&x == &kind) return true;
-          if (&x == &k) return false;
-        }
-        return false;
-      }();
-      if (k.closes_loop || (later && !k.ahead_of_chain && &k != &kind)) at = i;
+      if (k.closes_loop || (place_of(k) > place_of(kind) && !k.ahead_of_chain)) return i;
     }
-    return at;
+    return order_.size();
   }
 
   const RunSetup& s_;
