@@ -14,19 +14,16 @@ std::string reply_proof(const std::string& key, const dds::SwapReplySample& s) {
                              std::to_string(s.step), s.from, s.to, s.reason});
 }
 
-bool request_proven(const std::string& key, const dds::SwapRequestSample& r) {
-  return secure::proven(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)}, r.proof);
-}
-
 std::string request_proof(const std::string& key, const dds::SwapRequestSample& r) {
   return secure::proof(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)});
 }
 
+bool request_proven(const std::string& key, const dds::SwapRequestSample& r) {
+  return secure::same_proof(request_proof(key, r), r.proof);
+}
+
 bool reply_proven(const std::string& key, const dds::SwapReplySample& s) {
-  return secure::proven(key,
-                        {s.run_id, s.request_id, std::to_string(s.state), std::to_string(s.step),
-                         s.from, s.to, s.reason},
-                        s.proof);
+  return secure::same_proof(reply_proof(key, s), s.proof);
 }
 
 // A reply that cannot be written (the requester gone) must not stop the run.

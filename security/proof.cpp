@@ -69,12 +69,8 @@ std::string proof(const std::string& key, std::initializer_list<std::string> fie
   return mac(k, fields);
 }
 
-bool proven(const std::string& key, std::initializer_list<std::string> fields,
-            const std::string& given) {
-  std::vector<unsigned char> k;
-  if (!key_bytes(key, k) || given.size() != 64) return false;
-  const std::string want = mac(k, fields);
-  return CRYPTO_memcmp(want.data(), given.data(), 64) == 0;
+bool same_proof(const std::string& want, const std::string& given) {
+  return want.size() == given.size() && CRYPTO_memcmp(want.data(), given.data(), want.size()) == 0;
 }
 
 }  // namespace scole::secure

@@ -20,9 +20,7 @@ std::string new_key();
 // digits. Throws std::invalid_argument on a key that is not 64 hex digits.
 std::string proof(const std::string& key, std::initializer_list<std::string> fields);
 
-// Whether `given` is the proof of `fields` under `key` (compared in constant time; false on
-// a malformed key or proof).
-bool proven(const std::string& key, std::initializer_list<std::string> fields,
-            const std::string& given);
+// Whether `given` is the proof `want` (compared in constant time; false on another length).
+bool same_proof(const std::string& want, const std::string& given);
 
 }  // namespace scole::secure
