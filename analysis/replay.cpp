@@ -319,7 +319,7 @@ struct ReplayBus {
       : bus(dds::make_participant(dds::Vendor::InProcess, base.domain)),
         status(bus->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true})),
         grants(bus->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), base.run_id,
-               sc.dt_ns, sc.steps - 1, sc.steps) {
+               sc.dt_ns, sc.steps - 1, sc.steps, base.key) {
     grants.set_swaps(roster);
   }
   std::unique_ptr<dds::Participant> bus;

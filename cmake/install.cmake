@@ -13,7 +13,7 @@ foreach(d scenarios models config idl)
 endforeach()
 
 set(scole_sdk_libraries
-  scole_includes scole_paths scole_toml scole_idl_samples scole_idl_cyclone scole_idl_fastdds
+  scole_includes scole_paths scole_proof scole_toml scole_idl_samples scole_idl_cyclone scole_idl_fastdds
   scole_dds scole_lockstep scole_plant scole_dynamics scole_plant_samples scole_plant_node
   scole_actuators scole_actuator_samples scole_actuators_node scole_sensors
   scole_sensors_node scole_controllers scole_controller_node scole_maneuver

@@ -1,5 +1,6 @@
 # common: code every process shares.
 add_subdirectory(paths)
+add_subdirectory(proof)
 add_subdirectory(dds)
 add_subdirectory(lockstep)
 

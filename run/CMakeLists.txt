@@ -17,6 +17,6 @@ add_library(scole_run STATIC
   distributed.cpp
 )
 target_link_libraries(scole_run
-  PUBLIC scole_record scole_security scole_lockstep scole_scenario scole_components
+  PUBLIC scole_record scole_security scole_proof scole_lockstep scole_scenario scole_components
          nlohmann_json::nlohmann_json
   PRIVATE scole_paths)

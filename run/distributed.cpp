@@ -18,6 +18,7 @@
 #include "common/lockstep/lockstep.hpp"
 #include "common/lockstep/record_batch.hpp"
 #include "common/paths/paths.hpp"
+#include "common/proof/proof.hpp"
 #include "nodes/components.hpp"
 #include "nodes/topics.hpp"
 #include "record/record.hpp"
@@ -32,7 +33,6 @@
 #include "run/summary.hpp"
 #include "run/swaps.hpp"
 #include "scenario/roster.hpp"
-#include "security/proof.hpp"
 #include "security/secure.hpp"
 
 namespace scole::distributed {
@@ -530,17 +530,24 @@ nlohmann::json run_distributed(const Options& o) {
   RecordComponent recorder(setup, o.out_dir, o.record_dofs, o.record);
   MeasurementTap measurements(*ep.part, setup, run_id);
 
+  // The run key: every grant proves the orchestrator with it, every Status its member. A
+  // member started here reads it on its stdin (through a [[launch]] template too: ssh passes
+  // stdin on); one that joins from the registry entry, or, joining at startup, from its file.
+  const std::string run_key = proof::new_key();
+  registry.write_key(run_key);
+
   Processes procs;  // declared after the endpoints: every child is ended before they go
   Members members = startup_members(sc);
-  const Launcher launcher(sc,
-                          {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors,
-                           o.grant_window, o.record_batch, lease, secured.root(), affinity},
-                          procs);
+  const Launcher launcher(
+      sc,
+      {scenario_path, run_id, bin, o.dds_profile, domain.domain(), vendors, o.grant_window,
+       o.record_batch, lease, run_key, ep.part->id(), secured.root(), affinity},
+      procs);
   for (auto& m : members.list) launcher.start(m);
   Identities ids;
-  StatusBoard status(std::move(ep.r_status), run_id, members, ids);
+  StatusBoard status(std::move(ep.r_status), run_id, run_key, members, ids);
   measurements.bind(&ids);
-  Grants grants(std::move(ep.w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window);
+  Grants grants(std::move(ep.w_grant), run_id, sc.dt_ns, sc.steps - 1, o.grant_window, run_key);
   Record record(std::move(ep.r_state), std::move(ep.r_force), std::move(ep.r_shadow), sc, setup,
                 recorder, run_id, o.out_dir, ids);
   Faults faults({sc, roster, members, status, launcher, procs, grants, record, o.step_deadline_s});
@@ -552,9 +559,11 @@ nlohmann::json run_distributed(const Options& o) {
   first_grants(pacer, grants, roster, ids, faults);
   // Where the run can be found by `scole swap` once it goes on (removed at the end).
   // The key a swap request proves its owner with: in the registry entry only.
-  const std::string swap_key = secure::new_key();
-  registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
-                               scenario_path, sc, secured.root(), swap_key, ep.part->id()));
+  const std::string swap_key = proof::new_key();
+  nlohmann::json entry = registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
+                                       scenario_path, sc, secured.root(), swap_key, ep.part->id());
+  entry["run_key"] = run_key;
+  registry.write(entry);
   announce(o, run_id, domain.domain());
 
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
@@ -669,7 +678,7 @@ std::string swap_key_of(const SwapRequestOptions& o, const std::string& run_id,
                                 "a file holding the 'swap_key' of the run's registry entry)");
   }
   try {
-    (void)secure::proof(key, {});
+    (void)proof::make(key, {});
   } catch (const std::invalid_argument&) {
     throw std::invalid_argument((o.key_file.empty()
                                      ? "run '" + run_id + "': the registry entry's swap_key"

@@ -34,8 +34,8 @@ void Faults::check_reports() {
   c_.status.read(0ns);
   for (const auto& m : c_.members.list) {
     if (m.gone) continue;
-    const auto* s = c_.status.find(m.name);
-    if (s && s->state == lockstep::Failed && from_started(m, *s)) fail(m.name, s->step, s->text);
+    const auto* s = c_.status.of_started(m);
+    if (s && s->state == lockstep::Failed) fail(m.name, s->step, s->text);
   }
   // Restarted controllers back, or not in time.
   for (auto& m : c_.members.list)
@@ -157,8 +157,8 @@ bool Faults::lost(Member& m, const std::string& cause, bool lease) {
 void Faults::controller_ended(Member& m, const std::string& cause) {
   const int def = m.inst.def;
   c_.status.read(0ns);
-  const auto* st = c_.status.find(m.name);
-  const bool said_done = st && st->state == lockstep::Done && from_started(m, *st);
+  const auto* st = c_.status.of_started(m);
+  const bool said_done = st && st->state == lockstep::Done;
   const bool clean = WIFEXITED(m.child.status) && WEXITSTATUS(m.child.status) == 0;
   const long long k0 = std::max<long long>(c_.record.recorded(), 0);
   const bool active_now = c_.roster.active_from(def, k0);

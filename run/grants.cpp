@@ -15,11 +15,17 @@ namespace scole::distributed {
 using namespace std::chrono_literals;
 
 Grants::Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer, const std::string& run_id,
-               long long dt_ns, long long last, long long window)
-    : w_(std::move(writer)), last_(last), window_(window) {
+               long long dt_ns, long long last, long long window, std::string key)
+    : w_(std::move(writer)), key_(std::move(key)), last_(last), window_(window) {
   grant_.run_id = run_id;
   grant_.dt_ns = dt_ns;
   grant_.step_max = std::min(last, window - 1);
+}
+
+void Grants::send(dds::StepGrantSample& g) {
+  g.seq = ++seq_;
+  g.proof = lockstep::grant_proof(key_, g);
+  w_->write(g);
 }
 
 void Grants::set_swaps(const Roster& roster) {
@@ -43,7 +49,7 @@ bool Grants::set_members(const Identities& ids) {
 void Grants::follow(long long recorded) {
   if (grant_.step_max < last_ && recorded + window_ / 2 >= grant_.step_max) {
     grant_.step_max = std::min(last_, recorded + window_);
-    w_->write(grant_);
+    send(grant_);
   }
 }
 
@@ -51,14 +57,14 @@ bool Grants::follow_paced(long long recorded, long long allowed) {
   const long long next = std::min<long long>({last_, recorded + window_, allowed});
   if (next <= grant_.step_max) return false;
   grant_.step_max = next;
-  w_->write(grant_);
+  send(grant_);
   return true;
 }
 
 void Grants::finish() noexcept {
   grant_.finish = true;
   try {
-    w_->write(grant_);
+    send(grant_);
   } catch (const std::exception&) {
   }
 }

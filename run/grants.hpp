@@ -32,9 +32,10 @@ namespace scole::distributed {
 
 class Grants {
  public:
-  // Grants steps 0 .. min(last, window - 1) (not written yet).
+  // Grants steps 0 .. min(last, window - 1) (not written yet). Every grant written carries
+  // the next sequence number and its proof under the run key `key` (lockstep::grant_proof).
   Grants(std::unique_ptr<dds::Writer<dds::StepGrantSample>> writer, const std::string& run_id,
-         long long dt_ns, long long last, long long window);
+         long long dt_ns, long long last, long long window, std::string key);
   long long granted() const { return grant_.step_max; }  // the last step granted
   bool wait_for_readers(size_t n, std::chrono::nanoseconds timeout) {
     return w_->wait_for_readers(n, timeout);
@@ -42,13 +43,13 @@ class Grants {
   void set_swaps(const Roster& roster);  // the roster's swaps go with every grant
   // The members' participants go with every grant (not written yet); whether they changed.
   bool set_members(const Identities& ids);
-  void write() { w_->write(grant_); }
+  void write() { send(grant_); }
   // Before the first step is granted: the roster alone (step_max -1 grants nothing), so that
   // the members count only each other's endpoints towards their startup matches.
   void write_roster() {
     dds::StepGrantSample g = grant_;
     g.step_max = -1;
-    w_->write(g);
+    send(g);
   }
   // Once the record is half way into the window: grants up to recorded + window, written.
   void follow(long long recorded);
@@ -64,7 +65,10 @@ class Grants {
   long long last() const { return last_; }
 
  private:
+  void send(dds::StepGrantSample& g);  // numbered, proven, written
   std::unique_ptr<dds::Writer<dds::StepGrantSample>> w_;
+  std::string key_;
+  long long seq_ = 0;
   dds::StepGrantSample grant_;
   long long last_, window_;
   int members_version_ = -1;

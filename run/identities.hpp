@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/dds/transport.hpp"
+#include "common/lockstep/lockstep.hpp"
 
 namespace scole::distributed {
 
@@ -34,9 +35,11 @@ class Identities {
   bool vet(const std::string& member, const dds::Source& from) {
     auto it = by_name_.find(member);
     if (it != by_name_.end() && it->second == from) return true;
-    ++rejected_by_[from];
+    lockstep::count_refusal(rejected_by_, from);
     return false;
   }
+  // Counts a sample of `from` refused for another reason (no proof).
+  void refuse(const dds::Source& from) { lockstep::count_refusal(rejected_by_, from); }
   // The member `id` is bound to, or nullptr.
   const std::string* member_of(const dds::Source& id) const {
     auto it = by_source_.find(id);
@@ -53,7 +56,8 @@ class Identities {
       ids.push_back(id.hex());
     }
   }
-  // Samples the orchestrator's readers (status, record, measurements) refused, by source.
+  // Samples the orchestrator's readers (status, record, measurements) refused, by source (at
+  // most lockstep::kRefusalSources named).
   const std::map<dds::Source, long long>& rejected_by() const { return rejected_by_; }
 
  private:

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/lockstep/node.hpp"
+#include "common/proof/proof.hpp"
 #include "nodes/components.hpp"
 #include "nodes/plant/plant_node.hpp"
 #include "nodes/topics.hpp"
@@ -36,6 +37,9 @@ lockstep::ProcessOptions inprocess_options(const std::string& scenario_path,
   base.vendor = dds::Vendor::InProcess;
   base.steps = steps;
   base.writers = topic_writers();
+  // The bus reaches no other process, but its grants and Status are proven all the same: one
+  // node runtime, one way.
+  base.key = proof::new_key();
   return base;
 }
 
@@ -52,7 +56,7 @@ class Conductor {
         status_(part_->make_reader<dds::StatusSample>(lockstep::kTopicStatus, {true})),
         recorder_(s, opt.out_dir, opt.record_dofs, opt.record),
         grants_(part_->make_writer<dds::StepGrantSample>(lockstep::kTopicGrant, {true}), o.run_id,
-                s.sc.dt_ns, s.sc.steps - 1, checked_window(opt.grant_window)),
+                s.sc.dt_ns, s.sc.steps - 1, checked_window(opt.grant_window), o.key),
         record_(part_->make_reader<dds::RecordBatchSample>(scole::kTopicRecordPlantState),
                 part_->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce),
                 part_->make_reader<dds::CommandSample>(scole::kTopicShadowCommand), s.sc, s,

@@ -1,5 +1,6 @@
 #include "run/launch.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -95,8 +96,27 @@ Processes::~Processes() {
   }
 }
 
+namespace {
+// A pipe whose read end holds `text` alone (the write end closed), or -1 without `text`. The
+// text is at most a few hundred bytes: it fits the pipe's buffer, so nothing waits for a reader.
+int input_pipe(const std::string* text) {
+  if (text == nullptr) return -1;
+  int fd[2];
+  if (::pipe2(fd, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const ssize_t n = ::write(fd[1], text->data(), text->size());
+  ::close(fd[1]);
+  if (n != static_cast<ssize_t>(text->size())) {
+    ::close(fd[0]);
+    throw std::runtime_error("cannot write a member's stdin");
+  }
+  return fd[0];
+}
+}  // namespace
+
 pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& args,
-                       const cpu_set_t* cpus) {
+                       const cpu_set_t* cpus, const std::string* input) {
+  const int in = input_pipe(input);
   std::vector<std::string> storage{exe};
   storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -104,8 +124,12 @@ pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& a
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid < 0) {
+    if (in >= 0) ::close(in);
+    throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  }
   if (pid == 0) {
+    if (in >= 0 && ::dup2(in, 0) != 0) ::_exit(126);
     // Only async-signal-safe calls until exec. The child dies with the orchestrator.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(126);
@@ -120,6 +144,7 @@ pid_t Processes::spawn(const std::string& exe, const std::vector<std::string>& a
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // either side may come first; the other then fails harmlessly
+  if (in >= 0) ::close(in);
   running_.insert(pid);
   return pid;
 }
@@ -183,6 +208,8 @@ void Launcher::start(Member& m) const {
   po.grant_window = cfg_.grant_window;
   po.record_batch = cfg_.record_batch;
   po.lease = cfg_.lease;
+  po.key_file = "-";  // the key on its stdin: on no command line, in no file it must reach
+  po.orchestrator = cfg_.orchestrator;
   if (!cfg_.secure_dir.empty()) po.secure_dir = cfg_.secure_dir + "/" + m.name;
   m.child = Child{};
   m.child.name = m.name;
@@ -208,6 +235,7 @@ void Launcher::start(Member& m) const {
   std::snprintf(token, sizeof token, "%08x%08x-%d", entropy(), entropy(), ++starts_);
   po.token = m.child.token = token;
   const auto args = lockstep::process_arguments(po);
+  const std::string key_line = cfg_.key + "\n";
   if (l) {
     std::string a;
     for (const auto& x : args) a += (a.empty() ? "" : " ") + shell_quote(x);
@@ -216,9 +244,9 @@ void Launcher::start(Member& m) const {
     cmd = replace_all(cmd, "{component}", m.name);
     cmd = replace_all(cmd, "{run_id}", cfg_.run_id);
     cmd = replace_all(cmd, "{domain}", std::to_string(cfg_.domain));
-    m.child.pid = procs_.spawn("/bin/sh", {"-c", "exec " + cmd}, cpus);
+    m.child.pid = procs_.spawn("/bin/sh", {"-c", "exec " + cmd}, cpus, &key_line);
   } else {
-    m.child.pid = procs_.spawn(exe, args, cpus);
+    m.child.pid = procs_.spawn(exe, args, cpus, &key_line);
   }
   m.child.running = true;
 }

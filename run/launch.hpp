@@ -29,7 +29,8 @@ struct Child {
   std::string name;
   dds::Vendor vendor = dds::Vendor::Cyclone;
   pid_t pid = -1;
-  std::string token;  // --token: its Status carries it (readiness by it, not by the pid)
+  std::string token;  // --token: its Status's proof is made with it (readiness by it, not by
+                      // the pid: a [[launch]] wrapper may fork)
   bool running = false;
   int status = 0;
   long peak_rss_kb = 0;
@@ -66,9 +67,10 @@ class Processes {
 
   // Starts exe with args; the child dies with the orchestrator and ignores SIGINT. With
   // `cpus`, it runs on those CPUs only (set before exec: every thread it makes inherits them;
-  // exit 125 if the kernel refuses them).
+  // exit 125 if the kernel refuses them). With `input`, its stdin is a pipe holding that text
+  // alone (then closed): what it reads there is on no command line and in no file.
   pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
-              const cpu_set_t* cpus = nullptr);
+              const cpu_set_t* cpus = nullptr, const std::string* input = nullptr);
   // Reaps `c` if it has exited; returns whether it is still running.
   bool reap(Child& c, bool block = false);
   // SIGKILL and reap, if it still runs.
@@ -96,11 +98,6 @@ struct Member {
 
 Member controller_member(const ControllerInstance& inst);
 
-// Whether `s` comes from the process started for `m` (its token; a joined member: anyone).
-inline bool from_started(const Member& m, const dds::StatusSample& s) {
-  return m.joined || (!m.child.token.empty() && s.token == m.child.token);
-}
-
 // What every process of the run is started with.
 struct LaunchConfig {
   std::string scenario_path;  // absolute
@@ -112,6 +109,8 @@ struct LaunchConfig {
   long long grant_window = 64;                 // sizes the components' writer histories
   int record_batch = 8;                        // steps a recorded output's batch holds
   std::chrono::milliseconds lease{1000};       // every member's liveliness lease
+  std::string key;                             // the run key, on each member's stdin
+  dds::Source orchestrator;                    // the orchestrator's participant (--orchestrator)
   std::string secure_dir;                      // a secured run's secure/ (each member gets
                                                // its own folder in it); empty: none
   ChainAffinity affinity;                      // --pin-chain: the chain members on its CPU,

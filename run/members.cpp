@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/lockstep/lockstep.hpp"
+#include "common/proof/proof.hpp"
 
 namespace scole::distributed {
 
@@ -35,6 +36,17 @@ bool StatusBoard::refusals_well_formed(const dds::StatusSample& s) {
   return true;
 }
 
+// Whether `s`, from participant `from`, carries the proof made with the run key, `token` and
+// `from`, and is later than the last proven one from `from` (a replay proves nothing).
+bool StatusBoard::proven(const dds::StatusSample& s, const std::string& token,
+                         const dds::Source& from) {
+  if (!proof::same(lockstep::status_proof(key_, s, token, from), s.proof)) return false;
+  auto [it, fresh] = seq_.try_emplace(from, s.seq);
+  if (!fresh && s.seq <= it->second) return false;
+  it->second = s.seq;
+  return true;
+}
+
 void StatusBoard::consider(const dds::StatusSample& s, const dds::Source& from) {
   const int at = members_.index(s.component);
   const dds::Source* bound = ids_.of(s.component);
@@ -45,25 +57,35 @@ void StatusBoard::consider(const dds::StatusSample& s, const dds::Source& from) 
       ids_.vet(s.component, from);
       return;
     }
+    // A controller joining before the swap that makes it a member: proven as a joined one.
     auto it = pending_.find(s.component);
-    if (it == pending_.end() && pending_.size() < kMaxPending)
+    const bool joining = proof::same(lockstep::status_proof(key_, s, "", from), s.proof);
+    if (joining && it == pending_.end() && pending_.size() < kMaxPending)
       pending_.emplace(s.component, std::make_pair(s, from));
-    else if (it != pending_.end() && it->second.second == from)
+    else if (joining && it != pending_.end() && it->second.second == from)
       it->second.first = s;
-    else
-      ids_.vet(s.component, from);  // no such member: counted
+    else if (bound == nullptr || *bound != from)
+      ids_.refuse(from);  // no such member: counted
     return;
   }
   const Member& m = members_.list[static_cast<std::size_t>(at)];
-  const bool own = bound != nullptr && *bound == from;
-  // The process started for the member (a restart too), or, joined, the first to report.
-  const bool started = m.joined ? bound == nullptr : from_started(m, s);
-  if (!own && !started) {
-    ids_.vet(s.component, from);
+  const std::string token = m.joined ? std::string() : m.child.token;
+  if ((!m.joined && token.empty()) || !proven(s, token, from)) {
+    ids_.refuse(from);
     return;
   }
-  // Bound from its first Status (Starting): the roster names it before it counts matches.
+  const bool own = bound != nullptr && *bound == from;
+  // Bound from its first proven Status (Starting), and never bound again but to a process
+  // started anew for it (a new token): the roster names it before it counts matches.
+  const auto had = token_.find(s.component);
+  const bool rebind =
+      bound == nullptr || (!m.joined && (had == token_.end() || had->second != token));
+  if (!own && !rebind) {
+    ids_.refuse(from);
+    return;
+  }
   if (!own) ids_.bind(s.component, from);
+  token_[s.component] = token;
   if (s.state == lockstep::Ready) law_names_[s.component] = s.text;
   status_[s.component] = s;
 }
@@ -78,10 +100,16 @@ const dds::StatusSample* StatusBoard::find(const std::string& component) const {
   return it == status_.end() ? nullptr : &it->second;
 }
 
-bool StatusBoard::ready(const Member& m) const {
+const dds::StatusSample* StatusBoard::of_started(const Member& m) const {
   const auto* s = find(m.name);
-  if (!s || s->state < lockstep::Ready) return false;
-  return from_started(m, *s);
+  if (s == nullptr || m.joined) return s;
+  const auto t = token_.find(m.name);
+  return t != token_.end() && !m.child.token.empty() && t->second == m.child.token ? s : nullptr;
+}
+
+bool StatusBoard::ready(const Member& m) const {
+  const auto* s = of_started(m);
+  return s != nullptr && s->state >= lockstep::Ready;
 }
 
 std::string StatusBoard::lease_lost() {

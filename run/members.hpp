@@ -20,17 +20,27 @@ namespace scole::distributed {
 struct Members;
 
 // The last Status of each component of this run, and the law each controller said it runs.
-// A member's participant is the one whose first Status (Starting) came from the process started
-// for it (the Status carries the token it was started with, whatever its pid: a [[launch]]
-// wrapper may fork; a joined member: the first to report); from then on only that
-// participant's Status counts for it, until a process started anew for it (a restart) reports.
+// A Status counts only with its proof (lockstep::status_proof): made with the run key, the
+// token the process was started with (whatever its pid: a [[launch]] wrapper may fork; a
+// joined member's is "") and the participant that wrote it, later than the last from that
+// participant. A member's participant is the one whose first proven Status (Starting) came
+// from the process started for it (a joined member: the first to prove the key); from then on
+// only that participant's Status counts for it, until a process started anew for it (a
+// restart, a new token) reports. Any other Status is refused, counted by its writer.
 class StatusBoard {
  public:
   StatusBoard(std::unique_ptr<dds::Reader<dds::StatusSample>> reader, std::string run_id,
-              const Members& members, Identities& ids)
-      : reader_(std::move(reader)), run_id_(std::move(run_id)), members_(members), ids_(ids) {}
+              std::string key, const Members& members, Identities& ids)
+      : reader_(std::move(reader)),
+        run_id_(std::move(run_id)),
+        key_(std::move(key)),
+        members_(members),
+        ids_(ids) {}
   void read(std::chrono::nanoseconds timeout);
   const dds::StatusSample* find(const std::string& component) const;
+  // The member's last Status, when it was sent by the process started for it now (not by its
+  // predecessor); else nullptr.
+  const dds::StatusSample* of_started(const Member& m) const;
   // Ready (or further) and sent by the process we started, not by its predecessor.
   bool ready(const Member& m) const;
   bool waiting(const std::string& component, long long k) const;
@@ -48,9 +58,12 @@ class StatusBoard {
 
  private:
   std::unique_ptr<dds::Reader<dds::StatusSample>> reader_;
-  std::string run_id_;
+  std::string run_id_, key_;
   std::map<std::string, std::string> law_names_;  // instance -> its law (Ready text)
   std::map<std::string, dds::StatusSample> status_;
+  std::map<std::string, std::string> token_;  // member -> the token its last Status proved
+  std::map<dds::Source, long long> seq_;      // participant -> its last proven Status
+  bool proven(const dds::StatusSample& s, const std::string& token, const dds::Source& from);
   std::vector<dds::StatusSample> buf_;
   std::vector<dds::Source> from_;
   // Status of names that are not members (yet), by name: the sample and who sent it.

@@ -178,15 +178,13 @@ RegistryEntry::RegistryEntry(const std::string& run_id, std::chrono::millisecond
       ::ftruncate(claim_.fd(), 0) == 0 ? ::pwrite(claim_.fd(), pid.data(), pid.size(), 0) : -1;
 }
 
-void RegistryEntry::write(nlohmann::json entry) {
-  entry["pid"] = ::getpid();
-  entry["pid_start"] = process_start_time(::getpid());
-  entry["lease_ms"] = lease_.count();
-  renewed_ = std::chrono::steady_clock::now();
-  const std::string text = entry.dump() + "\n";
-  // Not *.json: readers skip it. Its name is ours while we hold the run id's claim; one left
-  // by a killed orchestrator of the same id goes first.
-  const std::string tmp = path_ + ".tmp";
+namespace {
+// `text` put whole at `path`: written to `path`.tmp (created O_EXCL, 0600, not following a
+// link; not *.json, so readers skip it; its name is ours while we hold the run id's claim, and
+// one left by a killed orchestrator of the same id goes first), then renamed over `path` (a
+// reader never sees half a file). The file's descriptor, open.
+int put_whole(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
   int fd = -1;
   for (int tries = 0; fd < 0 && tries < 2; ++tries) {
     fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
@@ -205,14 +203,31 @@ void RegistryEntry::write(nlohmann::json entry) {
     }
     put += static_cast<size_t>(n);
   }
-  if (::rename(tmp.c_str(), path_.c_str()) != 0) {
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = errno_text();
     ::close(fd);
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + path_ + ": " + why);
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
   }
+  return fd;
+}
+}  // namespace
+
+void RegistryEntry::write(nlohmann::json entry) {
+  entry["pid"] = ::getpid();
+  entry["pid_start"] = process_start_time(::getpid());
+  entry["lease_ms"] = lease_.count();
+  renewed_ = std::chrono::steady_clock::now();
+  const int fd = put_whole(path_, entry.dump() + "\n");
   if (fd_ >= 0) ::close(fd_);
   fd_ = fd;
+}
+
+const std::string& RegistryEntry::write_key(const std::string& key) {
+  key_path_ = dir_ + "/" + run_id_ + ".key";
+  if (key_fd_ >= 0) ::close(key_fd_);
+  key_fd_ = put_whole(key_path_, key + "\n");
+  return key_path_;
 }
 
 void RegistryEntry::renew() {
@@ -224,6 +239,11 @@ void RegistryEntry::renew() {
 }
 
 void RegistryEntry::remove() {
+  if (key_fd_ >= 0) {
+    if (same_file(key_fd_, key_path_)) ::unlink(key_path_.c_str());
+    ::close(key_fd_);
+    key_fd_ = -1;
+  }
   if (fd_ >= 0) {
     if (same_file(fd_, path_)) ::unlink(path_.c_str());
     ::close(fd_);
@@ -302,6 +322,7 @@ std::vector<StaleEntry> clean_stale_entries() {
     HeldLock claim;
     if (!claim.take(dir + "/" + stem + ".lock") && !unrenewed) continue;
     fs::remove(path, ec);
+    fs::remove(dir + "/" + stem + ".key", ec);  // its run key, which no process needs now
     removed.push_back({j.value("run_id", stem), path, reason});
   }
   return removed;

@@ -70,6 +70,10 @@ class RegistryEntry {
   RegistryEntry(const RegistryEntry&) = delete;
   RegistryEntry& operator=(const RegistryEntry&) = delete;
   void write(nlohmann::json entry);
+  // The run key (common/proof/proof.hpp), put whole at <registry>/<run_id>.key (0600, as the
+  // entry is) before any member starts: the members started here are given its path, never
+  // the key; removed with the entry. The path.
+  const std::string& write_key(const std::string& key);
   void renew();
   void remove();
   const std::string& path() const { return path_; }
@@ -80,6 +84,8 @@ class RegistryEntry {
   std::chrono::steady_clock::time_point renewed_{};
   HeldLock claim_;
   int fd_ = -1;  // the entry written, kept open: renewed and recognised by it
+  std::string key_path_;
+  int key_fd_ = -1;  // the key file, kept open: recognised by it
 };
 
 // An entry of the registry whose run is over: its orchestrator's pid is gone (or is another

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "security/proof.hpp"
+#include "common/proof/proof.hpp"
 
 namespace scole::distributed {
 
@@ -10,20 +10,20 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 std::string reply_proof(const std::string& key, const dds::SwapReplySample& s) {
-  return secure::proof(key, {s.run_id, s.request_id, std::to_string(s.state),
-                             std::to_string(s.step), s.from, s.to, s.reason});
+  return proof::make(key, {s.run_id, s.request_id, std::to_string(s.state), std::to_string(s.step),
+                           s.from, s.to, s.reason});
 }
 
 std::string request_proof(const std::string& key, const dds::SwapRequestSample& r) {
-  return secure::proof(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)});
+  return proof::make(key, {r.run_id, r.request_id, r.to, std::to_string(r.at_step)});
 }
 
 bool request_proven(const std::string& key, const dds::SwapRequestSample& r) {
-  return secure::same_proof(request_proof(key, r), r.proof);
+  return proof::same(request_proof(key, r), r.proof);
 }
 
 bool reply_proven(const std::string& key, const dds::SwapReplySample& s) {
-  return secure::same_proof(reply_proof(key, s), s.proof);
+  return proof::same(reply_proof(key, s), s.proof);
 }
 
 // A reply that cannot be written (the requester gone) must not stop the run.

@@ -9,7 +9,7 @@
 //   out  scole/swap_reply      SwapReply       refused, scheduled (step), done
 //
 // Only a request that proves it comes from the run's owner is taken on: its proof is made
-// with the run's swap key (security/proof.hpp), which is in the run's registry entry. Any
+// with the run's swap key (common/proof/proof.hpp), which is in the run's registry entry. Any
 // other is dropped and counted by the participant that wrote it (at most kMaxSources of
 // them; the rest together), never kept; every reply carries the orchestrator's proof. At
 // most kMaxPending proven requests wait their turn; one more is refused.

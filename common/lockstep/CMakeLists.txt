@@ -2,4 +2,4 @@
 # inboxes) and the node runtime (node.hpp: ports, compute(k), run_node) every component shares.
 # Depends on the DDS facade only.
 add_library(scole_lockstep STATIC lockstep.cpp node.cpp cost.cpp)
-target_link_libraries(scole_lockstep PUBLIC scole_dds PRIVATE scole_paths nlohmann_json::nlohmann_json)
+target_link_libraries(scole_lockstep PUBLIC scole_dds PRIVATE scole_paths scole_proof nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 #include "common/lockstep/lockstep.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +13,7 @@
 
 #include "common/lockstep/record_batch.hpp"
 #include "common/paths/paths.hpp"
+#include "common/proof/proof.hpp"
 
 namespace scole::lockstep {
 
@@ -98,6 +101,11 @@ void join_from_registry(const std::string& id, ProcessOptions& o, bool& have_dom
         checked_in_range("'lease_ms'", registry_int(j, "lease_ms", o.lease.count()),
                          kLeaseMin.count(), kLeaseMax.count()));
     secure_root = j.value("secure_dir", std::string());
+    const auto key = j.find("run_key");
+    if (key == j.end() || !key->is_string() || !proof::is_key(key->get<std::string>()))
+      throw std::invalid_argument("'run_key': expected 64 hex digits");
+    o.key = key->get<std::string>();
+    o.orchestrator = dds::Source::from_hex(j.value("orchestrator_id", std::string()));
     pid = checked_in_range("'pid'", registry_int(j, "pid", 0), 0, INT_MAX);
   } catch (const std::exception& e) {
     throw std::invalid_argument("--join " + id + ": " + path + ": " + e.what());
@@ -152,7 +160,14 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
           checked_in_range(key, parse_int(key, v), kLeaseMin.count(), kLeaseMax.count()));
     else if (key == "--token")
       o.token = v;
-    else if (key == "--join")
+    else if (key == "--key-file") {
+      o.key = read_key_file(v, key);
+      o.key_file = v;
+    } else if (key == "--orchestrator") {
+      o.orchestrator = dds::Source::from_hex(v);
+      if (!o.orchestrator.known())
+        throw std::invalid_argument("--orchestrator " + v + ": expected 24 hex digits");
+    } else if (key == "--join")
       continue;
     else
       throw std::invalid_argument("unknown option " + key);
@@ -167,6 +182,11 @@ ProcessOptions parse_process_options(const std::string& component, int argc, cha
   if (o.name.empty()) o.name = component;
   if (o.secure_dir.empty() && !secure_root.empty()) o.secure_dir = secure_root + "/" + o.name;
   if (!o.secure_dir.empty()) dds::Security::in_dir(o.secure_dir).check("--secure " + o.secure_dir);
+  if (o.key.empty())
+    throw std::invalid_argument(
+        "no run key: give --key-file FILE (the run's <run_id>.key in its orchestrator's "
+        "private registry), --key-file - (the key on stdin, as the orchestrator gives it to "
+        "the members it starts) or --join RUN_ID");
   return o;
 }
 
@@ -184,8 +204,73 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
       "--record-batch", std::to_string(o.record_batch),
       "--lease-ms",     std::to_string(o.lease.count()),
       "--token",        o.token};
+  if (!o.key_file.empty()) a.insert(a.end(), {"--key-file", o.key_file});
+  if (o.orchestrator.known()) a.insert(a.end(), {"--orchestrator", o.orchestrator.hex()});
   if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});
   return a;
+}
+
+namespace {
+// The run key on stdin (--key-file -): a pipe the orchestrator wrote it to, or what a
+// [[launch]] command passed on (ssh passes stdin to the remote command).
+std::string read_key_stdin(const std::string& where) {
+  std::string key;
+  char buf[128];
+  for (;;) {
+    const ssize_t n = ::read(0, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw std::invalid_argument(where + std::strerror(errno));
+    if (n == 0 || key.size() > 128) break;
+    key.append(buf, static_cast<std::size_t>(n));
+    if (key.find('\n') != std::string::npos) break;
+  }
+  key = key.substr(0, key.find('\n'));
+  if (!key.empty() && key.back() == '\r') key.pop_back();
+  if (!proof::is_key(key)) throw std::invalid_argument(where + "expected 64 hex digits");
+  return key;
+}
+}  // namespace
+
+std::string read_key_file(const std::string& path, const std::string& what) {
+  const std::string where = what + " " + path + ": ";
+  if (path == "-") return read_key_stdin(where + "stdin: ");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw std::invalid_argument(where + std::strerror(errno));
+  struct stat st {};
+  char buf[128];
+  ssize_t n = -1;
+  std::string wrong;
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
+    wrong = "not a regular file";
+  else if (st.st_uid != ::geteuid())
+    wrong = "owned by uid " + std::to_string(st.st_uid) + ", not by this user";
+  else if ((st.st_mode & 077) != 0)
+    wrong = "other users may read or write it (a run key is 0600)";
+  else
+    n = ::read(fd, buf, sizeof buf);
+  ::close(fd);
+  if (!wrong.empty()) throw std::invalid_argument(where + wrong);
+  std::string key(buf, static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
+  while (!key.empty() && (key.back() == '\n' || key.back() == '\r')) key.pop_back();
+  if (!proof::is_key(key)) throw std::invalid_argument(where + "expected 64 hex digits");
+  return key;
+}
+
+std::string grant_proof(const std::string& key, const dds::StepGrantSample& g) {
+  proof::Fields f;
+  f.add("grant").add(g.run_id).add(g.step_max).add(g.dt_ns).add(g.finish ? 1 : 0);
+  f.add(g.swap_step).add(g.swap_from).add(g.swap_to).add(g.member_name).add(g.member_id);
+  f.add(g.seq);
+  return proof::make(key, f);
+}
+
+std::string status_proof(const std::string& key, const dds::StatusSample& s,
+                         const std::string& token, const dds::Source& writer) {
+  proof::Fields f;
+  f.add("status").add(s.run_id).add(s.component).add(s.step).add(s.state).add(s.text);
+  f.add(s.pid).add(s.ready ? 1 : 0).add(s.rejected).add(s.refused_from).add(s.refused_count);
+  f.add(s.seq).add(token).add(writer.hex());
+  return proof::make(key, f);
 }
 
 namespace {
@@ -210,10 +295,44 @@ Participant::Participant(const ProcessOptions& o, std::unique_ptr<dds::Participa
     : o_(o),
       dds_(std::move(p)),
       grants_(dds_->make_reader<dds::StepGrantSample>(kTopicGrant, {true, 0, o.lease})),
-      status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true, 0, o.lease})) {}
+      status_(dds_->make_writer<dds::StatusSample>(kTopicStatus, {true, 0, o.lease})) {
+  orchestrator_ = o.orchestrator;
+}
+
+namespace {
+std::size_t matches(dds::Reader<dds::StepGrantSample>& r) { return r.matched_writers(); }
+std::size_t matches(dds::Writer<dds::StatusSample>& w) { return w.matched_readers(); }
+bool wait_matches(dds::Reader<dds::StepGrantSample>& r, std::size_t n, std::chrono::nanoseconds t) {
+  return r.wait_for_writers(n, t);
+}
+bool wait_matches(dds::Writer<dds::StatusSample>& w, std::size_t n, std::chrono::nanoseconds t) {
+  return w.wait_for_readers(n, t);
+}
+
+// Waits until `e` (the grant reader, the status writer) matched an endpoint of participant
+// `who` (any endpoint, when `who` is not known or the transport cannot list its matches), and
+// for the vendor's own signal of a match (Writer::wait_for_readers); false at `deadline`. An
+// outsider's endpoint does not stand in for the orchestrator's.
+template <class Endpoint>
+bool wait_for_source(Endpoint& e, const dds::Source& who,
+                     std::chrono::steady_clock::time_point deadline) {
+  for (;;) {
+    const auto left = std::max<std::chrono::nanoseconds>(
+        deadline - std::chrono::steady_clock::now(), std::chrono::nanoseconds(0));
+    const auto sources = who.known() ? e.matched_sources() : std::nullopt;
+    if (!sources || std::find(sources->begin(), sources->end(), who) != sources->end())
+      return wait_matches(e, 1, left);
+    if (left <= std::chrono::nanoseconds(0)) return false;
+    wait_matches(e, matches(e) + 1,
+                 std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(10)));
+  }
+}
+}  // namespace
 
 bool Participant::wait_matched(std::chrono::nanoseconds timeout) {
-  const bool ok = grants_->wait_for_writers(1, timeout) && status_->wait_for_readers(1, timeout);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const bool ok = wait_for_source(*grants_, orchestrator_, deadline) &&
+                  wait_for_source(*status_, orchestrator_, deadline);
   orchestrator_matched_ = orchestrator_matched_ || ok;
   return ok;
 }
@@ -224,21 +343,27 @@ void Participant::check_orchestrator() {
   const auto now = std::chrono::steady_clock::now();
   if (now < next_check_) return;
   next_check_ = now + std::chrono::milliseconds(20);
-  const dds::WriterLiveliness l = grants_->liveliness();
-  // The orchestrator's, or (before its first grant named it) the only grant writer's.
-  if (l.not_alive > 0 && (l.alive == 0 || (orchestrator_.known() && l.last == orchestrator_)))
-    throw OrchestratorGone("the orchestrator is gone: its grant writer's liveliness lease (" +
-                           std::to_string(o_.lease.count()) + " ms) expired");
-  // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
-  bool unmatched = orchestrator_matched_ && grants_->matched_writers() == 0;
-  if (!unmatched && orchestrator_.known())
+  // Whether the orchestrator's participant (known from the command line, or from the first
+  // grant that proved the key) is among the grant writers' now, and was once.
+  bool unlisted = false;
+  if (orchestrator_.known())
     if (const auto sources = grants_->matched_sources()) {
       const bool listed =
           std::find(sources->begin(), sources->end(), orchestrator_) != sources->end();
-      unmatched = orchestrator_listed_ && !listed;
+      unlisted = orchestrator_listed_ && !listed;
       orchestrator_listed_ = orchestrator_listed_ || listed;
     }
-  if (unmatched)
+  // No grant writer alive any more, the orchestrator's among them: its lease expired. Before
+  // the orchestrator's writer was seen, no writer's lease (an outsider's) says anything of it;
+  // an outsider's live writer beside it leaves the orchestrator's end to its participant's
+  // lease (below: its writers unmatch).
+  const dds::WriterLiveliness l = grants_->liveliness();
+  const bool seen = orchestrator_.known() ? orchestrator_listed_ : orchestrator_matched_;
+  if (seen && l.not_alive > 0 && l.alive == 0)
+    throw OrchestratorGone("the orchestrator is gone: its grant writer's liveliness lease (" +
+                           std::to_string(o_.lease.count()) + " ms) expired");
+  // Cyclone ends a participant whose automatic lease expired: its writers unmatch.
+  if (unlisted || (seen && grants_->matched_writers() == 0))
     throw OrchestratorGone("the orchestrator is gone: its grant writer unmatched (lease " +
                            std::to_string(o_.lease.count()) + " ms)");
 }
@@ -254,11 +379,16 @@ void Participant::status(State state, long long step, long long rejected, const 
   s.pid = static_cast<std::int32_t>(::getpid());
   s.ready = state != Starting;
   s.rejected = rejected;
-  s.token = o_.token;
-  for (const auto& [from, n] : refused) {
-    s.refused_from.push_back(from.hex());
+  // The inputs' refusals and the grants', at most kRefusalSources participants named.
+  std::map<dds::Source, long long> all;
+  for (const auto& [from, n] : refused) count_refusal(all, from, n);
+  for (const auto& [from, n] : grants_refused_) count_refusal(all, from, n);
+  for (const auto& [from, n] : all) {
+    s.refused_from.push_back(from.known() ? from.hex() : "others");
     s.refused_count.push_back(n);
   }
+  s.seq = ++status_seq_;
+  s.proof = status_proof(o_.key, s, o_.token, dds_->id());
   status_->write(s);
 }
 
@@ -272,8 +402,7 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   grants_->take_from(grant_buf_, &grant_from_, timeout);
   for (std::size_t i = 0; i < grant_buf_.size(); ++i) {
     auto& g = grant_buf_[i];
-    if (g.run_id == o_.run_id) {
-      if (!orchestrator_.known()) orchestrator_ = grant_from_[i];
+    if (take_grant(g, grant_from_[i])) {
       if (g.finish) finished_ = true;
       if (g.step_max > granted_) granted_ = g.step_max;
       if (g.swap_step.size() != last_grant_.swap_step.size()) ++swaps_version_;
@@ -293,6 +422,21 @@ void Participant::poll_grants(std::chrono::nanoseconds timeout) {
   }
   if (finished_) throw Finished{};
   check_orchestrator();
+}
+
+// A grant of this run, written by the orchestrator's participant (when it is known: from the
+// command line, the registry, or the first grant that proved the key), later than the last one
+// taken and proven with the run key. Any other is refused, counted against its writer.
+bool Participant::take_grant(const dds::StepGrantSample& g, const dds::Source& from) {
+  const bool ours = g.run_id == o_.run_id && (!orchestrator_.known() || from == orchestrator_) &&
+                    g.seq > grant_seq_ && proof::same(grant_proof(o_.key, g), g.proof);
+  if (!ours) {
+    count_refusal(grants_refused_, from);
+    return false;
+  }
+  orchestrator_ = from;
+  grant_seq_ = g.seq;
+  return true;
 }
 
 Vetted Participant::vet(const std::string& member, const dds::Source& from) const {

@@ -22,6 +22,16 @@
 //      giving up);
 //   4. after its last step a component writes Status{state = Done, rejected}; it exits when it
 //      reads a grant with finish = true (the orchestrator also ends it by PID).
+//
+// Proofs (common/proof/proof.hpp): every grant carries the orchestrator's proof under the run
+// key, and a later sequence number than the last; a member takes no other (refused and counted
+// by the participant that wrote it, in its Status's refusals), and none from a participant
+// other than the orchestrator's when it knows it (--orchestrator, the registry entry's
+// orchestrator_id). Every Status carries the member's proof under the run key, bound to its
+// own participant and to the token it was started with. The run key reaches a member off the
+// bus and out of its command line: a member the orchestrator starts reads it on its stdin
+// (--key-file -), one that joins from the registry entry (--join) or from the key's 0600 file
+// in the orchestrator's private registry (--key-file FILE).
 #pragma once
 
 #include <algorithm>
@@ -122,9 +132,15 @@ struct ProcessOptions {
   // Which member writes each input topic (the application's wiring; not on the command line:
   // the process's main gives it). Inputs of a topic it names take only that member's samples.
   TopicWriters writers;
-  std::string secure_dir;  // --secure DIR: this participant's DDS Security files
-                           // (dds::Security::in_dir); empty: none (--join: the run's
-                           // secure/<instance>)
+  // The run key (--key-file FILE, or the registry entry's run_key with --join): grants are
+  // taken only with the proof made with it, and every Status carries one. Required on DDS.
+  std::string key;
+  std::string key_file;      // where it was read from (passed on as --key-file)
+  dds::Source orchestrator;  // --orchestrator ID (24 hex digits): the only participant whose
+                             // grants are taken; unknown: any whose grants prove the key
+  std::string secure_dir;    // --secure DIR: this participant's DDS Security files
+                             // (dds::Security::in_dir); empty: none (--join: the run's
+                             // secure/<instance>)
 };
 // The steps of a recorded output's batch: --record-batch, and at most a quarter of the grant
 // window, so that the record (which the grants follow) keeps well up with the chain.
@@ -144,11 +160,22 @@ inline constexpr long long kMaxDomain = 230, kMaxGrantWindow = 1000000, kMaxStep
 long long checked_in_range(const std::string& what, long long x, long long lo, long long hi);
 // --scenario PATH --run-id ID --domain N --dds cyclone|fastdds [--steps N] [--give-up-s S]
 // [--dds-profile P] [--instance NAME] [--lease-ms MS] [--token T] [--secure DIR]
-// [--grant-window N] [--record-batch N]; or --join
+// [--grant-window N] [--record-batch N] [--key-file F] [--orchestrator ID]; or --join
 // RUN_ID [--instance NAME] [...]: the run id, domain, vendor, profile, scenario and steps from
 // the run's registry entry; throws std::invalid_argument naming a wrong or missing option.
 ProcessOptions parse_process_options(const std::string& component, int argc, char** argv);
 std::vector<std::string> process_arguments(const ProcessOptions& o);
+
+// The run key in `path`: a file of the user's (opened O_NOFOLLOW) that no other user may read
+// or write, holding 64 hex digits; "-": the first line of stdin (the orchestrator's pipe).
+// Throws std::invalid_argument naming `what` and the file.
+std::string read_key_file(const std::string& path, const std::string& what);
+// The orchestrator's proof of a grant (every member but `proof`), under the run key.
+std::string grant_proof(const std::string& key, const dds::StepGrantSample& g);
+// A member's proof of its Status (every member but `proof`, the token it was started with and
+// the participant `writer` that writes it), under the run key.
+std::string status_proof(const std::string& key, const dds::StatusSample& s,
+                         const std::string& token, const dds::Source& writer);
 
 // True when every value is finite. A double is infinite or NaN exactly when its 11 exponent
 // bits are all ones; adding one to the exponent field then carries into the sign bit. An OR of
@@ -172,6 +199,18 @@ inline std::string check_values(const std::vector<double>& v, std::size_t n, con
            std::to_string(n);
   if (!all_finite(v)) return std::string(what) + ": non-finite value";
   return "";
+}
+
+// Refusals are counted by the participant that wrote them, at most kRefusalSources of them
+// named; the rest are counted together under the unknown Source (said "others"), so that a
+// flood from many participants costs no memory.
+inline constexpr std::size_t kRefusalSources = 64;
+inline void count_refusal(std::map<dds::Source, long long>& by, const dds::Source& from,
+                          long long n = 1) {
+  auto it = by.find(from);
+  if (it == by.end() && by.size() >= kRefusalSources) it = by.try_emplace(dds::Source{}).first;
+  if (it == by.end()) it = by.try_emplace(from).first;
+  it->second += n;
 }
 
 // Whether a sample comes from the member meant to write it (Participant::vet).
@@ -215,7 +254,7 @@ class SourceGate {
   long long rejected() const { return rejected_ + static_cast<long long>(parked_.size()); }
   std::map<dds::Source, long long> rejected_by() const {
     std::map<dds::Source, long long> n = rejected_by_;
-    for (const auto& p : parked_) ++n[p.first];
+    for (const auto& p : parked_) count_refusal(n, p.first);
     return n;
   }
 
@@ -337,6 +376,9 @@ class Participant {
   Vetted vet(const std::string& member, const dds::Source& from) const;
   // Changes whenever the roster does.
   int roster_version() const { return roster_version_; }
+  // The grants refused (no proof, a replay, not from the orchestrator), by the participant
+  // that wrote them; they go with every Status's refusals.
+  const std::map<dds::Source, long long>& grants_refused() const { return grants_refused_; }
   // Of the matched endpoints' participants `sources`, how many the roster names for `member`
   // (empty: for any member), the orchestrator's counted too with `orchestrator`; none before
   // a grant named the members (an outsider's endpoint never counts). Nothing when the
@@ -360,6 +402,10 @@ class Participant {
   int roster_version_ = 0;
   dds::Source orchestrator_;  // the participant whose grants this run's are
   bool orchestrator_matched_ = false, orchestrator_listed_ = false;
+  long long grant_seq_ = 0;   // the last grant taken
+  long long status_seq_ = 0;  // the last Status written
+  std::map<dds::Source, long long> grants_refused_;
+  bool take_grant(const dds::StepGrantSample& g, const dds::Source& from);
   std::chrono::steady_clock::time_point next_check_{};
 };
 
@@ -377,7 +423,7 @@ bool SourceGate<T>::poll(dds::Reader<T>& r, std::chrono::nanoseconds timeout, Wr
       any = true;
     } else {
       ++rejected_;
-      ++rejected_by_[src];
+      count_refusal(rejected_by_, src);
     }
     return true;
   };
@@ -398,7 +444,7 @@ bool SourceGate<T>::poll(dds::Reader<T>& r, std::chrono::nanoseconds timeout, Wr
     }
     if (parked_.size() == kParked) {  // the oldest waited longest: it is the one rejected
       ++rejected_;
-      ++rejected_by_[parked_.front().first];
+      count_refusal(rejected_by_, parked_.front().first);
       parked_.erase(parked_.begin());
     }
     parked_.emplace_back(from_[i], std::move(buf_[i]));

@@ -378,6 +378,13 @@ class Swap : public ::testing::Test {
     return ok && run.running();
   }
 
+  // The run key's file of run `id` (written before any member starts), once it is there.
+  std::string wait_for_key(Proc& run, const std::string& id) {
+    const std::string f = registry_ + "/" + id + ".key";
+    wait_until([&] { return std::filesystem::exists(f) || !run.running(); }, 30s);
+    return f;
+  }
+
   // `scole swap --run ID --to TO --json ...`: {exit code, its JSON (null if none)}.
   std::pair<int, nlohmann::json> swap(const std::string& id, const std::string& to,
                                       const std::vector<std::string>& extra = {}) {
@@ -786,9 +793,11 @@ join = true
   const std::string id = run_id("join");
   Proc& orch = start_run(scenario, id, domain, steps);
   const std::string bin = std::filesystem::path(SCOLE_EXE).parent_path().string();
+  // Given the run key's file (its path only: the key stays off the command line).
+  const std::string key = wait_for_key(orch, id);
   Proc& ctl = start({bin + "/scole-controller", "--scenario", scenario, "--run-id", id, "--domain",
                      std::to_string(domain), "--dds", "cyclone", "--steps", std::to_string(steps),
-                     "--instance", "controller"},
+                     "--instance", "controller", "--key-file", key},
                     "joined-controller");
   ASSERT_EQ(orch.wait(100s), 0) << orch.out() << orch.err();
   EXPECT_EQ(ctl.wait(30s), 0) << ctl.out() << ctl.err();

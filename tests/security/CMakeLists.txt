@@ -94,3 +94,22 @@ add_test(NAME security.files
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios)
 set_tests_properties(security.files PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# Grants and membership attacked by an outsider built from the IDL and Cyclone DDS's C API
+# alone (grant_forger.c): forged and replayed grants, copied Status (a member's place claimed
+# with what it sent), a grant flood from before the run; against a run over Cyclone DDS and one
+# over Fast DDS (the forger is Cyclone's: the vendors interoperate). The digest must be the
+# clean run's, exit 0, the refusals counted against the outsider. Each in a network namespace
+# of its own.
+add_executable(scole-grant-forger grant_forger.c)
+target_link_libraries(scole-grant-forger PRIVATE scole_idl_cyclone)
+foreach(vendor cyclone fastdds)
+  foreach(mode grants status early)
+    add_test(NAME security.grant_forgery.${mode}.${vendor}
+      COMMAND unshare -Urn bash ${CMAKE_CURRENT_SOURCE_DIR}/grant_forgery_test.sh $<TARGET_FILE:scole>
+              $<TARGET_FILE:scole-grant-forger> ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml
+              46 ${mode} ${vendor})
+    set_tests_properties(security.grant_forgery.${mode}.${vendor} PROPERTIES TIMEOUT 180
+      ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+  endforeach()
+endforeach()

@@ -70,8 +70,15 @@ stop | joined)
   if [ "$case" = joined ]; then
     v=$vendor
     [ "$vendor" = mixed ] && v=cyclone
+    # The run key's file, written before any member starts (its path only on the command line).
+    key="$SCOLE_RUN_REGISTRY/$run_id.key"
+    for ((i = 0; i < 3000; ++i)); do
+      [ -f "$key" ] || ! kill -0 "$rpid" 2>/dev/null && break
+      sleep 0.01 # polling a file the orchestrator writes
+    done
+    [ -f "$key" ] || fail "the run key's file $key did not appear"
     "$bin/scole-sensors" --scenario "$sc" --run-id "$run_id" --domain "$domain" --dds "$v" \
-      >"$out/sensors.log" 2>&1 &
+      --key-file "$key" >"$out/sensors.log" 2>&1 &
     victim=$!
     pids+=("$victim")
   fi

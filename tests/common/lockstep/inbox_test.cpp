@@ -123,8 +123,11 @@ struct GateTest : ::testing::Test {
     o.vendor = dds::Vendor::InProcess;
     o.steps = 10;
     o.name = o.component = "controller";
+    o.key = kKey;
     return o;
   }
+  const std::string kKey = std::string(64, 'b');
+  long long seq_ = 0;
   std::unique_ptr<dds::Participant> orchestrator =
       dds::make_participant(dds::Vendor::InProcess, kDomain);
   std::unique_ptr<dds::Writer<dds::StepGrantSample>> grants =
@@ -142,15 +145,22 @@ struct GateTest : ::testing::Test {
   std::unique_ptr<dds::Writer<MeasurementSample>> w_outsider =
       outsider->make_writer<MeasurementSample>(kTopicMeasurement);
 
-  void grant(std::vector<std::pair<std::string, const dds::Participant*>> members) {
+  // A grant as the orchestrator writes it: numbered and proven with the run key.
+  dds::StepGrantSample proven(std::vector<std::pair<std::string, const dds::Participant*>> members,
+                              long long step_max = 9) {
     dds::StepGrantSample g;
     g.run_id = "run-a";
-    g.step_max = 9;
+    g.step_max = step_max;
     for (auto& [name, p] : members) {
       g.member_name.push_back(name);
       g.member_id.push_back(p->id().hex());
     }
-    grants->write(g);
+    g.seq = ++seq_;
+    g.proof = ls::grant_proof(kKey, g);
+    return g;
+  }
+  void grant(std::vector<std::pair<std::string, const dds::Participant*>> members) {
+    grants->write(proven(std::move(members)));
     node.poll_grants(std::chrono::nanoseconds(0));
   }
 };
@@ -178,6 +188,65 @@ TEST_F(GateTest, AnotherMembersSampleIsRefused) {
   inbox.poll(std::chrono::nanoseconds(0));
   EXPECT_FALSE(inbox.has(0));
   EXPECT_EQ(inbox.rejected(), 1);
+}
+
+// A grant counts only with the orchestrator's proof, later than the last taken, and from the
+// orchestrator's participant once known: a forgery (no proof, a made-up one, the proof of other
+// fields), a replay of an earlier grant and a copy written by another participant are refused,
+// each counted against its writer, and neither grants a step nor changes the roster.
+TEST_F(GateTest, OnlyTheOrchestratorsProvenGrantsAreTaken) {
+  grant({{"sensors", sensors.get()}});
+  ASSERT_EQ(node.granted(), 9);
+  const int roster = node.roster_version();
+  const dds::StepGrantSample early = proven({{"sensors", sensors.get()}}, 9);
+  dds::StepGrantSample g = proven({{"sensors", outsider.get()}}, 20);
+  dds::StepGrantSample none = g, made_up = g, other_fields = g;
+  none.proof.clear();
+  made_up.proof = std::string(64, '0');
+  other_fields.step_max = 30;  // the proof of step_max 20
+  for (const auto* forged : {&none, &made_up, &other_fields}) grants->write(*forged);
+  node.poll_grants(std::chrono::nanoseconds(0));
+  EXPECT_EQ(node.granted(), 9);
+  EXPECT_EQ(node.roster_version(), roster);
+  grants->write(g);  // the real one, then a replay of one before it
+  grants->write(early);
+  node.poll_grants(std::chrono::nanoseconds(0));
+  EXPECT_EQ(node.granted(), 20);
+  const int roster_g = node.roster_version();
+  EXPECT_NE(roster_g, roster);
+  // A later grant, proven, but written by the outsider's participant.
+  std::unique_ptr<dds::Writer<dds::StepGrantSample>> copier =
+      outsider->make_writer<dds::StepGrantSample>(ls::kTopicGrant, {true});
+  copier->write(proven({{"sensors", sensors.get()}}, 40));
+  node.poll_grants(std::chrono::nanoseconds(0));
+  EXPECT_EQ(node.granted(), 20);
+  EXPECT_EQ(node.roster_version(), roster_g);
+  const auto& refused = node.grants_refused();
+  ASSERT_EQ(refused.size(), 2u);
+  EXPECT_EQ(refused.at(orchestrator->id()), 4);  // three forgeries and the replay
+  EXPECT_EQ(refused.at(outsider->id()), 1);
+}
+
+// A node's Status proves the member on its own participant: the proof checks with the run key,
+// the token and the writer's participant, and a copy said to come from another proves nothing.
+TEST_F(GateTest, AStatusProvesItsWriter) {
+  std::unique_ptr<dds::Reader<dds::StatusSample>> r =
+      orchestrator->make_reader<dds::StatusSample>(ls::kTopicStatus, {true});
+  node.status(ls::Running, 3, 0, "step 3");
+  node.status(ls::Running, 4, 0, "step 4");
+  std::vector<dds::StatusSample> got;
+  std::vector<dds::Source> from;
+  r->take_from(got, &from, std::chrono::nanoseconds(0));
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].seq + 1, got[1].seq);
+  for (const auto& s : got) {
+    EXPECT_EQ(ls::status_proof(kKey, s, "", node.dds().id()), s.proof);
+    EXPECT_NE(ls::status_proof(kKey, s, "", outsider->id()), s.proof);
+    EXPECT_NE(ls::status_proof(std::string(64, 'c'), s, "", node.dds().id()), s.proof);
+  }
+  dds::StatusSample changed = got[1];
+  changed.state = ls::Failed;
+  EXPECT_NE(ls::status_proof(kKey, changed, "", node.dds().id()), changed.proof);
 }
 
 TEST_F(GateTest, AMemberNamedLaterIsTakenOnceAGrantNamesIt) {

@@ -36,8 +36,24 @@ std::string error_of(const std::vector<std::string>& args) {
   return "";
 }
 
-const std::vector<std::string> kBase = {"--scenario", "s.toml", "--run-id", "r",
-                                        "--domain",   "7",      "--dds",    "cyclone"};
+const std::string kKey(64, 'a');
+
+// A run key's file as the orchestrator writes it (0600), made once.
+std::string key_file() {
+  static const std::string path = [] {
+    const std::string p =
+        ::testing::TempDir() + "/scole_key_" + std::to_string(::getpid()) + ".key";
+    std::filesystem::remove(p);
+    std::ofstream(p) << kKey << "\n";
+    ::chmod(p.c_str(), 0600);
+    return p;
+  }();
+  return path;
+}
+
+const std::vector<std::string> kBase = {"--scenario", "s.toml",  "--run-id", "r",
+                                        "--domain",   "7",       "--dds",    "cyclone",
+                                        "--key-file", key_file()};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::string& key,
                               const std::string& v) {
@@ -69,6 +85,79 @@ TEST(ProcessOptions, CommandLineBoundsAreNamed) {
   }
 }
 
+// The run key comes from a file of the user's alone, never from the command line: without
+// one, or from a file another user may read or write, a link or not a key, a member does not
+// start, and the error names the option and the file.
+TEST(ProcessOptions, TheRunKeyComesFromAPrivateFile) {
+  EXPECT_EQ(parse(kBase).key, kKey);
+  EXPECT_EQ(parse(kBase).key_file, key_file());
+  std::vector<std::string> none(kBase.begin(), kBase.end() - 2);
+  EXPECT_NE(error_of(none).find("no run key: give --key-file FILE"), std::string::npos);
+  const std::string dir = ::testing::TempDir() + "/scole_keys_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  auto made = [&](const std::string& name, const std::string& text, mode_t mode) {
+    const std::string p = dir + "/" + name;
+    std::filesystem::remove(p);
+    std::ofstream(p) << text;
+    ::chmod(p.c_str(), mode);
+    return p;
+  };
+  const std::pair<std::string, std::string> bad[] = {
+      {made("readable.key", kKey, 0644), "other users may read or write it"},
+      {made("short.key", "abc", 0600), "expected 64 hex digits"},
+      {made("upper.key", std::string(64, 'A'), 0600), "expected 64 hex digits"},
+      {dir + "/absent.key", "No such file"}};
+  for (const auto& [path, why] : bad) {
+    const std::string e = error_of(with(none, "--key-file", path));
+    EXPECT_NE(e.find("--key-file " + path + ": " + why), std::string::npos) << e;
+  }
+  const std::string link = dir + "/link.key";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(key_file(), link);
+  EXPECT_NE(error_of(with(none, "--key-file", link)).find("--key-file " + link), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// `--key-file -`: the first line of stdin (how the orchestrator hands it to a process it
+// starts); anything else there is refused naming stdin.
+TEST(ProcessOptions, TheRunKeyOnStdin) {
+  std::vector<std::string> none(kBase.begin(), kBase.end() - 2);
+  auto with_stdin = [&](const std::string& text) {
+    int fd[2];
+    EXPECT_EQ(::pipe(fd), 0);
+    EXPECT_EQ(::write(fd[1], text.data(), text.size()), static_cast<ssize_t>(text.size()));
+    ::close(fd[1]);
+    const int saved = ::dup(0);
+    ::dup2(fd[0], 0);
+    ::close(fd[0]);
+    std::string key, err;
+    try {
+      key = parse(with(none, "--key-file", "-")).key;
+    } catch (const std::invalid_argument& e) {
+      err = e.what();
+    }
+    ::dup2(saved, 0);
+    ::close(saved);
+    return std::make_pair(key, err);
+  };
+  EXPECT_EQ(with_stdin(kKey + "\n").first, kKey);
+  EXPECT_EQ(with_stdin(kKey).first, kKey);
+  EXPECT_EQ(with_stdin(kKey + "\nmore\n").first, kKey);
+  for (const std::string& bad : std::vector<std::string>{"", "\n", "abc\n", " " + kKey + "\n"})
+    EXPECT_NE(with_stdin(bad).second.find("--key-file -: stdin: expected 64 hex digits"),
+              std::string::npos)
+        << bad;
+}
+
+TEST(ProcessOptions, TheOrchestratorIsAParticipantsId) {
+  const std::string id = "0123456789abcdef01234567";
+  EXPECT_EQ(parse(with(kBase, "--orchestrator", id)).orchestrator.hex(), id);
+  for (const std::string bad : {"", "xyz", "0123456789abcdef0123456", "0123456789abcdef012345678"})
+    EXPECT_NE(error_of(with(kBase, "--orchestrator", bad)).find("--orchestrator " + bad),
+              std::string::npos)
+        << bad;
+}
+
 class RegistryEntry : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -79,8 +168,11 @@ class RegistryEntry : public ::testing::Test {
     // The user's alone: a registry others may write is refused.
     std::filesystem::permissions(dir_, std::filesystem::perms::owner_all);
     ::setenv("SCOLE_RUN_REGISTRY", dir_.c_str(), 1);
-    good_ = {{"run_id", "run-1"}, {"domain", 9},        {"dds", "cyclone"},  {"scenario", "s.toml"},
-             {"steps", 40},       {"grant_window", 32}, {"record_batch", 4}, {"lease_ms", 2000}};
+    good_ = {{"run_id", "run-1"}, {"domain", 9},
+             {"dds", "cyclone"},  {"scenario", "s.toml"},
+             {"steps", 40},       {"grant_window", 32},
+             {"record_batch", 4}, {"lease_ms", 2000},
+             {"run_key", kKey},   {"orchestrator_id", "0123456789abcdef01234567"}};
   }
   void TearDown() override {
     ::unsetenv("SCOLE_RUN_REGISTRY");
@@ -119,6 +211,8 @@ TEST_F(RegistryEntry, AGoodEntryGivesItsValues) {
   EXPECT_EQ(o.grant_window, 32);
   EXPECT_EQ(o.record_batch, 4);
   EXPECT_EQ(o.lease.count(), 2000);
+  EXPECT_EQ(o.key, kKey);
+  EXPECT_EQ(o.orchestrator.hex(), "0123456789abcdef01234567");
   nlohmann::json lean = good_;
   for (const char* k : {"steps", "grant_window", "record_batch", "lease_ms"}) lean.erase(k);
   ASSERT_EQ(join(lean, &o), "");
@@ -201,6 +295,19 @@ TEST_F(RegistryEntry, ARegistryOthersMayWriteIsRefused) {
                      ": writable by group or others (mode 0777"),
             std::string::npos)
       << err;
+}
+
+// An entry without the run key is no run a member can take part in.
+TEST_F(RegistryEntry, AnEntryWithoutItsRunKeyIsRefused) {
+  for (const nlohmann::json& bad : {nlohmann::json(), nlohmann::json("abc"), nlohmann::json(7)}) {
+    nlohmann::json e = good_;
+    if (bad.is_null())
+      e.erase("run_key");
+    else
+      e["run_key"] = bad;
+    const std::string err = join(e);
+    EXPECT_NE(err.find("run-1.json: 'run_key'"), std::string::npos) << err;
+  }
 }
 
 TEST_F(RegistryEntry, ARunIdNamingAnotherFolderIsRefused) {

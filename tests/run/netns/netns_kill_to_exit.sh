@@ -105,9 +105,15 @@ for comp in plant sensors controller maneuver actuators; do
     victim=""
     if [[ -n "$joined" ]]; then
       h=$(host_of "$comp")
+      # The run key's file, written before any member starts (the path alone is passed on).
+      key="$SCOLE_RUN_REGISTRY/$run_id.key"
+      for ((i = 0; i < 3000; ++i)); do
+        [[ -f "$key" ]] || ! kill -0 "$rpid" 2>/dev/null && break
+        sleep 0.01  # polling a file the orchestrator writes
+      done
       ip netns exec "${prefix}_$h" env SCOLE_CONFIG_DIR="$work/cfg/$h" \
         "$BIN/scole-$comp" --scenario "$base.toml" --run-id "$run_id" --domain "$DOMAIN" \
-        --dds "$(vendor_of "$comp")" --dds-profile unicast >"$base.$comp.log" 2>&1 &
+        --dds "$(vendor_of "$comp")" --dds-profile unicast --key-file "$key" >"$base.$comp.log" 2>&1 &
       victim=$!
       pids+=("$victim")
     fi
