@@ -63,9 +63,20 @@ void add_extension(X509* x, X509* issuer, int nid, const char* value) {
   if (ok != 1) fail("X509_add_ext");
 }
 
-// A certificate CN=`cn` for `key`, signed by `signer` (the issuer's key; `issuer` null: self
-// signed, a CA).
-Cert make_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* signer, long serial) {
+// A subject of one or more entries ({"OU", "fastdds"}, {"CN", "plant"}), in that order.
+using Subject = std::vector<std::pair<std::string, std::string>>;
+
+void set_subject(X509_NAME* name, const Subject& subject) {
+  for (const auto& [field, value] : subject)
+    if (X509_NAME_add_entry_by_txt(name, field.c_str(), MBSTRING_ASC,
+                                   reinterpret_cast<const unsigned char*>(value.c_str()), -1, -1,
+                                   0) != 1)
+      fail("the certificate subject " + field + "=" + value + " (at most 64 characters)");
+}
+
+// A certificate of `subject` for `key`, signed by `signer` (the issuer's key; `issuer` null:
+// self signed, a CA).
+Cert make_cert(const Subject& subject, EVP_PKEY* key, X509* issuer, EVP_PKEY* signer, long serial) {
   Cert x(X509_new());
   if (!x) fail("X509_new");
   X509_set_version(x.get(), 2);
@@ -73,11 +84,7 @@ Cert make_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* sig
   X509_gmtime_adj(X509_getm_notBefore(x.get()), -3600);
   X509_gmtime_adj(X509_getm_notAfter(x.get()), kValidity_s);
   if (X509_set_pubkey(x.get(), key) != 1) fail("X509_set_pubkey");
-  X509_NAME* name = X509_get_subject_name(x.get());
-  if (X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_ASC,
-                                 reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1,
-                                 0) != 1)
-    fail("the certificate subject CN=" + cn + " (at most 64 characters)");
+  set_subject(X509_get_subject_name(x.get()), subject);
   X509* const ca = issuer ? issuer : x.get();
   if (X509_set_issuer_name(x.get(), X509_get_subject_name(ca)) != 1) fail("X509_set_issuer_name");
   if (issuer == nullptr) {
@@ -87,8 +94,52 @@ Cert make_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* sig
     add_extension(x.get(), ca, NID_basic_constraints, "CA:FALSE");
     add_extension(x.get(), ca, NID_key_usage, "critical,digitalSignature,keyAgreement");
   }
-  if (X509_sign(x.get(), signer, EVP_sha256()) == 0) fail("X509_sign(" + cn + ")");
+  if (X509_sign(x.get(), signer, EVP_sha256()) == 0)
+    fail("X509_sign(" + subject.back().second + ")");
   return x;
+}
+
+// The first bit of SHA-256 over the DER encoding of `subject`. DDS Security 1.1 (9.3.3) makes a
+// participant's GUID prefix 1 followed by the first 47 bits of that hash, so this bit decides
+// which of two participants has the lower GUID.
+bool subject_hash_high(const Subject& subject) {
+  std::unique_ptr<X509_NAME, Deleter<X509_NAME, X509_NAME_free>> name(X509_NAME_new());
+  if (!name) fail("X509_NAME_new");
+  set_subject(name.get(), subject);
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (X509_NAME_digest(name.get(), EVP_sha256(), md, &n) != 1 || n == 0) fail("X509_NAME_digest");
+  return (md[0] & 0x80) != 0;
+}
+
+// The subject of participant `name`'s certificate for one vendor: OU=<vendor>[-<k>], CN=<name>,
+// k the first number (none, 1, 2, ...) that gives a Cyclone subject a hash starting with 0 and
+// a Fast DDS subject one starting with 1. So every Cyclone participant of a run has a lower GUID
+// than every Fast DDS one, and both vendors (DDS Security 9.3.2.5.2: the lower GUID begins) let
+// the Cyclone participant begin the handshake. The other way round fails with the packaged
+// versions: Fast DDS 2.9 offers only DH+MODP-2048-256 and writes its public key as the bare
+// number, which Cyclone 0.10 reads as an ASN.1 INTEGER ("Failed to convert octet sequence to
+// ASN1 integer"); Cyclone begins with ECDH+prime256v1-CEUM, which Fast DDS 2.9 takes.
+Subject vendor_subject(const std::string& name, dds::Vendor vendor) {
+  const bool want_high = vendor == dds::Vendor::FastDds;
+  const std::string tag(dds::to_string(vendor));
+  for (int k = 0; k < 4096; ++k) {
+    const Subject s{{"OU", k == 0 ? tag : tag + "-" + std::to_string(k)}, {"CN", name}};
+    if (subject_hash_high(s) == want_high) return s;
+  }
+  fail("no subject for " + name + " (" + tag + ")");  // 2^-4096: never
+}
+
+// `x`'s subject as RFC 2253 writes it ("CN=plant,OU=cyclone": the last entry first), the form
+// Fast DDS 2.9 compares a grant's subject_name with, entry by entry (Cyclone accepts any order).
+std::string rfc2253_subject(X509* x) {
+  Bio b(BIO_new(BIO_s_mem()));
+  if (!b || X509_NAME_print_ex(b.get(), X509_get_subject_name(x), 0,
+                               XN_FLAG_RFC2253 & ~ASN1_STRFLGS_ESC_MSB) < 0)
+    fail("X509_NAME_print_ex");
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(b.get(), &data);
+  return std::string(data, static_cast<size_t>(n));
 }
 
 std::string bio_text(BIO* b) {
@@ -168,9 +219,17 @@ const char* kind_of(Mode m) { return m == Mode::Encrypt ? "ENCRYPT" : "SIGN"; }
 // to decode every payload so signed ("Error decoding encoded payload", the run stalls at step
 // 0), and the submessage's signature (metadata_protection_kind SIGN) covers the payload it
 // carries anyway, as the message's (rtps_protection_kind) covers the submessages.
-std::string governance(Mode m, int domain) {
+// Both vendors (`mixed`): whole messages are not protected (rtps_protection_kind NONE), every
+// submessage still is. With it, a Cyclone 0.10 participant that began the handshake stops
+// waiting for the remote's crypto tokens (it takes them as there at once) and forgets the
+// handshake 100 ms after its final message; Fast DDS 2.9 often drops that first final message
+// and sends its reply again a second later, which Cyclone then ignores ("handshake not found"):
+// the pair never matches. Without it, Cyclone waits for Fast DDS's tokens and sends the final
+// message again when the reply comes again (docs/security.md).
+std::string governance(Mode m, int domain, bool mixed) {
   const std::string k = kind_of(m), d = std::to_string(domain);
   const std::string data = m == Mode::Encrypt ? "ENCRYPT" : "NONE";
+  const std::string rtps = mixed ? "NONE" : k;
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
@@ -189,7 +248,7 @@ std::string governance(Mode m, int domain) {
          k +
          "</liveliness_protection_kind>\n"
          "      <rtps_protection_kind>" +
-         k +
+         rtps +
          "</rtps_protection_kind>\n"
          "      <topic_access_rules>\n"
          "        <topic_rule>\n"
@@ -218,29 +277,33 @@ std::string topics_xml(const char* what, const std::set<std::string>& topics) {
   return s + "        </topics></" + what + ">\n";
 }
 
-// OMG DDS Security 1.1, 9.4.1.3: one grant, CN=<name>, allowed on `domain` only.
-std::string permissions(const std::string& name, const Access& a, int domain) {
+// OMG DDS Security 1.1, 9.4.1.3: a grant for each of `subjects` (the certificates of one
+// participant, RFC 2253), the same rules, allowed on `domain` only.
+std::string permissions(const std::string& name, const std::vector<std::string>& subjects,
+                        const Access& a, int domain) {
+  std::string grants;
+  for (std::size_t i = 0; i < subjects.size(); ++i)
+    grants += "    <grant name=\"" + name + "." + std::to_string(i) +
+              "\">\n"
+              "      <subject_name>" +
+              subjects[i] +
+              "</subject_name>\n"
+              "      <validity><not_before>" +
+              utc(-3600) + "</not_before><not_after>" + utc(kValidity_s) +
+              "</not_after></validity>\n"
+              "      <allow_rule>\n"
+              "        <domains><id>" +
+              std::to_string(domain) + "</id></domains>\n" + topics_xml("publish", a.publish) +
+              topics_xml("subscribe", a.subscribe) +
+              "      </allow_rule>\n"
+              "      <default>DENY</default>\n"
+              "    </grant>\n";
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/"
          "omg_shared_ca_permissions.xsd\">\n"
-         "  <permissions>\n"
-         "    <grant name=\"" +
-         name +
-         "\">\n"
-         "      <subject_name>CN=" +
-         name +
-         "</subject_name>\n"
-         "      <validity><not_before>" +
-         utc(-3600) + "</not_before><not_after>" + utc(kValidity_s) +
-         "</not_after></validity>\n"
-         "      <allow_rule>\n"
-         "        <domains><id>" +
-         std::to_string(domain) + "</id></domains>\n" + topics_xml("publish", a.publish) +
-         topics_xml("subscribe", a.subscribe) +
-         "      </allow_rule>\n"
-         "      <default>DENY</default>\n"
-         "    </grant>\n"
+         "  <permissions>\n" +
+         grants +
          "  </permissions>\n"
          "</dds>\n";
 }
@@ -287,7 +350,7 @@ Access swap_access() {
 }
 
 void write_run_security(const std::string& dir, Mode mode, int domain, const std::string& run_id,
-                        const std::map<std::string, Access>& access) {
+                        const std::map<std::string, Access>& access, bool mixed) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::remove_all(dir, ec);  // the files of an earlier run in the same directory
@@ -295,25 +358,31 @@ void write_run_security(const std::string& dir, Mode mode, int domain, const std
   make_private_dir(dir);
   make_private_dir(dir + "/ca");
   const Key ca_key = new_key();
-  const Cert ca = make_cert("SCOLE run CA", ca_key.get(), nullptr, ca_key.get(), 1);
+  const Cert ca = make_cert({{"CN", "SCOLE run CA"}}, ca_key.get(), nullptr, ca_key.get(), 1);
   const std::string ca_pem = pem_of(ca.get());
   write_private(dir + "/ca/identity_ca.pem", ca_pem);
   write_private(dir + "/ca/ca_key.pem", pem_of(ca_key.get()));
   write_private(dir + "/ca/run_id", run_id + "\n");
-  const std::string gov = smime_signed(governance(mode, domain), ca.get(), ca_key.get());
+  const std::string gov = smime_signed(governance(mode, domain, mixed), ca.get(), ca_key.get());
   long serial = 2;
   for (const auto& [name, a] : access) {
     const std::string d = dir + "/" + name;
     make_private_dir(d);
+    // One key, a certificate for each vendor (vendor_subject), one grant for each.
     const Key key = new_key();
-    const Cert cert = make_cert(name, key.get(), ca.get(), ca_key.get(), serial++);
+    const Cert cyclone = make_cert(vendor_subject(name, dds::Vendor::Cyclone), key.get(), ca.get(),
+                                   ca_key.get(), serial++);
+    const Cert fastdds = make_cert(vendor_subject(name, dds::Vendor::FastDds), key.get(), ca.get(),
+                                   ca_key.get(), serial++);
     write_private(d + "/identity_ca.pem", ca_pem);
     write_private(d + "/permissions_ca.pem", ca_pem);
-    write_private(d + "/identity.pem", pem_of(cert.get()));
+    write_private(d + "/identity.pem", pem_of(cyclone.get()));
+    write_private(d + "/identity_fastdds.pem", pem_of(fastdds.get()));
     write_private(d + "/identity_key.pem", pem_of(key.get()));
     write_private(d + "/governance.p7s", gov);
-    write_private(d + "/permissions.p7s",
-                  smime_signed(permissions(name, a, domain), ca.get(), ca_key.get()));
+    const std::string doc = permissions(
+        name, {rfc2253_subject(cyclone.get()), rfc2253_subject(fastdds.get())}, a, domain);
+    write_private(d + "/permissions.p7s", smime_signed(doc, ca.get(), ca_key.get()));
   }
 }
 

@@ -374,7 +374,12 @@ std::shared_ptr<fastdds::Participant> make_participant_of(
     };
     set("dds.sec.auth.plugin", "builtin.PKI-DH");
     set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + sec.identity_ca);
-    set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + sec.identity_certificate);
+    // Its own certificate (Security: the subject that makes its GUID higher than any Cyclone
+    // participant's of the run, so that the Cyclone side begins the handshake).
+    const std::string& cert = sec.identity_certificate_fastdds.empty()
+                                  ? sec.identity_certificate
+                                  : sec.identity_certificate_fastdds;
+    set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + cert);
     set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + sec.private_key);
     set("dds.sec.access.plugin", "builtin.Access-Permissions");
     set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + sec.permissions_ca);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/dds/config.hpp"
 #include "common/dds/vendor_factories.hpp"
@@ -109,13 +110,16 @@ bool operator==(const ProbeSample& a, const ProbeSample& b) { return bit_equal(a
 
 Security Security::in_dir(const std::string& dir) {
   const std::string d = std::filesystem::absolute(dir).lexically_normal().string() + "/";
-  return {d + "identity_ca.pem",    d + "identity.pem",   d + "identity_key.pem",
-          d + "permissions_ca.pem", d + "governance.p7s", d + "permissions.p7s"};
+  return {d + "identity_ca.pem",     d + "identity.pem",   d + "identity_key.pem",
+          d + "permissions_ca.pem",  d + "governance.p7s", d + "permissions.p7s",
+          d + "identity_fastdds.pem"};
 }
 
 void Security::check(const std::string& option) const {
-  for (const std::string* f : {&identity_ca, &identity_certificate, &private_key, &permissions_ca,
-                               &governance, &permissions}) {
+  std::vector<const std::string*> files{&identity_ca,    &identity_certificate, &private_key,
+                                        &permissions_ca, &governance,           &permissions};
+  if (!identity_certificate_fastdds.empty()) files.push_back(&identity_certificate_fastdds);
+  for (const std::string* f : files) {
     std::error_code ec;
     if (f->empty()) throw std::invalid_argument(option + ": a security file is not named");
     if (!std::filesystem::is_regular_file(*f, ec))

@@ -243,21 +243,26 @@ class Participant {
 // DDS Security of a participant: the builtin plugins of both vendors (PKI-DH authentication,
 // Access-Permissions access control, AES-GCM-GMAC cryptography), from the files of one
 // component's folder (what security/secure.hpp writes for each member of a run):
-//   identity_ca.pem     the run's CA certificate (it signs every identity)
-//   identity.pem        this participant's certificate, subject CN=<member>
-//   identity_key.pem    its private key (ECDSA P-256)
-//   permissions_ca.pem  the CA that signed the two documents below
-//   governance.p7s      what is protected on the domain (S/MIME, signed)
-//   permissions.p7s     what this participant may publish and subscribe to (S/MIME, signed)
+//   identity_ca.pem       the run's CA certificate (it signs every identity)
+//   identity.pem          this participant's certificate for Cyclone, OU=cyclone..,CN=<member>
+//   identity_fastdds.pem  the same key's for Fast DDS, OU=fastdds..,CN=<member> (secure.cpp,
+//                         vendor_subject: a Cyclone participant must begin every handshake
+//                         with a Fast DDS one)
+//   identity_key.pem      its private key (ECDSA P-256)
+//   permissions_ca.pem    the CA that signed the two documents below
+//   governance.p7s        what is protected on the domain (S/MIME, signed)
+//   permissions.p7s       what this participant may publish and subscribe to (S/MIME, signed;
+//                         a grant for each of its two certificates)
 // Every path absolute. All empty: no security (a plain participant).
 struct Security {
   std::string identity_ca, identity_certificate, private_key;
   std::string permissions_ca, governance, permissions;
+  std::string identity_certificate_fastdds;  // empty: identity_certificate
   bool enabled() const { return !identity_ca.empty(); }
-  // The six files of a component's folder `dir` (made absolute).
+  // The seven files of a component's folder `dir` (made absolute).
   static Security in_dir(const std::string& dir);
-  // Throws std::invalid_argument "<option>: <file>: <why>" for the first of the six that is not
-  // a readable regular file.
+  // Throws std::invalid_argument "<option>: <file>: <why>" for the first of the seven that is
+  // not a readable regular file (identity_certificate_fastdds only when named).
   void check(const std::string& option) const;
 };
 

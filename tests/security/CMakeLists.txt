@@ -94,3 +94,26 @@ add_test(NAME security.files
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios)
 set_tests_properties(security.files PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# DDS Security between the two vendors (mixed_handshake_test.cpp): a Cyclone and a Fast DDS
+# participant with a run's material authenticate and deliver samples, either way, signed and
+# encrypted. DDS domain 44, in a network namespace of its own.
+add_executable(security_mixed_handshake_test mixed_handshake_test.cpp)
+target_link_libraries(security_mixed_handshake_test PRIVATE scole_security scole_dds
+                      GTest::gtest_main)
+add_test(NAME security.secure.mixed_handshake
+  COMMAND unshare -Urn sh -c "ip link set lo up && exec \"$0\""
+          $<TARGET_FILE:security_mixed_handshake_test>)
+set_tests_properties(security.secure.mixed_handshake PROPERTIES TIMEOUT 180
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# A secured run over both vendors (secure_mixed_test.sh): its digest is the same secured run's
+# over Cyclone alone, signed and encrypted. DDS domain 45, in a network namespace of its own;
+# skipped (77) while scole run refuses --secure with --dds mixed.
+foreach(mode sign encrypt)
+  add_test(NAME security.secure.mixed.${mode}
+    COMMAND unshare -Urn bash ${CMAKE_CURRENT_SOURCE_DIR}/secure_mixed_test.sh $<TARGET_FILE:scole>
+            ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml 45 ${mode})
+  set_tests_properties(security.secure.mixed.${mode} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77 ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+endforeach()
