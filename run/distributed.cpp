@@ -149,18 +149,12 @@ std::string make_run_id(const Options& o, const Scenario& sc) {
                             .count());
 }
 
-// The DDS Security mode of a run: --secure, else the scenario's; refused with --dds mixed.
+// The DDS Security mode of a run: --secure, else the scenario's. A mixed run's Cyclone and Fast
+// DDS participants authenticate each other (the certificates of secure.cpp, vendor_subject).
 secure::Mode secure_mode(const Options& o, const Scenario& sc) {
-  const secure::Mode m =
-      o.secure.empty() ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
-                       : secure::mode_from_string(o.secure, "--secure");
-  if (m != secure::Mode::None && o.dds == "mixed")
-    throw std::invalid_argument(
-        std::string(o.secure.empty() ? sc.source_path + ": 'scenario.secure'" : "--secure") +
-        " with --dds mixed: DDS Security between Cyclone DDS 0.10 and Fast DDS 2.9 participants "
-        "did not complete its handshake when tried; secure runs are Cyclone-only or Fast "
-        "DDS-only (--dds cyclone or --dds fastdds)");
-  return m;
+  return o.secure.empty()
+             ? secure::mode_from_string(sc.secure, sc.source_path + ": 'scenario.secure'")
+             : secure::mode_from_string(o.secure, "--secure");
 }
 
 // A secured run's files (secure.hpp): <out>/secure, or, for a run that writes no files, a
@@ -182,7 +176,8 @@ class SecureFiles {
     auto access = member_ports(setup);
     access[secure::kOrchestrator] = secure::orchestrator_access(access);
     access[secure::kSwap] = secure::swap_access();
-    secure::write_run_security(root_, mode, domain, run_id, access);
+    // A mixed run's governance leaves whole messages unprotected (secure.hpp).
+    secure::write_run_security(root_, mode, domain, run_id, access, o.dds == "mixed");
   }
   ~SecureFiles() {
     std::error_code ec;

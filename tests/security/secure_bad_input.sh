@@ -19,7 +19,6 @@ expect() {  # expect WHAT-IN-STDERR COMMAND...
   fi
 }
 expect "--secure=bogus" "$exe" run "$scenario" --secure=bogus --steps 10 --out "$tmp/run"
-expect "--dds mixed" "$exe" run "$scenario" --secure --dds mixed --steps 10 --out "$tmp/run"
 expect "--secure" "$exe" run "$scenario" --secure --inprocess --steps 10 --out "$tmp/run"
 printf '[scenario]\nname = "x"\ndt_s = 0.01\nduration_s = 0.1\nsecure = "maybe"\n' >"$tmp/bad.toml"
 expect "'scenario.secure'" "$exe" run "$tmp/bad.toml" --out "$tmp/run"
