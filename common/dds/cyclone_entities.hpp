@@ -126,6 +126,11 @@ class Reader {
                 "dds_create_reader") {}
   dds_entity_t get() const { return entity_.get(); }
   const std::shared_ptr<Topic>& topic() const { return topic_; }
+  // Deletes the reader (what it held with it) before its owner goes.
+  void reset() {
+    entity_.reset();
+    topic_.reset();
+  }
 
  private:
   std::shared_ptr<Topic> topic_;
@@ -145,6 +150,7 @@ class WaitSet {
     return check(dds_waitset_wait(entity_.get(), nullptr, 0, to_duration(timeout)),
                  "dds_waitset_wait");
   }
+  void reset() { entity_.reset(); }
 
  private:
   Entity entity_;

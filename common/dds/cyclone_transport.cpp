@@ -25,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::seconds kMaxBlocking{5};
 constexpr std::size_t kTakeBatch = 64;
+constexpr int32_t kReaderSamples = static_cast<int32_t>(dds::kReaderSamples);
 
 // QoS of an endpoint: RELIABLE KEEP_ALL VOLATILE, or durable: TRANSIENT_LOCAL; a writer keeps the
 // last sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for late
@@ -40,6 +41,11 @@ cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
     dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
+  // A reader holds at most kReaderSamples samples not taken (reader_limits(), transport.hpp).
+  // No max_instances: a full Cyclone 0.10 reader holds back every later sample until it has
+  // room, and an outsider's live instances never make room (its writer keeps them).
+  if (!writer)
+    dds_qset_resource_limits(qos.get(), kReaderSamples, DDS_LENGTH_UNLIMITED, kReaderSamples);
   // A writer offers the lease; a reader requests it (it matches writers offering as much).
   if (o.lease.count() > 0)
     dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, cyclone::to_duration(o.lease));
@@ -181,6 +187,10 @@ class CycloneReader final : public Reader<T>, public SampleWait {
   std::size_t take_from(std::vector<T>& out, std::vector<Source>* from,
                         std::chrono::nanoseconds timeout) override {
     const detail::IoSpan span(detail::IoSpan::Take);
+    if (closed_) {
+      detail::count_take(0);
+      return 0;
+    }
     if (data_waitset_.wait(timeout) == 0) {
       detail::count_take(0);
       return 0;
@@ -222,7 +232,20 @@ class CycloneReader final : public Reader<T>, public SampleWait {
     return s;
   }
 
+  // The vendor's reader goes (with its condition and waitsets); what it held is freed.
+  void close() override {
+    if (closed_) return;
+    if (counting_) dds_set_listener(reader_.get(), nullptr);
+    counting_ = false;
+    match_waitset_.reset();
+    data_waitset_.reset();
+    data_condition_.reset();
+    reader_.reset();
+    closed_ = true;
+  }
+
   std::size_t matched_writers() override {
+    if (closed_) return 0;
     dds_subscription_matched_status_t status{};
     cyclone::check(dds_get_subscription_matched_status(reader_.get(), &status),
                    "dds_get_subscription_matched_status");
@@ -230,6 +253,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
   }
 
   bool wait_for_writers(std::size_t count, std::chrono::nanoseconds timeout) override {
+    if (closed_) return count == 0;
     const auto deadline = Clock::now() + timeout;
     for (;;) {
       if (matched_writers() >= count) return true;
@@ -241,6 +265,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
 
   std::optional<std::vector<Source>> matched_sources() override {
     std::vector<Source> out;
+    if (closed_) return out;
     for (dds_instance_handle_t h : matched_handles(reader_.get(), dds_get_matched_publications)) {
       const Source s = source_of(h);
       if (s.known()) out.push_back(s);
@@ -249,6 +274,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
   }
 
   WriterLiveliness liveliness() override {
+    if (closed_) return {};
     dds_liveliness_changed_status_t status{};
     cyclone::check(dds_get_liveliness_changed_status(reader_.get(), &status),
                    "dds_get_liveliness_changed_status");
@@ -292,6 +318,7 @@ class CycloneReader final : public Reader<T>, public SampleWait {
   // wait_for_samples: the listener is set, the samples counted since the last wait, and how
   // many the waiting thread wants (none waits: the largest size_t).
   bool counting_ = false;
+  bool closed_ = false;
   std::mutex arrived_mutex_;
   std::condition_variable arrived_cv_;
   std::size_t arrived_ = 0;

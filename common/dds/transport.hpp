@@ -26,7 +26,7 @@
 // With EndpointQos::depth, a volatile writer keeps KEEP_LAST depth instead of KEEP_ALL, and
 // never waits for a reader: one stopped, dead or slow (an outsider) misses samples instead.
 // A KEEP_ALL writer's write() blocks up to 5 s when its history is full of unacknowledged
-// samples. Readers stay KEEP_ALL.
+// samples. Readers stay KEEP_ALL, and hold at most kReaderSamples samples not taken (below).
 //
 // Lifetime: a Participant may be destroyed before the writers and readers it made; each of
 // them keeps the underlying vendor participant alive. Every entity is deleted by its
@@ -73,6 +73,18 @@ bool bit_equal(const T& a, const T& b);
 // ProbeSample compares bit for bit (bit_equal).
 bool operator==(const ProbeSample& a, const ProbeSample& b);
 inline bool operator!=(const ProbeSample& a, const ProbeSample& b) { return !(a == b); }
+
+// The most samples a reader holds that were not taken yet (its resource limits: max_samples,
+// and max_samples_per_instance with Cyclone). A full reader drops nothing: the vendor holds
+// further samples back until it has room (Cyclone 0.10: its delivery waits; Fast DDS: they are
+// not acknowledged and come again), so a flood from an outsider costs memory only up to this
+// many samples per reader, and slows the delivery of the others instead. A reader must be
+// taken from regularly, or closed (Reader::close) once it is no longer read: a full Cyclone
+// reader holds back every sample of its participant. More than a member's writer keeps for a
+// grant window of up to 500 steps (history_depth). No limit on instances: a Cyclone reader
+// would hold back every sample once full, and an outsider's instances never go while its
+// writer lives (Fast DDS keeps its limit of 256: instance_limits).
+inline constexpr int kReaderSamples = 128;
 
 struct EndpointQos {
   bool transient_local = false;  // durable for late joiners (KEEP_LAST 1)
@@ -178,6 +190,12 @@ class Reader {
   // Hands a taken sample back when it is used up: a reader that can (the in-process bus)
   // copies a later sample into its storage instead of allocating anew; the others drop it.
   virtual void give_back(T&&) {}
+  // Deletes the vendor's reader (what it held goes with it) when it is no longer read, such as
+  // a durable input taken once: a reader never taken from would fill up (kReaderSamples).
+  // Afterwards take() gives nothing and no writer is matched. Fast DDS and the in-process bus
+  // keep theirs (bounded by their limits; a full Fast DDS reader holds back no other reader's
+  // samples).
+  virtual void close() {}
 
  protected:
   Reader() = default;

@@ -56,6 +56,9 @@ void ControllerNode::prepare() {
       for (size_t i = 0; every_channel_ && i < channels_; ++i)
         every_channel_ = law_.sensors[i] == static_cast<int>(i);
       y_.resize(static_cast<Eigen::Index>(law_.sensors.size()));
+      // Read once: the reader goes, and with it whatever an outsider writes on the topic
+      // later (a reader never taken from would keep it, up to dds::kReaderSamples).
+      design_->close();
       return;
     }
     if (std::chrono::steady_clock::now() - t0 > lockstep::kMatchTimeout)

@@ -94,3 +94,15 @@ add_test(NAME security.files
           $<TARGET_FILE:scole-plant> ${SCOLE_SOURCE_DIR}/scenarios)
 set_tests_properties(security.files PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# Floods of every topic of a run from an outsider built from the IDL and Cyclone DDS's C API
+# alone (flooder.c, 10000 samples/s for 10 s): the digest the clean run's, every process's
+# peak memory within 1.5 x its clean peak. DDS domain 42, in a network namespace of its own.
+add_executable(scole-flooder flooder.c)
+target_link_libraries(scole-flooder PRIVATE scole_idl_cyclone)
+add_test(NAME security.floods.cyclone
+  COMMAND unshare -Urn bash ${CMAKE_CURRENT_SOURCE_DIR}/floods_test.sh $<TARGET_FILE:scole>
+          $<TARGET_FILE:scole-flooder>
+          ${SCOLE_SOURCE_DIR}/scenarios/swap_roll30_natural_then_udc_scheduled.toml 42)
+set_tests_properties(security.floods.cyclone PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
