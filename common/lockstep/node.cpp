@@ -21,7 +21,19 @@ constexpr std::chrono::milliseconds kRetireFlush{500};
 // An input that has not come within this: the node writes its recorded outputs' batches
 // before it waits on (so a chain that stopped has its record up to where it stopped).
 constexpr std::chrono::milliseconds kRecordIdle{5};
+// How often the inputs a node does not wait on are taken from anyway: a reader holds at most
+// dds::kReaderSamples, and a full one holds back every later sample of the participant (with
+// Cyclone), the grants and the input waited on among them; an outsider's flood fills one fast.
+constexpr std::chrono::milliseconds kDrainEvery{5};
 }  // namespace
+
+void Runner::drain_inputs(InputPort* waited) {
+  const auto now = Clock::now();
+  if (now < next_drain_) return;
+  next_drain_ = now + kDrainEvery;
+  for (InputPort* in : node_.inputs())
+    if (in != waited) in->poll(std::chrono::nanoseconds(0));
+}
 
 long long Node::last_step() const { return options().steps - 1; }
 
@@ -150,6 +162,7 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
   Participant& ls = node_.participant();
   try {
     if (phase_ == Phase::Done) {
+      drain_inputs(nullptr);
       ls.poll_grants(timeout);
       return false;
     }
@@ -160,12 +173,14 @@ bool Runner::pump(std::chrono::nanoseconds timeout) {
     if (ls.granted() < node_.grant_needed(k_)) {
       // The grants follow the record: what the node holds for it goes before it waits.
       node_.flush_records();
+      drain_inputs(nullptr);
       const long long before = ls.granted();
       const int version = ls.swaps_version();
       ls.poll_grants(timeout);
       got = ls.granted() != before || ls.swaps_version() != version;
     } else {
       InputPort* in = node_.blocking_input(k_);
+      drain_inputs(in);
       if (in != nullptr && timeout > kRecordIdle) {
         got = in->poll(kRecordIdle);
         if (!got) {
@@ -212,6 +227,20 @@ int Runner::run() {
   }
 }
 
+void Runner::await_finish() {
+  Participant& ls = node_.participant();
+  const auto t0 = Clock::now();
+  const auto give_up = std::chrono::duration<double>(node_.options().give_up_s);
+  try {
+    // Participant::await_finish, the inputs taken from meanwhile (drain_inputs).
+    while (Clock::now() - t0 <= give_up) {
+      drain_inputs(nullptr);
+      ls.poll_grants(kPoll);
+    }
+  } catch (const Finished&) {
+  }
+}
+
 int Runner::run_until_finished() {
   try {
     start(kMatchTimeout);
@@ -226,7 +255,7 @@ int Runner::run_until_finished() {
   while (phase_ != Phase::Finished) {
     if (phase_ == Phase::Done) {
       cost::end();
-      ls.await_finish();
+      await_finish();
       phase_ = Phase::Finished;
       break;
     }

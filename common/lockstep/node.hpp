@@ -308,10 +308,15 @@ class Runner {
  private:
   bool compute_ready();
   int run_until_finished();
+  // Takes from every input but `waited` (at most every few ms), so that none fills up.
+  void drain_inputs(InputPort* waited);
+  // Waits for the finish grant (bounded by give_up_s), the inputs taken from meanwhile.
+  void await_finish();
   void done(long long step, const std::string& text = "");
   Node& node_;
   Phase phase_ = Phase::Starting;
   long long k_ = 0;
+  std::chrono::steady_clock::time_point next_drain_{};
 };
 
 // Match timeout of a node's ports: shorter than the orchestrator's startup timeout (30 s), so
