@@ -325,9 +325,10 @@ class FastDdsReader final : public Reader<T> {
   static fdds::DataReaderQos qos(const fastdds::Subscriber& subscriber, const EndpointQos& o) {
     fdds::DataReaderQos q = fastdds::reliable_keep_all_reader_qos(subscriber);
     make_durable(q.durability(), q.history(), o, false);
-    // At most kReaderSamples not taken (transport.hpp), per instance too.
-    q.resource_limits().max_samples = kReaderSamples;
+    // At most kReaderSamples not taken per instance (transport.hpp); Fast DDS refuses a total
+    // below max_instances x max_samples_per_instance.
     q.resource_limits().max_samples_per_instance = kReaderSamples;
+    q.resource_limits().max_samples = q.resource_limits().max_instances * kReaderSamples;
     // Fast DDS tracks a matched writer's liveliness by the reader's requested lease, and only
     // with one (it matches writers offering as much).
     if (o.lease.count() > 0) {

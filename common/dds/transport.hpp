@@ -83,7 +83,8 @@ inline bool operator!=(const ProbeSample& a, const ProbeSample& b) { return !(a 
 // reader holds back every sample of its participant. More than a member's writer keeps for a
 // grant window of up to 500 steps (history_depth). No limit on instances: a Cyclone reader
 // would hold back every sample once full, and an outsider's instances never go while its
-// writer lives (Fast DDS keeps its limit of 256: instance_limits).
+// writer lives (Fast DDS keeps its limit of 256, instance_limits, and a total of 256 x this:
+// it accepts no less).
 inline constexpr int kReaderSamples = 128;
 
 struct EndpointQos {
