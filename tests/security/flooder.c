@@ -132,17 +132,19 @@ static void* made_sample(enum Kind kind, char* run_id) {
     }
     case STATUS: {
       scole_Status* s = dds_alloc(sizeof *s);
-      *s = (scole_Status){run_id,
-                          dds_string_dup("plant"),
-                          0,
-                          2,
-                          dds_string_dup("running"),
-                          1,
-                          true,
-                          0,
-                          dds_string_dup("0000000000000000"),
-                          strings(8, "000000000000000000000000"),
-                          {0, 0, NULL, false}};
+      *s = (scole_Status){
+          run_id,
+          dds_string_dup("plant"),
+          0,
+          2,
+          dds_string_dup("running"),
+          1,
+          true,
+          0,
+          strings(8, "000000000000000000000000"),
+          {0, 0, NULL, false},
+          1,
+          dds_string_dup("0000000000000000000000000000000000000000000000000000000000000000")};
       return s;
     }
     case GRANT: {
