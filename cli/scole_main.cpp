@@ -268,6 +268,7 @@ const Subcommand kSubcommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  scole::lockstep::one_malloc_arena();  // before any thread (common/lockstep/lockstep.hpp)
   CLI::App app{"scole: co-simulation of the SCOLE flexible spacecraft (Meirovitch & Quinn)"};
   app.require_subcommand(1);
   Parsed p;

@@ -1,6 +1,7 @@
 #include "common/lockstep/lockstep.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -208,6 +209,10 @@ std::vector<std::string> process_arguments(const ProcessOptions& o) {
   if (o.orchestrator.known()) a.insert(a.end(), {"--orchestrator", o.orchestrator.hex()});
   if (!o.secure_dir.empty()) a.insert(a.end(), {"--secure", o.secure_dir});
   return a;
+}
+
+void one_malloc_arena() {
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) ::mallopt(M_ARENA_MAX, 1);
 }
 
 namespace {

@@ -177,6 +177,13 @@ std::string grant_proof(const std::string& key, const dds::StepGrantSample& g);
 std::string status_proof(const std::string& key, const dds::StatusSample& s,
                          const std::string& token, const dds::Source& writer);
 
+// One malloc arena for the whole process (unless MALLOC_ARENA_MAX says otherwise), called
+// first thing in main, before any thread: the samples a DDS receive thread allocates and the
+// main thread frees otherwise leave glibc's per-thread arenas growing under a flood (an
+// outsider's 7000 Measurements/s took a controller from 33 to 57 MB; with one arena 33 MB,
+// and no step slower: docs/security.md, "Floods").
+void one_malloc_arena();
+
 // True when every value is finite. A double is infinite or NaN exactly when its 11 exponent
 // bits are all ones; adding one to the exponent field then carries into the sign bit. An OR of
 // those sums over integers has no branch and no order, so it vectorizes (every input sample of

@@ -297,6 +297,7 @@ void say_failed(const std::string& component, const char* what) {
 
 int node_main(const std::string& component, int argc, char** argv, const TopicWriters& writers,
               const std::function<std::unique_ptr<Node>(NodeContext&)>& make) {
+  one_malloc_arena();
   ProcessOptions o;
   try {
     o = parse_process_options(component, argc, argv);

@@ -19,6 +19,7 @@ if [ ${#groups[@]} -eq 0 ]; then
     "scole/record/plant_state,scole/record/actuator_force,scole/record/measurement"
     "scole/plant_state,scole/measurement,scole/measurement/shuttle_x,scole/command:1000"
     "scole/actuator_force,scole/shadow_command:1000,scole/status:1000"
+    "scole/grant"
   )
 fi
 out=$(mktemp -d)
