@@ -365,6 +365,8 @@ std::chrono::milliseconds lease_of(const Options& o, const Scenario& sc) {
   return std::chrono::milliseconds(std::lround(lease_s * 1000));
 }
 
+constexpr int kSwapRequestSamples = 4096;
+
 // The orchestrator's participant and endpoints. With the lease as the participant's too: a
 // Fast DDS member sees the orchestrator gone when its participant is dropped
 // (dds::make_participant), a Cyclone member when either the participant or the grant writer's
@@ -381,7 +383,11 @@ struct Endpoints {
         r_state(part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordPlantState)),
         r_force(part->make_reader<dds::RecordBatchSample>(scole::kTopicRecordActuatorForce)),
         r_shadow(part->make_reader<dds::CommandSample>(scole::kTopicShadowCommand)),
-        r_swap(part->make_reader<dds::SwapRequestSample>(scole::kTopicSwapRequest)),
+        // Room for 2 s of an outsider's requests at 2000/s (about 1 MB) while the loop is busy
+        // (a swap begun starts processes): a full Cyclone reader holds back every sample the
+        // orchestrator receives, the members' Status among them.
+        r_swap(part->make_reader<dds::SwapRequestSample>(scole::kTopicSwapRequest,
+                                                         {false, 0, {}, kSwapRequestSamples})),
         w_reply(part->make_writer<dds::SwapReplySample>(scole::kTopicSwapReply, {true, 0, lease})) {
   }
   std::unique_ptr<dds::Participant> part;
@@ -414,9 +420,11 @@ void start_up(const Options& o, Clock::time_point wall0, Members& members, Statu
 nlohmann::json registry_json(const Options& o, const std::string& run_id, int domain,
                              dds::Vendor vendor, const std::string& scenario_path,
                              const Scenario& sc, const std::string& secure_root,
-                             const std::string& swap_key, const dds::Source& orchestrator) {
+                             const std::pair<std::string, std::string>& run_and_swap_key,
+                             const dds::Source& orchestrator) {
   return {{"run_id", run_id},
-          {"swap_key", swap_key},
+          {"run_key", run_and_swap_key.first},
+          {"swap_key", run_and_swap_key.second},
           {"orchestrator_id", orchestrator.hex()},
           {"domain", domain},
           {"dds", std::string(dds::to_string(vendor))},
@@ -476,6 +484,28 @@ void add_extras(nlohmann::json& extra, const MeasurementTap& measurements, const
   if (mode != secure::Mode::None) extra["secure"] = secure::to_string(mode);
   if (affinity.enabled())
     extra["pin_chain"] = {{"chain", cpu_list(affinity.chain)}, {"rest", cpu_list(affinity.rest)}};
+}
+
+// The steps are over: the orchestrator's cost account written; the seconds they took.
+double end_stepping(const Scenario& sc, Clock::time_point t_run0) {
+  lockstep::cost::end();
+  lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
+  return std::chrono::duration<double>(Clock::now() - t_run0).count();
+}
+
+// The summary's keys of a distributed run: summary_extra's, the options' (add_extras) and the
+// swap requests dropped without a proof.
+nlohmann::json run_extra(const Options& o, Parts& p,
+                         const std::map<std::string, dds::Vendor>& vendors,
+                         const std::string& run_id, int domain, double lockstep_s,
+                         secure::Mode mode, const ChainAffinity& affinity) {
+  nlohmann::json extra =
+      summary_extra({p.sc, p.status, p.members, p.roster, vendors, o.dds, run_id, domain,
+                     lockstep_s, p.record.recorded(), o.grant_window, p.swaps.refused(),
+                     p.faults.restarts(), p.record.shadow_rows(), &p.ids});
+  add_extras(extra, p.measurements, p.pacer, mode, affinity);
+  extra["swap_requests_unproven"] = p.swaps.unproven();
+  return extra;
 }
 
 // Ends every process: the finish grant, then by PID whatever is still running.
@@ -552,13 +582,11 @@ nlohmann::json run_distributed(const Options& o) {
   lockstep::cost::begin();
   Pacer pacer(o.realtime, sc.dt_ns);
   first_grants(pacer, grants, roster, ids, faults);
-  // Where the run can be found by `scole swap` once it goes on (removed at the end).
-  // The key a swap request proves its owner with: in the registry entry only.
+  // Where `scole swap` finds the run once it goes on, with the key its requests prove the owner.
   const std::string swap_key = proof::new_key();
-  nlohmann::json entry = registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
-                                       scenario_path, sc, secured.root(), swap_key, ep.part->id());
-  entry["run_key"] = run_key;
-  registry.write(entry);
+  registry.write(registry_json(o, run_id, domain.domain(), vendors.at("orchestrator"),
+                               scenario_path, sc, secured.root(), {run_key, swap_key},
+                               ep.part->id()));
   announce(o, run_id, domain.domain());
 
   SwapDesk swaps({sc, setup, roster, members, status, launcher, procs, grants, run_id,
@@ -567,19 +595,13 @@ nlohmann::json run_distributed(const Options& o) {
   Parts parts{sc,  roster, members, status,       grants, record,
               ids, swaps,  faults,  measurements, pacer,  registry};
   run_steps(o, parts);
-  lockstep::cost::end();
-  lockstep::cost::write("orchestrator", "orchestrator", sc.steps);
-  const double lockstep_s = std::chrono::duration<double>(Clock::now() - t_run0).count();
+  const double lockstep_s = end_stepping(sc, t_run0);
   end_run(parts, recorder, procs);
   signals.restore();
   registry.remove();
 
-  nlohmann::json extra =
-      summary_extra({sc, status, members, roster, vendors, o.dds, run_id, domain.domain(),
-                     lockstep_s, record.recorded(), o.grant_window, swaps.refused(),
-                     faults.restarts(), record.shadow_rows(), &ids});
-  add_extras(extra, measurements, pacer, mode, affinity);
-  extra["swap_requests_unproven"] = swaps.unproven();
+  const nlohmann::json extra =
+      run_extra(o, parts, vendors, run_id, domain.domain(), lockstep_s, mode, affinity);
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   return recorder.finish(faults.failure(), wall, extra);
 }

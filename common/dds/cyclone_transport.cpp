@@ -25,7 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::seconds kMaxBlocking{5};
 constexpr std::size_t kTakeBatch = 64;
-constexpr int32_t kReaderSamples = static_cast<int32_t>(dds::kReaderSamples);
 
 // QoS of an endpoint: RELIABLE KEEP_ALL VOLATILE, or durable: TRANSIENT_LOCAL; a writer keeps the
 // last sample per instance (KEEP_LAST 1, with the durability_service history Cyclone keeps for late
@@ -41,11 +40,10 @@ cyclone::Qos typed_qos(const EndpointQos& o, bool writer) {
     dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                                 DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
-  // A reader holds at most kReaderSamples samples not taken (reader_limits(), transport.hpp).
+  // A reader holds at most o.samples samples not taken (kReaderSamples, transport.hpp).
   // No max_instances: a full Cyclone 0.10 reader holds back every later sample until it has
   // room, and an outsider's live instances never make room (its writer keeps them).
-  if (!writer)
-    dds_qset_resource_limits(qos.get(), kReaderSamples, DDS_LENGTH_UNLIMITED, kReaderSamples);
+  if (!writer) dds_qset_resource_limits(qos.get(), o.samples, DDS_LENGTH_UNLIMITED, o.samples);
   // A writer offers the lease; a reader requests it (it matches writers offering as much).
   if (o.lease.count() > 0)
     dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, cyclone::to_duration(o.lease));

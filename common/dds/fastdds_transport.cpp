@@ -327,8 +327,8 @@ class FastDdsReader final : public Reader<T> {
     make_durable(q.durability(), q.history(), o, false);
     // At most kReaderSamples not taken per instance (transport.hpp); Fast DDS refuses a total
     // below max_instances x max_samples_per_instance.
-    q.resource_limits().max_samples_per_instance = kReaderSamples;
-    q.resource_limits().max_samples = q.resource_limits().max_instances * kReaderSamples;
+    q.resource_limits().max_samples_per_instance = o.samples;
+    q.resource_limits().max_samples = q.resource_limits().max_instances * o.samples;
     // Fast DDS tracks a matched writer's liveliness by the reader's requested lease, and only
     // with one (it matches writers offering as much).
     if (o.lease.count() > 0) {

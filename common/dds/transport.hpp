@@ -103,6 +103,9 @@ struct EndpointQos {
   // reader. Give readers of inputs none (they match any writer, an outsider's included, whose
   // samples are then refused and counted).
   std::chrono::nanoseconds lease{0};
+  // A reader's bound on the samples it holds not taken (kReaderSamples unless a reader of
+  // small samples that must never fill, the orchestrator's swap requests, asks for more).
+  int samples = kReaderSamples;
 };
 
 // Who wrote a sample: the RTPS GUID prefix (12 bytes) of the writer's participant, the same
