@@ -460,6 +460,12 @@ void check_numbers(const Options& o) {
                                 std::to_string(lockstep::kMaxDomain));
 }
 
+// The DDS participants of a run on this host at its start, each with a participant index:
+// the orchestrator's and one for each member it starts first.
+int participants_at_start(const Scenario& sc) {
+  return static_cast<int>(startup_members(sc).list.size()) + 1;
+}
+
 // Says so when the run's domain is one another process on this host claims too.
 void note_shared(const DomainLock& domain, const std::string& run_id) {
   if (domain.shared())
@@ -543,7 +549,7 @@ nlohmann::json run_distributed(const Options& o) {
   // The run id claimed before anything is started (a run of that id going on here is refused);
   // the entry is written once the run goes on.
   RegistryEntry registry(run_id, lease);
-  DomainLock domain(o.domain);
+  DomainLock domain(o.domain, participants_at_start(sc));
   note_shared(domain, run_id);
   const SecureFiles secured(mode, o, setup, domain.domain(), run_id);
   SignalGuard signals;

@@ -1,6 +1,8 @@
 #include "run/registry.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/socket.h>
@@ -109,8 +111,34 @@ void HeldLock::release() {
   fd_ = -1;
 }
 
-DomainLock::DomainLock(int requested) {
+int free_participant_indices(int d) {
+  int free = 0;
+  for (int i = 0; i < kParticipantIndices; ++i) {
+    bool both = true;
+    for (int port : {7400 + 250 * d + 10 + 2 * i, 7400 + 250 * d + 11 + 2 * i}) {
+      const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_port = htons(static_cast<std::uint16_t>(port));
+      a.sin_addr.s_addr = htonl(INADDR_ANY);
+      both = both && fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+      if (fd >= 0) ::close(fd);
+    }
+    free += both ? 1 : 0;
+  }
+  return free;
+}
+
+DomainLock::DomainLock(int requested, int needed) {
   if (requested >= 0) {
+    const int free = free_participant_indices(requested);
+    if (free < needed)
+      throw std::invalid_argument(
+          "--domain " + std::to_string(requested) + ": " + std::to_string(free) + " of the " +
+          std::to_string(kParticipantIndices) +
+          " DDS participant indices of this host are free on it (other processes hold their "
+          "ports, 7400 + 250 d + 10 + 2 i and the next); the run needs " +
+          std::to_string(needed) + ": give another --domain, or leave it to scole run");
     domain_ = requested;
     return;
   }
@@ -120,6 +148,12 @@ DomainLock::DomainLock(int requested) {
   for (int pass = 0; pass < 2; ++pass)
     for (int d = 100; d < 150; ++d) {
       if (!lock_.take(dir + "/domain-" + std::to_string(d) + ".lock")) continue;
+      // Too few participant indices left by whatever holds their ports (an outsider may bind
+      // them all): Cyclone DDS could not make the run's participants there.
+      if (free_participant_indices(d) < needed) {
+        lock_.release();
+        continue;
+      }
       const int claim = pass == 0 ? claim_on_host(d) : -2;
       if (claim == -1) {
         lock_.release();
@@ -130,8 +164,11 @@ DomainLock::DomainLock(int requested) {
       shared_ = pass == 1;
       return;
     }
-  throw std::runtime_error("no free DDS domain in 100..149: this user's runs hold all 50 (" + dir +
-                           "/domain-*.lock)");
+  throw std::runtime_error("no free DDS domain in 100..149: this user's runs hold the others (" +
+                           dir +
+                           "/domain-*.lock), or other processes hold the ports of their "
+                           "DDS participant indices (the run needs " +
+                           std::to_string(needed) + ")");
 }
 
 DomainLock::~DomainLock() {

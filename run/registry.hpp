@@ -31,8 +31,19 @@ class HeldLock {
   std::string path_;
 };
 
-// Holds <registry>/domain-<d>.lock for the run. requested >= 0: that domain, no lock; else the
-// first of 100..149 that no run of this user holds and that no other run on this host claims
+// Cyclone DDS's participant indices on one host and domain (config/cyclonedds-*.xml:
+// ParticipantIndex auto, MaxAutoParticipantIndex 60): each participant binds the unicast
+// ports of the first free one, and a participant finds none once every one is taken.
+inline constexpr int kParticipantIndices = 61;
+// How many of them are free on domain `d` here: both their ports (7400 + 250 d + 10 + 2 i and
+// the next) can be bound now.
+int free_participant_indices(int d);
+
+// Holds <registry>/domain-<d>.lock for the run. requested >= 0: that domain, no lock (refused
+// with std::invalid_argument when fewer than `needed` participant indices are free on it);
+// else the first of 100..149 with `needed` participant indices free here (whatever holds the
+// others: another user's runs, or an outsider that bound their ports), that no run of this
+// user holds and that no other run on this host claims
 // (an abstract unix socket @scole-dds-domain-<d>, held with the lock: it lives as long as the
 // process, in the network namespace, the scope of a loopback DDS domain, and names no file);
 // when every such claim is taken (by another user's runs, or by someone who took them all),
@@ -40,7 +51,7 @@ class HeldLock {
 // the user's runs hold all 50.
 class DomainLock {
  public:
-  explicit DomainLock(int requested);
+  DomainLock(int requested, int needed);
   ~DomainLock();
   DomainLock(const DomainLock&) = delete;
   DomainLock& operator=(const DomainLock&) = delete;

@@ -4,8 +4,11 @@
 // it, the domain locks. In one process, on a registry folder of the test's own; no DDS.
 #include "run/registry.hpp"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <stdlib.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -96,7 +99,7 @@ TEST_F(Registry, AFolderOthersMayWriteIsRefused) {
       << err;
   EXPECT_NE(error_of([] { RegistryEntry e("r", kLease); }).find("writable by group or others"),
             std::string::npos);
-  EXPECT_NE(error_of([] { DomainLock d(-1); }).find("writable by group or others"),
+  EXPECT_NE(error_of([] { DomainLock d(-1, 1); }).find("writable by group or others"),
             std::string::npos);
 }
 
@@ -238,8 +241,8 @@ TEST_F(Registry, AnUntrustedEntryIsLeftAlone) {
 // Two runs of the user never share a domain, and an ended run leaves no lock; a lock that is a
 // link is refused, not followed (the first tried that b does not hold).
 TEST_F(Registry, DomainLocks) {
-  auto a = std::make_unique<DomainLock>(-1);
-  DomainLock b(-1);
+  auto a = std::make_unique<DomainLock>(-1, 1);
+  DomainLock b(-1, 1);
   EXPECT_NE(a->domain(), b.domain());
   EXPECT_GE(std::min(a->domain(), b.domain()), 100);
   EXPECT_LT(std::max(a->domain(), b.domain()), 150);
@@ -252,14 +255,36 @@ TEST_F(Registry, DomainLocks) {
     const fs::path lock = dir_ / ("domain-" + std::to_string(d) + ".lock");
     if (d != b.domain()) fs::create_symlink(target, lock);
   }
-  const std::string err = error_of([] { DomainLock c(-1); });
+  const std::string err = error_of([] { DomainLock c(-1, 1); });
   const int first = b.domain() == 100 ? 101 : 100;
   EXPECT_NE(err.find((dir_ / ("domain-" + std::to_string(first) + ".lock")).string() +
                      ": a symlink (not followed)"),
             std::string::npos)
       << err;
   EXPECT_FALSE(fs::exists(target));
-  EXPECT_EQ(DomainLock(57).domain(), 57);
+  EXPECT_EQ(DomainLock(57, 1).domain(), 57);
+}
+
+// A participant index whose ports another process holds is not free; a domain with fewer free
+// than the run needs is refused naming it (DDS domain 231: past kMaxDomain, so no run and no other
+// test uses it).
+TEST_F(Registry, ParticipantIndicesHeldByOthersAreCounted) {
+  const int d = 231;
+  const int before = scole::distributed::free_participant_indices(d);
+  ASSERT_EQ(before, scole::distributed::kParticipantIndices) << "domain 231 in use here";
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * d + 11 + 2 * 7));  // index 7
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  EXPECT_EQ(scole::distributed::free_participant_indices(d), before - 1);
+  const std::string err = error_of([&] { DomainLock l(d, before); });
+  EXPECT_NE(err.find("--domain 231: 60 of the 61 DDS participant indices of this host are free"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(DomainLock(d, before - 1).domain(), d);
+  ::close(fd);
 }
 
 TEST_F(Registry, ARunIdNamingAnotherFolderIsRefused) {

@@ -147,3 +147,12 @@ add_test(NAME security.floods.cyclone
           ${SCOLE_SOURCE_DIR}/scenarios/swap_roll30_natural_then_udc_scheduled.toml 42)
 set_tests_properties(security.floods.cyclone PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE
   ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")
+
+# Every DDS participant index of a domain held by another process (its ports bound; any local
+# user can): the run picks another domain, and --domain of that one is refused naming it. In a
+# network namespace of its own.
+add_test(NAME security.participant_indices
+  COMMAND unshare -Urn bash ${CMAKE_CURRENT_SOURCE_DIR}/participant_index_test.sh $<TARGET_FILE:scole>
+          ${SCOLE_SOURCE_DIR}/scenarios/fig6_roll30_udc10.toml)
+set_tests_properties(security.participant_indices PROPERTIES TIMEOUT 120
+  ENVIRONMENT "SCOLE_CONFIG_DIR=${SCOLE_SOURCE_DIR}/config")

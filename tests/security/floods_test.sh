@@ -7,7 +7,7 @@
 # must stay within 1.5 x its clean peak: a flood costs CPU, never memory.
 # Usage: floods_test.sh SCOLE FLOODER SCENARIO DOMAIN [GROUP...]
 #   GROUP: topics flooded together in one run, comma-separated (default: every topic of the
-#   run, in four runs). TOPIC:KEYS floods KEYS instances in turn (scole-flooder).
+#   run and the grants, in five runs). TOPIC:KEYS floods KEYS instances in turn (scole-flooder).
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
 exe=$1 flooder=$2 scenario=$3 domain=$4
@@ -22,19 +22,7 @@ if [ ${#groups[@]} -eq 0 ]; then
     "scole/grant"
   )
 fi
-out=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  rm -rf "$out"
-}
-trap cleanup EXIT
-mkdir -m 700 "$out/registry"
-export SCOLE_RUN_REGISTRY="$out/registry"
-ip link set lo up 2>/dev/null || true
-# The flooder speaks on loopback as the run does (the configuration any Cyclone DDS
-# application takes from CYCLONEDDS_URI).
-export CYCLONEDDS_URI="file://$SCOLE_CONFIG_DIR/cyclonedds-loopback.xml"
+source "$(dirname "$0")/outsider_env.sh"
 
 # One run paced at real time (1400 steps of 0.01 s: 14 s), long enough for a flood of 10 s
 # that begins once the run goes on (its registry entry) and waits up to 3 s for a sample to
@@ -47,8 +35,7 @@ run_with() {
   local rpid=$!
   pids+=("$rpid")
   # The run's registry entry appears once it goes on (bounded wait on a file).
-  for _ in $(seq 1 300); do [ -f "$out/registry/$id.json" ] && break; sleep 0.1; done
-  [ -f "$out/registry/$id.json" ] || { echo "FAIL: run $tag did not come up"; cat "$out/$tag.log"; exit 1; }
+  await_file "$out/registry/$id.json" 30 || { echo "FAIL: run $tag did not come up"; cat "$out/$tag.log"; exit 1; }
   local fpids=() i=0 spec
   if [ -n "$group" ]; then
     IFS=, read -ra specs <<<"$group"

@@ -16,18 +16,7 @@
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
 exe=$1 forger=$2 scenario=$3 domain=$4 mode=$5 vendor=${6:-cyclone}
-out=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  if [ -n "${KEEP:-}" ]; then echo "kept $out"; else rm -rf "$out"; fi
-}
-trap cleanup EXIT
-mkdir -m 700 "$out/registry"
-export SCOLE_RUN_REGISTRY="$out/registry"
-ip link set lo up 2>/dev/null || true
-# The forger speaks on loopback as the run does.
-export CYCLONEDDS_URI="file://$SCOLE_CONFIG_DIR/cyclonedds-loopback.xml"
+source "$(dirname "$0")/outsider_env.sh"
 steps=3000
 
 # One run paced at 4 x real time (3000 steps of 0.01 s: about 8 s), with the forger or without.
@@ -47,7 +36,7 @@ run_with() {
   pids+=("$rpid")
   if [ "$forge" = grants ] || [ "$forge" = status ]; then
     # The run's key file appears before any member starts: the forger is there from the start.
-    for _ in $(seq 1 300); do [ -f "$out/registry/$id.key" ] && break; sleep 0.02; done
+    await_file "$out/registry/$id.key" 6 || true  # the forger starts either way
     "$forger" "$domain" "$id" 12 "$forge" controller >"$out/$tag.forger.json" 2>"$out/$tag.forger.log" &
     fpid=$!
     pids+=("$fpid")

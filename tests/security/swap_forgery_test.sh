@@ -12,19 +12,7 @@
 # Run it in a network namespace of its own (unshare -Urn): its DDS traffic must reach nobody.
 set -euo pipefail
 exe=$1 forger=$2 scenario=$3 domain=$4
-out=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  rm -rf "$out"
-}
-trap cleanup EXIT
-mkdir -m 700 "$out/registry"
-export SCOLE_RUN_REGISTRY="$out/registry"
-ip link set lo up 2>/dev/null || true
-# The forger speaks on loopback as the run does (the configuration any Cyclone DDS
-# application takes from CYCLONEDDS_URI).
-export CYCLONEDDS_URI="file://$SCOLE_CONFIG_DIR/cyclonedds-loopback.xml"
+source "$(dirname "$0")/outsider_env.sh"
 
 # One run paced at real time (3000 steps, 30 s of run time at 0.01 s: about 30 s), the swap
 # asked for at step 2500; with the forger or without.
@@ -36,8 +24,7 @@ run_with() {
   local rpid=$!
   pids+=("$rpid")
   # The run's registry entry appears once it goes on (bounded wait on a file).
-  for _ in $(seq 1 300); do [ -f "$out/registry/$id.json" ] && break; sleep 0.1; done
-  [ -f "$out/registry/$id.json" ] || { echo "FAIL: run $tag did not come up"; cat "$out/$tag.log"; exit 1; }
+  await_file "$out/registry/$id.json" 30 || { echo "FAIL: run $tag did not come up"; cat "$out/$tag.log"; exit 1; }
   local fpid=
   if [ "$forge" = yes ]; then
     "$forger" "$domain" "$id" udc_nodes 4 >"$out/$tag.forger.json" 2>"$out/$tag.forger.log" &
